@@ -1,0 +1,16 @@
+#version 460
+// Pass 1 (G-buffer): world-space mesh to view-space normal and linear depth.
+#include "frame.glsl"
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+
+layout(location = 0) out vec3 out_normal;
+layout(location = 1) out float out_depth;
+
+void main() {
+    vec4 view_position = frame.view * vec4(in_position, 1.0);
+    out_normal = mat3(frame.normal_matrix) * in_normal;
+    out_depth = -view_position.z;
+    gl_Position = frame.proj * view_position;
+}

@@ -1,0 +1,83 @@
+//! The one error type of the library. `Usage` errors are the caller's (exit code 2 in the
+//! CLI); everything else is an environment, input or device failure (exit code 1).
+
+use ash::vk;
+use std::path::PathBuf;
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter or argument outside what is allowed; the message names what is allowed.
+    #[error("{0}")]
+    Usage(String),
+    /// No Vulkan loader or driver could be used.
+    #[error("no usable Vulkan driver: {0}\n  (on Debian, the software driver lavapipe comes with: apt-get install mesa-vulkan-drivers libvulkan1)")]
+    NoDriver(String),
+    /// A device exists but lacks what gbshade needs, or the requested one is not there.
+    #[error("{0}")]
+    Device(String),
+    /// A Vulkan call failed.
+    #[error("Vulkan: {call} failed: {result}")]
+    Vulkan { call: &'static str, result: vk::Result },
+    /// GPU memory could not be allocated.
+    #[error("GPU memory: {0}")]
+    Memory(String),
+    /// The GPU did not signal a fence in time: a hang or a lost device.
+    #[error("the GPU did not finish {what} within {seconds} s (hung or lost device)")]
+    Timeout { what: &'static str, seconds: u64 },
+    /// A model file could not be read or is not valid.
+    #[error("model {path}: {message}")]
+    Model { path: String, message: String },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// An output could not be encoded.
+    #[error("{0}")]
+    Output(String),
+}
+
+impl Error {
+    pub fn usage(message: impl Into<String>) -> Self {
+        Error::Usage(message.into())
+    }
+
+    pub fn model(path: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Model {
+            path: path.into(),
+            message: message.into(),
+        }
+    }
+
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+
+    /// True for errors the caller made (the CLI exits with 2 for these).
+    pub fn is_usage(&self) -> bool {
+        matches!(self, Error::Usage(_))
+    }
+}
+
+/// Attaches the name of the Vulkan call to a `vk::Result`.
+pub trait VkResultExt<T> {
+    fn vk(self, call: &'static str) -> Result<T>;
+}
+
+impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
+    fn vk(self, call: &'static str) -> Result<T> {
+        self.map_err(|result| match result {
+            vk::Result::ERROR_OUT_OF_DEVICE_MEMORY | vk::Result::ERROR_OUT_OF_HOST_MEMORY => {
+                Error::Memory(format!("{call} failed: {result}"))
+            }
+            _ => Error::Vulkan { call, result },
+        })
+    }
+}

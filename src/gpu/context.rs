@@ -1,0 +1,428 @@
+//! The Vulkan context: instance, validation messenger, physical device choice, logical
+//! device with one graphics+compute queue, and the gpu-allocator instance.
+//!
+//! Every other GPU object holds an `Arc<Gpu>`, so the device (and the allocator, which is
+//! dropped just before it) outlives everything created from it.
+
+use crate::error::{Error, Result, VkResultExt};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use std::ffi::{c_void, CStr, CString};
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// How to open the GPU.
+#[derive(Clone, Debug, Default)]
+pub struct GpuOptions {
+    /// Pick the first device whose name contains this (case-insensitive).
+    pub device: Option<String>,
+    /// Enable the Khronos validation layer with synchronization validation.
+    pub validation: bool,
+}
+
+impl GpuOptions {
+    /// Options from the environment: `GBSHADE_VALIDATION=1` turns validation on.
+    pub fn from_env(device: Option<String>) -> Self {
+        let validation = std::env::var("GBSHADE_VALIDATION")
+            .map(|v| !v.is_empty() && v != "0")
+            .unwrap_or(false);
+        GpuOptions { device, validation }
+    }
+}
+
+/// A physical device as `gbshade devices` lists it.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct DeviceInfo {
+    pub name: String,
+    pub kind: String,
+    pub api_version: String,
+    pub driver: String,
+    /// Why gbshade cannot use it, if it cannot.
+    pub unusable: Option<String>,
+}
+
+/// Validation-layer messages, collected for the whole life of the instance.
+#[derive(Default, Debug)]
+pub struct ValidationLog {
+    messages: Mutex<Vec<String>>,
+}
+
+impl ValidationLog {
+    pub fn messages(&self) -> Vec<String> {
+        self.messages.lock().unwrap().clone()
+    }
+}
+
+/// What the rest of the code needs to know about the chosen device.
+#[derive(Clone, Debug)]
+pub struct DeviceProperties {
+    pub name: String,
+    pub driver: String,
+    /// Nanoseconds per timestamp tick.
+    pub timestamp_period: f32,
+    pub timestamp_valid_bits: u32,
+    pub max_image_dimension_2d: u32,
+    pub max_compute_work_group_invocations: u32,
+}
+
+pub struct Gpu {
+    _entry: ash::Entry,
+    pub instance: ash::Instance,
+    messenger: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    /// Present when VK_EXT_debug_utils is: object names and command-buffer labels.
+    pub debug: Option<ash::ext::debug_utils::Device>,
+    pub physical_device: vk::PhysicalDevice,
+    pub device: ash::Device,
+    pub queue: vk::Queue,
+    pub queue_family: u32,
+    pub properties: DeviceProperties,
+    pub allocator: ManuallyDrop<Mutex<Allocator>>,
+    validation: Option<Arc<ValidationLog>>,
+    // Boxed so the pointer handed to the messenger stays valid.
+    _callback_data: Option<Box<Arc<ValidationLog>>>,
+}
+
+unsafe extern "system" fn validation_callback(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    _types: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut c_void,
+) -> vk::Bool32 {
+    let log = &*(user as *const Arc<ValidationLog>);
+    let message = if data.is_null() || (*data).p_message.is_null() {
+        String::from("(no message)")
+    } else {
+        CStr::from_ptr((*data).p_message).to_string_lossy().into_owned()
+    };
+    let line = format!("[{severity:?}] {message}");
+    if std::env::var_os("GBSHADE_QUIET_VALIDATION").is_none() {
+        eprintln!("validation: {line}");
+    }
+    log.messages.lock().unwrap().push(line);
+    vk::FALSE
+}
+
+fn load_entry() -> Result<ash::Entry> {
+    unsafe { ash::Entry::load() }.map_err(|e| Error::NoDriver(format!("cannot load the Vulkan loader (libvulkan.so.1): {e}")))
+}
+
+fn create_instance(entry: &ash::Entry, validation: bool, debug_utils: bool) -> Result<ash::Instance> {
+    let app = vk::ApplicationInfo::default()
+        .application_name(c"gbshade")
+        .application_version(1)
+        .engine_name(c"gbshade")
+        .api_version(vk::API_VERSION_1_3);
+    let layers = if validation { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
+    let extensions = if debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+    let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+    let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+    let mut info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_layer_names(&layers)
+        .enabled_extension_names(&extensions);
+    if validation {
+        info = info.push_next(&mut features);
+    }
+    unsafe { entry.create_instance(&info, None) }.map_err(|e| match e {
+        vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDriver("no Vulkan driver (ICD) is installed".into()),
+        vk::Result::ERROR_LAYER_NOT_PRESENT => Error::NoDriver(
+            "validation was requested but VK_LAYER_KHRONOS_validation is not installed (apt-get install vulkan-validationlayers)".into(),
+        ),
+        other => Error::Vulkan { call: "vkCreateInstance", result: other },
+    })
+}
+
+fn has_instance_extension(entry: &ash::Entry, name: &CStr) -> bool {
+    unsafe { entry.enumerate_instance_extension_properties(None) }
+        .map(|exts| exts.iter().any(|e| e.extension_name_as_c_str() == Ok(name)))
+        .unwrap_or(false)
+}
+
+fn has_layer(entry: &ash::Entry, name: &CStr) -> bool {
+    unsafe { entry.enumerate_instance_layer_properties() }
+        .map(|layers| layers.iter().any(|l| l.layer_name_as_c_str() == Ok(name)))
+        .unwrap_or(false)
+}
+
+fn kind_name(kind: vk::PhysicalDeviceType) -> &'static str {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+        vk::PhysicalDeviceType::CPU => "CPU",
+        _ => "other",
+    }
+}
+
+/// Lower is preferred: a discrete GPU first, software rasterizers last.
+fn kind_rank(kind: vk::PhysicalDeviceType) -> u32 {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+struct Candidate {
+    physical: vk::PhysicalDevice,
+    info: DeviceInfo,
+    kind: vk::PhysicalDeviceType,
+    queue_family: Option<u32>,
+}
+
+fn version_string(v: u32) -> String {
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
+}
+
+fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
+    let physicals = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    let mut out = Vec::new();
+    for physical in physicals {
+        let mut driver = vk::PhysicalDeviceDriverProperties::default();
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+        unsafe { instance.get_physical_device_properties2(physical, &mut props2) };
+        let props = props2.properties;
+        let name = props.device_name_as_c_str().unwrap_or(c"?").to_string_lossy().into_owned();
+        let driver_name = driver.driver_info_as_c_str().unwrap_or(c"").to_string_lossy().into_owned();
+        let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
+        let queue_family = families
+            .iter()
+            .position(|f| {
+                f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE) && f.timestamp_valid_bits > 0
+            })
+            .map(|i| i as u32);
+        let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
+        let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
+        unsafe { instance.get_physical_device_features2(physical, &mut features2) };
+        let unusable = if props.api_version < vk::API_VERSION_1_3 {
+            Some(format!("supports Vulkan {} but gbshade needs 1.3", version_string(props.api_version)))
+        } else if queue_family.is_none() {
+            Some("no queue family with graphics, compute and timestamps".into())
+        } else if props.limits.timestamp_compute_and_graphics == vk::FALSE {
+            Some("no timestamp queries on graphics and compute queues".into())
+        } else if v13.synchronization2 == vk::FALSE || v13.maintenance4 == vk::FALSE {
+            Some("lacks the synchronization2 or maintenance4 feature".into())
+        } else {
+            None
+        };
+        out.push(Candidate {
+            physical,
+            kind: props.device_type,
+            queue_family,
+            info: DeviceInfo {
+                name,
+                kind: kind_name(props.device_type).into(),
+                api_version: version_string(props.api_version),
+                driver: driver_name,
+                unusable,
+            },
+        });
+    }
+    Ok(out)
+}
+
+/// Lists the Vulkan devices this machine has, usable or not.
+pub fn list_devices() -> Result<Vec<DeviceInfo>> {
+    let entry = load_entry()?;
+    let instance = create_instance(&entry, false, false)?;
+    let result = candidates(&instance).map(|c| c.into_iter().map(|c| c.info).collect());
+    unsafe { instance.destroy_instance(None) };
+    result
+}
+
+fn choose(candidates: Vec<Candidate>, wanted: Option<&str>) -> Result<Candidate> {
+    let listing = || {
+        candidates
+            .iter()
+            .map(|c| format!("  {} ({}){}", c.info.name, c.info.kind, c.info.unusable.as_ref().map(|u| format!(": {u}")).unwrap_or_default()))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    if candidates.is_empty() {
+        return Err(Error::NoDriver("the Vulkan loader found no physical device".into()));
+    }
+    let matching: Vec<usize> = match wanted {
+        Some(w) => {
+            let w = w.to_lowercase();
+            let m: Vec<usize> = (0..candidates.len()).filter(|&i| candidates[i].info.name.to_lowercase().contains(&w)).collect();
+            if m.is_empty() {
+                return Err(Error::Device(format!("no Vulkan device matches --device {wanted:?}; the devices are:\n{}", listing(), wanted = wanted.unwrap())));
+            }
+            m
+        }
+        None => (0..candidates.len()).collect(),
+    };
+    let best = matching
+        .iter()
+        .copied()
+        .filter(|&i| candidates[i].info.unusable.is_none())
+        .min_by_key(|&i| kind_rank(candidates[i].kind));
+    match best {
+        Some(i) => Ok(candidates.into_iter().nth(i).unwrap()),
+        None => Err(Error::Device(format!("no usable Vulkan device; the devices are:\n{}", listing()))),
+    }
+}
+
+impl Gpu {
+    pub fn new(options: &GpuOptions) -> Result<Arc<Gpu>> {
+        let entry = load_entry()?;
+        if options.validation && !has_layer(&entry, VALIDATION_LAYER) {
+            return Err(Error::NoDriver(
+                "validation was requested (GBSHADE_VALIDATION or a test) but VK_LAYER_KHRONOS_validation is not installed (apt-get install vulkan-validationlayers)".into(),
+            ));
+        }
+        let debug_utils = has_instance_extension(&entry, ash::ext::debug_utils::NAME);
+        let instance = create_instance(&entry, options.validation, debug_utils)?;
+        // From here on, `partial` destroys what exists if a later step fails.
+        let mut partial = PartialGpu { instance: Some(instance.clone()), messenger: None, device: None };
+
+        let (validation, callback_data, messenger) = if options.validation && debug_utils {
+            let log = Arc::new(ValidationLog::default());
+            let data = Box::new(log.clone());
+            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
+            let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+                .message_severity(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR)
+                .message_type(
+                    vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                        | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                        | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+                )
+                .pfn_user_callback(Some(validation_callback))
+                .user_data(&*data as *const Arc<ValidationLog> as *mut c_void);
+            let handle = unsafe { loader.create_debug_utils_messenger(&info, None) }.vk("vkCreateDebugUtilsMessengerEXT")?;
+            partial.messenger = Some((loader.clone(), handle));
+            (Some(log), Some(data), Some((loader, handle)))
+        } else if options.validation {
+            return Err(Error::NoDriver("validation needs VK_EXT_debug_utils, which this loader lacks".into()));
+        } else {
+            (None, None, None)
+        };
+
+        let chosen = choose(candidates(&instance)?, options.device.as_deref())?;
+        let physical_device = chosen.physical;
+        let queue_family = chosen.queue_family.expect("usable devices have a queue family");
+        let props = unsafe { instance.get_physical_device_properties(physical_device) };
+        let families = unsafe { instance.get_physical_device_queue_family_properties(physical_device) };
+
+        let priorities = [1.0];
+        let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        // glslang's Vulkan 1.3 target emits LocalSizeId, which needs maintenance4.
+        let mut v13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).maintenance4(true);
+        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).push_next(&mut v13);
+        let device = unsafe { instance.create_device(physical_device, &info, None) }.vk("vkCreateDevice")?;
+        partial.device = Some(device.clone());
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.clone(),
+            device: device.clone(),
+            physical_device,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        })
+        .map_err(|e| Error::Memory(format!("cannot create the allocator: {e}")))?;
+
+        let debug = debug_utils.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
+        std::mem::forget(partial);
+        let gpu = Gpu {
+            _entry: entry,
+            instance,
+            messenger,
+            debug,
+            physical_device,
+            device,
+            queue,
+            queue_family,
+            properties: DeviceProperties {
+                name: chosen.info.name,
+                driver: chosen.info.driver,
+                timestamp_period: props.limits.timestamp_period,
+                timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
+                max_image_dimension_2d: props.limits.max_image_dimension2_d,
+                max_compute_work_group_invocations: props.limits.max_compute_work_group_invocations,
+            },
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            validation,
+            _callback_data: callback_data,
+        };
+        gpu.set_name(gpu.queue, "queue");
+        Ok(Arc::new(gpu))
+    }
+
+    /// The validation messages so far (empty when validation is off).
+    pub fn validation_messages(&self) -> Vec<String> {
+        self.validation.as_ref().map(|v| v.messages()).unwrap_or_default()
+    }
+
+    /// The log itself, to read after the device is gone (teardown messages land here).
+    pub fn validation_log(&self) -> Option<Arc<ValidationLog>> {
+        self.validation.clone()
+    }
+
+    /// Names a Vulkan object for debuggers and validation messages.
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        if let Some(debug) = &self.debug {
+            let name = CString::new(name).unwrap_or_default();
+            let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
+            // Naming is a debugging aid; a failure must not stop rendering.
+            let _ = unsafe { debug.set_debug_utils_object_name(&info) };
+        }
+    }
+
+    /// Whether `format` supports all of `features` with optimal tiling.
+    pub fn supports_format(&self, format: vk::Format, features: vk::FormatFeatureFlags) -> bool {
+        let props = unsafe { self.instance.get_physical_device_format_properties(self.physical_device, format) };
+        props.optimal_tiling_features.contains(features)
+    }
+}
+
+impl Drop for Gpu {
+    fn drop(&mut self) {
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            let allocator = ManuallyDrop::take(&mut self.allocator);
+            let report = allocator.lock().unwrap().generate_report();
+            if !report.allocations.is_empty() {
+                let message = format!("{} GPU allocation(s) leaked at teardown", report.allocations.len());
+                eprintln!("gbshade: {message}");
+                if let Some(log) = &self.validation {
+                    log.messages.lock().unwrap().push(message);
+                }
+            }
+            drop(allocator);
+            self.device.destroy_device(None);
+            if let Some((loader, messenger)) = self.messenger.take() {
+                loader.destroy_debug_utils_messenger(messenger, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+/// Destroys a partly built context when `Gpu::new` fails half way.
+struct PartialGpu {
+    instance: Option<ash::Instance>,
+    messenger: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    device: Option<ash::Device>,
+}
+
+impl Drop for PartialGpu {
+    fn drop(&mut self) {
+        unsafe {
+            if let Some(device) = self.device.take() {
+                device.destroy_device(None);
+            }
+            if let Some((loader, messenger)) = self.messenger.take() {
+                loader.destroy_debug_utils_messenger(messenger, None);
+            }
+            if let Some(instance) = self.instance.take() {
+                instance.destroy_instance(None);
+            }
+        }
+    }
+}

@@ -1,0 +1,92 @@
+//! Descriptor set layouts, pools and writes, in the few shapes the passes use.
+
+use super::{Buffer, Gpu, Image, Owned};
+use crate::error::{Result, VkResultExt};
+use ash::vk;
+use std::sync::Arc;
+
+/// A set layout whose binding i is `bindings[i]`, visible to `stages`.
+pub fn set_layout(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    bindings: &[vk::DescriptorType],
+    stages: vk::ShaderStageFlags,
+) -> Result<Owned<vk::DescriptorSetLayout>> {
+    let bindings: Vec<_> = bindings
+        .iter()
+        .enumerate()
+        .map(|(i, &ty)| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(i as u32)
+                .descriptor_type(ty)
+                .descriptor_count(1)
+                .stage_flags(stages)
+        })
+        .collect();
+    let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+    let raw = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
+    Ok(Owned::new(gpu, raw, name))
+}
+
+/// A pool with room for `sets` sets of up to `per_set` descriptors of each type used.
+pub fn pool(gpu: &Arc<Gpu>, name: &str, sets: u32, per_set: u32) -> Result<Owned<vk::DescriptorPool>> {
+    let sizes = [
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: sets * per_set },
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: sets * per_set },
+    ];
+    let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets).pool_sizes(&sizes);
+    let raw = unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
+    Ok(Owned::new(gpu, raw, name))
+}
+
+pub fn allocate(gpu: &Gpu, pool: &Owned<vk::DescriptorPool>, layout: &Owned<vk::DescriptorSetLayout>, name: &str) -> Result<vk::DescriptorSet> {
+    let layouts = [layout.raw()];
+    let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool.raw()).set_layouts(&layouts);
+    let set = unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
+    gpu.set_name(set, name);
+    Ok(set)
+}
+
+/// What one binding of a set points at.
+pub enum Resource<'a> {
+    Uniform(&'a Buffer),
+    /// A storage image, always in GENERAL layout when it is accessed.
+    Storage(&'a Image),
+}
+
+/// Points binding i of `set` at `resources[i]`.
+pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[Resource]) {
+    let buffers: Vec<[vk::DescriptorBufferInfo; 1]> = resources
+        .iter()
+        .map(|r| match r {
+            Resource::Uniform(b) => [vk::DescriptorBufferInfo { buffer: b.raw, offset: 0, range: vk::WHOLE_SIZE }],
+            _ => [vk::DescriptorBufferInfo::default()],
+        })
+        .collect();
+    let images: Vec<[vk::DescriptorImageInfo; 1]> = resources
+        .iter()
+        .map(|r| match r {
+            Resource::Storage(i) => [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: i.view, image_layout: vk::ImageLayout::GENERAL }],
+            _ => [vk::DescriptorImageInfo::default()],
+        })
+        .collect();
+    let writes: Vec<_> = resources
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let w = vk::WriteDescriptorSet::default().dst_set(set).dst_binding(i as u32);
+            match r {
+                Resource::Uniform(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
+                Resource::Storage(_) => w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
+            }
+        })
+        .collect();
+    unsafe { gpu.device.update_descriptor_sets(&writes, &[]) };
+}
+
+/// A pipeline layout over the given set layouts (set i = `sets[i]`), no push constants.
+pub fn pipeline_layout(gpu: &Arc<Gpu>, name: &str, sets: &[vk::DescriptorSetLayout]) -> Result<Owned<vk::PipelineLayout>> {
+    let info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets);
+    let raw = unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
+    Ok(Owned::new(gpu, raw, name))
+}

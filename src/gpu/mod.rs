@@ -1,0 +1,17 @@
+//! The Vulkan backend: everything that talks to ash, in small modules with one job each.
+
+pub mod commands;
+pub mod context;
+pub mod descriptors;
+pub mod memory;
+pub mod object;
+pub mod pipeline;
+pub mod shaders;
+pub mod sync;
+pub mod timing;
+
+pub use commands::Commands;
+pub use context::{list_devices, DeviceInfo, Gpu, GpuOptions, ValidationLog};
+pub use memory::{Buffer, Image, MemoryLocation};
+pub use object::Owned;
+pub use timing::{GpuTimer, Stats, TimingReport};

@@ -1,0 +1,28 @@
+//! The SPIR-V that build.rs compiled from glsl/, embedded in the binary.
+
+use super::{Gpu, Owned};
+use crate::error::{Error, Result, VkResultExt};
+use ash::vk;
+use std::sync::Arc;
+
+macro_rules! spirv {
+    ($file:literal) => {
+        ($file, include_bytes!(concat!(env!("OUT_DIR"), "/shaders/", $file, ".spv")) as &[u8])
+    };
+}
+
+pub type Spirv = (&'static str, &'static [u8]);
+
+pub const GBUFFER_VERT: Spirv = spirv!("gbuffer.vert");
+pub const GBUFFER_FRAG: Spirv = spirv!("gbuffer.frag");
+pub const FULLSCREEN_VERT: Spirv = spirv!("fullscreen.vert");
+pub const SHADE_FRAG: Spirv = spirv!("shade.frag");
+
+/// A shader module for one embedded shader; drop it once its pipelines exist.
+pub fn module(gpu: &Arc<Gpu>, (name, bytes): Spirv) -> Result<Owned<vk::ShaderModule>> {
+    let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes))
+        .map_err(|e| Error::Device(format!("embedded SPIR-V {name} is corrupt: {e}")))?;
+    let info = vk::ShaderModuleCreateInfo::default().code(&words);
+    let raw = unsafe { gpu.device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
+    Ok(Owned::new(gpu, raw, name))
+}

@@ -1,0 +1,18 @@
+//! gbshade: Geometry-based Shading (Al-Rousan, Sunar, Kolivand 2017) on Vulkan.
+//!
+//! Load a scene (`scene::load_model`), open a `Renderer`, `upload` the mesh and `render`
+//! it with `RenderParams`. The frame itself, pass by pass, is in `frame.rs`.
+
+pub mod error;
+pub mod frame;
+pub mod gpu;
+pub mod output;
+pub mod params;
+pub mod passes;
+mod renderer;
+pub mod scene;
+
+pub use error::{Error, Result};
+pub use gpu::{GpuOptions, TimingReport};
+pub use params::RenderParams;
+pub use renderer::{RenderOutput, Renderer, RunOptions};

@@ -1,0 +1,86 @@
+//! Files gbshade writes: PNG, OpenEXR and JSON. Each is written to a temporary name in
+//! the same folder and renamed into place, so a failure never leaves a half-written file.
+
+use crate::error::{Error, Result};
+use image::{ExtendedColorType, ImageEncoder};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Fails unless `dir` exists (or can be created) and a file can be written in it; run
+/// before any GPU work so a bad output path costs nothing.
+pub fn prepare_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let probe = dir.join(format!(".gbshade-probe-{}", std::process::id()));
+    File::create(&probe).map_err(|e| Error::io(dir, e))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// The folder a file will be written into ("." for a bare file name).
+pub fn parent_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Writes through `write` into a temporary file next to `path`, then renames it.
+fn atomically(path: &Path, write: impl FnOnce(&mut File) -> Result<()>) -> Result<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let tmp = parent_dir(path).join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut file = File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
+        write(&mut file)?;
+        file.sync_all().map_err(|e| Error::io(&tmp, e))?;
+        std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// RGBA8 pixels, rows top to bottom.
+pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+    atomically(path, |file| {
+        let encoder = image::codecs::png::PngEncoder::new(BufWriter::new(file));
+        encoder
+            .write_image(rgba, width, height, ExtendedColorType::Rgba8)
+            .map_err(|e| Error::Output(format!("{}: PNG encoding failed: {e}", path.display())))
+    })
+}
+
+/// RGBA32F pixels (channels R, G, B, A), rows top to bottom.
+pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<()> {
+    atomically(path, |file| {
+        let encoder = image::codecs::openexr::OpenExrEncoder::new(file);
+        encoder
+            .write_image(bytemuck::cast_slice(rgba), width, height, ExtendedColorType::Rgba32F)
+            .map_err(|e| Error::Output(format!("{}: OpenEXR encoding failed: {e}", path.display())))
+    })
+}
+
+pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
+    atomically(path, |file| {
+        let mut text = serde_json::to_string_pretty(value).map_err(|e| Error::Output(e.to_string()))?;
+        text.push('\n');
+        file.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
+    })
+}
+
+/// The contents of `frame.json`: everything needed to interpret the dumped buffers and
+/// to reproduce the frame.
+pub fn frame_report(model: &str, params: &crate::RenderParams, output: &crate::RenderOutput, device: &str) -> serde_json::Value {
+    serde_json::json!({
+        "image": { "width": output.width, "height": output.height },
+        "model": model,
+        "camera": output.camera,
+        "params": params,
+        "device": device,
+        "timings_ms": output.timings,
+        "buffers": {
+            "normal.exr": "RGB: view-space unit normal (x right, y up, z toward the eye); A: linear depth (-z_view), 0 where no surface",
+        },
+    })
+}

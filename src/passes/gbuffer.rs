@@ -1,0 +1,76 @@
+//! Pass 1, the G-buffer: a render pass whose one subpass rasterizes the mesh into a
+//! view-space normal + linear depth target (RGBA32F, see `NORMAL_DEPTH_FORMAT`) with a
+//! depth attachment for visibility.
+
+use crate::error::Result;
+use crate::gpu::pipeline::{self, GraphicsDesc};
+use crate::gpu::{descriptors, shaders, Buffer, Gpu, Owned};
+use ash::vk;
+use std::sync::Arc;
+
+/// 32-bit floats: curvature differentiates the normals, and half floats' 11-bit
+/// mantissa would be a visible share of the neighbour-to-neighbour differences.
+pub const NORMAL_DEPTH_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// Interleaved vertex: position then normal, both vec3.
+pub const VERTEX_STRIDE: u32 = 24;
+
+/// A mesh uploaded for drawing.
+pub struct GpuMesh {
+    pub vertices: Buffer,
+    pub indices: Buffer,
+    pub index_count: u32,
+    pub bounds: crate::scene::BoundingSphere,
+    pub triangle_count: usize,
+}
+
+pub struct GBufferPass {
+    pub render_pass: Owned<vk::RenderPass>,
+    layout: Owned<vk::PipelineLayout>,
+    pipeline: Owned<vk::Pipeline>,
+}
+
+impl GBufferPass {
+    pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
+        let render_pass = pipeline::render_pass(gpu, "gbuffer.render_pass", NORMAL_DEPTH_FORMAT, vk::AttachmentLoadOp::CLEAR, Some(DEPTH_FORMAT))?;
+        let layout = descriptors::pipeline_layout(gpu, "gbuffer.layout", &[globals.raw()])?;
+        let bindings = [vk::VertexInputBindingDescription { binding: 0, stride: VERTEX_STRIDE, input_rate: vk::VertexInputRate::VERTEX }];
+        let attributes = [
+            vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 0 },
+            vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 12 },
+        ];
+        let pipeline = pipeline::graphics(
+            gpu,
+            &GraphicsDesc {
+                name: "gbuffer.pipeline",
+                vertex: shaders::GBUFFER_VERT,
+                fragment: shaders::GBUFFER_FRAG,
+                layout: &layout,
+                render_pass: &render_pass,
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                depth_test: true,
+            },
+        )?;
+        Ok(GBufferPass { render_pass, layout, pipeline })
+    }
+
+    /// Clears the targets to background (normal 0, depth 0; depth buffer 1) and draws.
+    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, framebuffer: &Owned<vk::Framebuffer>, extent: vk::Extent2D, globals: vk::DescriptorSet, mesh: &GpuMesh) {
+        let clear = [
+            vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } },
+            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } },
+        ];
+        pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, extent, &clear);
+        unsafe {
+            let d = &gpu.device;
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw());
+            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
+            d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+            d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+            d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+            d.cmd_end_render_pass(cmd);
+        }
+    }
+}

@@ -1,0 +1,10 @@
+//! One module per pass: its pipeline, its descriptor layout and its `record`. The order
+//! in which they run, and the barriers between them, are in `frame.rs`.
+
+pub mod gbuffer;
+pub mod globals;
+pub mod shade;
+
+pub use gbuffer::{GBufferPass, GpuMesh};
+pub use globals::FrameUniforms;
+pub use shade::ShadePass;

@@ -1,0 +1,221 @@
+//! The library's entry point: open a GPU, upload a mesh, render frames with given
+//! parameters and get back the image, the G-buffer and per-pass GPU timings.
+
+use crate::error::{Error, Result};
+use crate::frame::{self, FrameInputs, Passes, Targets};
+use crate::gpu::descriptors::{self, Resource};
+use crate::gpu::sync;
+use crate::gpu::timing::FrameTimes;
+use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport};
+use crate::params::RenderParams;
+use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
+use crate::passes::shade::COLOR_FORMAT;
+use crate::passes::{FrameUniforms, GBufferPass, GpuMesh, ShadePass};
+use crate::scene::{Camera, Mesh};
+use ash::vk;
+use std::sync::Arc;
+
+/// How many frames to render for one `render` call.
+#[derive(Clone, Copy, Debug)]
+pub struct RunOptions {
+    /// Frames rendered first and not measured.
+    pub warmup: u32,
+    /// Frames measured (at least 1); the image comes from the last one.
+    pub frames: u32,
+    /// Read the G-buffer back too (for `--dump` and tests).
+    pub read_normal_depth: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { warmup: 0, frames: 1, read_normal_depth: false }
+    }
+}
+
+/// What one `render` call produced.
+pub struct RenderOutput {
+    pub width: u32,
+    pub height: u32,
+    /// RGBA8, sRGB-encoded, rows top to bottom.
+    pub color: Vec<u8>,
+    /// RGBA32F G-buffer (view-space normal, linear depth; 0 = background), if requested.
+    pub normal_depth: Option<Vec<f32>>,
+    pub camera: Camera,
+    pub timings: TimingReport,
+}
+
+pub struct Renderer {
+    // Field order is drop order: everything before `gpu`.
+    targets: Option<Targets>,
+    passes: Passes,
+    timer: GpuTimer,
+    commands: Commands,
+    uniforms: Buffer,
+    globals: vk::DescriptorSet,
+    _globals_pool: Owned<vk::DescriptorPool>,
+    _globals_layout: Owned<vk::DescriptorSetLayout>,
+    gpu: Arc<Gpu>,
+}
+
+impl Renderer {
+    pub fn new(options: &GpuOptions) -> Result<Renderer> {
+        let gpu = Gpu::new(options)?;
+        check_formats(&gpu)?;
+        let globals_layout = descriptors::set_layout(
+            &gpu,
+            "globals",
+            &[vk::DescriptorType::UNIFORM_BUFFER],
+            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::COMPUTE,
+        )?;
+        let passes = Passes { gbuffer: GBufferPass::new(&gpu, &globals_layout)?, shade: ShadePass::new(&gpu, &globals_layout)? };
+        let uniforms = Buffer::new(
+            &gpu,
+            "frame_uniforms",
+            std::mem::size_of::<FrameUniforms>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        let pool = descriptors::pool(&gpu, "globals.descriptors", 1, 1)?;
+        let globals = descriptors::allocate(&gpu, &pool, &globals_layout, "globals")?;
+        descriptors::write(&gpu, globals, &[Resource::Uniform(&uniforms)]);
+        Ok(Renderer {
+            targets: None,
+            passes,
+            timer: GpuTimer::new(&gpu, 16)?,
+            commands: Commands::new(&gpu, "frame")?,
+            uniforms,
+            globals,
+            _globals_pool: pool,
+            _globals_layout: globals_layout,
+            gpu,
+        })
+    }
+
+    pub fn device_name(&self) -> &str {
+        &self.gpu.properties.name
+    }
+
+    pub fn gpu(&self) -> &Arc<Gpu> {
+        &self.gpu
+    }
+
+    /// Validation messages so far (empty when validation is off).
+    pub fn validation_messages(&self) -> Vec<String> {
+        self.gpu.validation_messages()
+    }
+
+    /// Uploads a validated mesh into device-local vertex and index buffers.
+    pub fn upload(&self, mesh: &Mesh) -> Result<GpuMesh> {
+        mesh.validate().map_err(|m| Error::model("mesh", m))?;
+        let vertices: Vec<[f32; 6]> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z])
+            .collect();
+        let vertex_bytes: &[u8] = bytemuck::cast_slice(&vertices);
+        let index_bytes: &[u8] = bytemuck::cast_slice(&mesh.indices);
+        use vk::BufferUsageFlags as U;
+        let vertex_buffer = Buffer::new(&self.gpu, "mesh.vertices", vertex_bytes.len() as u64, U::VERTEX_BUFFER | U::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+        let index_buffer = Buffer::new(&self.gpu, "mesh.indices", index_bytes.len() as u64, U::INDEX_BUFFER | U::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+        let mut staging = Buffer::new(&self.gpu, "mesh.staging", (vertex_bytes.len() + index_bytes.len()) as u64, U::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
+        staging.mapped_mut()[..vertex_bytes.len()].copy_from_slice(vertex_bytes);
+        staging.mapped_mut()[vertex_bytes.len()..].copy_from_slice(index_bytes);
+        staging.flush()?;
+
+        let upload = Commands::new(&self.gpu, "upload")?;
+        let cmd = upload.begin()?;
+        let d = &self.gpu.device;
+        unsafe {
+            d.cmd_copy_buffer(cmd, staging.raw, vertex_buffer.raw, &[vk::BufferCopy { src_offset: 0, dst_offset: 0, size: vertex_bytes.len() as u64 }]);
+            d.cmd_copy_buffer(cmd, staging.raw, index_buffer.raw, &[vk::BufferCopy { src_offset: vertex_bytes.len() as u64, dst_offset: 0, size: index_bytes.len() as u64 }]);
+        }
+        let vertex_read = sync::Use { stage: vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT, access: vk::AccessFlags2::VERTEX_ATTRIBUTE_READ, layout: vk::ImageLayout::UNDEFINED };
+        let index_read = sync::Use { stage: vk::PipelineStageFlags2::INDEX_INPUT, access: vk::AccessFlags2::INDEX_READ, layout: vk::ImageLayout::UNDEFINED };
+        sync::barrier(&self.gpu, cmd, &[], &[
+            sync::buffer(&vertex_buffer, sync::TRANSFER_WRITE, vertex_read),
+            sync::buffer(&index_buffer, sync::TRANSFER_WRITE, index_read),
+        ]);
+        upload.end()?;
+        upload.submit_and_wait("the mesh upload")?;
+        Ok(GpuMesh {
+            vertices: vertex_buffer,
+            indices: index_buffer,
+            index_count: mesh.indices.len() as u32,
+            bounds: mesh.bounds(),
+            triangle_count: mesh.triangle_count(),
+        })
+    }
+
+    /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
+    /// the statistics of the measured frames.
+    pub fn render(&mut self, mesh: &GpuMesh, params: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
+        params.validate()?;
+        if run.frames == 0 {
+            return Err(Error::usage("--frames must be at least 1"));
+        }
+        let limit = self.gpu.properties.max_image_dimension_2d;
+        if params.width > limit || params.height > limit {
+            return Err(Error::usage(format!(
+                "image size {}x{} exceeds this device's limit of {limit} pixels a side ({})",
+                params.width, params.height, self.gpu.properties.name
+            )));
+        }
+        let extent = vk::Extent2D { width: params.width, height: params.height };
+        if self.targets.as_ref().map(|t| t.extent) != Some(extent) {
+            self.targets = None; // free the old size's memory before allocating the new
+            self.targets = Some(Targets::new(&self.gpu, &self.passes, extent)?);
+        }
+        let targets = self.targets.as_ref().unwrap();
+
+        let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
+        let uniforms = FrameUniforms::new(params, &camera);
+        self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
+        self.uniforms.flush()?;
+
+        let cmd = self.commands.begin()?;
+        let inputs = FrameInputs { mesh, globals: self.globals, read_normal_depth: run.read_normal_depth };
+        frame::record(&self.gpu, cmd, &mut self.timer, &self.passes, targets, &inputs);
+        self.commands.end()?;
+
+        let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
+        for i in 0..run.warmup + run.frames {
+            self.commands.submit_and_wait("a frame")?;
+            if i >= run.warmup {
+                measured.push(self.timer.read()?);
+            }
+        }
+
+        targets.color_readback.invalidate()?;
+        let color = targets.color_readback.mapped().to_vec();
+        let normal_depth = if run.read_normal_depth {
+            targets.normal_depth_readback.invalidate()?;
+            Some(bytemuck::cast_slice::<u8, f32>(targets.normal_depth_readback.mapped()).to_vec())
+        } else {
+            None
+        };
+        Ok(RenderOutput {
+            width: params.width,
+            height: params.height,
+            color,
+            normal_depth,
+            camera,
+            timings: TimingReport::from_frames(&measured),
+        })
+    }
+}
+
+fn check_formats(gpu: &Gpu) -> Result<()> {
+    use vk::FormatFeatureFlags as F;
+    let needs = [
+        (NORMAL_DEPTH_FORMAT, F::COLOR_ATTACHMENT | F::STORAGE_IMAGE | F::TRANSFER_SRC, "the G-buffer"),
+        (DEPTH_FORMAT, F::DEPTH_STENCIL_ATTACHMENT, "the depth buffer"),
+        (COLOR_FORMAT, F::COLOR_ATTACHMENT | F::TRANSFER_SRC, "the colour target"),
+    ];
+    for (format, features, what) in needs {
+        if !gpu.supports_format(format, features) {
+            return Err(Error::Device(format!("{} cannot use {format:?} for {what} (needs {features:?})", gpu.properties.name)));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,229 @@
+//! Procedural meshes addressed as `builtin:NAME`. Analytic shapes (sphere, torus,
+//! cylinder, plane) carry exact normals, so tests can compare against closed forms; the
+//! default scene `relief` carries bumps, dimples and creases at several scales, so the
+//! technique has something to show without any download.
+
+use super::mesh::{unit_or_z, Mesh};
+use glam::{Vec2, Vec3};
+use std::f32::consts::{PI, TAU};
+
+/// The model the CLI renders when none is given.
+pub const DEFAULT: &str = "relief";
+
+/// Every builtin name with a one-line description (for `--help` and errors).
+pub const NAMES: &[(&str, &str)] = &[
+    ("relief", "the default: a blob with bumps, dimples and creases at several scales"),
+    ("sphere", "unit sphere, 256 x 128 segments, exact normals"),
+    ("torus", "torus around the z axis, radii 1 and 0.4, exact normals"),
+    ("cylinder", "capped cylinder along y, radius 1, height 3, exact normals"),
+    ("plane", "2 x 2 square in the xy plane facing +z"),
+];
+
+pub fn by_name(name: &str) -> Option<Mesh> {
+    match name {
+        "relief" => Some(relief(128)),
+        "sphere" => Some(sphere(1.0, 256, 128)),
+        "torus" => Some(torus(1.0, 0.4, 256, 128)),
+        "cylinder" => Some(cylinder(1.0, 3.0, 256)),
+        "plane" => Some(plane(1.0, 64)),
+        _ => None,
+    }
+}
+
+/// Builds a mesh from a (u, v) grid of `cols` x `rows` quads whose vertices come from
+/// `vertex(u, v) -> (position, normal)`, u and v in [0, 1]. Each triangle is wound so its
+/// geometric normal agrees with its vertex normals (counter-clockwise seen from outside);
+/// zero-area triangles (at poles) are dropped.
+pub fn grid(cols: u32, rows: u32, vertex: impl Fn(f32, f32) -> (Vec3, Vec3)) -> Mesh {
+    let mut mesh = Mesh::default();
+    for j in 0..=rows {
+        for i in 0..=cols {
+            let (p, n) = vertex(i as f32 / cols as f32, j as f32 / rows as f32);
+            mesh.positions.push(p);
+            mesh.normals.push(unit_or_z(n));
+        }
+    }
+    let at = |i: u32, j: u32| j * (cols + 1) + i;
+    for j in 0..rows {
+        for i in 0..cols {
+            let quad = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+            for tri in [[quad[0], quad[1], quad[2]], [quad[0], quad[2], quad[3]]] {
+                push_oriented(&mut mesh, tri);
+            }
+        }
+    }
+    mesh
+}
+
+fn push_oriented(mesh: &mut Mesh, [a, b, c]: [u32; 3]) {
+    let p = |i: u32| mesh.positions[i as usize];
+    let cross = (p(b) - p(a)).cross(p(c) - p(a));
+    if cross.length_squared() <= f32::EPSILON * f32::EPSILON {
+        return;
+    }
+    let n = mesh.normals[a as usize] + mesh.normals[b as usize] + mesh.normals[c as usize];
+    if cross.dot(n) >= 0.0 {
+        mesh.indices.extend([a, b, c]);
+    } else {
+        mesh.indices.extend([a, c, b]);
+    }
+}
+
+/// A UV sphere of radius `r` centred at the origin, poles on the y axis.
+pub fn sphere(r: f32, segments: u32, rings: u32) -> Mesh {
+    grid(segments, rings, |u, v| {
+        let (theta, phi) = (v * PI, u * TAU);
+        let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
+        (n * r, n)
+    })
+}
+
+/// A torus around the z axis (its hole faces a default camera), tube centre radius
+/// `major`, tube radius `minor`.
+pub fn torus(major: f32, minor: f32, segments: u32, tube_segments: u32) -> Mesh {
+    grid(segments, tube_segments, |u, v| {
+        let (phi, theta) = (u * TAU, v * TAU);
+        let ring = Vec3::new(phi.cos(), phi.sin(), 0.0);
+        let n = ring * theta.cos() + Vec3::Z * theta.sin();
+        (ring * major + n * minor, n)
+    })
+}
+
+/// A cylinder along y, centred at the origin, with flat caps.
+pub fn cylinder(r: f32, height: f32, segments: u32) -> Mesh {
+    let mut mesh = grid(segments, 16, |u, v| {
+        let phi = u * TAU;
+        let n = Vec3::new(phi.cos(), 0.0, phi.sin());
+        (n * r + Vec3::Y * (v - 0.5) * height, n)
+    });
+    for side in [-1.0f32, 1.0] {
+        let cap = grid(segments, 1, |u, v| {
+            let phi = u * TAU;
+            let p = Vec3::new(phi.cos(), 0.0, phi.sin()) * r * (1.0 - v) + Vec3::Y * side * height * 0.5;
+            (p, Vec3::Y * side)
+        });
+        mesh.append_transformed(&cap, glam::Mat4::IDENTITY);
+    }
+    mesh
+}
+
+/// A square of half-size `half` in the xy plane, facing +z.
+pub fn plane(half: f32, cells: u32) -> Mesh {
+    heightfield(half, cells, |_| 0.0)
+}
+
+/// A height field z = f(x, y) over [-half, half]^2, `cells` quads a side, its normals
+/// from central differences of f.
+pub fn heightfield(half: f32, cells: u32, f: impl Fn(Vec2) -> f32) -> Mesh {
+    let h = half * 1e-3;
+    grid(cells, cells, |u, v| {
+        let q = Vec2::new((u * 2.0 - 1.0) * half, (v * 2.0 - 1.0) * half);
+        let dx = (f(q + Vec2::X * h) - f(q - Vec2::X * h)) / (2.0 * h);
+        let dy = (f(q + Vec2::Y * h) - f(q - Vec2::Y * h)) / (2.0 * h);
+        (q.extend(f(q)), Vec3::new(-dx, -dy, 1.0))
+    })
+}
+
+/// The default scene: a cube-sphere (no poles) on an ellipsoid, displaced radially by
+/// Gaussian bumps and dimples at two scales, three V-shaped creases along great circles and
+/// a band of fine ripples. Normals come from the displacement itself (central differences
+/// on the sphere), so the six cube faces meet without seams.
+pub fn relief(cells_per_face: u32) -> Mesh {
+    let features = relief_features();
+    let surface = |d: Vec3| -> Vec3 {
+        let d = d.normalize();
+        d * relief_radius(&features, d) * Vec3::new(1.25, 1.0, 0.9)
+    };
+    let mut mesh = Mesh::default();
+    let faces = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
+    for axis in faces {
+        let (t, b) = axis.any_orthonormal_pair();
+        let face = grid(cells_per_face, cells_per_face, |u, v| {
+            // Equal-angle cube mapping spreads the cells evenly over the sphere.
+            let (a, c) = (((u * 2.0 - 1.0) * PI / 4.0).tan(), ((v * 2.0 - 1.0) * PI / 4.0).tan());
+            let d = (axis + t * a + b * c).normalize();
+            let (e1, e2) = d.any_orthonormal_pair();
+            let eps = 1e-3;
+            let du = surface(d + e1 * eps) - surface(d - e1 * eps);
+            let dv = surface(d + e2 * eps) - surface(d - e2 * eps);
+            let mut n = du.cross(dv);
+            if n.dot(d) < 0.0 {
+                n = -n;
+            }
+            (surface(d), n)
+        });
+        mesh.append_transformed(&face, glam::Mat4::IDENTITY);
+    }
+    mesh
+}
+
+struct ReliefFeatures {
+    bumps: Vec<(Vec3, f32, f32)>,
+    creases: Vec<(Vec3, f32, f32)>,
+}
+
+fn relief_features() -> ReliefFeatures {
+    // Fibonacci points spread the bumps evenly; the amplitude sign alternates irregularly
+    // so bumps and dimples mix, and every third feature is small and sharp.
+    let count = 56;
+    let golden = PI * (3.0 - 5.0f32.sqrt());
+    let bumps = (0..count)
+        .map(|i| {
+            let y = 1.0 - 2.0 * (i as f32 + 0.5) / count as f32;
+            let r = (1.0 - y * y).sqrt();
+            let phi = golden * i as f32;
+            let centre = Vec3::new(r * phi.cos(), y, r * phi.sin());
+            let sign = if (i * 7 + 3) % 5 < 2 { -1.0 } else { 1.0 };
+            let (amplitude, width) = if i % 3 == 0 { (0.035, 0.07) } else { (0.06, 0.16) };
+            (centre, sign * amplitude, width)
+        })
+        .collect();
+    let creases = vec![
+        (Vec3::new(1.0, 0.3, 0.2).normalize(), 0.035, 0.05),
+        (Vec3::new(-0.2, 1.0, 0.5).normalize(), 0.03, 0.04),
+        (Vec3::new(0.4, -0.3, 1.0).normalize(), 0.025, 0.03),
+    ];
+    ReliefFeatures { bumps, creases }
+}
+
+fn relief_radius(features: &ReliefFeatures, d: Vec3) -> f32 {
+    let mut r = 1.0;
+    for &(centre, amplitude, width) in &features.bumps {
+        let angle = d.dot(centre).clamp(-1.0, 1.0).acos();
+        r += amplitude * (-(angle / width).powi(2)).exp();
+    }
+    for &(axis, depth, width) in &features.creases {
+        // Distance from the great circle orthogonal to `axis`, as an angle.
+        let off = d.dot(axis).clamp(-1.0, 1.0).asin().abs();
+        r -= depth * (1.0 - off / width).max(0.0);
+    }
+    // Fine ripples in a band around the equator of the x axis.
+    let band = (-(d.x / 0.35).powi(2)).exp();
+    r += 0.006 * band * (40.0 * d.y).sin() * (40.0 * d.z).sin();
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_is_valid() {
+        for (name, _) in NAMES {
+            let mesh = by_name(name).unwrap();
+            mesh.validate().unwrap_or_else(|e| panic!("builtin:{name}: {e}"));
+        }
+    }
+
+    #[test]
+    fn sphere_normals_are_radial_and_winding_faces_out() {
+        let mesh = sphere(2.0, 32, 16);
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            assert!((p.length() - 2.0).abs() < 1e-5 && n.distance(p.normalize()) < 1e-5);
+        }
+        for tri in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[tri[k] as usize]);
+            assert!((b - a).cross(c - a).dot(a + b + c) > 0.0);
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! The camera: perspective or orthographic, framing the mesh's bounding sphere and
+//! orbiting it by yaw and pitch. View space is right-handed, x right, y up, looking
+//! down -z; depth is mapped to [0, 1] as Vulkan wants, and the viewport's negative height
+//! (frame.rs) puts +y up on screen.
+
+use super::mesh::BoundingSphere;
+use glam::{Mat4, Vec3};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Projection {
+    Perspective,
+    #[value(alias = "orthographic")]
+    Ortho,
+}
+
+/// How the user placed the camera (validated in params.rs).
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct CameraParams {
+    pub projection: Projection,
+    /// Degrees around the world y axis; 0 looks down -z.
+    pub yaw: f32,
+    /// Degrees above the horizon, in (-90, 90).
+    pub pitch: f32,
+    /// Magnification; 1 fits the bounding sphere in view with a margin.
+    pub zoom: f32,
+    /// Vertical field of view of the perspective camera, degrees.
+    pub fov_y: f32,
+}
+
+impl Default for CameraParams {
+    fn default() -> Self {
+        CameraParams { projection: Projection::Perspective, yaw: 0.0, pitch: 0.0, zoom: 1.0, fov_y: 35.0 }
+    }
+}
+
+/// A placed camera for one image size.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Camera {
+    pub projection: Projection,
+    /// World to view.
+    #[serde(serialize_with = "mat4_columns")]
+    pub view: Mat4,
+    /// View to clip (depth 0 at `near`, 1 at `far`).
+    #[serde(rename = "projection_matrix", serialize_with = "mat4_columns")]
+    pub proj: Mat4,
+    pub near: f32,
+    pub far: f32,
+    /// Orthographic only: the width (and height) of one pixel in view units.
+    pub view_units_per_pixel: Option<f32>,
+}
+
+/// Matrices as four columns of four numbers (column-major, as GLSL stores them).
+fn mat4_columns<S: serde::Serializer>(m: &Mat4, s: S) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&m.to_cols_array_2d(), s)
+}
+
+/// Room around the bounding sphere at zoom 1.
+const MARGIN: f32 = 1.1;
+
+impl Camera {
+    pub fn framing(bounds: &BoundingSphere, params: &CameraParams, width: u32, height: u32) -> Camera {
+        let center = Vec3::from(bounds.center);
+        let r = bounds.radius;
+        let aspect = width as f32 / height as f32;
+        let (yaw, pitch) = (params.yaw.to_radians(), params.pitch.to_radians());
+        let direction = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+        match params.projection {
+            Projection::Perspective => {
+                let half_y = (params.fov_y * 0.5).to_radians();
+                let half_x = (half_y.tan() * aspect).atan();
+                let distance = r * MARGIN / half_y.min(half_x).sin() / params.zoom;
+                let near = (distance - r).max(distance * 1e-3);
+                let far = distance + r;
+                let eye = center + direction * distance;
+                Camera {
+                    projection: params.projection,
+                    view: Mat4::look_at_rh(eye, center, Vec3::Y),
+                    proj: Mat4::perspective_rh(half_y * 2.0, aspect, near, far),
+                    near,
+                    far,
+                    view_units_per_pixel: None,
+                }
+            }
+            Projection::Ortho => {
+                // Fit the sphere in the smaller image dimension.
+                let half = r * MARGIN / params.zoom;
+                let (half_w, half_h) = if aspect >= 1.0 { (half * aspect, half) } else { (half, half / aspect) };
+                let distance = 2.0 * r;
+                let eye = center + direction * distance;
+                Camera {
+                    projection: params.projection,
+                    view: Mat4::look_at_rh(eye, center, Vec3::Y),
+                    proj: Mat4::orthographic_rh(-half_w, half_w, -half_h, half_h, distance - r * 1.01, distance + r * 1.01),
+                    near: distance - r * 1.01,
+                    far: distance + r * 1.01,
+                    view_units_per_pixel: Some(2.0 * half_h / height as f32),
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_view_looks_down_minus_z_at_the_centre() {
+        let bounds = BoundingSphere { center: [1.0, 2.0, 3.0], radius: 2.0 };
+        let cam = Camera::framing(&bounds, &CameraParams::default(), 800, 600);
+        let c = cam.view.transform_point3(Vec3::new(1.0, 2.0, 3.0));
+        assert!(c.x.abs() < 1e-5 && c.y.abs() < 1e-5 && c.z < 0.0);
+        let clip = cam.proj * c.extend(1.0);
+        let depth = clip.z / clip.w;
+        assert!((0.0..1.0).contains(&depth));
+    }
+
+    #[test]
+    fn ortho_pixel_size_matches_the_projection() {
+        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let params = CameraParams { projection: Projection::Ortho, ..Default::default() };
+        let cam = Camera::framing(&bounds, &params, 400, 200);
+        let s = cam.view_units_per_pixel.unwrap();
+        // One view unit to the right moves 1/s pixels: NDC x changes by 2/(width) per pixel.
+        let ndc = (cam.proj * Vec3::new(1.0, 0.0, -2.0).extend(1.0)).x;
+        assert!((ndc * 200.0 - 1.0 / s).abs() < 1e-3);
+    }
+}

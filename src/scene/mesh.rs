@@ -1,0 +1,145 @@
+//! A triangle mesh as the G-buffer pass draws it: world-space positions, unit normals and
+//! u32 indices, three per triangle. Nothing reaches the GPU without `validate`.
+
+use glam::{Mat3, Mat4, Vec3};
+
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub indices: Vec<u32>,
+}
+
+/// The smallest-effort bounding sphere: the box centre and the farthest vertex from it.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct BoundingSphere {
+    pub center: [f32; 3],
+    pub radius: f32,
+}
+
+impl Mesh {
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// Checks what the GPU relies on: whole triangles, indices inside the vertex buffer,
+    /// finite positions, unit normals, at least one triangle.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.indices.is_empty() {
+            return Err("the mesh has no triangles".into());
+        }
+        if self.indices.len() % 3 != 0 {
+            return Err(format!("{} indices is not a whole number of triangles", self.indices.len()));
+        }
+        if self.normals.len() != self.positions.len() {
+            return Err(format!("{} normals for {} positions", self.normals.len(), self.positions.len()));
+        }
+        if self.positions.len() > u32::MAX as usize {
+            return Err("more vertices than u32 indices can address".into());
+        }
+        let count = self.positions.len() as u32;
+        if let Some((i, &index)) = self.indices.iter().enumerate().find(|(_, &v)| v >= count) {
+            return Err(format!("index {i} is {index}, past the {count} vertices"));
+        }
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(format!("position {i} is not finite"));
+        }
+        if let Some(i) = self.normals.iter().position(|n| !n.is_finite() || (n.length() - 1.0).abs() > 1e-3) {
+            return Err(format!("normal {i} is not a unit vector"));
+        }
+        Ok(())
+    }
+
+    pub fn bounds(&self) -> BoundingSphere {
+        let (lo, hi) = self
+            .positions
+            .iter()
+            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        let center = if self.positions.is_empty() { Vec3::ZERO } else { (lo + hi) * 0.5 };
+        let radius = self.positions.iter().map(|p| p.distance(center)).fold(0.0f32, f32::max);
+        BoundingSphere { center: center.to_array(), radius: if radius > 0.0 { radius } else { 1.0 } }
+    }
+
+    /// Appends `other` transformed by `transform` (normals by its inverse transpose).
+    /// A mirroring transform flips the winding so front faces stay front faces.
+    pub fn append_transformed(&mut self, other: &Mesh, transform: Mat4) {
+        let base = self.positions.len() as u32;
+        let normal_matrix = Mat3::from_mat4(transform).inverse().transpose();
+        self.positions.extend(other.positions.iter().map(|&p| transform.transform_point3(p)));
+        self.normals.extend(other.normals.iter().map(|&n| unit_or_z(normal_matrix * n)));
+        let mirrored = Mat3::from_mat4(transform).determinant() < 0.0;
+        for tri in other.indices.chunks_exact(3) {
+            let [a, b, c] = [tri[0] + base, tri[1] + base, tri[2] + base];
+            if mirrored {
+                self.indices.extend([a, c, b]);
+            } else {
+                self.indices.extend([a, b, c]);
+            }
+        }
+    }
+}
+
+/// `v` normalized; (0, 0, 1) where it has no direction, so degenerate input still yields
+/// a unit normal.
+pub fn unit_or_z(v: Vec3) -> Vec3 {
+    let n = v.normalize_or_zero();
+    if n == Vec3::ZERO {
+        Vec3::Z
+    } else {
+        n
+    }
+}
+
+/// Area-weighted vertex normals: each triangle adds its unnormalized cross product (twice
+/// its area times its normal) to its three vertices. Zero-area triangles add nothing.
+pub fn area_weighted_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+    let mut sums = vec![Vec3::ZERO; positions.len()];
+    for tri in indices.chunks_exact(3) {
+        let [a, b, c] = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+        if n.is_finite() {
+            sums[a] += n;
+            sums[b] += n;
+            sums[c] += n;
+        }
+    }
+    sums.into_iter().map(unit_or_z).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn area_weighting_favours_the_larger_triangle() {
+        // Two triangles share vertex 0: a large one in the xy plane, a small one in xz.
+        let positions = vec![Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, 0.0, -0.1)];
+        let indices = vec![0, 1, 2, 0, 3, 1];
+        let n = area_weighted_normals(&positions, &indices);
+        let expected = (Vec3::new(0.0, 0.0, 4.0) + Vec3::new(0.0, 0.2, 0.0)).normalize();
+        assert!(n[0].distance(expected) < 1e-6, "{:?}", n[0]);
+        assert!(n[2].distance(Vec3::Z) < 1e-6);
+    }
+
+    #[test]
+    fn degenerate_triangles_give_unit_normals() {
+        let positions = vec![Vec3::ZERO, Vec3::ZERO, Vec3::X];
+        let n = area_weighted_normals(&positions, &[0, 1, 2]);
+        assert!(n.iter().all(|v| (v.length() - 1.0).abs() < 1e-6));
+    }
+
+    #[test]
+    fn validation_rejects_out_of_range_indices() {
+        let mesh = Mesh { positions: vec![Vec3::ZERO; 3], normals: vec![Vec3::Z; 3], indices: vec![0, 1, 3] };
+        assert!(mesh.validate().unwrap_err().contains("past the 3 vertices"));
+    }
+
+    #[test]
+    fn mirroring_flips_the_winding() {
+        let tri = Mesh { positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y], normals: vec![Vec3::Z; 3], indices: vec![0, 1, 2] };
+        let mut out = Mesh::default();
+        out.append_transformed(&tri, Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)));
+        assert_eq!(out.indices, vec![0, 2, 1]);
+        assert!(out.normals[0].distance(Vec3::Z) < 1e-6);
+    }
+}

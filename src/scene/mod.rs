@@ -1,0 +1,37 @@
+//! What a frame renders: one triangle mesh, a camera, directional lights. Nothing more.
+
+pub mod builtin;
+pub mod camera;
+pub mod gltf_loader;
+pub mod light;
+pub mod mesh;
+
+pub use camera::{Camera, CameraParams, Projection};
+pub use light::{DirectionalLight, MAX_LIGHTS};
+pub use mesh::{BoundingSphere, Mesh};
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// The prefix that names a procedural mesh instead of a file.
+pub const BUILTIN_PREFIX: &str = "builtin:";
+
+/// Loads `builtin:NAME` or a `.gltf` / `.glb` file, and validates the result.
+pub fn load_model(spec: &str) -> Result<Mesh> {
+    let mesh = if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
+        builtin::by_name(name).ok_or_else(|| {
+            let names: Vec<_> = builtin::NAMES.iter().map(|(n, _)| format!("{BUILTIN_PREFIX}{n}")).collect();
+            Error::usage(format!("unknown model {spec:?}; the builtin models are {}", names.join(", ")))
+        })?
+    } else {
+        let path = Path::new(spec);
+        let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match extension.as_deref() {
+            Some("gltf" | "glb") => {}
+            _ => return Err(Error::usage(format!("model {spec:?}: expected a .gltf or .glb file or builtin:NAME"))),
+        }
+        gltf_loader::load(path).map_err(|message| Error::model(spec, message))?
+    };
+    mesh.validate().map_err(|message| Error::model(spec, message))?;
+    Ok(mesh)
+}
