@@ -21,7 +21,7 @@ pub const NAMES: &[(&str, &str)] = &[
 
 pub fn by_name(name: &str) -> Option<Mesh> {
     match name {
-        "relief" => Some(relief(128)),
+        "relief" => Some(relief(160)),
         "sphere" => Some(sphere(1.0, 256, 128)),
         "torus" => Some(torus(1.0, 0.4, 256, 128)),
         "cylinder" => Some(cylinder(1.0, 3.0, 256)),
@@ -125,14 +125,14 @@ pub fn heightfield(half: f32, cells: u32, f: impl Fn(Vec2) -> f32) -> Mesh {
 }
 
 /// The default scene: a cube-sphere (no poles) on an ellipsoid, displaced radially by
-/// Gaussian bumps and dimples at two scales, three V-shaped creases along great circles and
-/// a band of fine ripples. Normals come from the displacement itself (central differences
-/// on the sphere), so the six cube faces meet without seams.
+/// broad lobes, Gaussian bumps and dimples at two scales, four grooves along great circles
+/// and a band of fine ripples. Normals come from the displacement itself (central
+/// differences on the sphere), so the six cube faces meet without seams.
 pub fn relief(cells_per_face: u32) -> Mesh {
     let features = relief_features();
     let surface = |d: Vec3| -> Vec3 {
         let d = d.normalize();
-        d * relief_radius(&features, d) * Vec3::new(1.25, 1.0, 0.9)
+        d * relief_radius(&features, d) * Vec3::new(1.3, 1.0, 0.85)
     };
     let mut mesh = Mesh::default();
     let faces = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
@@ -157,49 +157,64 @@ pub fn relief(cells_per_face: u32) -> Mesh {
     mesh
 }
 
+/// A Gaussian feature on the unit sphere: centre, signed height, width (chord length).
+struct Bump {
+    centre: Vec3,
+    height: f32,
+    width: f32,
+}
+
 struct ReliefFeatures {
-    bumps: Vec<(Vec3, f32, f32)>,
-    creases: Vec<(Vec3, f32, f32)>,
+    bumps: Vec<Bump>,
+    /// Groove: the normal of its great circle, depth, half-width (radians).
+    grooves: Vec<(Vec3, f32, f32)>,
+}
+
+/// Fibonacci points spread `count` features evenly over the sphere, rotated by `twist`.
+fn fibonacci(count: usize, twist: f32) -> impl Iterator<Item = Vec3> {
+    let golden = PI * (3.0 - 5.0f32.sqrt());
+    (0..count).map(move |i| {
+        let y = 1.0 - 2.0 * (i as f32 + 0.5) / count as f32;
+        let r = (1.0 - y * y).sqrt();
+        let phi = golden * i as f32 + twist;
+        Vec3::new(r * phi.cos(), y, r * phi.sin())
+    })
 }
 
 fn relief_features() -> ReliefFeatures {
-    // Fibonacci points spread the bumps evenly; the amplitude sign alternates irregularly
-    // so bumps and dimples mix, and every third feature is small and sharp.
-    let count = 56;
-    let golden = PI * (3.0 - 5.0f32.sqrt());
-    let bumps = (0..count)
-        .map(|i| {
-            let y = 1.0 - 2.0 * (i as f32 + 0.5) / count as f32;
-            let r = (1.0 - y * y).sqrt();
-            let phi = golden * i as f32;
-            let centre = Vec3::new(r * phi.cos(), y, r * phi.sin());
-            let sign = if (i * 7 + 3) % 5 < 2 { -1.0 } else { 1.0 };
-            let (amplitude, width) = if i % 3 == 0 { (0.035, 0.07) } else { (0.06, 0.16) };
-            (centre, sign * amplitude, width)
-        })
+    // Signs follow a fixed irregular pattern so bumps and dimples mix.
+    let sign = |i: usize| if (i * 7 + 3) % 5 < 2 { -1.0 } else { 1.0 };
+    let mut bumps: Vec<Bump> = fibonacci(36, 0.0)
+        .enumerate()
+        .map(|(i, centre)| Bump { centre, height: sign(i) * 0.07, width: 0.22 })
         .collect();
-    let creases = vec![
-        (Vec3::new(1.0, 0.3, 0.2).normalize(), 0.035, 0.05),
-        (Vec3::new(-0.2, 1.0, 0.5).normalize(), 0.03, 0.04),
-        (Vec3::new(0.4, -0.3, 1.0).normalize(), 0.025, 0.03),
+    bumps.extend(fibonacci(160, 1.3).enumerate().map(|(i, centre)| Bump { centre, height: sign(i + 1) * 0.018, width: 0.06 }));
+    let grooves = vec![
+        (Vec3::new(1.0, 0.35, 0.2).normalize(), 0.03, 0.035),
+        (Vec3::new(-0.2, 1.0, 0.45).normalize(), 0.025, 0.03),
+        (Vec3::new(0.45, -0.3, 1.0).normalize(), 0.02, 0.025),
+        (Vec3::new(0.7, 0.7, -0.3).normalize(), 0.015, 0.02),
     ];
-    ReliefFeatures { bumps, creases }
+    ReliefFeatures { bumps, grooves }
 }
 
 fn relief_radius(features: &ReliefFeatures, d: Vec3) -> f32 {
-    let mut r = 1.0;
-    for &(centre, amplitude, width) in &features.bumps {
-        let angle = d.dot(centre).clamp(-1.0, 1.0).acos();
-        r += amplitude * (-(angle / width).powi(2)).exp();
+    // Broad lobes give the silhouette some character.
+    let mut r = 1.0 + 0.06 * (2.0 * d.x).sin() * (3.0 * d.y + 1.0).cos() + 0.04 * (3.0 * d.z).sin();
+    for bump in &features.bumps {
+        let q = (d - bump.centre).length_squared() / (bump.width * bump.width);
+        if q < 9.0 {
+            r += bump.height * (-q).exp();
+        }
     }
-    for &(axis, depth, width) in &features.creases {
-        // Distance from the great circle orthogonal to `axis`, as an angle.
-        let off = d.dot(axis).clamp(-1.0, 1.0).asin().abs();
-        r -= depth * (1.0 - off / width).max(0.0);
+    for &(axis, depth, width) in &features.grooves {
+        // Angular distance from the great circle orthogonal to `axis`: a rounded V.
+        let off = d.dot(axis).clamp(-1.0, 1.0).asin() / width;
+        r -= depth * (-off * off).exp() * (1.0 - 0.5 * off.abs().min(1.0));
     }
-    // Fine ripples in a band around the equator of the x axis.
-    let band = (-(d.x / 0.35).powi(2)).exp();
-    r += 0.006 * band * (40.0 * d.y).sin() * (40.0 * d.z).sin();
+    // Fine ripples in a band around the x axis's equator.
+    let band = (-(d.x / 0.3).powi(2)).exp();
+    r += 0.005 * band * (45.0 * d.y).sin() * (45.0 * d.z).sin();
     r
 }
 

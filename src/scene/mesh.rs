@@ -116,7 +116,7 @@ mod tests {
         let positions = vec![Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, 0.0, -0.1)];
         let indices = vec![0, 1, 2, 0, 3, 1];
         let n = area_weighted_normals(&positions, &indices);
-        let expected = (Vec3::new(0.0, 0.0, 4.0) + Vec3::new(0.0, 0.2, 0.0)).normalize();
+        let expected = (Vec3::new(0.0, 0.0, 4.0) + Vec3::new(0.0, -0.2, 0.0)).normalize();
         assert!(n[0].distance(expected) < 1e-6, "{:?}", n[0]);
         assert!(n[2].distance(Vec3::Z) < 1e-6);
     }

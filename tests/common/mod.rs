@@ -1,0 +1,107 @@
+//! Shared helpers for the integration tests: a validated lavapipe renderer that fails
+//! loudly (never skips) when no device exists, analytic pixel geometry, and image dumps
+//! written on mismatch.
+#![allow(dead_code)]
+
+use gbshade::params::RenderParams;
+use gbshade::scene::{CameraParams, Mesh, Projection};
+use gbshade::{GpuOptions, RenderOutput, Renderer, RunOptions};
+use glam::{Vec2, Vec3};
+use std::path::PathBuf;
+
+/// The device the tests render on: lavapipe unless GBSHADE_TEST_DEVICE names another.
+pub fn test_device() -> String {
+    std::env::var("GBSHADE_TEST_DEVICE").unwrap_or_else(|_| "llvmpipe".into())
+}
+
+/// A renderer on the test device with validation (and synchronization validation) on.
+pub fn renderer() -> Renderer {
+    std::env::set_var("GBSHADE_QUIET_VALIDATION", "1");
+    let options = GpuOptions { device: Some(test_device()), validation: true };
+    Renderer::new(&options).unwrap_or_else(|e| {
+        panic!(
+            "the tests need a Vulkan device named {:?} with validation layers: {e}\n\
+             install them with: apt-get install mesa-vulkan-drivers vulkan-validationlayers libvulkan1",
+            test_device()
+        )
+    })
+}
+
+/// Drops the renderer (so teardown is validated too) and fails on any validation message.
+pub fn finish(renderer: Renderer) {
+    let log = renderer.gpu().validation_log().expect("tests run with validation");
+    drop(renderer);
+    let messages = log.messages();
+    assert!(messages.is_empty(), "{} validation message(s):\n{}", messages.len(), messages.join("\n"));
+}
+
+/// Renders `mesh` once with `params`, reading the G-buffer back too.
+pub fn render(renderer: &mut Renderer, mesh: &Mesh, params: &RenderParams) -> RenderOutput {
+    let gpu_mesh = renderer.upload(mesh).expect("upload");
+    renderer
+        .render(&gpu_mesh, params, &RunOptions { read_normal_depth: true, ..Default::default() })
+        .expect("render")
+}
+
+pub fn ortho_params(width: u32, height: u32) -> RenderParams {
+    RenderParams {
+        width,
+        height,
+        camera: CameraParams { projection: Projection::Ortho, ..Default::default() },
+        ..Default::default()
+    }
+}
+
+/// View-space (x, y) of the centre of pixel (i, j) under an orthographic camera whose view
+/// axis passes through the image centre; rows grow downward, view y upward.
+pub fn ortho_pixel_xy(out: &RenderOutput, i: u32, j: u32) -> Vec2 {
+    let s = out.camera.view_units_per_pixel.expect("orthographic");
+    Vec2::new((i as f32 + 0.5 - out.width as f32 / 2.0) * s, (out.height as f32 / 2.0 - j as f32 - 0.5) * s)
+}
+
+/// The G-buffer texel at (i, j): (normal, linear depth).
+pub fn gbuffer_at(out: &RenderOutput, i: u32, j: u32) -> (Vec3, f32) {
+    let g = out.normal_depth.as_ref().expect("G-buffer read back");
+    let k = 4 * (j * out.width + i) as usize;
+    (Vec3::new(g[k], g[k + 1], g[k + 2]), g[k + 3])
+}
+
+pub fn color_at(out: &RenderOutput, i: u32, j: u32) -> [u8; 4] {
+    let k = 4 * (j * out.width + i) as usize;
+    out.color[k..k + 4].try_into().unwrap()
+}
+
+/// The sRGB transfer function, as the RGBA8_SRGB target encodes linear values.
+pub fn srgb_encode(linear: f32) -> f32 {
+    let c = linear.clamp(0.0, 1.0);
+    if c <= 0.0031308 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Where failing tests leave their images: target/test-output/NAME.
+pub fn output_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target").join("test-output").join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Writes the actual image, the expected one and their amplified difference for a failing
+/// comparison, and returns the folder.
+pub fn dump_mismatch(name: &str, width: u32, height: u32, actual: &[u8], expected: &[u8]) -> PathBuf {
+    let dir = output_dir(name);
+    let diff: Vec<u8> = actual
+        .chunks_exact(4)
+        .zip(expected.chunks_exact(4))
+        .flat_map(|(a, e)| {
+            let d = |k: usize| (a[k].abs_diff(e[k]) as u32 * 16).min(255) as u8;
+            [d(0), d(1), d(2), 255]
+        })
+        .collect();
+    gbshade::output::write_png(&dir.join("actual.png"), width, height, actual).unwrap();
+    gbshade::output::write_png(&dir.join("expected.png"), width, height, expected).unwrap();
+    gbshade::output::write_png(&dir.join("difference_x16.png"), width, height, &diff).unwrap();
+    dir
+}
