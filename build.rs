@@ -60,7 +60,9 @@ fn main() {
                     });
                 }
             }
-            Err(format!("cannot find include \"{requested}\" (looked in glsl/include)"))
+            Err(format!(
+                "cannot find include \"{requested}\" (looked in glsl/include)"
+            ))
         });
 
         let display = path.to_string_lossy().into_owned();
@@ -79,7 +81,11 @@ fn main() {
         for failure in &failures {
             eprintln!("{failure}");
         }
-        panic!("{} shader(s) failed to compile:\n{}", failures.len(), failures.join("\n"));
+        panic!(
+            "{} shader(s) failed to compile:\n{}",
+            failures.len(),
+            failures.join("\n")
+        );
     }
 }
 

@@ -10,7 +10,10 @@ use gbshade::scene::{self, builtin};
 use gbshade::{GpuOptions, Renderer, RunOptions};
 
 fn env_u32(name: &str, default: u32) -> u32 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
 }
 
 fn main() -> Result<(), gbshade::Error> {
@@ -18,12 +21,31 @@ fn main() -> Result<(), gbshade::Error> {
     let warmup = env_u32("GBSHADE_BENCH_WARMUP", 5);
     let model = format!("builtin:{}", builtin::DEFAULT);
     let mesh = scene::load_model(&model)?;
-    let mut renderer = Renderer::new(&GpuOptions { device: std::env::var("GBSHADE_DEVICE").ok(), validation: false })?;
+    let mut renderer = Renderer::new(&GpuOptions {
+        device: std::env::var("GBSHADE_DEVICE").ok(),
+        validation: false,
+    })?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    println!("{model}: {} triangles on {}", mesh.triangle_count(), renderer.device_name());
+    println!(
+        "{model}: {} triangles on {}",
+        mesh.triangle_count(),
+        renderer.device_name()
+    );
     for (width, height) in [(800, 600), (1024, 768)] {
-        let params = RenderParams { width, height, ..Default::default() };
-        let out = renderer.render(&gpu_mesh, &params, &RunOptions { warmup, frames, read_normal_depth: false })?;
+        let params = RenderParams {
+            width,
+            height,
+            ..Default::default()
+        };
+        let out = renderer.render(
+            &gpu_mesh,
+            &params,
+            &RunOptions {
+                warmup,
+                frames,
+                read_normal_depth: false,
+            },
+        )?;
         println!("\n{width}x{height}, {warmup} warm-up frames:");
         print!("{}", out.timings.table());
     }

@@ -1,10 +1,13 @@
 #version 460
-// Last pass (shading): a fullscreen triangle that lights each covered pixel from the
-// G-buffer and writes linear colour to an sRGB target (the hardware encodes).
+// Last pass (shading): a fullscreen triangle that shades each covered pixel with the
+// style of frame.mode.x from the normals n' and the signed curvature k, and writes
+// linear colour to an sRGB target (the hardware encodes).
 #include "frame.glsl"
 #include "shading.glsl"
 
-layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;
+layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;     // G-buffer n
+layout(set = 1, binding = 1, rgba32f) uniform readonly image2D shading_normals;  // n' (or n)
+layout(set = 1, binding = 2, rgba32f) uniform readonly image2D curvature;        // k, k_u, k_v, w
 
 layout(location = 0) out vec4 out_color;
 
@@ -15,7 +18,29 @@ void main() {
         out_color = vec4(frame.background.rgb, 1.0);
         return;
     }
-    vec3 n = g.xyz;
+    uint style = frame.mode.x;
+    bool scaled = frame.mode.y != TECHNIQUE_NONE;
+    vec3 n = imageLoad(shading_normals, pixel).xyz;
+    float k = (scaled || style == STYLE_CURVATURE) ? imageLoad(curvature, pixel).x : 0.0;
+    Scaling s = scaled ? scaling_for(k) : Scaling(0.0, 0.0);
     vec3 v = view_direction(gl_FragCoord.xy, g.w);
-    out_color = vec4(blinn_phong(n, v), 1.0);
+
+    vec3 color;
+    if (style == STYLE_PHONG) {
+        color = shade_phong(n, v, s);
+    } else if (style == STYLE_TOON) {
+        color = shade_toon(n, s);
+    } else if (style == STYLE_GOOCH) {
+        color = shade_gooch(n, v, s);
+    } else if (style == STYLE_NORMALS) {
+        color = display(g.xyz * 0.5 + 0.5);
+    } else if (style == STYLE_ENHANCED_NORMALS) {
+        color = display(n * 0.5 + 0.5);
+    } else if (style == STYLE_CURVATURE) {
+        color = display(curvature_color(k));
+    } else {
+        float t = (g.w - frame.depth_range.x) / max(frame.depth_range.y - frame.depth_range.x, 1e-6);
+        color = display(vec3(1.0 - clamp(t, 0.0, 1.0)));
+    }
+    out_color = vec4(color, 1.0);
 }

@@ -19,7 +19,10 @@ pub enum Error {
     Device(String),
     /// A Vulkan call failed.
     #[error("Vulkan: {call} failed: {result}")]
-    Vulkan { call: &'static str, result: vk::Result },
+    Vulkan {
+        call: &'static str,
+        result: vk::Result,
+    },
     /// GPU memory could not be allocated.
     #[error("GPU memory: {0}")]
     Memory(String),

@@ -27,7 +27,10 @@ pub fn parent_dir(path: &Path) -> PathBuf {
 
 /// Writes through `write` into a temporary file next to `path`, then renames it.
 fn atomically(path: &Path, write: impl FnOnce(&mut File) -> Result<()>) -> Result<()> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
     let tmp = parent_dir(path).join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
         let mut file = File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
@@ -56,31 +59,46 @@ pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<(
     atomically(path, |file| {
         let encoder = image::codecs::openexr::OpenExrEncoder::new(file);
         encoder
-            .write_image(bytemuck::cast_slice(rgba), width, height, ExtendedColorType::Rgba32F)
+            .write_image(
+                bytemuck::cast_slice(rgba),
+                width,
+                height,
+                ExtendedColorType::Rgba32F,
+            )
             .map_err(|e| Error::Output(format!("{}: OpenEXR encoding failed: {e}", path.display())))
     })
 }
 
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     atomically(path, |file| {
-        let mut text = serde_json::to_string_pretty(value).map_err(|e| Error::Output(e.to_string()))?;
+        let mut text =
+            serde_json::to_string_pretty(value).map_err(|e| Error::Output(e.to_string()))?;
         text.push('\n');
-        file.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
+        file.write_all(text.as_bytes())
+            .map_err(|e| Error::io(path, e))
     })
 }
 
 /// The contents of `frame.json`: everything needed to interpret the dumped buffers and
 /// to reproduce the frame.
-pub fn frame_report(model: &str, params: &crate::RenderParams, output: &crate::RenderOutput, device: &str) -> serde_json::Value {
+pub fn frame_report(
+    model: &str,
+    params: &crate::RenderParams,
+    output: &crate::RenderOutput,
+    device: &str,
+) -> serde_json::Value {
     serde_json::json!({
         "image": { "width": output.width, "height": output.height },
         "model": model,
         "camera": output.camera,
         "params": params,
         "device": device,
+        "passes_run": output.plan,
         "timings_ms": output.timings,
         "buffers": {
             "normal.exr": "RGB: view-space unit normal (x right, y up, z toward the eye); A: linear depth (-z_view), 0 where no surface",
+            "enhanced_normal.exr": "RGB: enhanced normal n' (the G-buffer normal when no enhancement ran); A: linear depth",
+            "curvature.exr": "R: k = tanh(s_k (k_u + k_v)) * w, k < 0 convex; G: k_u, B: k_v (per pixel, before tanh, k_u <= k_v); A: w, the discontinuity weight. Absent when the curvature pass did not run",
         },
     })
 }

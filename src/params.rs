@@ -26,9 +26,166 @@ pub struct Material {
 
 impl Default for Material {
     fn default() -> Self {
-        Material { ambient: [0.08; 3], diffuse: [0.72; 3], specular: [0.25; 3], shininess: 40.0 }
+        Material {
+            ambient: [0.08; 3],
+            diffuse: [0.72; 3],
+            specular: [0.25; 3],
+            shininess: 40.0,
+        }
     }
 }
+
+/// Which shading technique runs (SPEC sections 5 and 7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Technique {
+    /// The original shading: n' = n, P = 0; the enhancement passes do not run.
+    None,
+    /// Geometry-based Shading: enhanced normals and curvature-based reflectance scaling.
+    Gbs,
+}
+
+/// What the shading pass draws: a lighting style or a view of an intermediate buffer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Style {
+    /// Blinn-Phong (eq. 12).
+    Phong,
+    /// Cartoon shading (eq. 13).
+    Toon,
+    /// Gooch cool-to-warm shading (eq. 14).
+    Gooch,
+    /// The G-buffer normals as colours (n * 0.5 + 0.5).
+    Normals,
+    /// The enhanced normals n' as colours.
+    EnhancedNormals,
+    /// Signed curvature k: convex blue, planar yellow, concave red (Fig. 3).
+    Curvature,
+    /// Linear depth, near white to far black.
+    Depth,
+}
+
+impl Style {
+    /// The index the shaders switch on (glsl/include/frame.glsl, STYLE_*).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+}
+
+/// How the normal field is changed before curvature and shading (SPEC section 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalMode {
+    /// n' = n.
+    None,
+    /// n' = normalize(n_s), eq. 5.
+    Smooth,
+    /// n' = normalize(n + lambda_n (n - n_s)), eq. 6 (unsharp masking).
+    Sharpen,
+}
+
+/// When the cartoon quantization happens relative to the reflectance scaling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToonOrder {
+    /// Quantize, then scale (eq. 13 as written): the bands shade with curvature.
+    QuantizeFirst,
+    /// Scale, then quantize: hard bands whose borders move with curvature.
+    ScaleFirst,
+}
+
+/// Curvature mapping of one lobe: P = sign(k) (lambda |k|)^alpha (SPEC section 5).
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Lobe {
+    /// lambda_k >= 0: magnitude.
+    pub lambda: f32,
+    /// alpha > 0: spread (< 1 exaggerates small curvature, > 1 attenuates it).
+    pub alpha: f32,
+}
+
+/// The enhancement passes' parameters: normal blur and enhancement, curvature, scaling.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Enhancement {
+    pub normal_mode: NormalMode,
+    /// Gaussian blur scale in pixels (radius ceil(3 sigma)).
+    pub sigma: f32,
+    /// lambda_n of eq. 6.
+    pub sharpen: f32,
+    /// Blur only across taps on the same surface (relative depth jump below `depth_threshold`).
+    pub depth_aware_blur: bool,
+    /// Derivative filter size r (odd, r x r neighbourhood; 3 is Sobel).
+    pub kernel: u32,
+    /// s_k in k = tanh(s_k (k_u + k_v)); k_u and k_v are per pixel.
+    pub curvature_scale: f32,
+    /// n'_z is clamped to at least this before D = -n'_xy / n'_z.
+    pub nz_min: f32,
+    /// A tap whose |z_tap - z| / z exceeds this is across a discontinuity.
+    pub depth_threshold: f32,
+    pub diffuse: Lobe,
+    pub specular: Lobe,
+}
+
+impl Default for Enhancement {
+    fn default() -> Self {
+        Enhancement {
+            normal_mode: NormalMode::Smooth,
+            sigma: 1.0,
+            sharpen: 1.0,
+            depth_aware_blur: true,
+            kernel: 5,
+            curvature_scale: 8.0,
+            nz_min: 0.05,
+            depth_threshold: 0.04,
+            diffuse: Lobe {
+                lambda: 2.0,
+                alpha: 0.7,
+            },
+            specular: Lobe {
+                lambda: 2.0,
+                alpha: 0.7,
+            },
+        }
+    }
+}
+
+/// Style parameters (SPEC section 6).
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct StyleParams {
+    pub style: Style,
+    /// Q_L: number of cartoon bands.
+    pub toon_levels: u32,
+    /// r in (0, 1]: the cartoon's power on rho_d.
+    pub toon_power: f32,
+    pub toon_order: ToonOrder,
+    /// Gooch's cool base (0, 0, b).
+    pub gooch_cool: [f32; 3],
+    /// Gooch's warm base (y, y, 0).
+    pub gooch_warm: [f32; 3],
+    /// alpha_g: how much of k_d the cool colour takes.
+    pub gooch_alpha: f32,
+    /// beta_g: how much of k_d the warm colour takes.
+    pub gooch_beta: f32,
+}
+
+impl Default for StyleParams {
+    fn default() -> Self {
+        StyleParams {
+            style: Style::Phong,
+            toon_levels: 4,
+            toon_power: 1.0,
+            toon_order: ToonOrder::QuantizeFirst,
+            gooch_cool: [0.0, 0.0, 0.55],
+            gooch_warm: [0.3, 0.3, 0.0],
+            gooch_alpha: 0.25,
+            gooch_beta: 0.5,
+        }
+    }
+}
+
+/// The largest derivative filter (taps per side of the r x r neighbourhood).
+pub const MAX_KERNEL: u32 = 15;
+/// The largest blur scale; the radius is ceil(3 sigma) pixels.
+pub const MAX_SIGMA: f32 = 16.0;
 
 /// Everything one frame is rendered with.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -40,6 +197,9 @@ pub struct RenderParams {
     pub material: Material,
     /// Colour of pixels no triangle covers, linear RGB.
     pub background: [f32; 3],
+    pub technique: Technique,
+    pub enhancement: Enhancement,
+    pub style: StyleParams,
 }
 
 impl Default for RenderParams {
@@ -51,6 +211,9 @@ impl Default for RenderParams {
             lights: vec![DirectionalLight::default()],
             material: Material::default(),
             background: [1.0; 3],
+            technique: Technique::Gbs,
+            enhancement: Enhancement::default(),
+            style: StyleParams::default(),
         }
     }
 }
@@ -58,7 +221,9 @@ impl Default for RenderParams {
 /// Checks `value` against [min, max], rejecting NaN and infinities; the error names the range.
 pub fn check_range(name: &str, value: f32, min: f32, max: f32) -> Result<()> {
     if !value.is_finite() || value < min || value > max {
-        return Err(Error::usage(format!("{name} is {value}; allowed: a number from {min} to {max}")));
+        return Err(Error::usage(format!(
+            "{name} is {value}; allowed: a number from {min} to {max}"
+        )));
     }
     Ok(())
 }
@@ -74,7 +239,9 @@ impl RenderParams {
     pub fn validate(&self) -> Result<()> {
         for (name, side) in [("image width", self.width), ("image height", self.height)] {
             if side == 0 || side > MAX_IMAGE_SIDE {
-                return Err(Error::usage(format!("{name} is {side}; allowed: 1 to {MAX_IMAGE_SIDE} pixels")));
+                return Err(Error::usage(format!(
+                    "{name} is {side}; allowed: 1 to {MAX_IMAGE_SIDE} pixels"
+                )));
             }
         }
         let c = &self.camera;
@@ -83,12 +250,18 @@ impl RenderParams {
         check_range("--zoom", c.zoom, 0.01, 100.0)?;
         check_range("field of view", c.fov_y, 1.0, 150.0)?;
         if self.lights.is_empty() || self.lights.len() > MAX_LIGHTS {
-            return Err(Error::usage(format!("{} lights given; allowed: 1 to {MAX_LIGHTS}", self.lights.len())));
+            return Err(Error::usage(format!(
+                "{} lights given; allowed: 1 to {MAX_LIGHTS}",
+                self.lights.len()
+            )));
         }
         for light in &self.lights {
             let d = Vec3::from(light.direction);
             if !d.is_finite() || (d.length() - 1.0).abs() > 1e-3 {
-                return Err(Error::usage(format!("light direction {:?} is not a unit vector", light.direction)));
+                return Err(Error::usage(format!(
+                    "light direction {:?} is not a unit vector",
+                    light.direction
+                )));
             }
             for v in light.color {
                 check_range("light colour", v, 0.0, 100.0)?;
@@ -100,15 +273,85 @@ impl RenderParams {
         check_color("--specular", m.specular)?;
         check_range("--shininess", m.shininess, 1.0, 10000.0)?;
         check_color("--background", self.background)?;
+        let e = &self.enhancement;
+        check_range("--sigma", e.sigma, 0.3, MAX_SIGMA)?;
+        check_range("--sharpen", e.sharpen, 0.0, 20.0)?;
+        if e.kernel < 3 || e.kernel > MAX_KERNEL || e.kernel % 2 == 0 {
+            return Err(Error::usage(format!(
+                "--kernel is {}; allowed: an odd size from 3 to {MAX_KERNEL}",
+                e.kernel
+            )));
+        }
+        check_range("--curvature-scale", e.curvature_scale, 0.01, 1000.0)?;
+        check_range("--nz-min", e.nz_min, 0.001, 0.5)?;
+        check_range("--depth-threshold", e.depth_threshold, 0.001, 1.0)?;
+        for (name, lobe) in [("--diffuse", e.diffuse), ("--specular", e.specular)] {
+            check_range(&format!("{name}-lambda"), lobe.lambda, 0.0, 1000.0)?;
+            check_range(&format!("{name}-alpha"), lobe.alpha, 0.05, 10.0)?;
+        }
+        let st = &self.style;
+        if st.toon_levels < 1 || st.toon_levels > 64 {
+            return Err(Error::usage(format!(
+                "--toon-levels is {}; allowed: 1 to 64",
+                st.toon_levels
+            )));
+        }
+        check_range("--toon-power", st.toon_power, 0.01, 1.0)?;
+        check_color("--gooch-cool", st.gooch_cool)?;
+        check_color("--gooch-warm", st.gooch_warm)?;
+        check_range("--gooch-alpha", st.gooch_alpha, 0.0, 1.0)?;
+        check_range("--gooch-beta", st.gooch_beta, 0.0, 1.0)?;
         Ok(())
     }
 }
 
+/// Binomial smoothing and derivative taps of the size-r derivative filter (SPEC section
+/// 4): the derivative is a central difference [-1, 0, 1] convolved with a binomial of
+/// length r - 2, scaled so that a ramp of slope 1 gives 1; the smoothing across it is a
+/// binomial of length r summing to 1. Tap i sits at offset i - r / 2. r = 3 is Sobel.
+pub fn derivative_filter(r: u32) -> (Vec<f32>, Vec<f32>) {
+    let binomial = |n: usize| -> Vec<f64> {
+        let mut row = vec![1.0f64];
+        for _ in 1..n {
+            let mut next = vec![1.0; row.len() + 1];
+            for k in 1..row.len() {
+                next[k] = row[k - 1] + row[k];
+            }
+            row = next;
+        }
+        row
+    };
+    let r = r as usize;
+    let smooth = binomial(r);
+    let total: f64 = smooth.iter().sum();
+    let base = binomial(r - 2);
+    let mut diff = vec![0.0f64; r];
+    for (k, b) in base.iter().enumerate() {
+        diff[k] -= b; // [-1, 0, 1] * base: -b at k, +b at k + 2
+        diff[k + 2] += b;
+    }
+    let half = (r / 2) as f64;
+    let slope: f64 = diff
+        .iter()
+        .enumerate()
+        .map(|(i, d)| d * (i as f64 - half))
+        .sum();
+    (
+        smooth.iter().map(|v| (v / total) as f32).collect(),
+        diff.iter().map(|v| (v / slope) as f32).collect(),
+    )
+}
+
 /// Parses "WxH", as in `--size 800x600`.
 pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT (for example 800x600)"))?;
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT (for example 800x600)"))?;
     let side = |s: &str| -> Result<u32, String> {
-        let v: u32 = s.trim().parse().map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
+        let v: u32 = s
+            .trim()
+            .parse()
+            .map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
         if v == 0 || v > MAX_IMAGE_SIDE {
             return Err(format!("{v} pixels; allowed: 1 to {MAX_IMAGE_SIDE}"));
         }
@@ -125,7 +368,10 @@ pub fn parse_vec3(text: &str) -> Result<[f32; 3], String> {
     }
     let mut out = [0.0f32; 3];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = p.trim().parse().map_err(|_| format!("{p:?} is not a number"))?;
+        *o = p
+            .trim()
+            .parse()
+            .map_err(|_| format!("{p:?} is not a number"))?;
         if !o.is_finite() {
             return Err(format!("{p:?} is not a finite number"));
         }
@@ -144,7 +390,10 @@ pub fn parse_direction(text: &str) -> Result<[f32; 3], String> {
 
 /// Parses a finite number.
 pub fn parse_finite(text: &str) -> Result<f32, String> {
-    let v: f32 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
+    let v: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number"))?;
     if !v.is_finite() {
         return Err(format!("{text:?} is not a finite number"));
     }
@@ -165,6 +414,41 @@ mod tests {
         assert_eq!(parse_size("800x600"), Ok((800, 600)));
         assert!(parse_size("0x600").unwrap_err().contains("allowed"));
         assert!(parse_size("800").is_err());
+    }
+
+    #[test]
+    fn derivative_filters_differentiate_ramps_exactly() {
+        for r in (3..=MAX_KERNEL).step_by(2) {
+            let (smooth, diff) = derivative_filter(r);
+            let half = (r / 2) as f32;
+            let sum: f32 = smooth.iter().sum();
+            let ramp: f32 = diff
+                .iter()
+                .enumerate()
+                .map(|(i, d)| d * (i as f32 - half))
+                .sum();
+            let constant: f32 = diff.iter().sum();
+            assert!(
+                (sum - 1.0).abs() < 1e-6 && (ramp - 1.0).abs() < 1e-6 && constant.abs() < 1e-6,
+                "r = {r}"
+            );
+        }
+        let (smooth, diff) = derivative_filter(3);
+        assert_eq!(smooth, vec![0.25, 0.5, 0.25]);
+        assert_eq!(diff, vec![-0.5, 0.0, 0.5]);
+    }
+
+    #[test]
+    fn even_and_large_kernels_are_refused() {
+        for kernel in [1, 4, 17] {
+            let mut p = RenderParams::default();
+            p.enhancement.kernel = kernel;
+            assert!(p
+                .validate()
+                .unwrap_err()
+                .to_string()
+                .contains("odd size from 3 to 15"));
+        }
     }
 
     #[test]

@@ -2,15 +2,17 @@
 //! parameters and get back the image, the G-buffer and per-pass GPU timings.
 
 use crate::error::{Error, Result};
-use crate::frame::{self, FrameInputs, Passes, Targets};
+use crate::frame::{self, FrameInputs, FramePlan, Passes, Targets};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::sync;
 use crate::gpu::timing::FrameTimes;
-use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport};
+use crate::gpu::{
+    Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport,
+};
 use crate::params::RenderParams;
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
-use crate::passes::{FrameUniforms, GBufferPass, GpuMesh, ShadePass};
+use crate::passes::{blur, curvature, FrameUniforms, GBufferPass, GpuMesh, ShadePass};
 use crate::scene::{Camera, Mesh};
 use ash::vk;
 use std::sync::Arc;
@@ -22,13 +24,17 @@ pub struct RunOptions {
     pub warmup: u32,
     /// Frames measured (at least 1); the image comes from the last one.
     pub frames: u32,
-    /// Read the G-buffer back too (for `--dump` and tests).
-    pub read_normal_depth: bool,
+    /// Read the float buffers back too (G-buffer, n', curvature; for `--dump` and tests).
+    pub read_buffers: bool,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { warmup: 0, frames: 1, read_normal_depth: false }
+        RunOptions {
+            warmup: 0,
+            frames: 1,
+            read_buffers: false,
+        }
     }
 }
 
@@ -40,7 +46,16 @@ pub struct RenderOutput {
     pub color: Vec<u8>,
     /// RGBA32F G-buffer (view-space normal, linear depth; 0 = background), if requested.
     pub normal_depth: Option<Vec<f32>>,
+    /// RGBA32F enhanced normals n' and depth (equal to the G-buffer when no enhancement
+    /// ran), if requested.
+    pub enhanced: Option<Vec<f32>>,
+    /// RGBA32F (k, k_u, k_v, w) per pixel, if requested and the curvature pass ran.
+    pub curvature: Option<Vec<f32>>,
+    /// RGBA32F (u.x, u.y, 0, 0): the direction of k_u, when `curvature` is there.
+    pub direction: Option<Vec<f32>>,
     pub camera: Camera,
+    /// Which optional passes ran.
+    pub plan: FramePlan,
     pub timings: TimingReport,
 }
 
@@ -65,9 +80,17 @@ impl Renderer {
             &gpu,
             "globals",
             &[vk::DescriptorType::UNIFORM_BUFFER],
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::COMPUTE,
+            vk::ShaderStageFlags::VERTEX
+                | vk::ShaderStageFlags::FRAGMENT
+                | vk::ShaderStageFlags::COMPUTE,
         )?;
-        let passes = Passes { gbuffer: GBufferPass::new(&gpu, &globals_layout)?, shade: ShadePass::new(&gpu, &globals_layout)? };
+        let passes = Passes {
+            gbuffer: GBufferPass::new(&gpu, &globals_layout)?,
+            blur_h: blur::horizontal(&gpu, &globals_layout)?,
+            blur_v_enhance: blur::vertical_and_enhance(&gpu, &globals_layout)?,
+            curvature: curvature::new(&gpu, &globals_layout)?,
+            shade: ShadePass::new(&gpu, &globals_layout)?,
+        };
         let uniforms = Buffer::new(
             &gpu,
             "frame_uniforms",
@@ -99,6 +122,15 @@ impl Renderer {
         &self.gpu
     }
 
+    /// Evaluates a shading function on the GPU (for tests of the GLSL itself).
+    pub fn probe(
+        &self,
+        function: crate::passes::probe::ProbeFunction,
+        inputs: &[[f32; 4]],
+    ) -> Result<Vec<f32>> {
+        crate::passes::probe::evaluate(&self.gpu, function, inputs)
+    }
+
     /// Validation messages so far (empty when validation is off).
     pub fn validation_messages(&self) -> Vec<String> {
         self.gpu.validation_messages()
@@ -116,9 +148,27 @@ impl Renderer {
         let vertex_bytes: &[u8] = bytemuck::cast_slice(&vertices);
         let index_bytes: &[u8] = bytemuck::cast_slice(&mesh.indices);
         use vk::BufferUsageFlags as U;
-        let vertex_buffer = Buffer::new(&self.gpu, "mesh.vertices", vertex_bytes.len() as u64, U::VERTEX_BUFFER | U::TRANSFER_DST, MemoryLocation::GpuOnly)?;
-        let index_buffer = Buffer::new(&self.gpu, "mesh.indices", index_bytes.len() as u64, U::INDEX_BUFFER | U::TRANSFER_DST, MemoryLocation::GpuOnly)?;
-        let mut staging = Buffer::new(&self.gpu, "mesh.staging", (vertex_bytes.len() + index_bytes.len()) as u64, U::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
+        let vertex_buffer = Buffer::new(
+            &self.gpu,
+            "mesh.vertices",
+            vertex_bytes.len() as u64,
+            U::VERTEX_BUFFER | U::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
+        let index_buffer = Buffer::new(
+            &self.gpu,
+            "mesh.indices",
+            index_bytes.len() as u64,
+            U::INDEX_BUFFER | U::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
+        let mut staging = Buffer::new(
+            &self.gpu,
+            "mesh.staging",
+            (vertex_bytes.len() + index_bytes.len()) as u64,
+            U::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
         staging.mapped_mut()[..vertex_bytes.len()].copy_from_slice(vertex_bytes);
         staging.mapped_mut()[vertex_bytes.len()..].copy_from_slice(index_bytes);
         staging.flush()?;
@@ -127,15 +177,46 @@ impl Renderer {
         let cmd = upload.begin()?;
         let d = &self.gpu.device;
         unsafe {
-            d.cmd_copy_buffer(cmd, staging.raw, vertex_buffer.raw, &[vk::BufferCopy { src_offset: 0, dst_offset: 0, size: vertex_bytes.len() as u64 }]);
-            d.cmd_copy_buffer(cmd, staging.raw, index_buffer.raw, &[vk::BufferCopy { src_offset: vertex_bytes.len() as u64, dst_offset: 0, size: index_bytes.len() as u64 }]);
+            d.cmd_copy_buffer(
+                cmd,
+                staging.raw,
+                vertex_buffer.raw,
+                &[vk::BufferCopy {
+                    src_offset: 0,
+                    dst_offset: 0,
+                    size: vertex_bytes.len() as u64,
+                }],
+            );
+            d.cmd_copy_buffer(
+                cmd,
+                staging.raw,
+                index_buffer.raw,
+                &[vk::BufferCopy {
+                    src_offset: vertex_bytes.len() as u64,
+                    dst_offset: 0,
+                    size: index_bytes.len() as u64,
+                }],
+            );
         }
-        let vertex_read = sync::Use { stage: vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT, access: vk::AccessFlags2::VERTEX_ATTRIBUTE_READ, layout: vk::ImageLayout::UNDEFINED };
-        let index_read = sync::Use { stage: vk::PipelineStageFlags2::INDEX_INPUT, access: vk::AccessFlags2::INDEX_READ, layout: vk::ImageLayout::UNDEFINED };
-        sync::barrier(&self.gpu, cmd, &[], &[
-            sync::buffer(&vertex_buffer, sync::TRANSFER_WRITE, vertex_read),
-            sync::buffer(&index_buffer, sync::TRANSFER_WRITE, index_read),
-        ]);
+        let vertex_read = sync::Use {
+            stage: vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT,
+            access: vk::AccessFlags2::VERTEX_ATTRIBUTE_READ,
+            layout: vk::ImageLayout::UNDEFINED,
+        };
+        let index_read = sync::Use {
+            stage: vk::PipelineStageFlags2::INDEX_INPUT,
+            access: vk::AccessFlags2::INDEX_READ,
+            layout: vk::ImageLayout::UNDEFINED,
+        };
+        sync::barrier(
+            &self.gpu,
+            cmd,
+            &[],
+            &[
+                sync::buffer(&vertex_buffer, sync::TRANSFER_WRITE, vertex_read),
+                sync::buffer(&index_buffer, sync::TRANSFER_WRITE, index_read),
+            ],
+        );
         upload.end()?;
         upload.submit_and_wait("the mesh upload")?;
         Ok(GpuMesh {
@@ -149,7 +230,12 @@ impl Renderer {
 
     /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
     /// the statistics of the measured frames.
-    pub fn render(&mut self, mesh: &GpuMesh, params: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
+    pub fn render(
+        &mut self,
+        mesh: &GpuMesh,
+        params: &RenderParams,
+        run: &RunOptions,
+    ) -> Result<RenderOutput> {
         params.validate()?;
         if run.frames == 0 {
             return Err(Error::usage("--frames must be at least 1"));
@@ -161,7 +247,10 @@ impl Renderer {
                 params.width, params.height, self.gpu.properties.name
             )));
         }
-        let extent = vk::Extent2D { width: params.width, height: params.height };
+        let extent = vk::Extent2D {
+            width: params.width,
+            height: params.height,
+        };
         if self.targets.as_ref().map(|t| t.extent) != Some(extent) {
             self.targets = None; // free the old size's memory before allocating the new
             self.targets = Some(Targets::new(&self.gpu, &self.passes, extent)?);
@@ -169,13 +258,28 @@ impl Renderer {
         let targets = self.targets.as_ref().unwrap();
 
         let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
-        let uniforms = FrameUniforms::new(params, &camera);
-        self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
+        let uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
+        self.uniforms
+            .mapped_mut()
+            .copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
         let cmd = self.commands.begin()?;
-        let inputs = FrameInputs { mesh, globals: self.globals, read_normal_depth: run.read_normal_depth };
-        frame::record(&self.gpu, cmd, &mut self.timer, &self.passes, targets, &inputs);
+        let plan = FramePlan::for_params(params);
+        let inputs = FrameInputs {
+            mesh,
+            globals: self.globals,
+            plan,
+            read_buffers: run.read_buffers,
+        };
+        frame::record(
+            &self.gpu,
+            cmd,
+            &mut self.timer,
+            &self.passes,
+            targets,
+            &inputs,
+        );
         self.commands.end()?;
 
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
@@ -186,20 +290,37 @@ impl Renderer {
             }
         }
 
-        targets.color_readback.invalidate()?;
-        let color = targets.color_readback.mapped().to_vec();
-        let normal_depth = if run.read_normal_depth {
-            targets.normal_depth_readback.invalidate()?;
-            Some(bytemuck::cast_slice::<u8, f32>(targets.normal_depth_readback.mapped()).to_vec())
-        } else {
-            None
+        let r = &targets.readbacks;
+        let floats = |buffer: &Buffer| -> Result<Vec<f32>> {
+            buffer.invalidate()?;
+            Ok(bytemuck::cast_slice::<u8, f32>(buffer.mapped()).to_vec())
         };
+        r.color.invalidate()?;
+        let color = r.color.mapped().to_vec();
+        let (mut normal_depth, mut enhanced, mut curvature, mut direction) =
+            (None, None, None, None);
+        if run.read_buffers {
+            normal_depth = Some(floats(&r.normal_depth)?);
+            enhanced = if plan.enhance {
+                Some(floats(&r.enhanced)?)
+            } else {
+                normal_depth.clone()
+            };
+            if plan.curvature {
+                curvature = Some(floats(&r.curvature)?);
+                direction = Some(floats(&r.direction)?);
+            }
+        }
         Ok(RenderOutput {
             width: params.width,
             height: params.height,
             color,
             normal_depth,
+            enhanced,
+            curvature,
+            direction,
             camera,
+            plan,
             timings: TimingReport::from_frames(&measured),
         })
     }
@@ -208,13 +329,28 @@ impl Renderer {
 fn check_formats(gpu: &Gpu) -> Result<()> {
     use vk::FormatFeatureFlags as F;
     let needs = [
-        (NORMAL_DEPTH_FORMAT, F::COLOR_ATTACHMENT | F::STORAGE_IMAGE | F::TRANSFER_SRC, "the G-buffer"),
-        (DEPTH_FORMAT, F::DEPTH_STENCIL_ATTACHMENT, "the depth buffer"),
-        (COLOR_FORMAT, F::COLOR_ATTACHMENT | F::TRANSFER_SRC, "the colour target"),
+        (
+            NORMAL_DEPTH_FORMAT,
+            F::COLOR_ATTACHMENT | F::STORAGE_IMAGE | F::TRANSFER_SRC,
+            "the G-buffer",
+        ),
+        (
+            DEPTH_FORMAT,
+            F::DEPTH_STENCIL_ATTACHMENT,
+            "the depth buffer",
+        ),
+        (
+            COLOR_FORMAT,
+            F::COLOR_ATTACHMENT | F::TRANSFER_SRC,
+            "the colour target",
+        ),
     ];
     for (format, features, what) in needs {
         if !gpu.supports_format(format, features) {
-            return Err(Error::Device(format!("{} cannot use {format:?} for {what} (needs {features:?})", gpu.properties.name)));
+            return Err(Error::Device(format!(
+                "{} cannot use {format:?} for {what} (needs {features:?})",
+                gpu.properties.name
+            )));
         }
     }
     Ok(())

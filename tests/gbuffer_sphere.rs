@@ -43,12 +43,28 @@ fn sphere_normals_depth_and_silhouette_match_the_analytic_sphere() {
                 continue;
             }
             let analytic = xy.extend(nz);
-            let angle = n.normalize().dot(analytic).clamp(-1.0, 1.0).acos().to_degrees();
-            assert!((n.length() - 1.0).abs() < 1e-5, "pixel ({i}, {j}): |n| = {}", n.length());
-            assert!(angle < 0.1, "pixel ({i}, {j}): normal {n} is {angle} degrees from the analytic {analytic}");
+            let angle = n
+                .normalize()
+                .dot(analytic)
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees();
+            assert!(
+                (n.length() - 1.0).abs() < 1e-5,
+                "pixel ({i}, {j}): |n| = {}",
+                n.length()
+            );
+            assert!(
+                angle < 0.1,
+                "pixel ({i}, {j}): normal {n} is {angle} degrees from the analytic {analytic}"
+            );
             let depth_error = (depth - (centre_depth - nz)).abs();
             let depth_bound = SAGITTA / nz + 1e-5;
-            assert!(depth_error <= depth_bound, "pixel ({i}, {j}): depth {depth}, analytic {}, bound {depth_bound}", centre_depth - nz);
+            assert!(
+                depth_error <= depth_bound,
+                "pixel ({i}, {j}): depth {depth}, analytic {}, bound {depth_bound}",
+                centre_depth - nz
+            );
             worst_angle = worst_angle.max(angle);
             worst_depth = worst_depth.max(depth_error);
             checked += 1;

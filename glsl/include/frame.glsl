@@ -2,13 +2,37 @@
 // `FrameUniforms` in src/passes/globals.rs field for field (std140, vec4 granularity).
 //
 // Conventions (SPEC section 2): view space is right-handed, x right, y up, the camera
-// looks down -z, so a visible surface has n.z > 0. Image rows grow downward.
-// "Linear depth" is the distance along the view axis, -z_view > 0; 0 marks background.
+// looks down -z, so a visible surface has n.z > 0. Image rows grow downward, so a
+// derivative along rows is minus d/dy in view space. "Linear depth" is the distance along
+// the view axis, -z_view > 0; 0 marks background. Curvature: k < 0 convex, k > 0 concave.
 
 #ifndef FRAME_GLSL
 #define FRAME_GLSL
 
 #define MAX_LIGHTS 8
+#define MAX_KERNEL 15
+
+// Style indices (params.rs, Style).
+#define STYLE_PHONG 0u
+#define STYLE_TOON 1u
+#define STYLE_GOOCH 2u
+#define STYLE_NORMALS 3u
+#define STYLE_ENHANCED_NORMALS 4u
+#define STYLE_CURVATURE 5u
+#define STYLE_DEPTH 6u
+
+// Technique indices (params.rs, Technique).
+#define TECHNIQUE_NONE 0u
+#define TECHNIQUE_GBS 1u
+
+// Normal modes (params.rs, NormalMode).
+#define NORMAL_NONE 0u
+#define NORMAL_SMOOTH 1u
+#define NORMAL_SHARPEN 2u
+
+// Bits of mode.w.
+#define FLAG_DEPTH_AWARE_BLUR 1u
+#define FLAG_TOON_SCALE_FIRST 2u
 
 layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     mat4 view;           // world -> view
@@ -21,9 +45,22 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     vec4 specular;       // rgb: k_s; a: Blinn-Phong exponent f
     vec4 background;     // rgb: colour where no surface is
     uvec4 counts;        // x: number of lights
+    uvec4 mode;          // x: style, y: technique, z: normal mode, w: FLAG_* bits
+    vec4 blur;           // x: sigma, y: radius (pixels), z: lambda_n (sharpen), w: depth threshold
+    vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum
+    vec4 lobes;          // x: lambda_d, y: alpha_d, z: lambda_s, w: alpha_s
+    vec4 toon;           // x: levels Q_L, y: power r
+    vec4 gooch_cool;     // rgb: (0, 0, b); a: alpha_g
+    vec4 gooch_warm;     // rgb: (y, y, 0); a: beta_g
+    vec4 depth_range;    // x: nearest, y: farthest linear depth of the model (depth view)
+    vec4 derivative_smooth[4];  // binomial smoothing taps; tap i at offset i - r / 2
+    vec4 derivative_diff[4];    // derivative taps (a ramp of slope 1 gives 1)
     vec4 light_direction[MAX_LIGHTS];  // xyz: unit direction toward the light, view space
     vec4 light_color[MAX_LIGHTS];      // rgb: L_d = L_s of the light
 } frame;
+
+float smooth_tap(int i) { return frame.derivative_smooth[i / 4][i % 4]; }
+float diff_tap(int i) { return frame.derivative_diff[i / 4][i % 4]; }
 
 // Unit direction from the surface at pixel `pixel` (framebuffer coordinates, y down)
 // and linear depth `depth` toward the eye, in view space.
@@ -34,6 +71,12 @@ vec3 view_direction(vec2 pixel, float depth) {
     vec2 ndc = vec2(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
     vec3 position = vec3(ndc * depth * frame.projection.yz, -depth);
     return normalize(-position);
+}
+
+// True when texel `t` (normal, depth) lies on the same surface as the centre depth `z`:
+// covered, and no relative depth jump above the threshold (SPEC section 4).
+bool same_surface(vec4 t, float z) {
+    return t.w > 0.0 && abs(t.w - z) <= frame.blur.w * z;
 }
 
 #endif

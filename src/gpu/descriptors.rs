@@ -24,25 +24,52 @@ pub fn set_layout(
         })
         .collect();
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
-    let raw = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
+    let raw = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }
+        .vk("vkCreateDescriptorSetLayout")?;
     Ok(Owned::new(gpu, raw, name))
 }
 
 /// A pool with room for `sets` sets of up to `per_set` descriptors of each type used.
-pub fn pool(gpu: &Arc<Gpu>, name: &str, sets: u32, per_set: u32) -> Result<Owned<vk::DescriptorPool>> {
+pub fn pool(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    sets: u32,
+    per_set: u32,
+) -> Result<Owned<vk::DescriptorPool>> {
     let sizes = [
-        vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: sets * per_set },
-        vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: sets * per_set },
+        vk::DescriptorPoolSize {
+            ty: vk::DescriptorType::UNIFORM_BUFFER,
+            descriptor_count: sets * per_set,
+        },
+        vk::DescriptorPoolSize {
+            ty: vk::DescriptorType::STORAGE_IMAGE,
+            descriptor_count: sets * per_set,
+        },
+        vk::DescriptorPoolSize {
+            ty: vk::DescriptorType::STORAGE_BUFFER,
+            descriptor_count: sets * per_set,
+        },
     ];
-    let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets).pool_sizes(&sizes);
-    let raw = unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
+    let info = vk::DescriptorPoolCreateInfo::default()
+        .max_sets(sets)
+        .pool_sizes(&sizes);
+    let raw =
+        unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
     Ok(Owned::new(gpu, raw, name))
 }
 
-pub fn allocate(gpu: &Gpu, pool: &Owned<vk::DescriptorPool>, layout: &Owned<vk::DescriptorSetLayout>, name: &str) -> Result<vk::DescriptorSet> {
+pub fn allocate(
+    gpu: &Gpu,
+    pool: &Owned<vk::DescriptorPool>,
+    layout: &Owned<vk::DescriptorSetLayout>,
+    name: &str,
+) -> Result<vk::DescriptorSet> {
     let layouts = [layout.raw()];
-    let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool.raw()).set_layouts(&layouts);
-    let set = unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
+    let info = vk::DescriptorSetAllocateInfo::default()
+        .descriptor_pool(pool.raw())
+        .set_layouts(&layouts);
+    let set =
+        unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
     gpu.set_name(set, name);
     Ok(set)
 }
@@ -50,6 +77,7 @@ pub fn allocate(gpu: &Gpu, pool: &Owned<vk::DescriptorPool>, layout: &Owned<vk::
 /// What one binding of a set points at.
 pub enum Resource<'a> {
     Uniform(&'a Buffer),
+    StorageBuffer(&'a Buffer),
     /// A storage image, always in GENERAL layout when it is accessed.
     Storage(&'a Image),
 }
@@ -59,14 +87,22 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[Resource]) {
     let buffers: Vec<[vk::DescriptorBufferInfo; 1]> = resources
         .iter()
         .map(|r| match r {
-            Resource::Uniform(b) => [vk::DescriptorBufferInfo { buffer: b.raw, offset: 0, range: vk::WHOLE_SIZE }],
+            Resource::Uniform(b) | Resource::StorageBuffer(b) => [vk::DescriptorBufferInfo {
+                buffer: b.raw,
+                offset: 0,
+                range: vk::WHOLE_SIZE,
+            }],
             _ => [vk::DescriptorBufferInfo::default()],
         })
         .collect();
     let images: Vec<[vk::DescriptorImageInfo; 1]> = resources
         .iter()
         .map(|r| match r {
-            Resource::Storage(i) => [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: i.view, image_layout: vk::ImageLayout::GENERAL }],
+            Resource::Storage(i) => [vk::DescriptorImageInfo {
+                sampler: vk::Sampler::null(),
+                image_view: i.view,
+                image_layout: vk::ImageLayout::GENERAL,
+            }],
             _ => [vk::DescriptorImageInfo::default()],
         })
         .collect();
@@ -74,19 +110,43 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[Resource]) {
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            let w = vk::WriteDescriptorSet::default().dst_set(set).dst_binding(i as u32);
+            let w = vk::WriteDescriptorSet::default()
+                .dst_set(set)
+                .dst_binding(i as u32);
             match r {
-                Resource::Uniform(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
-                Resource::Storage(_) => w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
+                Resource::Uniform(_) => w
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                    .buffer_info(&buffers[i]),
+                Resource::StorageBuffer(_) => w
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .buffer_info(&buffers[i]),
+                Resource::Storage(_) => w
+                    .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+                    .image_info(&images[i]),
             }
         })
         .collect();
     unsafe { gpu.device.update_descriptor_sets(&writes, &[]) };
 }
 
-/// A pipeline layout over the given set layouts (set i = `sets[i]`), no push constants.
-pub fn pipeline_layout(gpu: &Arc<Gpu>, name: &str, sets: &[vk::DescriptorSetLayout]) -> Result<Owned<vk::PipelineLayout>> {
-    let info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets);
-    let raw = unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
+/// A pipeline layout over the given set layouts (set i = `sets[i]`) and, if
+/// `push_constant_bytes` > 0, one push-constant range for every stage.
+pub fn pipeline_layout(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    sets: &[vk::DescriptorSetLayout],
+    push_constant_bytes: u32,
+) -> Result<Owned<vk::PipelineLayout>> {
+    let ranges = [vk::PushConstantRange {
+        stage_flags: vk::ShaderStageFlags::ALL,
+        offset: 0,
+        size: push_constant_bytes,
+    }];
+    let mut info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets);
+    if push_constant_bytes > 0 {
+        info = info.push_constant_ranges(&ranges);
+    }
+    let raw =
+        unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
     Ok(Owned::new(gpu, raw, name))
 }

@@ -9,7 +9,13 @@ use std::sync::Arc;
 /// One colour attachment (and optionally a depth attachment) in one subpass. The
 /// attachments stay in their attachment layouts across the pass (initial = subpass =
 /// final layout), so every layout transition is an explicit barrier in frame.rs.
-pub fn render_pass(gpu: &Arc<Gpu>, name: &str, color: vk::Format, color_load: vk::AttachmentLoadOp, depth: Option<vk::Format>) -> Result<Owned<vk::RenderPass>> {
+pub fn render_pass(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    color: vk::Format,
+    color_load: vk::AttachmentLoadOp,
+    depth: Option<vk::Format>,
+) -> Result<Owned<vk::RenderPass>> {
     let mut attachments = vec![vk::AttachmentDescription::default()
         .format(color)
         .samples(vk::SampleCountFlags::TYPE_1)
@@ -32,8 +38,14 @@ pub fn render_pass(gpu: &Arc<Gpu>, name: &str, color: vk::Format, color_load: vk
                 .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
         );
     }
-    let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
-    let depth_ref = vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
+    let color_ref = [vk::AttachmentReference {
+        attachment: 0,
+        layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+    }];
+    let depth_ref = vk::AttachmentReference {
+        attachment: 1,
+        layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+    };
     let mut subpass = vk::SubpassDescription::default()
         .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
         .color_attachments(&color_ref);
@@ -41,12 +53,20 @@ pub fn render_pass(gpu: &Arc<Gpu>, name: &str, color: vk::Format, color_load: vk
         subpass = subpass.depth_stencil_attachment(&depth_ref);
     }
     let subpasses = [subpass];
-    let info = vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpasses);
+    let info = vk::RenderPassCreateInfo::default()
+        .attachments(&attachments)
+        .subpasses(&subpasses);
     let raw = unsafe { gpu.device.create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
     Ok(Owned::new(gpu, raw, name))
 }
 
-pub fn framebuffer(gpu: &Arc<Gpu>, name: &str, render_pass: &Owned<vk::RenderPass>, views: &[vk::ImageView], extent: vk::Extent2D) -> Result<Owned<vk::Framebuffer>> {
+pub fn framebuffer(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    render_pass: &Owned<vk::RenderPass>,
+    views: &[vk::ImageView],
+    extent: vk::Extent2D,
+) -> Result<Owned<vk::Framebuffer>> {
     let info = vk::FramebufferCreateInfo::default()
         .render_pass(render_pass.raw())
         .attachments(views)
@@ -74,25 +94,36 @@ pub fn graphics(gpu: &Arc<Gpu>, desc: &GraphicsDesc) -> Result<Owned<vk::Pipelin
     let vert = shaders::module(gpu, desc.vertex)?;
     let frag = shaders::module(gpu, desc.fragment)?;
     let stages = [
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vert.raw()).name(c"main"),
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(frag.raw()).name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::VERTEX)
+            .module(vert.raw())
+            .name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::FRAGMENT)
+            .module(frag.raw())
+            .name(c"main"),
     ];
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(desc.vertex_bindings)
         .vertex_attribute_descriptions(desc.vertex_attributes);
-    let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+    let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default()
+        .viewport_count(1)
+        .scissor_count(1);
     let raster = vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)
         .cull_mode(vk::CullModeFlags::NONE)
         .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
         .line_width(1.0);
-    let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(desc.depth_test)
         .depth_write_enable(desc.depth_test)
         .depth_compare_op(vk::CompareOp::LESS);
-    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
+        .color_write_mask(vk::ColorComponentFlags::RGBA)];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
@@ -109,16 +140,29 @@ pub fn graphics(gpu: &Arc<Gpu>, desc: &GraphicsDesc) -> Result<Owned<vk::Pipelin
         .layout(desc.layout.raw())
         .render_pass(desc.render_pass.raw())
         .subpass(0);
-    let raw = unsafe { gpu.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
-        .map_err(|(_, e)| e)
-        .vk("vkCreateGraphicsPipelines")?[0];
+    let raw = unsafe {
+        gpu.device
+            .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
+    }
+    .map_err(|(_, e)| e)
+    .vk("vkCreateGraphicsPipelines")?[0];
     Ok(Owned::new(gpu, raw, desc.name))
 }
 
 /// Begins `render_pass` on `framebuffer` over the whole of `extent`, sets the viewport
 /// (negative height: +y up on screen, as in view space) and the scissor.
-pub fn begin_render_pass(gpu: &Gpu, cmd: vk::CommandBuffer, render_pass: &Owned<vk::RenderPass>, framebuffer: &Owned<vk::Framebuffer>, extent: vk::Extent2D, clear: &[vk::ClearValue]) {
-    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+pub fn begin_render_pass(
+    gpu: &Gpu,
+    cmd: vk::CommandBuffer,
+    render_pass: &Owned<vk::RenderPass>,
+    framebuffer: &Owned<vk::Framebuffer>,
+    extent: vk::Extent2D,
+    clear: &[vk::ClearValue],
+) {
+    let area = vk::Rect2D {
+        offset: vk::Offset2D::default(),
+        extent,
+    };
     let begin = vk::RenderPassBeginInfo::default()
         .render_pass(render_pass.raw())
         .framebuffer(framebuffer.raw())
@@ -133,8 +177,33 @@ pub fn begin_render_pass(gpu: &Gpu, cmd: vk::CommandBuffer, render_pass: &Owned<
         max_depth: 1.0,
     };
     unsafe {
-        gpu.device.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
+        gpu.device
+            .cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
         gpu.device.cmd_set_viewport(cmd, 0, &[viewport]);
         gpu.device.cmd_set_scissor(cmd, 0, &[area]);
     }
+}
+
+/// A compute pipeline from one embedded shader.
+pub fn compute(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    layout: &Owned<vk::PipelineLayout>,
+    shader: Spirv,
+) -> Result<Owned<vk::Pipeline>> {
+    let module = shaders::module(gpu, shader)?;
+    let stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::COMPUTE)
+        .module(module.raw())
+        .name(c"main");
+    let info = vk::ComputePipelineCreateInfo::default()
+        .stage(stage)
+        .layout(layout.raw());
+    let raw = unsafe {
+        gpu.device
+            .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
+    }
+    .map_err(|(_, e)| e)
+    .vk("vkCreateComputePipelines")?[0];
+    Ok(Owned::new(gpu, raw, name))
 }

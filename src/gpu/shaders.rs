@@ -7,7 +7,10 @@ use std::sync::Arc;
 
 macro_rules! spirv {
     ($file:literal) => {
-        ($file, include_bytes!(concat!(env!("OUT_DIR"), "/shaders/", $file, ".spv")) as &[u8])
+        (
+            $file,
+            include_bytes!(concat!(env!("OUT_DIR"), "/shaders/", $file, ".spv")) as &[u8],
+        )
     };
 }
 
@@ -17,6 +20,10 @@ pub const GBUFFER_VERT: Spirv = spirv!("gbuffer.vert");
 pub const GBUFFER_FRAG: Spirv = spirv!("gbuffer.frag");
 pub const FULLSCREEN_VERT: Spirv = spirv!("fullscreen.vert");
 pub const SHADE_FRAG: Spirv = spirv!("shade.frag");
+pub const BLUR_H_COMP: Spirv = spirv!("blur_h.comp");
+pub const BLUR_V_ENHANCE_COMP: Spirv = spirv!("blur_v_enhance.comp");
+pub const CURVATURE_COMP: Spirv = spirv!("curvature.comp");
+pub const PROBE_COMP: Spirv = spirv!("probe.comp");
 
 /// A shader module for one embedded shader; drop it once its pipelines exist.
 pub fn module(gpu: &Arc<Gpu>, (name, bytes): Spirv) -> Result<Owned<vk::ShaderModule>> {

@@ -33,12 +33,32 @@ pub struct GBufferPass {
 
 impl GBufferPass {
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
-        let render_pass = pipeline::render_pass(gpu, "gbuffer.render_pass", NORMAL_DEPTH_FORMAT, vk::AttachmentLoadOp::CLEAR, Some(DEPTH_FORMAT))?;
-        let layout = descriptors::pipeline_layout(gpu, "gbuffer.layout", &[globals.raw()])?;
-        let bindings = [vk::VertexInputBindingDescription { binding: 0, stride: VERTEX_STRIDE, input_rate: vk::VertexInputRate::VERTEX }];
+        let render_pass = pipeline::render_pass(
+            gpu,
+            "gbuffer.render_pass",
+            NORMAL_DEPTH_FORMAT,
+            vk::AttachmentLoadOp::CLEAR,
+            Some(DEPTH_FORMAT),
+        )?;
+        let layout = descriptors::pipeline_layout(gpu, "gbuffer.layout", &[globals.raw()], 0)?;
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: VERTEX_STRIDE,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
         let attributes = [
-            vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 0 },
-            vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 12 },
+            vk::VertexInputAttributeDescription {
+                location: 0,
+                binding: 0,
+                format: vk::Format::R32G32B32_SFLOAT,
+                offset: 0,
+            },
+            vk::VertexInputAttributeDescription {
+                location: 1,
+                binding: 0,
+                format: vk::Format::R32G32B32_SFLOAT,
+                offset: 12,
+            },
         ];
         let pipeline = pipeline::graphics(
             gpu,
@@ -53,20 +73,46 @@ impl GBufferPass {
                 depth_test: true,
             },
         )?;
-        Ok(GBufferPass { render_pass, layout, pipeline })
+        Ok(GBufferPass {
+            render_pass,
+            layout,
+            pipeline,
+        })
     }
 
     /// Clears the targets to background (normal 0, depth 0; depth buffer 1) and draws.
-    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, framebuffer: &Owned<vk::Framebuffer>, extent: vk::Extent2D, globals: vk::DescriptorSet, mesh: &GpuMesh) {
+    pub fn record(
+        &self,
+        gpu: &Gpu,
+        cmd: vk::CommandBuffer,
+        framebuffer: &Owned<vk::Framebuffer>,
+        extent: vk::Extent2D,
+        globals: vk::DescriptorSet,
+        mesh: &GpuMesh,
+    ) {
         let clear = [
-            vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } },
-            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } },
+            vk::ClearValue {
+                color: vk::ClearColorValue { float32: [0.0; 4] },
+            },
+            vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            },
         ];
         pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, extent, &clear);
         unsafe {
             let d = &gpu.device;
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw());
-            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
+            d.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw(),
+                0,
+                &[globals],
+                &[],
+            );
             d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
             d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
             d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);

@@ -1,10 +1,15 @@
 //! One module per pass: its pipeline, its descriptor layout and its `record`. The order
 //! in which they run, and the barriers between them, are in `frame.rs`.
 
+pub mod blur;
+pub mod compute;
+pub mod curvature;
 pub mod gbuffer;
 pub mod globals;
+pub mod probe;
 pub mod shade;
 
+pub use compute::ComputePass;
 pub use gbuffer::{GBufferPass, GpuMesh};
 pub use globals::FrameUniforms;
 pub use shade::ShadePass;

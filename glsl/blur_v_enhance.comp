@@ -1,0 +1,58 @@
+#version 460
+// Pass 2b + 3, fused (timed as "blur_v+enhance"): the vertical half of the normal blur,
+// which yields n_s, and the normal enhancement of SPEC section 3 in the same loop:
+//   smooth:  n' = normalize(n_s)                    (eq. 5)
+//   sharpen: n' = normalize(n + lambda_n (n - n_s)) (eq. 6)
+// Output: (n', linear depth); background stays (0, 0, 0, 0).
+#include "frame.glsl"
+#include "compute.glsl"
+
+layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;
+layout(set = 1, binding = 1, rgba32f) uniform readonly image2D partial;
+layout(set = 1, binding = 2, rgba32f) uniform writeonly image2D enhanced;
+
+float gauss(int offset) {
+    float s = frame.blur.x;
+    return exp(-0.5 * float(offset * offset) / (s * s));
+}
+
+void blur_column_and_enhance(ivec2 p) {
+    vec4 c = imageLoad(normal_depth, p);
+    if (c.w <= 0.0) {
+        imageStore(enhanced, p, vec4(0.0));
+        return;
+    }
+    bool depth_aware = (frame.mode.w & FLAG_DEPTH_AWARE_BLUR) != 0u;
+    int radius = int(frame.blur.y);
+    vec3 sum = vec3(0.0);
+    float weight = 0.0;
+    for (int b = -radius; b <= radius; ++b) {
+        ivec2 q = p + ivec2(0, b);
+        if (!inside(q)) continue;
+        vec4 t = imageLoad(normal_depth, q);
+        if (t.w <= 0.0 || (depth_aware && !same_surface(t, c.w))) continue;
+        // Row q's partial sums are relative to n_q; shift them to be relative to n_c.
+        vec4 h = imageLoad(partial, q);
+        float w = gauss(b);
+        sum += w * (h.xyz + h.w * (t.xyz - c.xyz));
+        weight += w * h.w;
+    }
+    vec3 n = c.xyz;
+    vec3 n_s = n + sum / weight;  // weight > 0: the centre tap always counts
+    vec3 n_enhanced = n;
+    // Where the field is locally constant the difference is exactly zero and n' = n
+    // bit for bit (renormalizing a unit vector may change its last bit).
+    if (frame.mode.z == NORMAL_SMOOTH && n_s != n) {
+        n_enhanced = normalize(n_s);
+    } else if (frame.mode.z == NORMAL_SHARPEN && n_s != n) {
+        n_enhanced = normalize(n + frame.blur.z * (n - n_s));
+    }
+    imageStore(enhanced, p, vec4(n_enhanced, c.w));
+}
+
+void main() {
+    for (int i = 0; i < PIXELS_PER_INVOCATION; ++i) {
+        ivec2 p = invocation_pixel(i);
+        if (inside(p)) blur_column_and_enhance(p);
+    }
+}

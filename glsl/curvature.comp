@@ -1,0 +1,74 @@
+#version 460
+// Pass 4 (curvature, SPEC section 4 / Algorithm 1). From the normals n' and depth:
+//   D = (-n'_x / n'_z, -n'_y / n'_z), n'_z clamped to at least frame.curvature.z
+//   H = dD / d(x, y) per pixel, by the r x r derivative filter (binomial smoothing times a
+//       central difference), symmetrized; rows grow downward, so d/dy = -d/drow
+//   k_u <= k_v: eigenvalues of H; u: unit eigenvector of k_u (view x, y)
+//   w: share of the filter's weight on taps of the same surface; other taps take the
+//      centre's D, so nothing is differentiated across background or depth jumps
+//   k = tanh(s_k (k_u + k_v)) * w
+// Outputs: curvature = (k, k_u, k_v, w); direction = (u.x, u.y, 0, 0).
+#include "frame.glsl"
+#include "compute.glsl"
+
+layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normals;
+layout(set = 1, binding = 1, rgba32f) uniform writeonly image2D curvature_out;
+layout(set = 1, binding = 2, rgba32f) uniform writeonly image2D direction_out;
+
+vec2 depth_slope(vec3 n) {
+    return -n.xy / max(n.z, frame.curvature.z);
+}
+
+void estimate(ivec2 p) {
+    vec4 c = imageLoad(normals, p);
+    if (c.w <= 0.0) {
+        imageStore(curvature_out, p, vec4(0.0));
+        imageStore(direction_out, p, vec4(0.0));
+        return;
+    }
+    vec2 d_centre = depth_slope(c.xyz);
+    int half_size = int(frame.curvature.x);
+    vec2 d_dx = vec2(0.0);    // dD/dx, x to the right
+    vec2 d_drow = vec2(0.0);  // dD/drow, rows downward
+    float valid = 0.0;
+    for (int b = -half_size; b <= half_size; ++b) {
+        for (int a = -half_size; a <= half_size; ++a) {
+            ivec2 q = p + ivec2(a, b);
+            vec2 d = d_centre;
+            float mass = smooth_tap(a + half_size) * smooth_tap(b + half_size);
+            if (inside(q)) {
+                vec4 t = imageLoad(normals, q);
+                if (same_surface(t, c.w)) {
+                    d = depth_slope(t.xyz);
+                    valid += mass;
+                }
+            }
+            d_dx += diff_tap(a + half_size) * smooth_tap(b + half_size) * d;
+            d_drow += smooth_tap(a + half_size) * diff_tap(b + half_size) * d;
+        }
+    }
+    vec2 d_dy = -d_drow;
+    // H = [[dDx/dx, dDx/dy], [dDy/dx, dDy/dy]], symmetrized.
+    float hxx = d_dx.x;
+    float hyy = d_dy.y;
+    float hxy = 0.5 * (d_dy.x + d_dx.y);
+    float mean = 0.5 * (hxx + hyy);
+    float radius = sqrt(0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy);
+    float k_u = mean - radius;
+    float k_v = mean + radius;
+    // The larger eigenvalue's eigenvector is at angle 0.5 atan2(2 hxy, hxx - hyy);
+    // k_u's is perpendicular to it.
+    float angle = radius > 0.0 ? 0.5 * atan(2.0 * hxy, hxx - hyy) : 0.0;
+    vec2 u = vec2(-sin(angle), cos(angle));
+    float w = clamp(valid, 0.0, 1.0);
+    float k = tanh(frame.curvature.y * (k_u + k_v)) * w;
+    imageStore(curvature_out, p, vec4(k, k_u, k_v, w));
+    imageStore(direction_out, p, vec4(u, 0.0, 0.0));
+}
+
+void main() {
+    for (int i = 0; i < PIXELS_PER_INVOCATION; ++i) {
+        ivec2 p = invocation_pixel(i);
+        if (inside(p)) estimate(p);
+    }
+}

@@ -1,0 +1,21 @@
+// Shared layout of the image-space compute passes. On lavapipe the cost of a dispatch is
+// dominated by per-invocation overhead, so each invocation handles PIXELS_PER_INVOCATION
+// horizontally adjacent pixels; src/passes/compute.rs sizes the dispatch to match.
+
+#ifndef COMPUTE_GLSL
+#define COMPUTE_GLSL
+
+#define PIXELS_PER_INVOCATION 4
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+
+ivec2 image_size() { return ivec2(frame.viewport.xy); }
+
+bool inside(ivec2 p) { return all(greaterThanEqual(p, ivec2(0))) && all(lessThan(p, image_size())); }
+
+// Pixel i (0 <= i < PIXELS_PER_INVOCATION) of this invocation. Each shader's main() is
+//   for (int i = 0; i < PIXELS_PER_INVOCATION; ++i) { ivec2 p = invocation_pixel(i); if (inside(p)) ... }
+ivec2 invocation_pixel(int i) {
+    return ivec2(int(gl_GlobalInvocationID.x) * PIXELS_PER_INVOCATION + i, int(gl_GlobalInvocationID.y));
+}
+
+#endif
