@@ -7,6 +7,7 @@
 //   w: share of the filter's weight on taps of the same surface; other taps take the
 //      centre's D, so nothing is differentiated across background or depth jumps
 //   k = tanh(s_k (k_u + k_v)) * w
+// Entries of H below a float noise floor are zero (see below), so planes give k = 0.
 // Outputs: curvature = (k, k_u, k_v, w); direction = (u.x, u.y, 0, 0).
 #include "frame.glsl"
 #include "compute.glsl"
@@ -52,6 +53,14 @@ void estimate(ivec2 p) {
     float hxx = d_dx.x;
     float hyy = d_dy.y;
     float hxy = 0.5 * (d_dy.x + d_dx.y);
+    // Float noise floor: interpolating equal vertex normals is not bit-exact, so a plane's
+    // G-buffer normals vary in their last bits, and D = n_xy / n_z magnifies that by
+    // 1 + |D|^2. Entries below 1e-6 (1 + |D|^2) per pixel (a radius of curvature of a
+    // million pixels) are that noise, not shape: they are zero.
+    float noise_floor = 1e-6 * (1.0 + dot(d_centre, d_centre));
+    hxx = abs(hxx) < noise_floor ? 0.0 : hxx;
+    hyy = abs(hyy) < noise_floor ? 0.0 : hyy;
+    hxy = abs(hxy) < noise_floor ? 0.0 : hxy;
     float mean = 0.5 * (hxx + hyy);
     float radius = sqrt(0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy);
     float k_u = mean - radius;

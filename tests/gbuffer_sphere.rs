@@ -21,8 +21,8 @@ fn sphere_normals_depth_and_silhouette_match_the_analytic_sphere() {
     let mesh = builtin::by_name("sphere").unwrap();
     let out = common::render(&mut renderer, &mesh, &common::ortho_params(SIZE, SIZE));
     let s = out.camera.view_units_per_pixel.unwrap();
-    // The camera sits 2 units in front of the centre (scene::camera), radius 1.
-    let centre_depth = 2.0;
+    // The linear depth of the sphere's centre, radius 1.
+    let centre_depth = -out.camera.view.transform_point3(glam::Vec3::ZERO).z;
 
     let (mut checked, mut worst_angle, mut worst_depth) = (0, 0.0f32, 0.0f32);
     let mut rim_mismatches = Vec::new();

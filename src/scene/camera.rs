@@ -64,6 +64,9 @@ fn mat4_columns<S: serde::Serializer>(m: &Mat4, s: S) -> Result<S::Ok, S::Error>
 /// Room around the bounding sphere at zoom 1.
 const MARGIN: f32 = 1.1;
 
+/// The orthographic camera's distance from the bounding sphere's centre, in radii.
+pub const ORTHO_DISTANCE: f32 = 4.0;
+
 impl Camera {
     pub fn framing(
         bounds: &BoundingSphere,
@@ -105,7 +108,10 @@ impl Camera {
                 } else {
                     (half, half / aspect)
                 };
-                let distance = 2.0 * r;
+                // Relative depth tests (|z_tap - z| / z, SPEC section 4) depend on where the
+                // camera stands even for an orthographic view: stand about where the
+                // perspective camera would (3.7 r at zoom 1), not just outside the model.
+                let distance = ORTHO_DISTANCE * r;
                 let eye = center + direction * distance;
                 Camera {
                     projection: params.projection,

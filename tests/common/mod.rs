@@ -138,3 +138,56 @@ pub fn dump_mismatch(
     gbshade::output::write_png(&dir.join("difference_x16.png"), width, height, &diff).unwrap();
     dir
 }
+
+/// The curvature texel at (i, j): (k, k_u, k_v, w), k_u and k_v per pixel.
+pub fn curvature_at(out: &RenderOutput, i: u32, j: u32) -> [f32; 4] {
+    let c = out
+        .curvature
+        .as_ref()
+        .expect("curvature pass ran and was read back");
+    let k = 4 * (j * out.width + i) as usize;
+    [c[k], c[k + 1], c[k + 2], c[k + 3]]
+}
+
+/// The direction of k_u at (i, j), view x and y.
+pub fn direction_at(out: &RenderOutput, i: u32, j: u32) -> Vec2 {
+    let d = out
+        .direction
+        .as_ref()
+        .expect("curvature pass ran and was read back");
+    let k = 4 * (j * out.width + i) as usize;
+    Vec2::new(d[k], d[k + 1])
+}
+
+/// Orthographic, Geometry-based Shading on the unenhanced normals (n' = n): the estimator
+/// alone, as the curvature tests want it.
+pub fn estimator_params(width: u32, height: u32, kernel: u32) -> RenderParams {
+    let mut params = ortho_params(width, height);
+    params.technique = gbshade::params::Technique::Gbs;
+    params.enhancement.normal_mode = gbshade::params::NormalMode::None;
+    params.enhancement.kernel = kernel;
+    params
+}
+
+/// Mean and standard deviation.
+pub fn mean_std(values: &[f32]) -> (f32, f32) {
+    let n = values.len().max(1) as f64;
+    let mean = values.iter().map(|&v| v as f64).sum::<f64>() / n;
+    let var = values
+        .iter()
+        .map(|&v| (v as f64 - mean).powi(2))
+        .sum::<f64>()
+        / n;
+    (mean as f32, var.sqrt() as f32)
+}
+
+/// A deterministic pseudo-random number in [-1, 1] for index i (a hash, no state).
+pub fn hash_noise(i: u32, salt: u32) -> f32 {
+    let mut x = i.wrapping_mul(0x9E37_79B9) ^ salt.wrapping_mul(0x85EB_CA6B);
+    x ^= x >> 16;
+    x = x.wrapping_mul(0x7FEB_352D);
+    x ^= x >> 15;
+    x = x.wrapping_mul(0x846C_A68B);
+    x ^= x >> 16;
+    (x as f32 / u32::MAX as f32) * 2.0 - 1.0
+}
