@@ -6,6 +6,7 @@
 pub mod error;
 pub mod frame;
 pub mod gpu;
+pub mod montage;
 pub mod output;
 pub mod params;
 pub mod passes;

@@ -1,0 +1,225 @@
+//! Command-line arguments shared by the subcommands, and their conversion into
+//! `RenderParams` (whose defaults, ranges and validation live in the library's params.rs).
+
+use clap::Args;
+use gbshade::params::{
+    self, Enhancement, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique,
+    ToonOrder,
+};
+use gbshade::scene::{builtin, CameraParams, DirectionalLight, Projection};
+
+/// What is rendered and from where: the model, image, camera, lights, material, device.
+#[derive(Args)]
+pub struct SceneArgs {
+    /// A .gltf or .glb file, or builtin:NAME (relief, sphere, torus, cylinder, plane).
+    #[arg(long, value_name = "PATH|builtin:NAME", default_value_t = format!("builtin:{}", builtin::DEFAULT))]
+    pub model: String,
+    /// Image size in pixels (for `compare`, of each tile). [default: 800x600]
+    #[arg(long, value_name = "WxH", value_parser = params::parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Camera projection; both frame the model's bounding sphere.
+    #[arg(long, value_enum, default_value_t = Projection::Perspective)]
+    pub camera: Projection,
+    /// Orbit around the model's vertical axis, degrees (any finite value).
+    #[arg(long, default_value_t = 0.0, value_parser = params::parse_finite, allow_hyphen_values = true)]
+    pub yaw: f32,
+    /// Orbit above (+) or below (-) the model, degrees, -89 to 89.
+    #[arg(long, default_value_t = 0.0, value_parser = params::parse_finite, allow_hyphen_values = true)]
+    pub pitch: f32,
+    /// Magnification, 0.01 to 100; 1 fits the model with a margin.
+    #[arg(long, default_value_t = 1.0, value_parser = params::parse_finite)]
+    pub zoom: f32,
+    /// A directional light toward X,Y,Z in view space (x right, y up, z toward the eye);
+    /// repeat for up to 8 lights. Default: -0.4,0.6,1.
+    #[arg(long, value_name = "X,Y,Z", value_parser = params::parse_direction, allow_hyphen_values = true)]
+    pub light: Vec<[f32; 3]>,
+    /// Ambient term k_a L_a, linear RGB in [0, 1]. [default: 0.08,0.08,0.08]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    pub ambient: Option<[f32; 3]>,
+    /// Diffuse colour k_d, linear RGB in [0, 1]. [default: 0.72,0.72,0.72]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    pub diffuse: Option<[f32; 3]>,
+    /// Specular colour k_s, linear RGB in [0, 1]. [default: 0.25,0.25,0.25]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    pub specular: Option<[f32; 3]>,
+    /// Blinn-Phong exponent f, 1 to 10000. [default: 40]
+    #[arg(long, value_parser = params::parse_finite)]
+    pub shininess: Option<f32>,
+    /// Frames to render and measure (the image is the last one).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100000))]
+    pub frames: u32,
+    /// Frames to render before measuring.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=100000))]
+    pub warmup: u32,
+    /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
+    #[arg(long, value_name = "NAME")]
+    pub device: Option<String>,
+}
+
+impl SceneArgs {
+    /// The parameters these arguments give, with `default_size` when --size is absent
+    /// (not yet validated: the caller applies overrides, then validates once).
+    pub fn params(&self, default_size: (u32, u32)) -> RenderParams {
+        let defaults = Material::default();
+        let (width, height) = self.size.unwrap_or(default_size);
+        RenderParams {
+            width,
+            height,
+            camera: CameraParams {
+                projection: self.camera,
+                yaw: self.yaw,
+                pitch: self.pitch,
+                zoom: self.zoom,
+                ..Default::default()
+            },
+            lights: if self.light.is_empty() {
+                vec![DirectionalLight::default()]
+            } else {
+                self.light
+                    .iter()
+                    .map(|&d| DirectionalLight {
+                        direction: d,
+                        color: [1.0; 3],
+                    })
+                    .collect()
+            },
+            material: Material {
+                ambient: self.ambient.unwrap_or(defaults.ambient),
+                diffuse: self.diffuse.unwrap_or(defaults.diffuse),
+                specular: self.specular.unwrap_or(defaults.specular),
+                shininess: self.shininess.unwrap_or(defaults.shininess),
+            },
+            ..Default::default()
+        }
+    }
+}
+
+/// The technique and style (SPEC sections 3 to 6); unset values take params.rs defaults.
+#[derive(Args)]
+pub struct TechniqueArgs {
+    /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
+    /// skipped). [default: gbs]
+    #[arg(long, value_enum)]
+    technique: Option<Technique>,
+    /// A lighting style, or a view of a buffer (normals, enhanced-normals, curvature,
+    /// depth). [default: phong]
+    #[arg(long, value_enum)]
+    style: Option<Style>,
+    /// How n' is made from n: none, smooth (eq. 5) or sharpen (eq. 6). [default: smooth]
+    #[arg(long, value_enum)]
+    normal_mode: Option<NormalMode>,
+    /// Gaussian blur scale of the normal field, pixels, 0.3 to 16. [default: 1]
+    #[arg(long, value_parser = params::parse_finite)]
+    sigma: Option<f32>,
+    /// Sharpening strength lambda_n of eq. 6, 0 to 20. [default: 1]
+    #[arg(long, value_name = "LAMBDA_N", value_parser = params::parse_finite)]
+    sharpen: Option<f32>,
+    /// Blur only within one surface (no mixing across depth jumps). [default: true]
+    #[arg(long, value_name = "BOOL")]
+    depth_aware_blur: Option<bool>,
+    /// Derivative filter size R for the curvature (odd, 3 to 15; 3 is Sobel). [default: 5]
+    #[arg(long, value_name = "R", value_parser = parse_whole)]
+    kernel: Option<u32>,
+    /// s_k in k = tanh(s_k (k_u + k_v)), curvature per pixel; 0.01 to 1000. [default: 8]
+    #[arg(long, value_parser = params::parse_finite)]
+    curvature_scale: Option<f32>,
+    /// Lower clamp of n'_z before D = -n'_xy / n'_z, 0.001 to 0.5. [default: 0.05]
+    #[arg(long, value_parser = params::parse_finite)]
+    nz_min: Option<f32>,
+    /// Relative depth jump |z_tap - z| / z treated as a discontinuity, 0.001 to 1. [default: 0.04]
+    #[arg(long, value_parser = params::parse_finite)]
+    depth_threshold: Option<f32>,
+    /// lambda_k of the diffuse lobe, 0 to 1000. [default: 2]
+    #[arg(long, value_parser = params::parse_finite)]
+    diffuse_lambda: Option<f32>,
+    /// alpha of the diffuse lobe, 0.05 to 10 (< 1 exaggerates). [default: 0.7]
+    #[arg(long, value_parser = params::parse_finite)]
+    diffuse_alpha: Option<f32>,
+    /// lambda_k of the specular lobe, 0 to 1000. [default: 2]
+    #[arg(long, value_parser = params::parse_finite)]
+    specular_lambda: Option<f32>,
+    /// alpha of the specular lobe, 0.05 to 10. [default: 0.7]
+    #[arg(long, value_parser = params::parse_finite)]
+    specular_alpha: Option<f32>,
+    /// Cartoon bands Q_L, 1 to 64. [default: 4]
+    #[arg(long, value_parser = parse_whole)]
+    toon_levels: Option<u32>,
+    /// Cartoon power r on rho_d, 0.01 to 1. [default: 1]
+    #[arg(long, value_parser = params::parse_finite)]
+    toon_power: Option<f32>,
+    /// Quantize before the scaling (eq. 13) or after it. [default: quantize-first]
+    #[arg(long, value_enum)]
+    toon_order: Option<ToonOrder>,
+    /// Gooch cool base colour, linear RGB. [default: 0,0,0.55]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    gooch_cool: Option<[f32; 3]>,
+    /// Gooch warm base colour, linear RGB. [default: 0.3,0.3,0]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    gooch_warm: Option<[f32; 3]>,
+    /// Share of k_d in the cool colour, 0 to 1. [default: 0.25]
+    #[arg(long, value_parser = params::parse_finite)]
+    gooch_alpha: Option<f32>,
+    /// Share of k_d in the warm colour, 0 to 1. [default: 0.5]
+    #[arg(long, value_parser = params::parse_finite)]
+    gooch_beta: Option<f32>,
+}
+
+impl TechniqueArgs {
+    /// Overrides the values given on the command line, leaving the others.
+    pub fn apply(&self, params: &mut RenderParams) {
+        if let Some(t) = self.technique {
+            params.technique = t;
+        }
+        let e: &mut Enhancement = &mut params.enhancement;
+        let set = |target: &mut f32, value: Option<f32>| {
+            if let Some(v) = value {
+                *target = v;
+            }
+        };
+        if let Some(mode) = self.normal_mode {
+            e.normal_mode = mode;
+        }
+        set(&mut e.sigma, self.sigma);
+        set(&mut e.sharpen, self.sharpen);
+        if let Some(b) = self.depth_aware_blur {
+            e.depth_aware_blur = b;
+        }
+        if let Some(k) = self.kernel {
+            e.kernel = k;
+        }
+        set(&mut e.curvature_scale, self.curvature_scale);
+        set(&mut e.nz_min, self.nz_min);
+        set(&mut e.depth_threshold, self.depth_threshold);
+        let lobe = |lobe: &mut Lobe, lambda: Option<f32>, alpha: Option<f32>| {
+            set(&mut lobe.lambda, lambda);
+            set(&mut lobe.alpha, alpha);
+        };
+        lobe(&mut e.diffuse, self.diffuse_lambda, self.diffuse_alpha);
+        lobe(&mut e.specular, self.specular_lambda, self.specular_alpha);
+        let st: &mut StyleParams = &mut params.style;
+        if let Some(style) = self.style {
+            st.style = style;
+        }
+        if let Some(levels) = self.toon_levels {
+            st.toon_levels = levels;
+        }
+        set(&mut st.toon_power, self.toon_power);
+        if let Some(order) = self.toon_order {
+            st.toon_order = order;
+        }
+        if let Some(c) = self.gooch_cool {
+            st.gooch_cool = c;
+        }
+        if let Some(c) = self.gooch_warm {
+            st.gooch_warm = c;
+        }
+        set(&mut st.gooch_alpha, self.gooch_alpha);
+        set(&mut st.gooch_beta, self.gooch_beta);
+    }
+}
+
+pub fn parse_whole(text: &str) -> Result<u32, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a whole number"))
+}

@@ -1,0 +1,4 @@
+//! The binary's argument parsing and its subcommands beyond `render`.
+
+pub mod args;
+pub mod compare;
