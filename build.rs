@@ -35,10 +35,7 @@ fn main() {
         read_files.borrow_mut().insert(path.clone());
 
         let mut options = shaderc::CompileOptions::new().unwrap();
-        options.set_target_env(
-            shaderc::TargetEnv::Vulkan,
-            shaderc::EnvVersion::Vulkan1_3 as u32,
-        );
+        options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_3 as u32);
         options.set_source_language(shaderc::SourceLanguage::GLSL);
         options.set_warnings_as_errors();
         options.set_generate_debug_info();
@@ -46,10 +43,7 @@ fn main() {
         options.set_include_callback(|requested, _ty, requester, _depth| {
             let candidates = [
                 include_dir.join(requested),
-                Path::new(requester)
-                    .parent()
-                    .map(|p| p.join(requested))
-                    .unwrap_or_default(),
+                Path::new(requester).parent().map(|p| p.join(requested)).unwrap_or_default(),
             ];
             for candidate in candidates {
                 if let Ok(content) = std::fs::read_to_string(&candidate) {
@@ -60,16 +54,13 @@ fn main() {
                     });
                 }
             }
-            Err(format!(
-                "cannot find include \"{requested}\" (looked in glsl/include)"
-            ))
+            Err(format!("cannot find include \"{requested}\" (looked in glsl/include)"))
         });
 
         let display = path.to_string_lossy().into_owned();
         match compiler.compile_into_spirv(&text, kind, &display, "main", Some(&options)) {
             Ok(artifact) => {
-                std::fs::write(out.join(format!("{name}.spv")), artifact.as_binary_u8())
-                    .expect("write SPIR-V");
+                std::fs::write(out.join(format!("{name}.spv")), artifact.as_binary_u8()).expect("write SPIR-V");
             }
             Err(err) => failures.push(err.to_string()),
         }
@@ -81,11 +72,7 @@ fn main() {
         for failure in &failures {
             eprintln!("{failure}");
         }
-        panic!(
-            "{} shader(s) failed to compile:\n{}",
-            failures.len(),
-            failures.join("\n")
-        );
+        panic!("{} shader(s) failed to compile:\n{}", failures.len(), failures.join("\n"));
     }
 }
 

@@ -21,7 +21,7 @@ void blur_row(ivec2 p) {
         imageStore(partial, p, vec4(0.0));
         return;
     }
-    bool depth_aware = (frame.mode.w & FLAG_DEPTH_AWARE_BLUR) != 0u;
+    bool depth_aware = (frame.mode.y & FLAG_DEPTH_AWARE_BLUR) != 0u;
     int radius = int(frame.blur.y);
     vec3 sum = vec3(0.0);
     float weight = 0.0;

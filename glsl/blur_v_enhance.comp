@@ -22,7 +22,7 @@ void blur_column_and_enhance(ivec2 p) {
         imageStore(enhanced, p, vec4(0.0));
         return;
     }
-    bool depth_aware = (frame.mode.w & FLAG_DEPTH_AWARE_BLUR) != 0u;
+    bool depth_aware = (frame.mode.y & FLAG_DEPTH_AWARE_BLUR) != 0u;
     int radius = int(frame.blur.y);
     vec3 sum = vec3(0.0);
     float weight = 0.0;
@@ -42,9 +42,9 @@ void blur_column_and_enhance(ivec2 p) {
     vec3 n_enhanced = n;
     // Where the field is locally constant the difference is exactly zero and n' = n
     // bit for bit (renormalizing a unit vector may change its last bit).
-    if (frame.mode.z == NORMAL_SMOOTH && n_s != n) {
+    if (frame.mode.x == NORMAL_SMOOTH && n_s != n) {
         n_enhanced = normalize(n_s);
-    } else if (frame.mode.z == NORMAL_SHARPEN && n_s != n) {
+    } else if (frame.mode.x == NORMAL_SHARPEN && n_s != n) {
         n_enhanced = normalize(n + frame.blur.z * (n - n_s));
     }
     imageStore(enhanced, p, vec4(n_enhanced, c.w));

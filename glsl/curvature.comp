@@ -1,6 +1,10 @@
 #version 460
 // Pass 4 (curvature, SPEC section 4 / Algorithm 1). From the normals n' and depth:
-//   D = (-n'_x / n'_z, -n'_y / n'_z), n'_z clamped to at least frame.curvature.z
+//   D = (-n'_x / n'_z, -n'_y / n'_z). Grazing normals (n'_z below n_z_min =
+//       frame.curvature.z) are treated like a discontinuity: a tap there takes the
+//       centre's D, and a centre there gets k = 0. Clamping n'_z instead makes |D| fall
+//       again past the clamp as n_xy shrinks, which paints a false concave ring just
+//       inside every silhouette; the clamp stays only as a guard against division by 0.
 //   H = dD / d(x, y) per pixel, by the r x r derivative filter (binomial smoothing times a
 //       central difference), symmetrized; rows grow downward, so d/dy = -d/drow
 //   k_u <= k_v: eigenvalues of H; u: unit eigenvector of k_u (view x, y)
@@ -22,7 +26,7 @@ vec2 depth_slope(vec3 n) {
 
 void estimate(ivec2 p) {
     vec4 c = imageLoad(normals, p);
-    if (c.w <= 0.0) {
+    if (c.w <= 0.0 || c.z < frame.curvature.z) {
         imageStore(curvature_out, p, vec4(0.0));
         imageStore(direction_out, p, vec4(0.0));
         return;
@@ -39,7 +43,7 @@ void estimate(ivec2 p) {
             float mass = smooth_tap(a + half_size) * smooth_tap(b + half_size);
             if (inside(q)) {
                 vec4 t = imageLoad(normals, q);
-                if (same_surface(t, c.w)) {
+                if (same_surface(t, c.w) && t.z >= frame.curvature.z) {
                     d = depth_slope(t.xyz);
                     valid += mass;
                 }

@@ -1,9 +1,16 @@
 #version 460
-// Last pass (shading): a fullscreen triangle that shades each covered pixel with the
-// style of frame.mode.x from the normals n' and the signed curvature k, and writes
-// linear colour to an sRGB target (the hardware encodes).
+// Last pass (shading): a fullscreen triangle that shades each covered pixel in the style
+// STYLE from the normals n' and the signed curvature k, and writes linear colour to an
+// sRGB target (the hardware encodes).
+//
+// STYLE and TECHNIQUE are specialization constants, one pipeline per pair: lavapipe runs
+// both sides of a branch under a mask, so an uber-shader switching on a uniform paid for
+// every style on every pixel (100 ms instead of 30 ms at 800x600).
 #include "frame.glsl"
 #include "shading.glsl"
+
+layout(constant_id = 0) const uint STYLE = STYLE_PHONG;
+layout(constant_id = 1) const uint TECHNIQUE = TECHNIQUE_GBS;
 
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;     // G-buffer n
 layout(set = 1, binding = 1, rgba32f) uniform readonly image2D shading_normals;  // n' (or n)
@@ -18,8 +25,8 @@ void main() {
         out_color = vec4(frame.background.rgb, 1.0);
         return;
     }
-    uint style = frame.mode.x;
-    bool scaled = frame.mode.y != TECHNIQUE_NONE;
+    const uint style = STYLE;
+    const bool scaled = TECHNIQUE != TECHNIQUE_NONE;
     vec3 n = imageLoad(shading_normals, pixel).xyz;
     float k = (scaled || style == STYLE_CURVATURE) ? imageLoad(curvature, pixel).x : 0.0;
     Scaling s = scaled ? scaling_for(k) : Scaling(0.0, 0.0);

@@ -19,10 +19,7 @@ pub enum Error {
     Device(String),
     /// A Vulkan call failed.
     #[error("Vulkan: {call} failed: {result}")]
-    Vulkan {
-        call: &'static str,
-        result: vk::Result,
-    },
+    Vulkan { call: &'static str, result: vk::Result },
     /// GPU memory could not be allocated.
     #[error("GPU memory: {0}")]
     Memory(String),
@@ -50,17 +47,11 @@ impl Error {
     }
 
     pub fn model(path: impl Into<String>, message: impl Into<String>) -> Self {
-        Error::Model {
-            path: path.into(),
-            message: message.into(),
-        }
+        Error::Model { path: path.into(), message: message.into() }
     }
 
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io {
-            path: path.into(),
-            source,
-        }
+        Error::Io { path: path.into(), source }
     }
 
     /// True for errors the caller made (the CLI exits with 2 for these).

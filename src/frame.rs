@@ -100,14 +100,7 @@ impl Targets {
         use vk::ImageUsageFlags as U;
         let color_aspect = vk::ImageAspectFlags::COLOR;
         let float_image = |name: &str, extra: U| {
-            Image::new_2d(
-                gpu,
-                name,
-                extent,
-                NORMAL_DEPTH_FORMAT,
-                U::STORAGE | U::TRANSFER_SRC | extra,
-                color_aspect,
-            )
+            Image::new_2d(gpu, name, extent, NORMAL_DEPTH_FORMAT, U::STORAGE | U::TRANSFER_SRC | extra, color_aspect)
         };
         let normal_depth = float_image("normal_depth", U::COLOR_ATTACHMENT)?;
         let depth = Image::new_2d(
@@ -122,14 +115,8 @@ impl Targets {
         let enhanced = float_image("enhanced", U::empty())?;
         let curvature = float_image("curvature", U::empty())?;
         let direction = float_image("direction", U::empty())?;
-        let color = Image::new_2d(
-            gpu,
-            "color",
-            extent,
-            COLOR_FORMAT,
-            U::COLOR_ATTACHMENT | U::TRANSFER_SRC,
-            color_aspect,
-        )?;
+        let color =
+            Image::new_2d(gpu, "color", extent, COLOR_FORMAT, U::COLOR_ATTACHMENT | U::TRANSFER_SRC, color_aspect)?;
 
         let pixels = extent.width as u64 * extent.height as u64;
         let readback = |name: &str, bytes_per_pixel: u64| {
@@ -156,35 +143,17 @@ impl Targets {
             &[normal_depth.view, depth.view],
             extent,
         )?;
-        let shade_framebuffer = pipeline::framebuffer(
-            gpu,
-            "shade.framebuffer",
-            &passes.shade.render_pass,
-            &[color.view],
-            extent,
-        )?;
+        let shade_framebuffer =
+            pipeline::framebuffer(gpu, "shade.framebuffer", &passes.shade.render_pass, &[color.view], extent)?;
         let pool = descriptors::pool(gpu, "targets.descriptors", 6, 3)?;
-        let set = |layout: &Owned<vk::DescriptorSetLayout>,
-                   name: &str,
-                   images: &[&Image]|
-         -> Result<vk::DescriptorSet> {
-            let s = descriptors::allocate(gpu, &pool, layout, name)?;
-            descriptors::write(
-                gpu,
-                s,
-                &images
-                    .iter()
-                    .map(|i| Resource::Storage(i))
-                    .collect::<Vec<_>>(),
-            );
-            Ok(s)
-        };
+        let set =
+            |layout: &Owned<vk::DescriptorSetLayout>, name: &str, images: &[&Image]| -> Result<vk::DescriptorSet> {
+                let s = descriptors::allocate(gpu, &pool, layout, name)?;
+                descriptors::write(gpu, s, &images.iter().map(|i| Resource::Storage(i)).collect::<Vec<_>>());
+                Ok(s)
+            };
         let sets = TargetSets {
-            blur_h: set(
-                &passes.blur_h.images,
-                "blur_h.images",
-                &[&normal_depth, &partial],
-            )?,
+            blur_h: set(&passes.blur_h.images, "blur_h.images", &[&normal_depth, &partial])?,
             blur_v_enhance: set(
                 &passes.blur_v_enhance.images,
                 "blur_v+enhance.images",
@@ -200,11 +169,7 @@ impl Targets {
                 "curvature.images(n')",
                 &[&enhanced, &curvature, &direction],
             )?,
-            shade_with_n: set(
-                &passes.shade.inputs,
-                "shade.inputs(n)",
-                &[&normal_depth, &normal_depth, &curvature],
-            )?,
+            shade_with_n: set(&passes.shade.inputs, "shade.inputs(n)", &[&normal_depth, &normal_depth, &curvature])?,
             shade_with_enhanced: set(
                 &passes.shade.inputs,
                 "shade.inputs(n')",
@@ -237,13 +202,14 @@ pub struct FrameInputs<'a> {
     pub plan: FramePlan,
     /// Also copy the float buffers (G-buffer, n', curvature, direction) to the host.
     pub read_buffers: bool,
+    /// The shading pipeline (prepared by the caller).
+    pub shading: (Style, Technique),
 }
 
 /// Read by compute shaders and the shading pass alike.
 const SHADER_READ: Use = Use {
     stage: vk::PipelineStageFlags2::from_raw(
-        vk::PipelineStageFlags2::COMPUTE_SHADER.as_raw()
-            | vk::PipelineStageFlags2::FRAGMENT_SHADER.as_raw(),
+        vk::PipelineStageFlags2::COMPUTE_SHADER.as_raw() | vk::PipelineStageFlags2::FRAGMENT_SHADER.as_raw(),
     ),
     access: vk::AccessFlags2::SHADER_STORAGE_READ,
     layout: vk::ImageLayout::GENERAL,
@@ -257,7 +223,7 @@ pub fn record(
     passes: &Passes,
     t: &Targets,
     inputs: &FrameInputs,
-) {
+) -> Result<()> {
     use vk::PipelineStageFlags2 as Stage;
     let plan = inputs.plan;
     let globals = inputs.globals;
@@ -273,11 +239,7 @@ pub fn record(
         cmd,
         &[
             sync::image(&t.normal_depth, previous, sync::COLOR_ATTACHMENT),
-            sync::image(
-                &t.depth,
-                Use::discard_after(Stage::LATE_FRAGMENT_TESTS),
-                sync::DEPTH_ATTACHMENT,
-            ),
+            sync::image(&t.depth, Use::discard_after(Stage::LATE_FRAGMENT_TESTS), sync::DEPTH_ATTACHMENT),
             sync::image(&t.partial, previous, sync::COMPUTE_WRITE),
             sync::image(&t.enhanced, previous, sync::COMPUTE_WRITE),
             sync::image(&t.curvature, previous, sync::COMPUTE_WRITE),
@@ -289,66 +251,24 @@ pub fn record(
 
     // Pass 1: G-buffer.
     timer.scope(cmd, "gbuffer", || {
-        passes.gbuffer.record(
-            gpu,
-            cmd,
-            &t.gbuffer_framebuffer,
-            t.extent,
-            globals,
-            inputs.mesh,
-        )
+        passes.gbuffer.record(gpu, cmd, &t.gbuffer_framebuffer, t.extent, globals, inputs.mesh)
     });
-    sync::barrier(
-        gpu,
-        cmd,
-        &[sync::image(
-            &t.normal_depth,
-            sync::COLOR_ATTACHMENT,
-            SHADER_READ,
-        )],
-        &[],
-    );
+    sync::barrier(gpu, cmd, &[sync::image(&t.normal_depth, sync::COLOR_ATTACHMENT, SHADER_READ)], &[]);
 
     // Passes 2 and 3: normal blur, then its vertical half fused with the enhancement.
     if plan.enhance {
-        timer.scope(cmd, passes.blur_h.name, || {
-            passes
-                .blur_h
-                .record(gpu, cmd, globals, t.sets.blur_h, t.extent)
-        });
-        sync::barrier(
-            gpu,
-            cmd,
-            &[sync::image(
-                &t.partial,
-                sync::COMPUTE_WRITE,
-                sync::COMPUTE_READ,
-            )],
-            &[],
-        );
+        timer.scope(cmd, passes.blur_h.name, || passes.blur_h.record(gpu, cmd, globals, t.sets.blur_h, t.extent));
+        sync::barrier(gpu, cmd, &[sync::image(&t.partial, sync::COMPUTE_WRITE, sync::COMPUTE_READ)], &[]);
         timer.scope(cmd, passes.blur_v_enhance.name, || {
-            passes
-                .blur_v_enhance
-                .record(gpu, cmd, globals, t.sets.blur_v_enhance, t.extent)
+            passes.blur_v_enhance.record(gpu, cmd, globals, t.sets.blur_v_enhance, t.extent)
         });
-        sync::barrier(
-            gpu,
-            cmd,
-            &[sync::image(&t.enhanced, sync::COMPUTE_WRITE, SHADER_READ)],
-            &[],
-        );
+        sync::barrier(gpu, cmd, &[sync::image(&t.enhanced, sync::COMPUTE_WRITE, SHADER_READ)], &[]);
     }
 
     // Pass 4: curvature, of n' when it was computed, else of n.
     if plan.curvature {
-        let set = if plan.enhance {
-            t.sets.curvature_of_enhanced
-        } else {
-            t.sets.curvature_of_n
-        };
-        timer.scope(cmd, passes.curvature.name, || {
-            passes.curvature.record(gpu, cmd, globals, set, t.extent)
-        });
+        let set = if plan.enhance { t.sets.curvature_of_enhanced } else { t.sets.curvature_of_n };
+        timer.scope(cmd, passes.curvature.name, || passes.curvature.record(gpu, cmd, globals, set, t.extent));
     }
     // Curvature written (or, skipped, left unread) -> read by the shading pass.
     sync::barrier(
@@ -362,16 +282,10 @@ pub fn record(
     );
 
     // Pass 5: shading.
-    let shade_set = if plan.enhance {
-        t.sets.shade_with_enhanced
-    } else {
-        t.sets.shade_with_n
-    };
+    let shade_set = if plan.enhance { t.sets.shade_with_enhanced } else { t.sets.shade_with_n };
     timer.scope(cmd, "shade", || {
-        passes
-            .shade
-            .record(gpu, cmd, &t.shade_framebuffer, t.extent, globals, shade_set)
-    });
+        passes.shade.record(gpu, cmd, &t.shade_framebuffer, t.extent, globals, shade_set, inputs.shading)
+    })?;
 
     // Readback (not a pass of the technique, so outside the timing scopes).
     let r = &t.readbacks;
@@ -384,34 +298,23 @@ pub fn record(
             (&t.direction, &r.direction, SHADER_READ),
         ]);
     }
-    let to_copy: Vec<_> = copies
-        .iter()
-        .map(|(image, _, from)| sync::image(image, *from, sync::TRANSFER_READ))
-        .collect();
+    let to_copy: Vec<_> =
+        copies.iter().map(|(image, _, from)| sync::image(image, *from, sync::TRANSFER_READ)).collect();
     sync::barrier(gpu, cmd, &to_copy, &[]);
     for (image, buffer, _) in &copies {
         copy_to_buffer(gpu, cmd, image, buffer);
     }
-    let to_host: Vec<_> = copies
-        .iter()
-        .map(|(_, buffer, _)| sync::buffer(buffer, sync::TRANSFER_WRITE, sync::HOST_READ))
-        .collect();
+    let to_host: Vec<_> =
+        copies.iter().map(|(_, buffer, _)| sync::buffer(buffer, sync::TRANSFER_WRITE, sync::HOST_READ)).collect();
     sync::barrier(gpu, cmd, &[], &to_host);
+    Ok(())
 }
 
 /// Copies the whole of `image` (in TRANSFER_SRC_OPTIMAL) into `buffer`, tightly packed.
 fn copy_to_buffer(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, buffer: &Buffer) {
     let region = vk::BufferImageCopy::default()
-        .image_subresource(
-            vk::ImageSubresourceLayers::default()
-                .aspect_mask(image.aspect)
-                .layer_count(1),
-        )
-        .image_extent(vk::Extent3D {
-            width: image.extent.width,
-            height: image.extent.height,
-            depth: 1,
-        });
+        .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(image.aspect).layer_count(1))
+        .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
     unsafe {
         gpu.device.cmd_copy_image_to_buffer(
             cmd,

@@ -76,37 +76,19 @@ fn main() -> ExitCode {
 
 fn devices() -> Result<(), Error> {
     for d in gbshade::gpu::list_devices()? {
-        let status = d
-            .unusable
-            .map(|u| format!("unusable: {u}"))
-            .unwrap_or_else(|| "usable".into());
-        println!(
-            "{}  [{}, Vulkan {}, {}]  {}",
-            d.name, d.kind, d.api_version, d.driver, status
-        );
+        let status = d.unusable.map(|u| format!("unusable: {u}")).unwrap_or_else(|| "usable".into());
+        println!("{}  [{}, Vulkan {}, {}]  {}", d.name, d.kind, d.api_version, d.driver, status);
     }
     Ok(())
 }
 
 fn render(args: RenderArgs) -> Result<(), Error> {
-    let mut params = args
-        .scene
-        .params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
+    let mut params = args.scene.params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
     args.technique.apply(&mut params);
     params.validate()?;
     // Output locations are checked before any GPU work.
-    if args
-        .out
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-        != Some("png")
-    {
-        return Err(Error::usage(format!(
-            "--out {:?}: the output must be a .png file",
-            args.out
-        )));
+    if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
+        return Err(Error::usage(format!("--out {:?}: the output must be a .png file", args.out)));
     }
     output::prepare_dir(&output::parent_dir(&args.out))?;
     if let Some(dir) = &args.dump {
@@ -117,11 +99,7 @@ fn render(args: RenderArgs) -> Result<(), Error> {
     let mesh = scene::load_model(model)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    let run = RunOptions {
-        warmup: args.scene.warmup,
-        frames: args.scene.frames,
-        read_buffers: args.dump.is_some(),
-    };
+    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: args.dump.is_some() };
     let out = renderer.render(&gpu_mesh, &params, &run)?;
 
     output::write_png(&args.out, out.width, out.height, &out.color)?;
@@ -142,10 +120,7 @@ fn render(args: RenderArgs) -> Result<(), Error> {
     eprintln!("wrote {}", args.out.display());
     let messages = renderer.validation_messages();
     if !messages.is_empty() {
-        return Err(Error::Device(format!(
-            "{} validation message(s) reported (see above)",
-            messages.len()
-        )));
+        return Err(Error::Device(format!("{} validation message(s) reported (see above)", messages.len())));
     }
     Ok(())
 }
@@ -159,26 +134,13 @@ fn write_dump(
 ) -> Result<(), Error> {
     let (w, h) = (out.width, out.height);
     let mut written = vec!["normal.exr", "enhanced_normal.exr"];
-    output::write_exr(
-        &dir.join("normal.exr"),
-        w,
-        h,
-        out.normal_depth.as_ref().expect("requested with --dump"),
-    )?;
-    output::write_exr(
-        &dir.join("enhanced_normal.exr"),
-        w,
-        h,
-        out.enhanced.as_ref().expect("requested with --dump"),
-    )?;
+    output::write_exr(&dir.join("normal.exr"), w, h, out.normal_depth.as_ref().expect("requested with --dump"))?;
+    output::write_exr(&dir.join("enhanced_normal.exr"), w, h, out.enhanced.as_ref().expect("requested with --dump"))?;
     if let Some(curvature) = &out.curvature {
         output::write_exr(&dir.join("curvature.exr"), w, h, curvature)?;
         written.push("curvature.exr");
     }
-    output::write_json(
-        &dir.join("frame.json"),
-        &output::frame_report(model, params, out, device),
-    )?;
+    output::write_json(&dir.join("frame.json"), &output::frame_report(model, params, out, device))?;
     written.push("frame.json");
     eprintln!("wrote {} in {}", written.join(", "), dir.display());
     Ok(())

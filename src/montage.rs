@@ -28,14 +28,7 @@ pub fn compose(tiles: &[Tile], columns: usize) -> (u32, u32, Vec<u8>) {
     for (n, tile) in tiles.iter().enumerate() {
         let x0 = GAP + (n % columns) as u32 * (cell_w + GAP);
         let y0 = GAP + (n / columns) as u32 * (cell_h + GAP);
-        draw_text(
-            &mut page,
-            width,
-            x0 + 2,
-            y0 + 4,
-            &tile.label,
-            cell_w.saturating_sub(4),
-        );
+        draw_text(&mut page, width, x0 + 2, y0 + 4, &tile.label, cell_w.saturating_sub(4));
         for y in 0..tile.height {
             let src = (y * tile.width * 4) as usize;
             let dst = (((y0 + LABEL_HEIGHT + y) * width + x0) * 4) as usize;
@@ -78,18 +71,8 @@ mod tests {
 
     #[test]
     fn tiles_land_in_their_cells_under_their_labels() {
-        let red = Tile {
-            label: "A".into(),
-            width: 40,
-            height: 3,
-            rgba: [255, 0, 0, 255].repeat(120),
-        };
-        let blue = Tile {
-            label: "B".into(),
-            width: 40,
-            height: 3,
-            rgba: [0, 0, 255, 255].repeat(120),
-        };
+        let red = Tile { label: "A".into(), width: 40, height: 3, rgba: [255, 0, 0, 255].repeat(120) };
+        let blue = Tile { label: "B".into(), width: 40, height: 3, rgba: [0, 0, 255, 255].repeat(120) };
         let (w, h, page) = compose(&[red, blue], 2);
         assert_eq!((w, h), (GAP + 2 * (40 + GAP), GAP + 3 + LABEL_HEIGHT + GAP));
         let at = |x: u32, y: u32| &page[((y * w + x) * 4) as usize..((y * w + x) * 4 + 3) as usize];

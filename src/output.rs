@@ -27,10 +27,7 @@ pub fn parent_dir(path: &Path) -> PathBuf {
 
 /// Writes through `write` into a temporary file next to `path`, then renames it.
 fn atomically(path: &Path, write: impl FnOnce(&mut File) -> Result<()>) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
     let tmp = parent_dir(path).join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
         let mut file = File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
@@ -59,23 +56,16 @@ pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<(
     atomically(path, |file| {
         let encoder = image::codecs::openexr::OpenExrEncoder::new(file);
         encoder
-            .write_image(
-                bytemuck::cast_slice(rgba),
-                width,
-                height,
-                ExtendedColorType::Rgba32F,
-            )
+            .write_image(bytemuck::cast_slice(rgba), width, height, ExtendedColorType::Rgba32F)
             .map_err(|e| Error::Output(format!("{}: OpenEXR encoding failed: {e}", path.display())))
     })
 }
 
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     atomically(path, |file| {
-        let mut text =
-            serde_json::to_string_pretty(value).map_err(|e| Error::Output(e.to_string()))?;
+        let mut text = serde_json::to_string_pretty(value).map_err(|e| Error::Output(e.to_string()))?;
         text.push('\n');
-        file.write_all(text.as_bytes())
-            .map_err(|e| Error::io(path, e))
+        file.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
     })
 }
 

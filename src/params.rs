@@ -26,17 +26,12 @@ pub struct Material {
 
 impl Default for Material {
     fn default() -> Self {
-        Material {
-            ambient: [0.08; 3],
-            diffuse: [0.72; 3],
-            specular: [0.25; 3],
-            shininess: 40.0,
-        }
+        Material { ambient: [0.08; 3], diffuse: [0.72; 3], specular: [0.25; 3], shininess: 40.0 }
     }
 }
 
 /// Which shading technique runs (SPEC sections 5 and 7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Technique {
     /// The original shading: n' = n, P = 0; the enhancement passes do not run.
@@ -46,7 +41,7 @@ pub enum Technique {
 }
 
 /// What the shading pass draws: a lighting style or a view of an intermediate buffer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Style {
     /// Blinn-Phong (eq. 12).
@@ -66,7 +61,14 @@ pub enum Style {
 }
 
 impl Style {
-    /// The index the shaders switch on (glsl/include/frame.glsl, STYLE_*).
+    /// The shading pass's specialization constant STYLE (glsl/include/frame.glsl, STYLE_*).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+}
+
+impl Technique {
+    /// The shading pass's specialization constant TECHNIQUE (frame.glsl, TECHNIQUE_*).
     pub fn index(self) -> u32 {
         self as u32
     }
@@ -136,14 +138,8 @@ impl Default for Enhancement {
             curvature_scale: 8.0,
             nz_min: 0.05,
             depth_threshold: 0.04,
-            diffuse: Lobe {
-                lambda: 2.0,
-                alpha: 0.7,
-            },
-            specular: Lobe {
-                lambda: 2.0,
-                alpha: 0.7,
-            },
+            diffuse: Lobe { lambda: 2.0, alpha: 0.7 },
+            specular: Lobe { lambda: 2.0, alpha: 0.7 },
         }
     }
 }
@@ -221,9 +217,7 @@ impl Default for RenderParams {
 /// Checks `value` against [min, max], rejecting NaN and infinities; the error names the range.
 pub fn check_range(name: &str, value: f32, min: f32, max: f32) -> Result<()> {
     if !value.is_finite() || value < min || value > max {
-        return Err(Error::usage(format!(
-            "{name} is {value}; allowed: a number from {min} to {max}"
-        )));
+        return Err(Error::usage(format!("{name} is {value}; allowed: a number from {min} to {max}")));
     }
     Ok(())
 }
@@ -239,9 +233,7 @@ impl RenderParams {
     pub fn validate(&self) -> Result<()> {
         for (name, side) in [("image width", self.width), ("image height", self.height)] {
             if side == 0 || side > MAX_IMAGE_SIDE {
-                return Err(Error::usage(format!(
-                    "{name} is {side}; allowed: 1 to {MAX_IMAGE_SIDE} pixels"
-                )));
+                return Err(Error::usage(format!("{name} is {side}; allowed: 1 to {MAX_IMAGE_SIDE} pixels")));
             }
         }
         let c = &self.camera;
@@ -250,18 +242,12 @@ impl RenderParams {
         check_range("--zoom", c.zoom, 0.01, 100.0)?;
         check_range("field of view", c.fov_y, 1.0, 150.0)?;
         if self.lights.is_empty() || self.lights.len() > MAX_LIGHTS {
-            return Err(Error::usage(format!(
-                "{} lights given; allowed: 1 to {MAX_LIGHTS}",
-                self.lights.len()
-            )));
+            return Err(Error::usage(format!("{} lights given; allowed: 1 to {MAX_LIGHTS}", self.lights.len())));
         }
         for light in &self.lights {
             let d = Vec3::from(light.direction);
             if !d.is_finite() || (d.length() - 1.0).abs() > 1e-3 {
-                return Err(Error::usage(format!(
-                    "light direction {:?} is not a unit vector",
-                    light.direction
-                )));
+                return Err(Error::usage(format!("light direction {:?} is not a unit vector", light.direction)));
             }
             for v in light.color {
                 check_range("light colour", v, 0.0, 100.0)?;
@@ -277,10 +263,7 @@ impl RenderParams {
         check_range("--sigma", e.sigma, 0.3, MAX_SIGMA)?;
         check_range("--sharpen", e.sharpen, 0.0, 20.0)?;
         if e.kernel < 3 || e.kernel > MAX_KERNEL || e.kernel % 2 == 0 {
-            return Err(Error::usage(format!(
-                "--kernel is {}; allowed: an odd size from 3 to {MAX_KERNEL}",
-                e.kernel
-            )));
+            return Err(Error::usage(format!("--kernel is {}; allowed: an odd size from 3 to {MAX_KERNEL}", e.kernel)));
         }
         check_range("--curvature-scale", e.curvature_scale, 0.01, 1000.0)?;
         check_range("--nz-min", e.nz_min, 0.001, 0.5)?;
@@ -291,10 +274,7 @@ impl RenderParams {
         }
         let st = &self.style;
         if st.toon_levels < 1 || st.toon_levels > 64 {
-            return Err(Error::usage(format!(
-                "--toon-levels is {}; allowed: 1 to 64",
-                st.toon_levels
-            )));
+            return Err(Error::usage(format!("--toon-levels is {}; allowed: 1 to 64", st.toon_levels)));
         }
         check_range("--toon-power", st.toon_power, 0.01, 1.0)?;
         check_color("--gooch-cool", st.gooch_cool)?;
@@ -331,27 +311,16 @@ pub fn derivative_filter(r: u32) -> (Vec<f32>, Vec<f32>) {
         diff[k + 2] += b;
     }
     let half = (r / 2) as f64;
-    let slope: f64 = diff
-        .iter()
-        .enumerate()
-        .map(|(i, d)| d * (i as f64 - half))
-        .sum();
-    (
-        smooth.iter().map(|v| (v / total) as f32).collect(),
-        diff.iter().map(|v| (v / slope) as f32).collect(),
-    )
+    let slope: f64 = diff.iter().enumerate().map(|(i, d)| d * (i as f64 - half)).sum();
+    (smooth.iter().map(|v| (v / total) as f32).collect(), diff.iter().map(|v| (v / slope) as f32).collect())
 }
 
 /// Parses "WxH", as in `--size 800x600`.
 pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let (w, h) = text
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT (for example 800x600)"))?;
+    let (w, h) =
+        text.split_once(['x', 'X']).ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT (for example 800x600)"))?;
     let side = |s: &str| -> Result<u32, String> {
-        let v: u32 = s
-            .trim()
-            .parse()
-            .map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
+        let v: u32 = s.trim().parse().map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
         if v == 0 || v > MAX_IMAGE_SIDE {
             return Err(format!("{v} pixels; allowed: 1 to {MAX_IMAGE_SIDE}"));
         }
@@ -368,10 +337,7 @@ pub fn parse_vec3(text: &str) -> Result<[f32; 3], String> {
     }
     let mut out = [0.0f32; 3];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = p
-            .trim()
-            .parse()
-            .map_err(|_| format!("{p:?} is not a number"))?;
+        *o = p.trim().parse().map_err(|_| format!("{p:?} is not a number"))?;
         if !o.is_finite() {
             return Err(format!("{p:?} is not a finite number"));
         }
@@ -390,10 +356,7 @@ pub fn parse_direction(text: &str) -> Result<[f32; 3], String> {
 
 /// Parses a finite number.
 pub fn parse_finite(text: &str) -> Result<f32, String> {
-    let v: f32 = text
-        .trim()
-        .parse()
-        .map_err(|_| format!("{text:?} is not a number"))?;
+    let v: f32 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
     if !v.is_finite() {
         return Err(format!("{text:?} is not a finite number"));
     }
@@ -422,16 +385,9 @@ mod tests {
             let (smooth, diff) = derivative_filter(r);
             let half = (r / 2) as f32;
             let sum: f32 = smooth.iter().sum();
-            let ramp: f32 = diff
-                .iter()
-                .enumerate()
-                .map(|(i, d)| d * (i as f32 - half))
-                .sum();
+            let ramp: f32 = diff.iter().enumerate().map(|(i, d)| d * (i as f32 - half)).sum();
             let constant: f32 = diff.iter().sum();
-            assert!(
-                (sum - 1.0).abs() < 1e-6 && (ramp - 1.0).abs() < 1e-6 && constant.abs() < 1e-6,
-                "r = {r}"
-            );
+            assert!((sum - 1.0).abs() < 1e-6 && (ramp - 1.0).abs() < 1e-6 && constant.abs() < 1e-6, "r = {r}");
         }
         let (smooth, diff) = derivative_filter(3);
         assert_eq!(smooth, vec![0.25, 0.5, 0.25]);
@@ -443,11 +399,7 @@ mod tests {
         for kernel in [1, 4, 17] {
             let mut p = RenderParams::default();
             p.enhancement.kernel = kernel;
-            assert!(p
-                .validate()
-                .unwrap_err()
-                .to_string()
-                .contains("odd size from 3 to 15"));
+            assert!(p.validate().unwrap_err().to_string().contains("odd size from 3 to 15"));
         }
     }
 

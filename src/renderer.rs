@@ -6,9 +6,7 @@ use crate::frame::{self, FrameInputs, FramePlan, Passes, Targets};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::sync;
 use crate::gpu::timing::FrameTimes;
-use crate::gpu::{
-    Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport,
-};
+use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport};
 use crate::params::RenderParams;
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
@@ -30,11 +28,7 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions {
-            warmup: 0,
-            frames: 1,
-            read_buffers: false,
-        }
+        RunOptions { warmup: 0, frames: 1, read_buffers: false }
     }
 }
 
@@ -80,9 +74,7 @@ impl Renderer {
             &gpu,
             "globals",
             &[vk::DescriptorType::UNIFORM_BUFFER],
-            vk::ShaderStageFlags::VERTEX
-                | vk::ShaderStageFlags::FRAGMENT
-                | vk::ShaderStageFlags::COMPUTE,
+            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::COMPUTE,
         )?;
         let passes = Passes {
             gbuffer: GBufferPass::new(&gpu, &globals_layout)?,
@@ -123,11 +115,7 @@ impl Renderer {
     }
 
     /// Evaluates a shading function on the GPU (for tests of the GLSL itself).
-    pub fn probe(
-        &self,
-        function: crate::passes::probe::ProbeFunction,
-        inputs: &[[f32; 4]],
-    ) -> Result<Vec<f32>> {
+    pub fn probe(&self, function: crate::passes::probe::ProbeFunction, inputs: &[[f32; 4]]) -> Result<Vec<f32>> {
         crate::passes::probe::evaluate(&self.gpu, function, inputs)
     }
 
@@ -139,12 +127,8 @@ impl Renderer {
     /// Uploads a validated mesh into device-local vertex and index buffers.
     pub fn upload(&self, mesh: &Mesh) -> Result<GpuMesh> {
         mesh.validate().map_err(|m| Error::model("mesh", m))?;
-        let vertices: Vec<[f32; 6]> = mesh
-            .positions
-            .iter()
-            .zip(&mesh.normals)
-            .map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z])
-            .collect();
+        let vertices: Vec<[f32; 6]> =
+            mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z]).collect();
         let vertex_bytes: &[u8] = bytemuck::cast_slice(&vertices);
         let index_bytes: &[u8] = bytemuck::cast_slice(&mesh.indices);
         use vk::BufferUsageFlags as U;
@@ -181,11 +165,7 @@ impl Renderer {
                 cmd,
                 staging.raw,
                 vertex_buffer.raw,
-                &[vk::BufferCopy {
-                    src_offset: 0,
-                    dst_offset: 0,
-                    size: vertex_bytes.len() as u64,
-                }],
+                &[vk::BufferCopy { src_offset: 0, dst_offset: 0, size: vertex_bytes.len() as u64 }],
             );
             d.cmd_copy_buffer(
                 cmd,
@@ -230,12 +210,7 @@ impl Renderer {
 
     /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
     /// the statistics of the measured frames.
-    pub fn render(
-        &mut self,
-        mesh: &GpuMesh,
-        params: &RenderParams,
-        run: &RunOptions,
-    ) -> Result<RenderOutput> {
+    pub fn render(&mut self, mesh: &GpuMesh, params: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
         params.validate()?;
         if run.frames == 0 {
             return Err(Error::usage("--frames must be at least 1"));
@@ -247,10 +222,7 @@ impl Renderer {
                 params.width, params.height, self.gpu.properties.name
             )));
         }
-        let extent = vk::Extent2D {
-            width: params.width,
-            height: params.height,
-        };
+        let extent = vk::Extent2D { width: params.width, height: params.height };
         if self.targets.as_ref().map(|t| t.extent) != Some(extent) {
             self.targets = None; // free the old size's memory before allocating the new
             self.targets = Some(Targets::new(&self.gpu, &self.passes, extent)?);
@@ -259,27 +231,15 @@ impl Renderer {
 
         let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
         let uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
-        self.uniforms
-            .mapped_mut()
-            .copy_from_slice(bytemuck::bytes_of(&uniforms));
+        self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
         let cmd = self.commands.begin()?;
         let plan = FramePlan::for_params(params);
-        let inputs = FrameInputs {
-            mesh,
-            globals: self.globals,
-            plan,
-            read_buffers: run.read_buffers,
-        };
-        frame::record(
-            &self.gpu,
-            cmd,
-            &mut self.timer,
-            &self.passes,
-            targets,
-            &inputs,
-        );
+        let shading = (params.style.style, params.technique);
+        self.passes.shade.prepare(&self.gpu, shading.0, shading.1)?;
+        let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: run.read_buffers, shading };
+        frame::record(&self.gpu, cmd, &mut self.timer, &self.passes, targets, &inputs)?;
         self.commands.end()?;
 
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
@@ -297,15 +257,10 @@ impl Renderer {
         };
         r.color.invalidate()?;
         let color = r.color.mapped().to_vec();
-        let (mut normal_depth, mut enhanced, mut curvature, mut direction) =
-            (None, None, None, None);
+        let (mut normal_depth, mut enhanced, mut curvature, mut direction) = (None, None, None, None);
         if run.read_buffers {
             normal_depth = Some(floats(&r.normal_depth)?);
-            enhanced = if plan.enhance {
-                Some(floats(&r.enhanced)?)
-            } else {
-                normal_depth.clone()
-            };
+            enhanced = if plan.enhance { Some(floats(&r.enhanced)?) } else { normal_depth.clone() };
             if plan.curvature {
                 curvature = Some(floats(&r.curvature)?);
                 direction = Some(floats(&r.direction)?);
@@ -329,21 +284,9 @@ impl Renderer {
 fn check_formats(gpu: &Gpu) -> Result<()> {
     use vk::FormatFeatureFlags as F;
     let needs = [
-        (
-            NORMAL_DEPTH_FORMAT,
-            F::COLOR_ATTACHMENT | F::STORAGE_IMAGE | F::TRANSFER_SRC,
-            "the G-buffer",
-        ),
-        (
-            DEPTH_FORMAT,
-            F::DEPTH_STENCIL_ATTACHMENT,
-            "the depth buffer",
-        ),
-        (
-            COLOR_FORMAT,
-            F::COLOR_ATTACHMENT | F::TRANSFER_SRC,
-            "the colour target",
-        ),
+        (NORMAL_DEPTH_FORMAT, F::COLOR_ATTACHMENT | F::STORAGE_IMAGE | F::TRANSFER_SRC, "the G-buffer"),
+        (DEPTH_FORMAT, F::DEPTH_STENCIL_ATTACHMENT, "the depth buffer"),
+        (COLOR_FORMAT, F::COLOR_ATTACHMENT | F::TRANSFER_SRC, "the colour target"),
     ];
     for (format, features, what) in needs {
         if !gpu.supports_format(format, features) {

@@ -20,23 +20,11 @@ fn sphere_shading_matches_the_cpu_formula() {
     let mesh = builtin::by_name("sphere").unwrap();
     let mut params = common::ortho_params(SIZE, SIZE);
     params.technique = Technique::None;
-    params.material = Material {
-        ambient: [0.05, 0.04, 0.03],
-        diffuse: [0.7, 0.5, 0.3],
-        specular: [0.3, 0.3, 0.4],
-        shininess: 20.0,
-    };
-    let lights = [
-        (Vec3::new(-0.4, 0.6, 1.0), [0.9, 0.9, 0.8]),
-        (Vec3::new(0.8, -0.2, 0.5), [0.3, 0.35, 0.5]),
-    ];
-    params.lights = lights
-        .iter()
-        .map(|&(d, c)| DirectionalLight {
-            direction: d.normalize().to_array(),
-            color: c,
-        })
-        .collect();
+    params.material =
+        Material { ambient: [0.05, 0.04, 0.03], diffuse: [0.7, 0.5, 0.3], specular: [0.3, 0.3, 0.4], shininess: 20.0 };
+    let lights = [(Vec3::new(-0.4, 0.6, 1.0), [0.9, 0.9, 0.8]), (Vec3::new(0.8, -0.2, 0.5), [0.3, 0.35, 0.5])];
+    params.lights =
+        lights.iter().map(|&(d, c)| DirectionalLight { direction: d.normalize().to_array(), color: c }).collect();
     let out = common::render(&mut renderer, &mesh, &params);
 
     let m = &params.material;
@@ -57,13 +45,8 @@ fn sphere_shading_matches_the_cpu_formula() {
                 let l = Vec3::from(light.direction);
                 let h = (l + v).normalize();
                 let rho_d = n.dot(l).max(0.0);
-                let rho_s = if rho_d > 0.0 {
-                    n.dot(h).max(0.0).powf(m.shininess)
-                } else {
-                    0.0
-                };
-                c += Vec3::from(light.color)
-                    * (Vec3::from(m.diffuse) * rho_d + Vec3::from(m.specular) * rho_s);
+                let rho_s = if rho_d > 0.0 { n.dot(h).max(0.0).powf(m.shininess) } else { 0.0 };
+                c += Vec3::from(light.color) * (Vec3::from(m.diffuse) * rho_d + Vec3::from(m.specular) * rho_s);
             }
             for ch in 0..3 {
                 expected[k + ch] = (common::srgb_encode(c[ch]) * 255.0).round() as u8;
@@ -74,10 +57,7 @@ fn sphere_shading_matches_the_cpu_formula() {
     }
     if worst > 2 {
         let dir = common::dump_mismatch("blinn_phong", SIZE, SIZE, &out.color, &expected);
-        panic!(
-            "shading differs from the CPU formula by up to {worst}/255 (images in {})",
-            dir.display()
-        );
+        panic!("shading differs from the CPU formula by up to {worst}/255 (images in {})", dir.display());
     }
     assert!(checked > 15_000, "only {checked} pixels checked");
     eprintln!("worst difference {worst}/255 over {checked} pixels");

@@ -21,11 +21,7 @@ fn stderr(out: &Output) -> String {
 
 fn assert_exit(out: &Output, code: i32, message: &str) {
     assert_eq!(out.status.code(), Some(code), "stderr: {}", stderr(out));
-    assert!(
-        stderr(out).contains(message),
-        "expected {message:?} in stderr: {}",
-        stderr(out)
-    );
+    assert!(stderr(out).contains(message), "expected {message:?} in stderr: {}", stderr(out));
 }
 
 #[test]
@@ -54,10 +50,7 @@ fn render_writes_png_dump_and_timings() {
     assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
     let stdout = String::from_utf8_lossy(&out.stdout);
     for pass in ["gbuffer", "shade", "frame"] {
-        assert!(
-            stdout.lines().any(|l| l.starts_with(pass)),
-            "no {pass} line in:\n{stdout}"
-        );
+        assert!(stdout.lines().any(|l| l.starts_with(pass)), "no {pass} line in:\n{stdout}");
     }
     let image = image::open(&png).unwrap().to_rgba8();
     assert_eq!(image.dimensions(), (96, 64));
@@ -65,27 +58,14 @@ fn render_writes_png_dump_and_timings() {
     assert_eq!(exr.dimensions(), (96, 64));
     // Centre pixel: the default model faces the camera there (n_z > 0, depth > 0).
     let centre = exr.get_pixel(48, 32).0;
-    assert!(
-        centre[2] > 0.0 && centre[3] > 0.0,
-        "centre texel {centre:?}"
-    );
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dump.join("frame.json")).unwrap()).unwrap();
+    assert!(centre[2] > 0.0 && centre[3] > 0.0, "centre texel {centre:?}");
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dump.join("frame.json")).unwrap()).unwrap();
     assert_eq!(json["image"]["width"], 96);
-    assert!(json["device"]
-        .as_str()
-        .unwrap()
-        .to_lowercase()
-        .contains(&device.to_lowercase()));
+    assert!(json["device"].as_str().unwrap().to_lowercase().contains(&device.to_lowercase()));
     assert_eq!(json["timings_ms"]["frames"], 3);
     assert_eq!(json["timings_ms"]["passes"][0][0], "gbuffer");
-    assert!(
-        json["camera"]["view"].is_array() && json["params"]["material"]["shininess"].is_number()
-    );
-    assert!(
-        json["camera"]["view_units_per_pixel"].is_null(),
-        "perspective has no pixel size"
-    );
+    assert!(json["camera"]["view"].is_array() && json["params"]["material"]["shininess"].is_number());
+    assert!(json["camera"]["view_units_per_pixel"].is_null(), "perspective has no pixel size");
     // No temporary files left behind.
     let leftovers: Vec<_> = std::fs::read_dir(&dump)
         .unwrap()
@@ -120,8 +100,7 @@ fn ortho_dump_records_the_pixel_size() {
         dir.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("frame.json")).unwrap()).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("frame.json")).unwrap()).unwrap();
     assert!(json["camera"]["view_units_per_pixel"].as_f64().unwrap() > 0.0);
     assert_eq!(json["params"]["lights"].as_array().unwrap().len(), 2);
 }
@@ -130,77 +109,31 @@ fn ortho_dump_records_the_pixel_size() {
 fn usage_errors_exit_2_and_say_what_is_allowed() {
     assert_exit(&gbshade(&["render", "--size", "0x10"]), 2, "allowed: 1 to");
     assert_exit(&gbshade(&["render", "--size", "banana"]), 2, "WIDTHxHEIGHT");
-    assert_exit(
-        &gbshade(&["render", "--zoom", "NaN"]),
-        2,
-        "not a finite number",
-    );
-    assert_exit(
-        &gbshade(&["render", "--zoom", "1000"]),
-        2,
-        "from 0.01 to 100",
-    );
+    assert_exit(&gbshade(&["render", "--zoom", "NaN"]), 2, "not a finite number");
+    assert_exit(&gbshade(&["render", "--zoom", "1000"]), 2, "from 0.01 to 100");
     assert_exit(&gbshade(&["render", "--pitch", "95"]), 2, "from -89 to 89");
-    assert_exit(
-        &gbshade(&["render", "--camera", "fisheye"]),
-        2,
-        "perspective",
-    );
+    assert_exit(&gbshade(&["render", "--camera", "fisheye"]), 2, "perspective");
     assert_exit(&gbshade(&["render", "--light", "0,0,0"]), 2, "no direction");
-    assert_exit(
-        &gbshade(&["render", "--model", "builtin:nope"]),
-        2,
-        "builtin:sphere",
-    );
-    assert_exit(
-        &gbshade(&["render", "--model", "mesh.obj"]),
-        2,
-        ".gltf or .glb",
-    );
+    assert_exit(&gbshade(&["render", "--model", "builtin:nope"]), 2, "builtin:sphere");
+    assert_exit(&gbshade(&["render", "--model", "mesh.obj"]), 2, ".gltf or .glb");
     assert_exit(&gbshade(&["render", "--out", "picture.jpg"]), 2, ".png");
-    let lights: Vec<&str> = std::iter::repeat(["--light", "0,0,1"])
-        .take(9)
-        .flatten()
-        .collect();
-    assert_exit(
-        &gbshade(&[&["render"], lights.as_slice()].concat()),
-        2,
-        "allowed: 1 to 8",
-    );
+    let lights: Vec<&str> = std::iter::repeat(["--light", "0,0,1"]).take(9).flatten().collect();
+    assert_exit(&gbshade(&[&["render"], lights.as_slice()].concat()), 2, "allowed: 1 to 8");
     assert_exit(&gbshade(&["frobnicate"]), 2, "unrecognized subcommand");
 }
 
 #[test]
 fn other_failures_exit_1_with_a_message() {
-    assert_exit(
-        &gbshade(&["render", "--model", "does/not/exist.glb"]),
-        1,
-        "does/not/exist.glb",
-    );
-    assert_exit(
-        &gbshade(&["render", "--device", "no-such-gpu"]),
-        1,
-        "no Vulkan device matches",
-    );
+    assert_exit(&gbshade(&["render", "--model", "does/not/exist.glb"]), 1, "does/not/exist.glb");
+    assert_exit(&gbshade(&["render", "--device", "no-such-gpu"]), 1, "no Vulkan device matches");
     // An unwritable output folder fails before any GPU work.
-    assert_exit(
-        &gbshade(&["render", "--out", "/proc/gbshade/x.png"]),
-        1,
-        "/proc/gbshade",
-    );
+    assert_exit(&gbshade(&["render", "--out", "/proc/gbshade/x.png"]), 1, "/proc/gbshade");
 }
 
 #[test]
 fn without_a_driver_the_message_says_how_to_install_one() {
     let out = Command::new(env!("CARGO_BIN_EXE_gbshade"))
-        .args([
-            "render",
-            "--out",
-            common::output_dir("cli_nodriver")
-                .join("x.png")
-                .to_str()
-                .unwrap(),
-        ])
+        .args(["render", "--out", common::output_dir("cli_nodriver").join("x.png").to_str().unwrap()])
         .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
         .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
         .output()
@@ -213,10 +146,7 @@ fn devices_lists_the_test_device_and_help_explains_options() {
     let out = gbshade(&["devices"]);
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8_lossy(&out.stdout).to_lowercase();
-    assert!(
-        text.contains(&common::test_device().to_lowercase()) && text.contains("usable"),
-        "{text}"
-    );
+    assert!(text.contains(&common::test_device().to_lowercase()) && text.contains("usable"), "{text}");
     let help = gbshade(&["render", "--help"]);
     let help = String::from_utf8_lossy(&help.stdout);
     for flag in [

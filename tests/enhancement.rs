@@ -9,10 +9,7 @@ use gbshade::scene::{builtin, CameraParams, DirectionalLight, Mesh, Projection};
 use glam::{Mat4, Vec2, Vec3};
 
 fn technique(params: &RenderParams, technique: Technique) -> RenderParams {
-    RenderParams {
-        technique,
-        ..params.clone()
-    }
+    RenderParams { technique, ..params.clone() }
 }
 
 #[test]
@@ -20,31 +17,15 @@ fn planes_have_zero_curvature_and_render_as_the_original() {
     let mut renderer = common::renderer();
     let plane = builtin::by_name("plane").unwrap();
     let views = [
-        CameraParams {
-            projection: Projection::Ortho,
-            yaw: 25.0,
-            pitch: -15.0,
-            ..Default::default()
-        },
-        CameraParams {
-            projection: Projection::Perspective,
-            yaw: -35.0,
-            pitch: 20.0,
-            ..Default::default()
-        },
+        CameraParams { projection: Projection::Ortho, yaw: 25.0, pitch: -15.0, ..Default::default() },
+        CameraParams { projection: Projection::Perspective, yaw: -35.0, pitch: 20.0, ..Default::default() },
     ];
     for camera in views {
         for mode in [NormalMode::None, NormalMode::Smooth, NormalMode::Sharpen] {
-            let mut params = RenderParams {
-                width: 160,
-                height: 120,
-                camera,
-                ..Default::default()
-            };
+            let mut params = RenderParams { width: 160, height: 120, camera, ..Default::default() };
             params.enhancement.normal_mode = mode;
             let gbs = common::render(&mut renderer, &plane, &params);
-            let original =
-                common::render(&mut renderer, &plane, &technique(&params, Technique::None));
+            let original = common::render(&mut renderer, &plane, &technique(&params, Technique::None));
             let curvature = gbs.curvature.as_ref().unwrap();
             let covered = curvature
                 .chunks_exact(4)
@@ -52,10 +33,7 @@ fn planes_have_zero_curvature_and_render_as_the_original() {
                 .filter(|(_, g)| g[3] > 0.0);
             let mut count = 0;
             for (c, _) in covered {
-                assert!(
-                    c[0] == 0.0 && c[1] == 0.0 && c[2] == 0.0,
-                    "{camera:?} {mode:?}: curvature {c:?} on a plane"
-                );
+                assert!(c[0] == 0.0 && c[1] == 0.0 && c[2] == 0.0, "{camera:?} {mode:?}: curvature {c:?} on a plane");
                 count += 1;
             }
             assert!(count > 2000, "the plane covers {count} pixels");
@@ -70,9 +48,7 @@ fn planes_have_zero_curvature_and_render_as_the_original() {
 
 /// z = height exp(-|q|^2 / w^2) on a 2 x 2 square.
 fn gaussian_heightfield(height: f32) -> Mesh {
-    builtin::heightfield(1.0, 256, |q: Vec2| {
-        height * (-q.length_squared() / 0.09).exp()
-    })
+    builtin::heightfield(1.0, 256, |q: Vec2| height * (-q.length_squared() / 0.09).exp())
 }
 
 #[test]
@@ -80,24 +56,8 @@ fn bumps_brighten_and_dimples_darken_each_lobe() {
     let mut renderer = common::renderer();
     let (w, h) = (128, 128);
     let lobes = [
-        (
-            "diffuse",
-            Material {
-                ambient: [0.0; 3],
-                diffuse: [0.8; 3],
-                specular: [0.0; 3],
-                shininess: 40.0,
-            },
-        ),
-        (
-            "specular",
-            Material {
-                ambient: [0.0; 3],
-                diffuse: [0.0; 3],
-                specular: [0.8; 3],
-                shininess: 40.0,
-            },
-        ),
+        ("diffuse", Material { ambient: [0.0; 3], diffuse: [0.8; 3], specular: [0.0; 3], shininess: 40.0 }),
+        ("specular", Material { ambient: [0.0; 3], diffuse: [0.0; 3], specular: [0.8; 3], shininess: 40.0 }),
     ];
     for (shape, height) in [("bump", 0.15f32), ("dimple", -0.15)] {
         let mesh = gaussian_heightfield(height);
@@ -106,25 +66,16 @@ fn bumps_brighten_and_dimples_darken_each_lobe() {
             params.material = material;
             params.lights = vec![DirectionalLight::white(Vec3::new(0.3, 0.4, 1.0))];
             let gbs = common::render(&mut renderer, &mesh, &params);
-            let original =
-                common::render(&mut renderer, &mesh, &technique(&params, Technique::None));
+            let original = common::render(&mut renderer, &mesh, &technique(&params, Technique::None));
             let [k, ..] = common::curvature_at(&gbs, w / 2, h / 2);
-            let (after, before) = (
-                common::color_at(&gbs, w / 2, h / 2)[0],
-                common::color_at(&original, w / 2, h / 2)[0],
-            );
+            let (after, before) =
+                (common::color_at(&gbs, w / 2, h / 2)[0], common::color_at(&original, w / 2, h / 2)[0]);
             if height > 0.0 {
                 assert!(k < -0.05, "{shape}: k = {k} at its top, not convex");
-                assert!(
-                    after > before,
-                    "{shape}, {lobe}: {before} -> {after}, not brightened"
-                );
+                assert!(after > before, "{shape}, {lobe}: {before} -> {after}, not brightened");
             } else {
                 assert!(k > 0.05, "{shape}: k = {k} at its bottom, not concave");
-                assert!(
-                    after < before,
-                    "{shape}, {lobe}: {before} -> {after}, not darkened"
-                );
+                assert!(after < before, "{shape}, {lobe}: {before} -> {after}, not darkened");
             }
             eprintln!("{shape} {lobe}: k = {k:.3}, centre {before} -> {after}");
         }
@@ -137,11 +88,7 @@ fn noisy_sphere(amount: f32) -> Mesh {
     let mut mesh = builtin::sphere(1.0, 256, 128);
     for (i, n) in mesh.normals.iter_mut().enumerate() {
         let i = i as u32;
-        let noise = Vec3::new(
-            common::hash_noise(i, 1),
-            common::hash_noise(i, 2),
-            common::hash_noise(i, 3),
-        );
+        let noise = Vec3::new(common::hash_noise(i, 1), common::hash_noise(i, 2), common::hash_noise(i, 3));
         *n = (*n + noise * amount).normalize();
     }
     mesh
@@ -149,13 +96,7 @@ fn noisy_sphere(amount: f32) -> Mesh {
 
 /// The standard deviation of k_u + k_v about the clean sphere's value (the noise the
 /// normals carry into the curvature), over pixels with n_z >= 0.5.
-fn spread(
-    renderer: &mut gbshade::Renderer,
-    mesh: &Mesh,
-    mode: NormalMode,
-    sigma: f32,
-    sharpen: f32,
-) -> f32 {
+fn spread(renderer: &mut gbshade::Renderer, mesh: &Mesh, mode: NormalMode, sigma: f32, sharpen: f32) -> f32 {
     let mut params = common::estimator_params(192, 192, 3);
     params.enhancement.normal_mode = mode;
     params.enhancement.sigma = sigma;
@@ -182,25 +123,15 @@ fn smoothing_lowers_and_sharpening_raises_the_spread_of_curvature_monotonically(
     let mut renderer = common::renderer();
     let mesh = noisy_sphere(0.03);
     let original = spread(&mut renderer, &mesh, NormalMode::None, 1.0, 1.0);
-    let smoothed: Vec<f32> = [0.5, 1.0, 2.0, 4.0]
-        .iter()
-        .map(|&s| spread(&mut renderer, &mesh, NormalMode::Smooth, s, 1.0))
-        .collect();
-    let sharpened: Vec<f32> = [0.25, 0.5, 1.0, 2.0]
-        .iter()
-        .map(|&l| spread(&mut renderer, &mesh, NormalMode::Sharpen, 1.5, l))
-        .collect();
+    let smoothed: Vec<f32> =
+        [0.5, 1.0, 2.0, 4.0].iter().map(|&s| spread(&mut renderer, &mesh, NormalMode::Smooth, s, 1.0)).collect();
+    let sharpened: Vec<f32> =
+        [0.25, 0.5, 1.0, 2.0].iter().map(|&l| spread(&mut renderer, &mesh, NormalMode::Sharpen, 1.5, l)).collect();
     eprintln!("spread of k_u + k_v: original {original:.5}, smoothed {smoothed:.5?} (sigma 0.5..4), sharpened {sharpened:.5?} (lambda_n 0.25..2)");
     assert!(smoothed[0] < original, "smoothing must lower the spread");
-    assert!(
-        smoothed.windows(2).all(|w| w[1] < w[0]),
-        "the spread must fall as sigma grows"
-    );
+    assert!(smoothed.windows(2).all(|w| w[1] < w[0]), "the spread must fall as sigma grows");
     assert!(sharpened[0] > original, "sharpening must raise the spread");
-    assert!(
-        sharpened.windows(2).all(|w| w[1] > w[0]),
-        "the spread must grow with lambda_n"
-    );
+    assert!(sharpened.windows(2).all(|w| w[1] > w[0]), "the spread must grow with lambda_n");
     common::finish(renderer);
 }
 
@@ -217,11 +148,7 @@ fn no_halo_at_a_silhouette_against_a_distant_plane() {
         params.enhancement.sigma = 2.0;
         let out = common::render(&mut renderer, &mesh, &params);
         // Which pixels show the sphere: the sphere is nearer than the plane by far.
-        let sphere_depth_limit = -out
-            .camera
-            .view
-            .transform_point3(Vec3::new(0.0, 0.0, -1.5))
-            .z;
+        let sphere_depth_limit = -out.camera.view.transform_point3(Vec3::new(0.0, 0.0, -1.5)).z;
         let on_sphere = |i: u32, j: u32| {
             let (_, d) = common::gbuffer_at(&out, i, j);
             d > 0.0 && d < sphere_depth_limit
@@ -266,12 +193,12 @@ fn no_halo_at_a_silhouette_against_a_distant_plane() {
         }
         assert!(edge.len() > 500, "{} silhouette pixels", edge.len());
         for &(i, j, k) in &edge {
-            assert!(k >= lo && k <= hi, "{mode:?}: k = {k} at ({i}, {j}) near the silhouette, outside the interior's [{lo}, {hi}]");
+            assert!(
+                k >= lo && k <= hi,
+                "{mode:?}: k = {k} at ({i}, {j}) near the silhouette, outside the interior's [{lo}, {hi}]"
+            );
         }
-        eprintln!(
-            "{mode:?}: interior k in [{lo:.3}, {hi:.3}], {} silhouette pixels inside it",
-            edge.len()
-        );
+        eprintln!("{mode:?}: interior k in [{lo:.3}, {hi:.3}], {} silhouette pixels inside it", edge.len());
     }
     common::finish(renderer);
 }

@@ -43,21 +43,9 @@ fn sphere_normals_depth_and_silhouette_match_the_analytic_sphere() {
                 continue;
             }
             let analytic = xy.extend(nz);
-            let angle = n
-                .normalize()
-                .dot(analytic)
-                .clamp(-1.0, 1.0)
-                .acos()
-                .to_degrees();
-            assert!(
-                (n.length() - 1.0).abs() < 1e-5,
-                "pixel ({i}, {j}): |n| = {}",
-                n.length()
-            );
-            assert!(
-                angle < 0.1,
-                "pixel ({i}, {j}): normal {n} is {angle} degrees from the analytic {analytic}"
-            );
+            let angle = n.normalize().dot(analytic).clamp(-1.0, 1.0).acos().to_degrees();
+            assert!((n.length() - 1.0).abs() < 1e-5, "pixel ({i}, {j}): |n| = {}", n.length());
+            assert!(angle < 0.1, "pixel ({i}, {j}): normal {n} is {angle} degrees from the analytic {analytic}");
             let depth_error = (depth - (centre_depth - nz)).abs();
             let depth_bound = SAGITTA / nz + 1e-5;
             assert!(
@@ -70,7 +58,10 @@ fn sphere_normals_depth_and_silhouette_match_the_analytic_sphere() {
             checked += 1;
         }
     }
-    assert!(rim_mismatches.is_empty(), "coverage differs from the analytic disc more than a pixel from the rim at {rim_mismatches:?}");
+    assert!(
+        rim_mismatches.is_empty(),
+        "coverage differs from the analytic disc more than a pixel from the rim at {rim_mismatches:?}"
+    );
     // The disc has radius 1 / s = 116 pixels: about 40000 pixels, 96 % of them at n_z >= 0.2.
     assert!(checked > 38_000, "only {checked} pixels checked");
     eprintln!("worst normal error {worst_angle:.4} degrees, worst depth error {worst_depth:.2e} over {checked} pixels");

@@ -10,16 +10,12 @@ use glam::{Mat4, Quat, Vec2, Vec3, Vec4Swizzles};
 /// A unit square in the xy plane facing +z (no normals), used by two nodes: one moved
 /// left, one moved right and turned 40 degrees about y inside a scaled parent.
 fn write_gltf(dir: &std::path::Path) -> std::path::PathBuf {
-    let positions: [f32; 12] = [
-        -0.5, -0.5, 0.0, 0.5, -0.5, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0,
-    ];
+    let positions: [f32; 12] = [-0.5, -0.5, 0.0, 0.5, -0.5, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0];
     let indices: [u16; 6] = [0, 1, 2, 0, 2, 3];
     let mut bytes: Vec<u8> = bytemuck::cast_slice(&positions).to_vec();
     bytes.extend_from_slice(bytemuck::cast_slice(&indices));
-    let uri = format!(
-        "data:application/octet-stream;base64,{}",
-        base64::engine::general_purpose::STANDARD.encode(&bytes)
-    );
+    let uri =
+        format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&bytes));
     let (rot, _) = (Quat::from_rotation_y(40f32.to_radians()), ());
     let json = serde_json::json!({
         "asset": { "version": "2.0" },
@@ -50,10 +46,7 @@ fn write_gltf(dir: &std::path::Path) -> std::path::PathBuf {
 fn node_transforms() -> [Mat4; 2] {
     let left = Mat4::from_translation(Vec3::new(-1.2, 0.0, 0.0));
     let right = Mat4::from_scale(Vec3::splat(1.5))
-        * Mat4::from_rotation_translation(
-            Quat::from_rotation_y(40f32.to_radians()),
-            Vec3::new(0.8, 0.1, 0.0),
-        );
+        * Mat4::from_rotation_translation(Quat::from_rotation_y(40f32.to_radians()), Vec3::new(0.8, 0.1, 0.0));
     [left, right]
 }
 
@@ -84,23 +77,14 @@ fn transformed_squares_render_where_their_nodes_put_them() {
     let to_pixel = |p: Vec3| {
         let clip = view_proj * p.extend(1.0);
         let ndc = clip.xy() / clip.w;
-        Vec2::new(
-            (ndc.x + 1.0) * 0.5 * w as f32,
-            (1.0 - ndc.y) * 0.5 * h as f32,
-        )
+        Vec2::new((ndc.x + 1.0) * 0.5 * w as f32, (1.0 - ndc.y) * 0.5 * h as f32)
     };
-    let corners = [
-        Vec3::new(-0.5, -0.5, 0.0),
-        Vec3::new(0.5, -0.5, 0.0),
-        Vec3::new(0.5, 0.5, 0.0),
-        Vec3::new(-0.5, 0.5, 0.0),
-    ];
+    let corners =
+        [Vec3::new(-0.5, -0.5, 0.0), Vec3::new(0.5, -0.5, 0.0), Vec3::new(0.5, 0.5, 0.0), Vec3::new(-0.5, 0.5, 0.0)];
     let quads: Vec<([Vec2; 4], Vec3)> = node_transforms()
         .iter()
         .map(|t| {
-            let normal = (out.camera.view * t.transform_vector3(Vec3::Z).extend(0.0))
-                .xyz()
-                .normalize();
+            let normal = (out.camera.view * t.transform_vector3(Vec3::Z).extend(0.0)).xyz().normalize();
             (corners.map(|c| to_pixel(t.transform_point3(c))), normal)
         })
         .collect();
@@ -126,10 +110,7 @@ fn transformed_squares_render_where_their_nodes_put_them() {
                 let expected = quads[k].1;
                 assert!(depth > 0.0, "pixel ({i}, {j}) should show square {k}");
                 let angle = n.dot(expected).clamp(-1.0, 1.0).acos().to_degrees();
-                assert!(
-                    angle < 0.1,
-                    "pixel ({i}, {j}): normal {n}, expected {expected}"
-                );
+                assert!(angle < 0.1, "pixel ({i}, {j}): normal {n}, expected {expected}");
                 covered_checked += 1;
             } else if distances.iter().all(|&d| d < -1.0) {
                 assert_eq!(depth, 0.0, "pixel ({i}, {j}) should be background");

@@ -19,23 +19,14 @@ fn theta_matches_the_cpu_reference_and_its_identities() {
     let renderer = common::renderer();
     let deltas: Vec<f32> = (0..=40).map(|i| i as f32 / 40.0).collect();
     let ps: Vec<f32> = (-24..=24).map(|i| i as f32 / 4.0).collect();
-    let inputs: Vec<[f32; 4]> = deltas
-        .iter()
-        .flat_map(|&d| ps.iter().map(move |&p| [d, p, 0.0, 0.0]))
-        .collect();
+    let inputs: Vec<[f32; 4]> = deltas.iter().flat_map(|&d| ps.iter().map(move |&p| [d, p, 0.0, 0.0])).collect();
     let gpu = renderer.probe(ProbeFunction::Theta, &inputs).unwrap();
     for (input, &got) in inputs.iter().zip(&gpu) {
         let (delta, p) = (input[0], input[1]);
         let expected = theta_cpu(delta as f64, p as f64);
         // Float precision: exp and one division, a few ulp of a value in [0, 1].
-        assert!(
-            (got as f64 - expected).abs() < 2e-6,
-            "Theta({delta}, {p}) = {got}, expected {expected}"
-        );
-        assert!(
-            (0.0..=1.0).contains(&got),
-            "Theta({delta}, {p}) = {got} leaves [0, 1]"
-        );
+        assert!((got as f64 - expected).abs() < 2e-6, "Theta({delta}, {p}) = {got}, expected {expected}");
+        assert!((0.0..=1.0).contains(&got), "Theta({delta}, {p}) = {got} leaves [0, 1]");
         if p == 0.0 {
             assert_eq!(got, delta, "Theta(delta, 0) = delta exactly");
         }
@@ -47,23 +38,14 @@ fn theta_matches_the_cpu_reference_and_its_identities() {
         }
         if delta > 0.0 && delta < 1.0 {
             if p > 0.0 {
-                assert!(
-                    got < delta,
-                    "concave (P > 0) darkens: Theta({delta}, {p}) = {got}"
-                );
+                assert!(got < delta, "concave (P > 0) darkens: Theta({delta}, {p}) = {got}");
             } else if p < 0.0 {
-                assert!(
-                    got > delta,
-                    "convex (P < 0) brightens: Theta({delta}, {p}) = {got}"
-                );
+                assert!(got > delta, "convex (P < 0) brightens: Theta({delta}, {p}) = {got}");
             }
             // logit(Theta) = logit(delta) - P, where Theta is not rounded to 0 or 1.
             if got > 1e-4 && got < 1.0 - 1e-4 {
                 let residual = logit(got as f64) - (logit(delta as f64) - p as f64);
-                assert!(
-                    residual.abs() < 2e-2,
-                    "logit identity off by {residual} at ({delta}, {p})"
-                );
+                assert!(residual.abs() < 2e-2, "logit identity off by {residual} at ({delta}, {p})");
             }
         }
     }
@@ -81,25 +63,16 @@ fn curvature_mapping_keeps_the_sign() {
             }
         }
     }
-    let gpu = renderer
-        .probe(ProbeFunction::CurvatureMapping, &inputs)
-        .unwrap();
+    let gpu = renderer.probe(ProbeFunction::CurvatureMapping, &inputs).unwrap();
     for (input, &got) in inputs.iter().zip(&gpu) {
         let [k, lambda, alpha, _] = *input;
         let m = lambda as f64 * (k as f64).abs();
-        let expected = if m > 0.0 {
-            (k as f64).signum() * m.powf(alpha as f64)
-        } else {
-            0.0
-        };
+        let expected = if m > 0.0 { (k as f64).signum() * m.powf(alpha as f64) } else { 0.0 };
         assert!(
             (got as f64 - expected).abs() <= 1e-5 * expected.abs().max(1.0),
             "P({k}, {lambda}, {alpha}) = {got}, expected {expected}"
         );
-        assert!(
-            got == 0.0 || got.signum() == k.signum(),
-            "P keeps the sign of k"
-        );
+        assert!(got == 0.0 || got.signum() == k.signum(), "P keeps the sign of k");
     }
     common::finish(renderer);
 }

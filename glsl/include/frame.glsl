@@ -12,7 +12,7 @@
 #define MAX_LIGHTS 8
 #define MAX_KERNEL 15
 
-// Style indices (params.rs, Style).
+// Style indices (params.rs, Style): the shading pass's specialization constant STYLE.
 #define STYLE_PHONG 0u
 #define STYLE_TOON 1u
 #define STYLE_GOOCH 2u
@@ -21,7 +21,7 @@
 #define STYLE_CURVATURE 5u
 #define STYLE_DEPTH 6u
 
-// Technique indices (params.rs, Technique).
+// Technique indices (params.rs, Technique): the shading pass's constant TECHNIQUE.
 #define TECHNIQUE_NONE 0u
 #define TECHNIQUE_GBS 1u
 
@@ -30,7 +30,7 @@
 #define NORMAL_SMOOTH 1u
 #define NORMAL_SHARPEN 2u
 
-// Bits of mode.w.
+// Bits of mode.y.
 #define FLAG_DEPTH_AWARE_BLUR 1u
 #define FLAG_TOON_SCALE_FIRST 2u
 
@@ -45,7 +45,7 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     vec4 specular;       // rgb: k_s; a: Blinn-Phong exponent f
     vec4 background;     // rgb: colour where no surface is
     uvec4 counts;        // x: number of lights
-    uvec4 mode;          // x: style, y: technique, z: normal mode, w: FLAG_* bits
+    uvec4 mode;          // x: normal mode, y: FLAG_* bits
     vec4 blur;           // x: sigma, y: radius (pixels), z: lambda_n (sharpen), w: depth threshold
     vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum
     vec4 lobes;          // x: lambda_d, y: alpha_d, z: lambda_s, w: alpha_s

@@ -45,7 +45,7 @@ float toon_quantize(float x) {
 // FLAG_TOON_SCALE_FIRST, Theta first and the quantization after it.
 vec3 shade_toon(vec3 n, Scaling s) {
     vec3 color = frame.ambient.rgb;
-    bool scale_first = (frame.mode.w & FLAG_TOON_SCALE_FIRST) != 0u;
+    bool scale_first = (frame.mode.y & FLAG_TOON_SCALE_FIRST) != 0u;
     for (uint i = 0u; i < frame.counts.x; ++i) {
         float rho_d = max(dot(n, frame.light_direction[i].xyz), 0.0);
         float delta = scale_first ? toon_quantize(theta(rho_d, s.P_d)) : theta(toon_quantize(rho_d), s.P_d);

@@ -3,8 +3,7 @@
 
 use clap::Args;
 use gbshade::params::{
-    self, Enhancement, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique,
-    ToonOrder,
+    self, Enhancement, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique, ToonOrder,
 };
 use gbshade::scene::{builtin, CameraParams, DirectionalLight, Projection};
 
@@ -75,13 +74,7 @@ impl SceneArgs {
             lights: if self.light.is_empty() {
                 vec![DirectionalLight::default()]
             } else {
-                self.light
-                    .iter()
-                    .map(|&d| DirectionalLight {
-                        direction: d,
-                        color: [1.0; 3],
-                    })
-                    .collect()
+                self.light.iter().map(|&d| DirectionalLight { direction: d, color: [1.0; 3] }).collect()
             },
             material: Material {
                 ambient: self.ambient.unwrap_or(defaults.ambient),
@@ -219,7 +212,5 @@ impl TechniqueArgs {
 }
 
 pub fn parse_whole(text: &str) -> Result<u32, String> {
-    text.trim()
-        .parse()
-        .map_err(|_| format!("{text:?} is not a whole number"))
+    text.trim().parse().map_err(|_| format!("{text:?} is not a whole number"))
 }

@@ -42,64 +42,34 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
     let mut base = args.scene.params(DEFAULT_TILE);
     args.technique.apply(&mut base);
     let specs: Vec<String> = if args.variant.is_empty() {
-        vec![
-            "original: --technique none".into(),
-            "GBS: --technique gbs".into(),
-        ]
+        vec!["original: --technique none".into(), "GBS: --technique gbs".into()]
     } else {
         args.variant.clone()
     };
     let mut variants = Vec::new();
     for spec in &specs {
-        let (label, flags) = spec.split_once(':').ok_or_else(|| {
-            Error::usage(format!("--variant {spec:?}: expected \"LABEL: FLAGS\""))
-        })?;
+        let (label, flags) = spec
+            .split_once(':')
+            .ok_or_else(|| Error::usage(format!("--variant {spec:?}: expected \"LABEL: FLAGS\"")))?;
         let parsed = VariantFlags::try_parse_from(flags.split_whitespace()).map_err(|e| {
-            let first = e
-                .to_string()
-                .lines()
-                .next()
-                .unwrap_or_default()
-                .trim_start_matches("error: ")
-                .to_string();
+            let first = e.to_string().lines().next().unwrap_or_default().trim_start_matches("error: ").to_string();
             Error::usage(format!("--variant {label:?}: {first}"))
         })?;
         let mut params = base.clone();
         parsed.technique.apply(&mut params);
-        params
-            .validate()
-            .map_err(|e| Error::usage(format!("--variant {label:?}: {e}")))?;
+        params.validate().map_err(|e| Error::usage(format!("--variant {label:?}: {e}")))?;
         variants.push((label.trim().to_string(), params));
     }
-    if args
-        .out
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-        != Some("png")
-    {
-        return Err(Error::usage(format!(
-            "--out {:?}: the output must be a .png file",
-            args.out
-        )));
+    if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
+        return Err(Error::usage(format!("--out {:?}: the output must be a .png file", args.out)));
     }
     output::prepare_dir(&output::parent_dir(&args.out))?;
 
     let mesh = scene::load_model(&args.scene.model)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    let run = RunOptions {
-        warmup: args.scene.warmup,
-        frames: args.scene.frames,
-        read_buffers: false,
-    };
-    println!(
-        "{} on {}: {} triangles",
-        args.scene.model,
-        renderer.device_name(),
-        mesh.triangle_count()
-    );
+    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
+    println!("{} on {}: {} triangles", args.scene.model, renderer.device_name(), mesh.triangle_count());
     let mut tiles = Vec::new();
     let mut report = Vec::new();
     for (n, (label, params)) in variants.iter().enumerate() {
@@ -107,18 +77,12 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
         let out = renderer.render(&gpu_mesh, params, &run)?;
         println!("\n{label}: {}x{}", out.width, out.height);
         print!("{}", out.timings.table());
-        report.push(serde_json::json!({ "label": label, "params": params, "passes_run": out.plan, "timings_ms": out.timings }));
-        tiles.push(Tile {
-            label: label.clone(),
-            width: out.width,
-            height: out.height,
-            rgba: out.color,
-        });
+        report.push(
+            serde_json::json!({ "label": label, "params": params, "passes_run": out.plan, "timings_ms": out.timings }),
+        );
+        tiles.push(Tile { label: label.clone(), width: out.width, height: out.height, rgba: out.color });
     }
-    let columns = args
-        .columns
-        .map(|c| c as usize)
-        .unwrap_or(tiles.len().min(4));
+    let columns = args.columns.map(|c| c as usize).unwrap_or(tiles.len().min(4));
     let (w, h, page) = montage::compose(&tiles, columns);
     output::write_png(&args.out, w, h, &page)?;
     let json_path = args.out.with_extension("json");
@@ -127,10 +91,7 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
     eprintln!("wrote {} and {}", args.out.display(), json_path.display());
     let messages = renderer.validation_messages();
     if !messages.is_empty() {
-        return Err(Error::Device(format!(
-            "{} validation message(s) reported (see above)",
-            messages.len()
-        )));
+        return Err(Error::Device(format!("{} validation message(s) reported (see above)", messages.len())));
     }
     Ok(())
 }

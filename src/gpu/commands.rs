@@ -21,28 +21,17 @@ impl Commands {
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(gpu.queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        let pool =
-            unsafe { gpu.device.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
+        let pool = unsafe { gpu.device.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
         let pool = Owned::new(gpu, pool, &format!("{name}.pool"));
         let alloc = vk::CommandBufferAllocateInfo::default()
             .command_pool(pool.raw())
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
-        let cmd = unsafe { gpu.device.allocate_command_buffers(&alloc) }
-            .vk("vkAllocateCommandBuffers")?[0];
+        let cmd = unsafe { gpu.device.allocate_command_buffers(&alloc) }.vk("vkAllocateCommandBuffers")?[0];
         gpu.set_name(cmd, name);
-        let fence = unsafe {
-            gpu.device
-                .create_fence(&vk::FenceCreateInfo::default(), None)
-        }
-        .vk("vkCreateFence")?;
+        let fence = unsafe { gpu.device.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
         let fence = Owned::new(gpu, fence, &format!("{name}.fence"));
-        Ok(Commands {
-            gpu: gpu.clone(),
-            _pool: pool,
-            cmd,
-            fence,
-        })
+        Ok(Commands { gpu: gpu.clone(), _pool: pool, cmd, fence })
     }
 
     /// Resets the command buffer and begins recording.
@@ -71,20 +60,10 @@ impl Commands {
         let fences = [self.fence.raw()];
         unsafe {
             self.gpu.device.reset_fences(&fences).vk("vkResetFences")?;
-            self.gpu
-                .device
-                .queue_submit2(self.gpu.queue, &submit, self.fence.raw())
-                .vk("vkQueueSubmit2")?;
-            match self
-                .gpu
-                .device
-                .wait_for_fences(&fences, true, FENCE_TIMEOUT_S * 1_000_000_000)
-            {
+            self.gpu.device.queue_submit2(self.gpu.queue, &submit, self.fence.raw()).vk("vkQueueSubmit2")?;
+            match self.gpu.device.wait_for_fences(&fences, true, FENCE_TIMEOUT_S * 1_000_000_000) {
                 Ok(()) => Ok(()),
-                Err(vk::Result::TIMEOUT) => Err(Error::Timeout {
-                    what,
-                    seconds: FENCE_TIMEOUT_S,
-                }),
+                Err(vk::Result::TIMEOUT) => Err(Error::Timeout { what, seconds: FENCE_TIMEOUT_S }),
                 Err(e) => Err(e).vk("vkWaitForFences"),
             }
         }

@@ -25,9 +25,7 @@ pub struct GpuOptions {
 impl GpuOptions {
     /// Options from the environment: `GBSHADE_VALIDATION=1` turns validation on.
     pub fn from_env(device: Option<String>) -> Self {
-        let validation = std::env::var("GBSHADE_VALIDATION")
-            .map(|v| !v.is_empty() && v != "0")
-            .unwrap_or(false);
+        let validation = std::env::var("GBSHADE_VALIDATION").map(|v| !v.is_empty() && v != "0").unwrap_or(false);
         GpuOptions { device, validation }
     }
 }
@@ -94,9 +92,7 @@ unsafe extern "system" fn validation_callback(
     let message = if data.is_null() || (*data).p_message.is_null() {
         String::from("(no message)")
     } else {
-        CStr::from_ptr((*data).p_message)
-            .to_string_lossy()
-            .into_owned()
+        CStr::from_ptr((*data).p_message).to_string_lossy().into_owned()
     };
     let line = format!("[{severity:?}] {message}");
     if std::env::var_os("GBSHADE_QUIET_VALIDATION").is_none() {
@@ -107,33 +103,18 @@ unsafe extern "system" fn validation_callback(
 }
 
 fn load_entry() -> Result<ash::Entry> {
-    unsafe { ash::Entry::load() }.map_err(|e| {
-        Error::NoDriver(format!(
-            "cannot load the Vulkan loader (libvulkan.so.1): {e}"
-        ))
-    })
+    unsafe { ash::Entry::load() }
+        .map_err(|e| Error::NoDriver(format!("cannot load the Vulkan loader (libvulkan.so.1): {e}")))
 }
 
-fn create_instance(
-    entry: &ash::Entry,
-    validation: bool,
-    debug_utils: bool,
-) -> Result<ash::Instance> {
+fn create_instance(entry: &ash::Entry, validation: bool, debug_utils: bool) -> Result<ash::Instance> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"gbshade")
         .application_version(1)
         .engine_name(c"gbshade")
         .api_version(vk::API_VERSION_1_3);
-    let layers = if validation {
-        vec![VALIDATION_LAYER.as_ptr()]
-    } else {
-        vec![]
-    };
-    let extensions = if debug_utils {
-        vec![ash::ext::debug_utils::NAME.as_ptr()]
-    } else {
-        vec![]
-    };
+    let layers = if validation { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
+    let extensions = if debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
     let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
     let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
     let mut info = vk::InstanceCreateInfo::default()
@@ -193,50 +174,31 @@ struct Candidate {
 }
 
 fn version_string(v: u32) -> String {
-    format!(
-        "{}.{}.{}",
-        vk::api_version_major(v),
-        vk::api_version_minor(v),
-        vk::api_version_patch(v)
-    )
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
 }
 
 fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
-    let physicals =
-        unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    let physicals = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
     let mut out = Vec::new();
     for physical in physicals {
         let mut driver = vk::PhysicalDeviceDriverProperties::default();
         let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
         unsafe { instance.get_physical_device_properties2(physical, &mut props2) };
         let props = props2.properties;
-        let name = props
-            .device_name_as_c_str()
-            .unwrap_or(c"?")
-            .to_string_lossy()
-            .into_owned();
-        let driver_name = driver
-            .driver_info_as_c_str()
-            .unwrap_or(c"")
-            .to_string_lossy()
-            .into_owned();
+        let name = props.device_name_as_c_str().unwrap_or(c"?").to_string_lossy().into_owned();
+        let driver_name = driver.driver_info_as_c_str().unwrap_or(c"").to_string_lossy().into_owned();
         let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
         let queue_family = families
             .iter()
             .position(|f| {
-                f.queue_flags
-                    .contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE)
-                    && f.timestamp_valid_bits > 0
+                f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE) && f.timestamp_valid_bits > 0
             })
             .map(|i| i as u32);
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
         let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
         unsafe { instance.get_physical_device_features2(physical, &mut features2) };
         let unusable = if props.api_version < vk::API_VERSION_1_3 {
-            Some(format!(
-                "supports Vulkan {} but gbshade needs 1.3",
-                version_string(props.api_version)
-            ))
+            Some(format!("supports Vulkan {} but gbshade needs 1.3", version_string(props.api_version)))
         } else if queue_family.is_none() {
             Some("no queue family with graphics, compute and timestamps".into())
         } else if props.limits.timestamp_compute_and_graphics == vk::FALSE {
@@ -280,27 +242,20 @@ fn choose(candidates: Vec<Candidate>, wanted: Option<&str>) -> Result<Candidate>
                     "  {} ({}){}",
                     c.info.name,
                     c.info.kind,
-                    c.info
-                        .unusable
-                        .as_ref()
-                        .map(|u| format!(": {u}"))
-                        .unwrap_or_default()
+                    c.info.unusable.as_ref().map(|u| format!(": {u}")).unwrap_or_default()
                 )
             })
             .collect::<Vec<_>>()
             .join("\n")
     };
     if candidates.is_empty() {
-        return Err(Error::NoDriver(
-            "the Vulkan loader found no physical device".into(),
-        ));
+        return Err(Error::NoDriver("the Vulkan loader found no physical device".into()));
     }
     let matching: Vec<usize> = match wanted {
         Some(w) => {
             let w = w.to_lowercase();
-            let m: Vec<usize> = (0..candidates.len())
-                .filter(|&i| candidates[i].info.name.to_lowercase().contains(&w))
-                .collect();
+            let m: Vec<usize> =
+                (0..candidates.len()).filter(|&i| candidates[i].info.name.to_lowercase().contains(&w)).collect();
             if m.is_empty() {
                 return Err(Error::Device(format!(
                     "no Vulkan device matches --device {wanted:?}; the devices are:\n{}",
@@ -319,10 +274,7 @@ fn choose(candidates: Vec<Candidate>, wanted: Option<&str>) -> Result<Candidate>
         .min_by_key(|&i| kind_rank(candidates[i].kind));
     match best {
         Some(i) => Ok(candidates.into_iter().nth(i).unwrap()),
-        None => Err(Error::Device(format!(
-            "no usable Vulkan device; the devices are:\n{}",
-            listing()
-        ))),
+        None => Err(Error::Device(format!("no usable Vulkan device; the devices are:\n{}", listing()))),
     }
 }
 
@@ -337,11 +289,7 @@ impl Gpu {
         let debug_utils = has_instance_extension(&entry, ash::ext::debug_utils::NAME);
         let instance = create_instance(&entry, options.validation, debug_utils)?;
         // From here on, `partial` destroys what exists if a later step fails.
-        let mut partial = PartialGpu {
-            instance: Some(instance.clone()),
-            messenger: None,
-            device: None,
-        };
+        let mut partial = PartialGpu { instance: Some(instance.clone()), messenger: None, device: None };
 
         let (validation, callback_data, messenger) = if options.validation && debug_utils {
             let log = Arc::new(ValidationLog::default());
@@ -349,8 +297,7 @@ impl Gpu {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
             let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
                 .message_severity(
-                    vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
-                        | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
+                    vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
                 )
                 .message_type(
                     vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
@@ -359,40 +306,29 @@ impl Gpu {
                 )
                 .pfn_user_callback(Some(validation_callback))
                 .user_data(&*data as *const Arc<ValidationLog> as *mut c_void);
-            let handle = unsafe { loader.create_debug_utils_messenger(&info, None) }
-                .vk("vkCreateDebugUtilsMessengerEXT")?;
+            let handle =
+                unsafe { loader.create_debug_utils_messenger(&info, None) }.vk("vkCreateDebugUtilsMessengerEXT")?;
             partial.messenger = Some((loader.clone(), handle));
             (Some(log), Some(data), Some((loader, handle)))
         } else if options.validation {
-            return Err(Error::NoDriver(
-                "validation needs VK_EXT_debug_utils, which this loader lacks".into(),
-            ));
+            return Err(Error::NoDriver("validation needs VK_EXT_debug_utils, which this loader lacks".into()));
         } else {
             (None, None, None)
         };
 
         let chosen = choose(candidates(&instance)?, options.device.as_deref())?;
         let physical_device = chosen.physical;
-        let queue_family = chosen
-            .queue_family
-            .expect("usable devices have a queue family");
+        let queue_family = chosen.queue_family.expect("usable devices have a queue family");
         let props = unsafe { instance.get_physical_device_properties(physical_device) };
-        let families =
-            unsafe { instance.get_physical_device_queue_family_properties(physical_device) };
+        let families = unsafe { instance.get_physical_device_queue_family_properties(physical_device) };
 
         let priorities = [1.0];
-        let queue_info = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(queue_family)
-            .queue_priorities(&priorities)];
+        let queue_info =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // glslang's Vulkan 1.3 target emits LocalSizeId, which needs maintenance4.
-        let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
-            .synchronization2(true)
-            .maintenance4(true);
-        let info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_info)
-            .push_next(&mut v13);
-        let device =
-            unsafe { instance.create_device(physical_device, &info, None) }.vk("vkCreateDevice")?;
+        let mut v13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).maintenance4(true);
+        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).push_next(&mut v13);
+        let device = unsafe { instance.create_device(physical_device, &info, None) }.vk("vkCreateDevice")?;
         partial.device = Some(device.clone());
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
 
@@ -435,10 +371,7 @@ impl Gpu {
 
     /// The validation messages so far (empty when validation is off).
     pub fn validation_messages(&self) -> Vec<String> {
-        self.validation
-            .as_ref()
-            .map(|v| v.messages())
-            .unwrap_or_default()
+        self.validation.as_ref().map(|v| v.messages()).unwrap_or_default()
     }
 
     /// The log itself, to read after the device is gone (teardown messages land here).
@@ -450,9 +383,7 @@ impl Gpu {
     pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
         if let Some(debug) = &self.debug {
             let name = CString::new(name).unwrap_or_default();
-            let info = vk::DebugUtilsObjectNameInfoEXT::default()
-                .object_handle(handle)
-                .object_name(&name);
+            let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
             // Naming is a debugging aid; a failure must not stop rendering.
             let _ = unsafe { debug.set_debug_utils_object_name(&info) };
         }
@@ -460,10 +391,7 @@ impl Gpu {
 
     /// Whether `format` supports all of `features` with optimal tiling.
     pub fn supports_format(&self, format: vk::Format, features: vk::FormatFeatureFlags) -> bool {
-        let props = unsafe {
-            self.instance
-                .get_physical_device_format_properties(self.physical_device, format)
-        };
+        let props = unsafe { self.instance.get_physical_device_format_properties(self.physical_device, format) };
         props.optimal_tiling_features.contains(features)
     }
 }
@@ -475,10 +403,7 @@ impl Drop for Gpu {
             let allocator = ManuallyDrop::take(&mut self.allocator);
             let report = allocator.lock().unwrap().generate_report();
             if !report.allocations.is_empty() {
-                let message = format!(
-                    "{} GPU allocation(s) leaked at teardown",
-                    report.allocations.len()
-                );
+                let message = format!("{} GPU allocation(s) leaked at teardown", report.allocations.len());
                 eprintln!("gbshade: {message}");
                 if let Some(log) = &self.validation {
                     log.messages.lock().unwrap().push(message);

@@ -24,37 +24,19 @@ pub fn set_layout(
         })
         .collect();
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
-    let raw = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }
-        .vk("vkCreateDescriptorSetLayout")?;
+    let raw = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
     Ok(Owned::new(gpu, raw, name))
 }
 
 /// A pool with room for `sets` sets of up to `per_set` descriptors of each type used.
-pub fn pool(
-    gpu: &Arc<Gpu>,
-    name: &str,
-    sets: u32,
-    per_set: u32,
-) -> Result<Owned<vk::DescriptorPool>> {
+pub fn pool(gpu: &Arc<Gpu>, name: &str, sets: u32, per_set: u32) -> Result<Owned<vk::DescriptorPool>> {
     let sizes = [
-        vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::UNIFORM_BUFFER,
-            descriptor_count: sets * per_set,
-        },
-        vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::STORAGE_IMAGE,
-            descriptor_count: sets * per_set,
-        },
-        vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::STORAGE_BUFFER,
-            descriptor_count: sets * per_set,
-        },
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: sets * per_set },
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: sets * per_set },
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: sets * per_set },
     ];
-    let info = vk::DescriptorPoolCreateInfo::default()
-        .max_sets(sets)
-        .pool_sizes(&sizes);
-    let raw =
-        unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
+    let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets).pool_sizes(&sizes);
+    let raw = unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
     Ok(Owned::new(gpu, raw, name))
 }
 
@@ -65,11 +47,8 @@ pub fn allocate(
     name: &str,
 ) -> Result<vk::DescriptorSet> {
     let layouts = [layout.raw()];
-    let info = vk::DescriptorSetAllocateInfo::default()
-        .descriptor_pool(pool.raw())
-        .set_layouts(&layouts);
-    let set =
-        unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
+    let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool.raw()).set_layouts(&layouts);
+    let set = unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
     gpu.set_name(set, name);
     Ok(set)
 }
@@ -87,11 +66,9 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[Resource]) {
     let buffers: Vec<[vk::DescriptorBufferInfo; 1]> = resources
         .iter()
         .map(|r| match r {
-            Resource::Uniform(b) | Resource::StorageBuffer(b) => [vk::DescriptorBufferInfo {
-                buffer: b.raw,
-                offset: 0,
-                range: vk::WHOLE_SIZE,
-            }],
+            Resource::Uniform(b) | Resource::StorageBuffer(b) => {
+                [vk::DescriptorBufferInfo { buffer: b.raw, offset: 0, range: vk::WHOLE_SIZE }]
+            }
             _ => [vk::DescriptorBufferInfo::default()],
         })
         .collect();
@@ -110,19 +87,13 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[Resource]) {
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            let w = vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(i as u32);
+            let w = vk::WriteDescriptorSet::default().dst_set(set).dst_binding(i as u32);
             match r {
-                Resource::Uniform(_) => w
-                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                    .buffer_info(&buffers[i]),
-                Resource::StorageBuffer(_) => w
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                    .buffer_info(&buffers[i]),
-                Resource::Storage(_) => w
-                    .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
-                    .image_info(&images[i]),
+                Resource::Uniform(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
+                Resource::StorageBuffer(_) => {
+                    w.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i])
+                }
+                Resource::Storage(_) => w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
             }
         })
         .collect();
@@ -137,16 +108,12 @@ pub fn pipeline_layout(
     sets: &[vk::DescriptorSetLayout],
     push_constant_bytes: u32,
 ) -> Result<Owned<vk::PipelineLayout>> {
-    let ranges = [vk::PushConstantRange {
-        stage_flags: vk::ShaderStageFlags::ALL,
-        offset: 0,
-        size: push_constant_bytes,
-    }];
+    let ranges =
+        [vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::ALL, offset: 0, size: push_constant_bytes }];
     let mut info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets);
     if push_constant_bytes > 0 {
         info = info.push_constant_ranges(&ranges);
     }
-    let raw =
-        unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
+    let raw = unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
     Ok(Owned::new(gpu, raw, name))
 }

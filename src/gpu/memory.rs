@@ -24,12 +24,7 @@ fn allocate(
             linear,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         })
-        .map_err(|e| {
-            Error::Memory(format!(
-                "cannot allocate {} bytes for {name}: {e}",
-                requirements.size
-            ))
-        })
+        .map_err(|e| Error::Memory(format!("cannot allocate {} bytes for {name}: {e}", requirements.size)))
 }
 
 pub struct Buffer {
@@ -47,47 +42,29 @@ impl Buffer {
         usage: vk::BufferUsageFlags,
         location: MemoryLocation,
     ) -> Result<Buffer> {
-        let info = vk::BufferCreateInfo::default()
-            .size(size.max(4))
-            .usage(usage)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let info =
+            vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
         // Owned by `buffer` from here, so an allocation failure still destroys it.
-        let mut buffer = Buffer {
-            gpu: gpu.clone(),
-            raw,
-            size,
-            allocation: None,
-        };
+        let mut buffer = Buffer { gpu: gpu.clone(), raw, size, allocation: None };
         gpu.set_name(raw, name);
         let requirements = unsafe { gpu.device.get_buffer_memory_requirements(raw) };
         let allocation = allocate(gpu, name, requirements, location, true)?;
-        unsafe {
-            gpu.device
-                .bind_buffer_memory(raw, allocation.memory(), allocation.offset())
-        }
-        .vk("vkBindBufferMemory")?;
+        unsafe { gpu.device.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }
+            .vk("vkBindBufferMemory")?;
         buffer.allocation = Some(allocation);
         Ok(buffer)
     }
 
     /// The mapped bytes of a host-visible buffer.
     pub fn mapped(&self) -> &[u8] {
-        let slice = self
-            .allocation
-            .as_ref()
-            .and_then(|a| a.mapped_slice())
-            .expect("buffer is not host visible");
+        let slice = self.allocation.as_ref().and_then(|a| a.mapped_slice()).expect("buffer is not host visible");
         &slice[..self.size as usize]
     }
 
     pub fn mapped_mut(&mut self) -> &mut [u8] {
         let size = self.size as usize;
-        let slice = self
-            .allocation
-            .as_mut()
-            .and_then(|a| a.mapped_slice_mut())
-            .expect("buffer is not host visible");
+        let slice = self.allocation.as_mut().and_then(|a| a.mapped_slice_mut()).expect("buffer is not host visible");
         &mut slice[..size]
     }
 
@@ -105,28 +82,18 @@ impl Buffer {
         let Some(allocation) = &self.allocation else {
             return Ok(());
         };
-        let coherent = allocation
-            .memory_properties()
-            .contains(vk::MemoryPropertyFlags::HOST_COHERENT);
+        let coherent = allocation.memory_properties().contains(vk::MemoryPropertyFlags::HOST_COHERENT);
         if coherent {
             return Ok(());
         }
-        let range = [vk::MappedMemoryRange::default()
-            .memory(unsafe { allocation.memory() })
-            .offset(0)
-            .size(vk::WHOLE_SIZE)];
+        let range =
+            [vk::MappedMemoryRange::default().memory(unsafe { allocation.memory() }).offset(0).size(vk::WHOLE_SIZE)];
         // gpu-allocator maps whole blocks, so flushing the block is valid and simple.
         unsafe {
             if flush {
-                self.gpu
-                    .device
-                    .flush_mapped_memory_ranges(&range)
-                    .vk("vkFlushMappedMemoryRanges")
+                self.gpu.device.flush_mapped_memory_ranges(&range).vk("vkFlushMappedMemoryRanges")
             } else {
-                self.gpu
-                    .device
-                    .invalidate_mapped_memory_ranges(&range)
-                    .vk("vkInvalidateMappedMemoryRanges")
+                self.gpu.device.invalidate_mapped_memory_ranges(&range).vk("vkInvalidateMappedMemoryRanges")
             }
         }
     }
@@ -165,11 +132,7 @@ impl Image {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
-            .extent(vk::Extent3D {
-                width: extent.width,
-                height: extent.height,
-                depth: 1,
-            })
+            .extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })
             .mip_levels(1)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
@@ -191,29 +154,22 @@ impl Image {
         gpu.set_name(raw, name);
         let requirements = unsafe { gpu.device.get_image_memory_requirements(raw) };
         let allocation = allocate(gpu, name, requirements, MemoryLocation::GpuOnly, false)?;
-        unsafe {
-            gpu.device
-                .bind_image_memory(raw, allocation.memory(), allocation.offset())
-        }
-        .vk("vkBindImageMemory")?;
+        unsafe { gpu.device.bind_image_memory(raw, allocation.memory(), allocation.offset()) }
+            .vk("vkBindImageMemory")?;
         image.allocation = Some(allocation);
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(format)
             .subresource_range(Self::range(aspect));
-        let view =
-            unsafe { gpu.device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+        let view = unsafe { gpu.device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         image.view = view;
         image._view = Some(Owned::new(gpu, view, &format!("{name}.view")));
         Ok(image)
     }
 
     pub fn range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
-        vk::ImageSubresourceRange::default()
-            .aspect_mask(aspect)
-            .level_count(1)
-            .layer_count(1)
+        vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1)
     }
 }
 

@@ -47,10 +47,7 @@ impl<T: DeviceObject> Owned<T> {
     /// Takes ownership of `raw` and names it `name`.
     pub fn new(gpu: &Arc<Gpu>, raw: T, name: &str) -> Self {
         gpu.set_name(raw, name);
-        Owned {
-            gpu: gpu.clone(),
-            raw,
-        }
+        Owned { gpu: gpu.clone(), raw }
     }
 
     pub fn raw(&self) -> T {

@@ -38,14 +38,9 @@ pub fn render_pass(
                 .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
         );
     }
-    let color_ref = [vk::AttachmentReference {
-        attachment: 0,
-        layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-    }];
-    let depth_ref = vk::AttachmentReference {
-        attachment: 1,
-        layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-    };
+    let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
+    let depth_ref =
+        vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
     let mut subpass = vk::SubpassDescription::default()
         .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
         .color_attachments(&color_ref);
@@ -53,9 +48,7 @@ pub fn render_pass(
         subpass = subpass.depth_stencil_attachment(&depth_ref);
     }
     let subpasses = [subpass];
-    let info = vk::RenderPassCreateInfo::default()
-        .attachments(&attachments)
-        .subpasses(&subpasses);
+    let info = vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpasses);
     let raw = unsafe { gpu.device.create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
     Ok(Owned::new(gpu, raw, name))
 }
@@ -87,12 +80,19 @@ pub struct GraphicsDesc<'a> {
     pub vertex_bindings: &'a [vk::VertexInputBindingDescription],
     pub vertex_attributes: &'a [vk::VertexInputAttributeDescription],
     pub depth_test: bool,
+    /// Specialization constants of the fragment shader: constant_id i takes value i.
+    pub fragment_constants: &'a [u32],
 }
 
 /// A graphics pipeline with dynamic viewport and scissor, no culling, no blending.
 pub fn graphics(gpu: &Arc<Gpu>, desc: &GraphicsDesc) -> Result<Owned<vk::Pipeline>> {
     let vert = shaders::module(gpu, desc.vertex)?;
     let frag = shaders::module(gpu, desc.fragment)?;
+    let entries: Vec<vk::SpecializationMapEntry> = (0..desc.fragment_constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 })
+        .collect();
+    let specialization =
+        vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(desc.fragment_constants));
     let stages = [
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::VERTEX)
@@ -101,29 +101,27 @@ pub fn graphics(gpu: &Arc<Gpu>, desc: &GraphicsDesc) -> Result<Owned<vk::Pipelin
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::FRAGMENT)
             .module(frag.raw())
-            .name(c"main"),
+            .name(c"main")
+            .specialization_info(&specialization),
     ];
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(desc.vertex_bindings)
         .vertex_attribute_descriptions(desc.vertex_attributes);
-    let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-    let viewport = vk::PipelineViewportStateCreateInfo::default()
-        .viewport_count(1)
-        .scissor_count(1);
+    let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
     let raster = vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)
         .cull_mode(vk::CullModeFlags::NONE)
         .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
         .line_width(1.0);
-    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let multisample =
+        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(desc.depth_test)
         .depth_write_enable(desc.depth_test)
         .depth_compare_op(vk::CompareOp::LESS);
-    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
-        .color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend_attachments =
+        [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
@@ -140,12 +138,9 @@ pub fn graphics(gpu: &Arc<Gpu>, desc: &GraphicsDesc) -> Result<Owned<vk::Pipelin
         .layout(desc.layout.raw())
         .render_pass(desc.render_pass.raw())
         .subpass(0);
-    let raw = unsafe {
-        gpu.device
-            .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
-    }
-    .map_err(|(_, e)| e)
-    .vk("vkCreateGraphicsPipelines")?[0];
+    let raw = unsafe { gpu.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+        .map_err(|(_, e)| e)
+        .vk("vkCreateGraphicsPipelines")?[0];
     Ok(Owned::new(gpu, raw, desc.name))
 }
 
@@ -159,10 +154,7 @@ pub fn begin_render_pass(
     extent: vk::Extent2D,
     clear: &[vk::ClearValue],
 ) {
-    let area = vk::Rect2D {
-        offset: vk::Offset2D::default(),
-        extent,
-    };
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
     let begin = vk::RenderPassBeginInfo::default()
         .render_pass(render_pass.raw())
         .framebuffer(framebuffer.raw())
@@ -177,8 +169,7 @@ pub fn begin_render_pass(
         max_depth: 1.0,
     };
     unsafe {
-        gpu.device
-            .cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
+        gpu.device.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
         gpu.device.cmd_set_viewport(cmd, 0, &[viewport]);
         gpu.device.cmd_set_scissor(cmd, 0, &[area]);
     }
@@ -196,14 +187,9 @@ pub fn compute(
         .stage(vk::ShaderStageFlags::COMPUTE)
         .module(module.raw())
         .name(c"main");
-    let info = vk::ComputePipelineCreateInfo::default()
-        .stage(stage)
-        .layout(layout.raw());
-    let raw = unsafe {
-        gpu.device
-            .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
-    }
-    .map_err(|(_, e)| e)
-    .vk("vkCreateComputePipelines")?[0];
+    let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw());
+    let raw = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+        .map_err(|(_, e)| e)
+        .vk("vkCreateComputePipelines")?[0];
     Ok(Owned::new(gpu, raw, name))
 }

@@ -7,10 +7,7 @@ use std::sync::Arc;
 
 macro_rules! spirv {
     ($file:literal) => {
-        (
-            $file,
-            include_bytes!(concat!(env!("OUT_DIR"), "/shaders/", $file, ".spv")) as &[u8],
-        )
+        ($file, include_bytes!(concat!(env!("OUT_DIR"), "/shaders/", $file, ".spv")) as &[u8])
     };
 }
 

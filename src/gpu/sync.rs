@@ -22,74 +22,45 @@ impl Use {
     /// barrier waits for that work (a write-after-read needs only an execution
     /// dependency) and the layout becomes UNDEFINED, so the old contents are discarded.
     pub const fn discard_after(stage: Stage) -> Use {
-        Use {
-            stage,
-            access: Access::NONE,
-            layout: Layout::UNDEFINED,
-        }
+        Use { stage, access: Access::NONE, layout: Layout::UNDEFINED }
     }
 }
 
 pub const COLOR_ATTACHMENT: Use = Use {
     stage: Stage::COLOR_ATTACHMENT_OUTPUT,
-    access: Access::from_raw(
-        Access::COLOR_ATTACHMENT_WRITE.as_raw() | Access::COLOR_ATTACHMENT_READ.as_raw(),
-    ),
+    access: Access::from_raw(Access::COLOR_ATTACHMENT_WRITE.as_raw() | Access::COLOR_ATTACHMENT_READ.as_raw()),
     layout: Layout::COLOR_ATTACHMENT_OPTIMAL,
 };
 
 pub const DEPTH_ATTACHMENT: Use = Use {
-    stage: Stage::from_raw(
-        Stage::EARLY_FRAGMENT_TESTS.as_raw() | Stage::LATE_FRAGMENT_TESTS.as_raw(),
-    ),
+    stage: Stage::from_raw(Stage::EARLY_FRAGMENT_TESTS.as_raw() | Stage::LATE_FRAGMENT_TESTS.as_raw()),
     access: Access::from_raw(
-        Access::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw()
-            | Access::DEPTH_STENCIL_ATTACHMENT_READ.as_raw(),
+        Access::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw() | Access::DEPTH_STENCIL_ATTACHMENT_READ.as_raw(),
     ),
     layout: Layout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
 };
 
 /// Read as a storage image by a compute shader.
-pub const COMPUTE_READ: Use = Use {
-    stage: Stage::COMPUTE_SHADER,
-    access: Access::SHADER_STORAGE_READ,
-    layout: Layout::GENERAL,
-};
+pub const COMPUTE_READ: Use =
+    Use { stage: Stage::COMPUTE_SHADER, access: Access::SHADER_STORAGE_READ, layout: Layout::GENERAL };
 
 /// Written as a storage image by a compute shader.
-pub const COMPUTE_WRITE: Use = Use {
-    stage: Stage::COMPUTE_SHADER,
-    access: Access::SHADER_STORAGE_WRITE,
-    layout: Layout::GENERAL,
-};
+pub const COMPUTE_WRITE: Use =
+    Use { stage: Stage::COMPUTE_SHADER, access: Access::SHADER_STORAGE_WRITE, layout: Layout::GENERAL };
 
 /// Read as a storage image by a fragment shader.
-pub const FRAGMENT_READ: Use = Use {
-    stage: Stage::FRAGMENT_SHADER,
-    access: Access::SHADER_STORAGE_READ,
-    layout: Layout::GENERAL,
-};
+pub const FRAGMENT_READ: Use =
+    Use { stage: Stage::FRAGMENT_SHADER, access: Access::SHADER_STORAGE_READ, layout: Layout::GENERAL };
 
 /// Read by vkCmdCopyImageToBuffer.
-pub const TRANSFER_READ: Use = Use {
-    stage: Stage::COPY,
-    access: Access::TRANSFER_READ,
-    layout: Layout::TRANSFER_SRC_OPTIMAL,
-};
+pub const TRANSFER_READ: Use =
+    Use { stage: Stage::COPY, access: Access::TRANSFER_READ, layout: Layout::TRANSFER_SRC_OPTIMAL };
 
 /// Written by a copy (readback buffers).
-pub const TRANSFER_WRITE: Use = Use {
-    stage: Stage::COPY,
-    access: Access::TRANSFER_WRITE,
-    layout: Layout::UNDEFINED,
-};
+pub const TRANSFER_WRITE: Use = Use { stage: Stage::COPY, access: Access::TRANSFER_WRITE, layout: Layout::UNDEFINED };
 
 /// Read by the host after the fence (readback buffers).
-pub const HOST_READ: Use = Use {
-    stage: Stage::HOST,
-    access: Access::HOST_READ,
-    layout: Layout::UNDEFINED,
-};
+pub const HOST_READ: Use = Use { stage: Stage::HOST, access: Access::HOST_READ, layout: Layout::UNDEFINED };
 
 pub fn image(image: &Image, from: Use, to: Use) -> vk::ImageMemoryBarrier2<'static> {
     vk::ImageMemoryBarrier2::default()
@@ -125,8 +96,6 @@ pub fn barrier(
     images: &[vk::ImageMemoryBarrier2],
     buffers: &[vk::BufferMemoryBarrier2],
 ) {
-    let info = vk::DependencyInfo::default()
-        .image_memory_barriers(images)
-        .buffer_memory_barriers(buffers);
+    let info = vk::DependencyInfo::default().image_memory_barriers(images).buffer_memory_barriers(buffers);
     unsafe { gpu.device.cmd_pipeline_barrier2(cmd, &info) };
 }

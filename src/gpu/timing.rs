@@ -35,14 +35,9 @@ impl GpuTimer {
     pub fn new(gpu: &Arc<Gpu>, max_scopes: u32) -> Result<GpuTimer> {
         let valid_bits = gpu.properties.timestamp_valid_bits;
         if valid_bits == 0 || gpu.properties.timestamp_period <= 0.0 {
-            return Err(Error::Device(format!(
-                "{} does not support timestamp queries",
-                gpu.properties.name
-            )));
+            return Err(Error::Device(format!("{} does not support timestamp queries", gpu.properties.name)));
         }
-        let info = vk::QueryPoolCreateInfo::default()
-            .query_type(vk::QueryType::TIMESTAMP)
-            .query_count(2 * max_scopes);
+        let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2 * max_scopes);
         let pool = unsafe { gpu.device.create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
         Ok(GpuTimer {
             gpu: gpu.clone(),
@@ -50,57 +45,34 @@ impl GpuTimer {
             capacity: max_scopes,
             scopes: Vec::new(),
             ns_per_tick: gpu.properties.timestamp_period as f64,
-            valid_mask: if valid_bits >= 64 {
-                u64::MAX
-            } else {
-                (1u64 << valid_bits) - 1
-            },
+            valid_mask: if valid_bits >= 64 { u64::MAX } else { (1u64 << valid_bits) - 1 },
         })
     }
 
     /// Resets every query; recorded at the start of the frame, outside any render pass.
     pub fn reset(&mut self, cmd: vk::CommandBuffer) {
         self.scopes.clear();
-        unsafe {
-            self.gpu
-                .device
-                .cmd_reset_query_pool(cmd, self.pool.raw(), 0, 2 * self.capacity)
-        };
+        unsafe { self.gpu.device.cmd_reset_query_pool(cmd, self.pool.raw(), 0, 2 * self.capacity) };
     }
 
     /// Records `record` between two timestamps and inside a debug label named `name`.
-    /// ALL_COMMANDS on both ends: the first timestamp is written once earlier work is
-    /// done, so the scopes of consecutive passes tile the frame without overlap.
-    pub fn scope<R>(
-        &mut self,
-        cmd: vk::CommandBuffer,
-        name: &'static str,
-        record: impl FnOnce() -> R,
-    ) -> R {
-        assert!(
-            (self.scopes.len() as u32) < self.capacity,
-            "more timed passes than the query pool holds"
-        );
+    /// ALL_COMMANDS on both ends: each is written once all earlier work is done (see
+    /// `read` for which of them the times come from).
+    pub fn scope<R>(&mut self, cmd: vk::CommandBuffer, name: &'static str, record: impl FnOnce() -> R) -> R {
+        assert!((self.scopes.len() as u32) < self.capacity, "more timed passes than the query pool holds");
         let index = 2 * self.scopes.len() as u32;
         self.scopes.push(name);
         let stage = vk::PipelineStageFlags2::ALL_COMMANDS;
         let label = CString::new(name).unwrap_or_default();
         unsafe {
             if let Some(debug) = &self.gpu.debug {
-                debug.cmd_begin_debug_utils_label(
-                    cmd,
-                    &vk::DebugUtilsLabelEXT::default().label_name(&label),
-                );
+                debug.cmd_begin_debug_utils_label(cmd, &vk::DebugUtilsLabelEXT::default().label_name(&label));
             }
-            self.gpu
-                .device
-                .cmd_write_timestamp2(cmd, stage, self.pool.raw(), index);
+            self.gpu.device.cmd_write_timestamp2(cmd, stage, self.pool.raw(), index);
         }
         let result = record();
         unsafe {
-            self.gpu
-                .device
-                .cmd_write_timestamp2(cmd, stage, self.pool.raw(), index + 1);
+            self.gpu.device.cmd_write_timestamp2(cmd, stage, self.pool.raw(), index + 1);
             if let Some(debug) = &self.gpu.debug {
                 debug.cmd_end_debug_utils_label(cmd);
             }
@@ -112,10 +84,7 @@ impl GpuTimer {
     pub fn read(&self) -> Result<FrameTimes> {
         let mut ticks = vec![0u64; 2 * self.scopes.len()];
         if ticks.is_empty() {
-            return Ok(FrameTimes {
-                passes: Vec::new(),
-                frame_ms: 0.0,
-            });
+            return Ok(FrameTimes { passes: Vec::new(), frame_ms: 0.0 });
         }
         unsafe {
             self.gpu.device.get_query_pool_results(
@@ -127,23 +96,25 @@ impl GpuTimer {
         }
         .vk("vkGetQueryPoolResults")?;
         let ms = |begin: u64, end: u64| {
-            ((end & self.valid_mask).wrapping_sub(begin & self.valid_mask) & self.valid_mask) as f64
-                * self.ns_per_tick
+            ((end & self.valid_mask).wrapping_sub(begin & self.valid_mask) & self.valid_mask) as f64 * self.ns_per_tick
                 / 1e6
         };
+        // A pass runs from the previous pass's end to its own end: the end timestamps
+        // (ALL_COMMANDS) are written once all earlier work is done, on every device. The
+        // begin timestamps are not trusted past the first: lavapipe records the begin of a
+        // compute dispatch late (at its next flush, after the dispatch ran), which made
+        // a 50 ms curvature pass read 0.05 ms and hid its cost between the scopes. So the
+        // barrier before a pass counts toward it, and the passes tile the frame exactly.
         let passes = self
             .scopes
             .iter()
             .enumerate()
-            .map(|(i, &name)| PassTime {
-                name,
-                ms: ms(ticks[2 * i], ticks[2 * i + 1]),
+            .map(|(i, &name)| {
+                let start = if i == 0 { ticks[0] } else { ticks[2 * i - 1] };
+                PassTime { name, ms: ms(start, ticks[2 * i + 1]) }
             })
             .collect();
-        Ok(FrameTimes {
-            passes,
-            frame_ms: ms(ticks[0], ticks[ticks.len() - 1]),
-        })
+        Ok(FrameTimes { passes, frame_ms: ms(ticks[0], ticks[ticks.len() - 1]) })
     }
 }
 
@@ -167,11 +138,7 @@ impl Stats {
             let rank = (q * (sorted.len() - 1) as f64).round() as usize;
             sorted[rank]
         };
-        Stats {
-            median: at(0.5),
-            p5: at(0.05),
-            p95: at(0.95),
-        }
+        Stats { median: at(0.5), p5: at(0.05), p95: at(0.95) }
     }
 }
 
@@ -187,26 +154,15 @@ pub struct TimingReport {
 impl TimingReport {
     /// Every frame lists the same passes in the same (recording) order.
     pub fn from_frames(frames: &[FrameTimes]) -> TimingReport {
-        let names: Vec<&'static str> = frames
-            .first()
-            .map(|f| f.passes.iter().map(|p| p.name).collect())
-            .unwrap_or_default();
+        let names: Vec<&'static str> =
+            frames.first().map(|f| f.passes.iter().map(|p| p.name).collect()).unwrap_or_default();
         let passes = names
             .iter()
             .enumerate()
-            .map(|(i, name)| {
-                (
-                    name.to_string(),
-                    Stats::of(&frames.iter().map(|f| f.passes[i].ms).collect::<Vec<_>>()),
-                )
-            })
+            .map(|(i, name)| (name.to_string(), Stats::of(&frames.iter().map(|f| f.passes[i].ms).collect::<Vec<_>>())))
             .collect();
         let totals: Vec<f64> = frames.iter().map(|f| f.frame_ms).collect();
-        TimingReport {
-            frames: frames.len(),
-            passes,
-            frame: Stats::of(&totals),
-        }
+        TimingReport { frames: frames.len(), passes, frame: Stats::of(&totals) }
     }
 
     /// A small table: one line per pass and one for the frame.
@@ -215,21 +171,10 @@ impl TimingReport {
             "{:<14} {:>10} {:>10} {:>10}   (GPU ms over {} frame(s))\n",
             "pass", "median", "p5", "p95", self.frames
         );
-        for (name, s) in self
-            .passes
-            .iter()
-            .map(|(n, s)| (n.as_str(), s))
-            .chain([("frame", &self.frame)])
-        {
-            out.push_str(&format!(
-                "{:<14} {:>10.3} {:>10.3} {:>10.3}\n",
-                name, s.median, s.p5, s.p95
-            ));
+        for (name, s) in self.passes.iter().map(|(n, s)| (n.as_str(), s)).chain([("frame", &self.frame)]) {
+            out.push_str(&format!("{:<14} {:>10.3} {:>10.3} {:>10.3}\n", name, s.median, s.p5, s.p95));
         }
-        out.push_str(&format!(
-            "fps (1000 / median frame ms): {:.1}\n",
-            1000.0 / self.frame.median.max(1e-9)
-        ));
+        out.push_str(&format!("fps (1000 / median frame ms): {:.1}\n", 1000.0 / self.frame.median.max(1e-9)));
         out
     }
 }

@@ -17,15 +17,6 @@ pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> R
 
 /// normal_depth, partial -> enhanced (n', depth): the vertical sums, n_s, then eq. 5 or 6.
 /// Bindings: 0 normal_depth, 1 partial, 2 enhanced.
-pub fn vertical_and_enhance(
-    gpu: &Arc<Gpu>,
-    globals: &Owned<vk::DescriptorSetLayout>,
-) -> Result<ComputePass> {
-    ComputePass::new(
-        gpu,
-        "blur_v+enhance",
-        shaders::BLUR_V_ENHANCE_COMP,
-        3,
-        globals,
-    )
+pub fn vertical_and_enhance(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
+    ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, 3, globals)
 }

@@ -34,20 +34,9 @@ impl ComputePass {
             &vec![vk::DescriptorType::STORAGE_IMAGE; image_count],
             vk::ShaderStageFlags::COMPUTE,
         )?;
-        let layout = descriptors::pipeline_layout(
-            gpu,
-            &format!("{name}.layout"),
-            &[globals.raw(), images.raw()],
-            0,
-        )?;
-        let pipeline =
-            crate::gpu::pipeline::compute(gpu, &format!("{name}.pipeline"), &layout, shader)?;
-        Ok(ComputePass {
-            name,
-            images,
-            layout,
-            pipeline,
-        })
+        let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), images.raw()], 0)?;
+        let pipeline = crate::gpu::pipeline::compute(gpu, &format!("{name}.pipeline"), &layout, shader)?;
+        Ok(ComputePass { name, images, layout, pipeline })
     }
 
     /// Dispatches over the whole image.

@@ -71,13 +71,10 @@ impl GBufferPass {
                 vertex_bindings: &bindings,
                 vertex_attributes: &attributes,
                 depth_test: true,
+                fragment_constants: &[],
             },
         )?;
-        Ok(GBufferPass {
-            render_pass,
-            layout,
-            pipeline,
-        })
+        Ok(GBufferPass { render_pass, layout, pipeline })
     }
 
     /// Clears the targets to background (normal 0, depth 0; depth buffer 1) and draws.
@@ -91,28 +88,14 @@ impl GBufferPass {
         mesh: &GpuMesh,
     ) {
         let clear = [
-            vk::ClearValue {
-                color: vk::ClearColorValue { float32: [0.0; 4] },
-            },
-            vk::ClearValue {
-                depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 1.0,
-                    stencil: 0,
-                },
-            },
+            vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } },
+            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } },
         ];
         pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, extent, &clear);
         unsafe {
             let d = &gpu.device;
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw());
-            d.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw(),
-                0,
-                &[globals],
-                &[],
-            );
+            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
             d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
             d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
             d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);

@@ -1,10 +1,10 @@
 //! The per-frame uniform block every pass reads at set 0 (glsl/include/frame.glsl).
 
-use crate::params::{self, NormalMode, RenderParams, Technique, ToonOrder};
+use crate::params::{self, NormalMode, RenderParams, ToonOrder};
 use crate::scene::{BoundingSphere, Camera, Projection, MAX_LIGHTS};
 use glam::{Mat3, Mat4, UVec4, Vec3, Vec4};
 
-/// Bits of `mode.w` (FLAG_* in frame.glsl).
+/// Bits of `mode.y` (FLAG_* in frame.glsl).
 const FLAG_DEPTH_AWARE_BLUR: u32 = 1;
 const FLAG_TOON_SCALE_FIRST: u32 = 2;
 
@@ -56,10 +56,6 @@ impl FrameUniforms {
             light_color[i] = Vec3::from(light.color).extend(0.0);
         }
         let ortho = camera.projection == Projection::Ortho;
-        let technique = match params.technique {
-            Technique::None => 0,
-            Technique::Gbs => 1,
-        };
         let normal_mode = match e.normal_mode {
             NormalMode::None => 0,
             NormalMode::Smooth => 1,
@@ -91,29 +87,14 @@ impl FrameUniforms {
             specular: Vec3::from(m.specular).extend(m.shininess),
             background: Vec3::from(params.background).extend(1.0),
             counts: UVec4::new(params.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0),
-            mode: UVec4::new(st.style.index(), technique, normal_mode, flags),
-            blur: Vec4::new(
-                e.sigma,
-                (3.0 * e.sigma).ceil(),
-                e.sharpen,
-                e.depth_threshold,
-            ),
+            mode: UVec4::new(normal_mode, flags, 0, 0),
+            blur: Vec4::new(e.sigma, (3.0 * e.sigma).ceil(), e.sharpen, e.depth_threshold),
             curvature: Vec4::new((e.kernel / 2) as f32, e.curvature_scale, e.nz_min, 0.0),
-            lobes: Vec4::new(
-                e.diffuse.lambda,
-                e.diffuse.alpha,
-                e.specular.lambda,
-                e.specular.alpha,
-            ),
+            lobes: Vec4::new(e.diffuse.lambda, e.diffuse.alpha, e.specular.lambda, e.specular.alpha),
             toon: Vec4::new(st.toon_levels as f32, st.toon_power, 0.0, 0.0),
             gooch_cool: Vec3::from(st.gooch_cool).extend(st.gooch_alpha),
             gooch_warm: Vec3::from(st.gooch_warm).extend(st.gooch_beta),
-            depth_range: Vec4::new(
-                (centre_depth - bounds.radius).max(0.0),
-                centre_depth + bounds.radius,
-                0.0,
-                0.0,
-            ),
+            depth_range: Vec4::new((centre_depth - bounds.radius).max(0.0), centre_depth + bounds.radius, 0.0, 0.0),
             derivative_smooth: taps(&smooth),
             derivative_diff: taps(&diff),
             light_direction,

@@ -21,20 +21,10 @@ pub enum ProbeFunction {
 /// of each.
 pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) -> Result<Vec<f32>> {
     let bytes = (inputs.len().max(1) * 16) as u64;
-    let mut input = Buffer::new(
-        gpu,
-        "probe.inputs",
-        bytes,
-        vk::BufferUsageFlags::STORAGE_BUFFER,
-        MemoryLocation::CpuToGpu,
-    )?;
-    let output = Buffer::new(
-        gpu,
-        "probe.outputs",
-        bytes,
-        vk::BufferUsageFlags::STORAGE_BUFFER,
-        MemoryLocation::GpuToCpu,
-    )?;
+    let mut input =
+        Buffer::new(gpu, "probe.inputs", bytes, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::CpuToGpu)?;
+    let output =
+        Buffer::new(gpu, "probe.outputs", bytes, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?;
     input.mapped_mut()[..inputs.len() * 16].copy_from_slice(bytemuck::cast_slice(inputs));
     input.flush()?;
 
@@ -48,14 +38,7 @@ pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) ->
     let pipeline = pipeline::compute(gpu, "probe.pipeline", &layout, shaders::PROBE_COMP)?;
     let pool = descriptors::pool(gpu, "probe.descriptors", 1, 2)?;
     let set = descriptors::allocate(gpu, &pool, &set_layout, "probe.buffers")?;
-    descriptors::write(
-        gpu,
-        set,
-        &[
-            Resource::StorageBuffer(&input),
-            Resource::StorageBuffer(&output),
-        ],
-    );
+    descriptors::write(gpu, set, &[Resource::StorageBuffer(&input), Resource::StorageBuffer(&output)]);
 
     let commands = Commands::new(gpu, "probe")?;
     let cmd = commands.begin()?;
@@ -63,21 +46,8 @@ pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) ->
     unsafe {
         let d = &gpu.device;
         d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw());
-        d.cmd_bind_descriptor_sets(
-            cmd,
-            vk::PipelineBindPoint::COMPUTE,
-            layout.raw(),
-            0,
-            &[set],
-            &[],
-        );
-        d.cmd_push_constants(
-            cmd,
-            layout.raw(),
-            vk::ShaderStageFlags::ALL,
-            0,
-            bytemuck::cast_slice(&constants),
-        );
+        d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw(), 0, &[set], &[]);
+        d.cmd_push_constants(cmd, layout.raw(), vk::ShaderStageFlags::ALL, 0, bytemuck::cast_slice(&constants));
         d.cmd_dispatch(cmd, (inputs.len() as u32).div_ceil(64), 1, 1);
     }
     let shader_write = sync::Use {
@@ -85,12 +55,7 @@ pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) ->
         access: vk::AccessFlags2::SHADER_STORAGE_WRITE,
         layout: vk::ImageLayout::UNDEFINED,
     };
-    sync::barrier(
-        gpu,
-        cmd,
-        &[],
-        &[sync::buffer(&output, shader_write, sync::HOST_READ)],
-    );
+    sync::barrier(gpu, cmd, &[], &[sync::buffer(&output, shader_write, sync::HOST_READ)]);
     commands.end()?;
     commands.submit_and_wait("the shader probe")?;
     output.invalidate()?;

@@ -12,19 +12,10 @@ pub const DEFAULT: &str = "relief";
 
 /// Every builtin name with a one-line description (for `--help` and errors).
 pub const NAMES: &[(&str, &str)] = &[
-    (
-        "relief",
-        "the default: a blob with bumps, dimples and creases at several scales",
-    ),
+    ("relief", "the default: a blob with bumps, dimples and creases at several scales"),
     ("sphere", "unit sphere, 256 x 128 segments, exact normals"),
-    (
-        "torus",
-        "torus around the z axis, radii 1 and 0.4, exact normals",
-    ),
-    (
-        "cylinder",
-        "capped cylinder along y, radius 1, height 3, exact normals",
-    ),
+    ("torus", "torus around the z axis, radii 1 and 0.4, exact normals"),
+    ("cylinder", "capped cylinder along y, radius 1, height 3, exact normals"),
     ("plane", "2 x 2 square in the xy plane facing +z"),
 ];
 
@@ -82,11 +73,7 @@ fn push_oriented(mesh: &mut Mesh, [a, b, c]: [u32; 3]) {
 pub fn sphere(r: f32, segments: u32, rings: u32) -> Mesh {
     grid(segments, rings, |u, v| {
         let (theta, phi) = (v * PI, u * TAU);
-        let n = Vec3::new(
-            theta.sin() * phi.cos(),
-            theta.cos(),
-            theta.sin() * phi.sin(),
-        );
+        let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
         (n * r, n)
     })
 }
@@ -112,8 +99,7 @@ pub fn cylinder(r: f32, height: f32, segments: u32) -> Mesh {
     for side in [-1.0f32, 1.0] {
         let cap = grid(segments, 1, |u, v| {
             let phi = u * TAU;
-            let p = Vec3::new(phi.cos(), 0.0, phi.sin()) * r * (1.0 - v)
-                + Vec3::Y * side * height * 0.5;
+            let p = Vec3::new(phi.cos(), 0.0, phi.sin()) * r * (1.0 - v) + Vec3::Y * side * height * 0.5;
             (p, Vec3::Y * side)
         });
         mesh.append_transformed(&cap, glam::Mat4::IDENTITY);
@@ -154,10 +140,7 @@ pub fn relief(cells_per_face: u32) -> Mesh {
         let (t, b) = axis.any_orthonormal_pair();
         let face = grid(cells_per_face, cells_per_face, |u, v| {
             // Equal-angle cube mapping spreads the cells evenly over the sphere.
-            let (a, c) = (
-                ((u * 2.0 - 1.0) * PI / 4.0).tan(),
-                ((v * 2.0 - 1.0) * PI / 4.0).tan(),
-            );
+            let (a, c) = (((u * 2.0 - 1.0) * PI / 4.0).tan(), ((v * 2.0 - 1.0) * PI / 4.0).tan());
             let d = (axis + t * a + b * c).normalize();
             let (e1, e2) = d.any_orthonormal_pair();
             let eps = 1e-3;
@@ -203,11 +186,7 @@ fn relief_features() -> ReliefFeatures {
     let sign = |i: usize| if (i * 7 + 3) % 5 < 2 { -1.0 } else { 1.0 };
     let mut bumps: Vec<Bump> = fibonacci(36, 0.0)
         .enumerate()
-        .map(|(i, centre)| Bump {
-            centre,
-            height: sign(i) * 0.07,
-            width: 0.22,
-        })
+        .map(|(i, centre)| Bump { centre, height: sign(i) * 0.07, width: 0.22 })
         .collect();
     bumps.extend(fibonacci(160, 1.3).enumerate().map(|(i, centre)| Bump {
         centre,
@@ -251,8 +230,7 @@ mod tests {
     fn every_builtin_is_valid() {
         for (name, _) in NAMES {
             let mesh = by_name(name).unwrap();
-            mesh.validate()
-                .unwrap_or_else(|e| panic!("builtin:{name}: {e}"));
+            mesh.validate().unwrap_or_else(|e| panic!("builtin:{name}: {e}"));
         }
     }
 

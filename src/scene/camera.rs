@@ -30,13 +30,7 @@ pub struct CameraParams {
 
 impl Default for CameraParams {
     fn default() -> Self {
-        CameraParams {
-            projection: Projection::Perspective,
-            yaw: 0.0,
-            pitch: 0.0,
-            zoom: 1.0,
-            fov_y: 35.0,
-        }
+        CameraParams { projection: Projection::Perspective, yaw: 0.0, pitch: 0.0, zoom: 1.0, fov_y: 35.0 }
     }
 }
 
@@ -68,21 +62,12 @@ const MARGIN: f32 = 1.1;
 pub const ORTHO_DISTANCE: f32 = 4.0;
 
 impl Camera {
-    pub fn framing(
-        bounds: &BoundingSphere,
-        params: &CameraParams,
-        width: u32,
-        height: u32,
-    ) -> Camera {
+    pub fn framing(bounds: &BoundingSphere, params: &CameraParams, width: u32, height: u32) -> Camera {
         let center = Vec3::from(bounds.center);
         let r = bounds.radius;
         let aspect = width as f32 / height as f32;
         let (yaw, pitch) = (params.yaw.to_radians(), params.pitch.to_radians());
-        let direction = Vec3::new(
-            yaw.sin() * pitch.cos(),
-            pitch.sin(),
-            yaw.cos() * pitch.cos(),
-        );
+        let direction = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
         match params.projection {
             Projection::Perspective => {
                 let half_y = (params.fov_y * 0.5).to_radians();
@@ -103,11 +88,7 @@ impl Camera {
             Projection::Ortho => {
                 // Fit the sphere in the smaller image dimension.
                 let half = r * MARGIN / params.zoom;
-                let (half_w, half_h) = if aspect >= 1.0 {
-                    (half * aspect, half)
-                } else {
-                    (half, half / aspect)
-                };
+                let (half_w, half_h) = if aspect >= 1.0 { (half * aspect, half) } else { (half, half / aspect) };
                 // Relative depth tests (|z_tap - z| / z, SPEC section 4) depend on where the
                 // camera stands even for an orthographic view: stand about where the
                 // perspective camera would (3.7 r at zoom 1), not just outside the model.
@@ -139,10 +120,7 @@ mod tests {
 
     #[test]
     fn default_view_looks_down_minus_z_at_the_centre() {
-        let bounds = BoundingSphere {
-            center: [1.0, 2.0, 3.0],
-            radius: 2.0,
-        };
+        let bounds = BoundingSphere { center: [1.0, 2.0, 3.0], radius: 2.0 };
         let cam = Camera::framing(&bounds, &CameraParams::default(), 800, 600);
         let c = cam.view.transform_point3(Vec3::new(1.0, 2.0, 3.0));
         assert!(c.x.abs() < 1e-5 && c.y.abs() < 1e-5 && c.z < 0.0);
@@ -153,14 +131,8 @@ mod tests {
 
     #[test]
     fn ortho_pixel_size_matches_the_projection() {
-        let bounds = BoundingSphere {
-            center: [0.0; 3],
-            radius: 1.0,
-        };
-        let params = CameraParams {
-            projection: Projection::Ortho,
-            ..Default::default()
-        };
+        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let params = CameraParams { projection: Projection::Ortho, ..Default::default() };
         let cam = Camera::framing(&bounds, &params, 400, 200);
         let s = cam.view_units_per_pixel.unwrap();
         // One view unit to the right moves 1/s pixels: NDC x changes by 2/(width) per pixel.

@@ -15,10 +15,7 @@ pub struct DirectionalLight {
 
 impl DirectionalLight {
     pub fn white(direction: Vec3) -> Self {
-        DirectionalLight {
-            direction: direction.normalize().to_array(),
-            color: [1.0; 3],
-        }
+        DirectionalLight { direction: direction.normalize().to_array(), color: [1.0; 3] }
     }
 }
 

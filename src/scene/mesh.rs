@@ -29,17 +29,10 @@ impl Mesh {
             return Err("the mesh has no triangles".into());
         }
         if self.indices.len() % 3 != 0 {
-            return Err(format!(
-                "{} indices is not a whole number of triangles",
-                self.indices.len()
-            ));
+            return Err(format!("{} indices is not a whole number of triangles", self.indices.len()));
         }
         if self.normals.len() != self.positions.len() {
-            return Err(format!(
-                "{} normals for {} positions",
-                self.normals.len(),
-                self.positions.len()
-            ));
+            return Err(format!("{} normals for {} positions", self.normals.len(), self.positions.len()));
         }
         if self.positions.len() > u32::MAX as usize {
             return Err("more vertices than u32 indices can address".into());
@@ -51,35 +44,20 @@ impl Mesh {
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(format!("position {i} is not finite"));
         }
-        if let Some(i) = self
-            .normals
-            .iter()
-            .position(|n| !n.is_finite() || (n.length() - 1.0).abs() > 1e-3)
-        {
+        if let Some(i) = self.normals.iter().position(|n| !n.is_finite() || (n.length() - 1.0).abs() > 1e-3) {
             return Err(format!("normal {i} is not a unit vector"));
         }
         Ok(())
     }
 
     pub fn bounds(&self) -> BoundingSphere {
-        let (lo, hi) = self.positions.iter().fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        );
-        let center = if self.positions.is_empty() {
-            Vec3::ZERO
-        } else {
-            (lo + hi) * 0.5
-        };
-        let radius = self
+        let (lo, hi) = self
             .positions
             .iter()
-            .map(|p| p.distance(center))
-            .fold(0.0f32, f32::max);
-        BoundingSphere {
-            center: center.to_array(),
-            radius: if radius > 0.0 { radius } else { 1.0 },
-        }
+            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        let center = if self.positions.is_empty() { Vec3::ZERO } else { (lo + hi) * 0.5 };
+        let radius = self.positions.iter().map(|p| p.distance(center)).fold(0.0f32, f32::max);
+        BoundingSphere { center: center.to_array(), radius: if radius > 0.0 { radius } else { 1.0 } }
     }
 
     /// Appends `other` transformed by `transform` (normals by its inverse transpose).
@@ -87,14 +65,8 @@ impl Mesh {
     pub fn append_transformed(&mut self, other: &Mesh, transform: Mat4) {
         let base = self.positions.len() as u32;
         let normal_matrix = Mat3::from_mat4(transform).inverse().transpose();
-        self.positions.extend(
-            other
-                .positions
-                .iter()
-                .map(|&p| transform.transform_point3(p)),
-        );
-        self.normals
-            .extend(other.normals.iter().map(|&n| unit_or_z(normal_matrix * n)));
+        self.positions.extend(other.positions.iter().map(|&p| transform.transform_point3(p)));
+        self.normals.extend(other.normals.iter().map(|&n| unit_or_z(normal_matrix * n)));
         let mirrored = Mat3::from_mat4(transform).determinant() < 0.0;
         for tri in other.indices.chunks_exact(3) {
             let [a, b, c] = [tri[0] + base, tri[1] + base, tri[2] + base];
@@ -141,12 +113,7 @@ mod tests {
     #[test]
     fn area_weighting_favours_the_larger_triangle() {
         // Two triangles share vertex 0: a large one in the xy plane, a small one in xz.
-        let positions = vec![
-            Vec3::ZERO,
-            Vec3::new(2.0, 0.0, 0.0),
-            Vec3::new(0.0, 2.0, 0.0),
-            Vec3::new(0.0, 0.0, -0.1),
-        ];
+        let positions = vec![Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.0, 0.0, -0.1)];
         let indices = vec![0, 1, 2, 0, 3, 1];
         let n = area_weighted_normals(&positions, &indices);
         let expected = (Vec3::new(0.0, 0.0, 4.0) + Vec3::new(0.0, -0.2, 0.0)).normalize();
@@ -163,21 +130,14 @@ mod tests {
 
     #[test]
     fn validation_rejects_out_of_range_indices() {
-        let mesh = Mesh {
-            positions: vec![Vec3::ZERO; 3],
-            normals: vec![Vec3::Z; 3],
-            indices: vec![0, 1, 3],
-        };
+        let mesh = Mesh { positions: vec![Vec3::ZERO; 3], normals: vec![Vec3::Z; 3], indices: vec![0, 1, 3] };
         assert!(mesh.validate().unwrap_err().contains("past the 3 vertices"));
     }
 
     #[test]
     fn mirroring_flips_the_winding() {
-        let tri = Mesh {
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
-            normals: vec![Vec3::Z; 3],
-            indices: vec![0, 1, 2],
-        };
+        let tri =
+            Mesh { positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y], normals: vec![Vec3::Z; 3], indices: vec![0, 1, 2] };
         let mut out = Mesh::default();
         out.append_transformed(&tri, Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)));
         assert_eq!(out.indices, vec![0, 2, 1]);

@@ -20,32 +20,18 @@ pub const BUILTIN_PREFIX: &str = "builtin:";
 pub fn load_model(spec: &str) -> Result<Mesh> {
     let mesh = if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
         builtin::by_name(name).ok_or_else(|| {
-            let names: Vec<_> = builtin::NAMES
-                .iter()
-                .map(|(n, _)| format!("{BUILTIN_PREFIX}{n}"))
-                .collect();
-            Error::usage(format!(
-                "unknown model {spec:?}; the builtin models are {}",
-                names.join(", ")
-            ))
+            let names: Vec<_> = builtin::NAMES.iter().map(|(n, _)| format!("{BUILTIN_PREFIX}{n}")).collect();
+            Error::usage(format!("unknown model {spec:?}; the builtin models are {}", names.join(", ")))
         })?
     } else {
         let path = Path::new(spec);
-        let extension = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
+        let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match extension.as_deref() {
             Some("gltf" | "glb") => {}
-            _ => {
-                return Err(Error::usage(format!(
-                    "model {spec:?}: expected a .gltf or .glb file or builtin:NAME"
-                )))
-            }
+            _ => return Err(Error::usage(format!("model {spec:?}: expected a .gltf or .glb file or builtin:NAME"))),
         }
         gltf_loader::load(path).map_err(|message| Error::model(spec, message))?
     };
-    mesh.validate()
-        .map_err(|message| Error::model(spec, message))?;
+    mesh.validate().map_err(|message| Error::model(spec, message))?;
     Ok(mesh)
 }

@@ -17,10 +17,7 @@ pub fn test_device() -> String {
 /// A renderer on the test device with validation (and synchronization validation) on.
 pub fn renderer() -> Renderer {
     std::env::set_var("GBSHADE_QUIET_VALIDATION", "1");
-    let options = GpuOptions {
-        device: Some(test_device()),
-        validation: true,
-    };
+    let options = GpuOptions { device: Some(test_device()), validation: true };
     Renderer::new(&options).unwrap_or_else(|e| {
         panic!(
             "the tests need a Vulkan device named {:?} with validation layers: {e}\n\
@@ -32,43 +29,23 @@ pub fn renderer() -> Renderer {
 
 /// Drops the renderer (so teardown is validated too) and fails on any validation message.
 pub fn finish(renderer: Renderer) {
-    let log = renderer
-        .gpu()
-        .validation_log()
-        .expect("tests run with validation");
+    let log = renderer.gpu().validation_log().expect("tests run with validation");
     drop(renderer);
     let messages = log.messages();
-    assert!(
-        messages.is_empty(),
-        "{} validation message(s):\n{}",
-        messages.len(),
-        messages.join("\n")
-    );
+    assert!(messages.is_empty(), "{} validation message(s):\n{}", messages.len(), messages.join("\n"));
 }
 
 /// Renders `mesh` once with `params`, reading the G-buffer back too.
 pub fn render(renderer: &mut Renderer, mesh: &Mesh, params: &RenderParams) -> RenderOutput {
     let gpu_mesh = renderer.upload(mesh).expect("upload");
-    renderer
-        .render(
-            &gpu_mesh,
-            params,
-            &RunOptions {
-                read_buffers: true,
-                ..Default::default()
-            },
-        )
-        .expect("render")
+    renderer.render(&gpu_mesh, params, &RunOptions { read_buffers: true, ..Default::default() }).expect("render")
 }
 
 pub fn ortho_params(width: u32, height: u32) -> RenderParams {
     RenderParams {
         width,
         height,
-        camera: CameraParams {
-            projection: Projection::Ortho,
-            ..Default::default()
-        },
+        camera: CameraParams { projection: Projection::Ortho, ..Default::default() },
         ..Default::default()
     }
 }
@@ -77,10 +54,7 @@ pub fn ortho_params(width: u32, height: u32) -> RenderParams {
 /// axis passes through the image centre; rows grow downward, view y upward.
 pub fn ortho_pixel_xy(out: &RenderOutput, i: u32, j: u32) -> Vec2 {
     let s = out.camera.view_units_per_pixel.expect("orthographic");
-    Vec2::new(
-        (i as f32 + 0.5 - out.width as f32 / 2.0) * s,
-        (out.height as f32 / 2.0 - j as f32 - 0.5) * s,
-    )
+    Vec2::new((i as f32 + 0.5 - out.width as f32 / 2.0) * s, (out.height as f32 / 2.0 - j as f32 - 0.5) * s)
 }
 
 /// The G-buffer texel at (i, j): (normal, linear depth).
@@ -107,23 +81,14 @@ pub fn srgb_encode(linear: f32) -> f32 {
 
 /// Where failing tests leave their images: target/test-output/NAME.
 pub fn output_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("target")
-        .join("test-output")
-        .join(name);
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target").join("test-output").join(name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
 /// Writes the actual image, the expected one and their amplified difference for a failing
 /// comparison, and returns the folder.
-pub fn dump_mismatch(
-    name: &str,
-    width: u32,
-    height: u32,
-    actual: &[u8],
-    expected: &[u8],
-) -> PathBuf {
+pub fn dump_mismatch(name: &str, width: u32, height: u32, actual: &[u8], expected: &[u8]) -> PathBuf {
     let dir = output_dir(name);
     let diff: Vec<u8> = actual
         .chunks_exact(4)
@@ -141,20 +106,14 @@ pub fn dump_mismatch(
 
 /// The curvature texel at (i, j): (k, k_u, k_v, w), k_u and k_v per pixel.
 pub fn curvature_at(out: &RenderOutput, i: u32, j: u32) -> [f32; 4] {
-    let c = out
-        .curvature
-        .as_ref()
-        .expect("curvature pass ran and was read back");
+    let c = out.curvature.as_ref().expect("curvature pass ran and was read back");
     let k = 4 * (j * out.width + i) as usize;
     [c[k], c[k + 1], c[k + 2], c[k + 3]]
 }
 
 /// The direction of k_u at (i, j), view x and y.
 pub fn direction_at(out: &RenderOutput, i: u32, j: u32) -> Vec2 {
-    let d = out
-        .direction
-        .as_ref()
-        .expect("curvature pass ran and was read back");
+    let d = out.direction.as_ref().expect("curvature pass ran and was read back");
     let k = 4 * (j * out.width + i) as usize;
     Vec2::new(d[k], d[k + 1])
 }
@@ -173,11 +132,7 @@ pub fn estimator_params(width: u32, height: u32, kernel: u32) -> RenderParams {
 pub fn mean_std(values: &[f32]) -> (f32, f32) {
     let n = values.len().max(1) as f64;
     let mean = values.iter().map(|&v| v as f64).sum::<f64>() / n;
-    let var = values
-        .iter()
-        .map(|&v| (v as f64 - mean).powi(2))
-        .sum::<f64>()
-        / n;
+    let var = values.iter().map(|&v| (v as f64 - mean).powi(2)).sum::<f64>() / n;
     (mean as f32, var.sqrt() as f32)
 }
 
