@@ -76,6 +76,110 @@ fn render_writes_png_dump_and_timings() {
 }
 
 #[test]
+fn gbs_dump_writes_enhanced_normals_and_curvature() {
+    let dir = common::output_dir("cli_gbs_dump");
+    let out = gbshade(&[
+        "render",
+        "--size",
+        "80x60",
+        "--kernel",
+        "7",
+        "--normal-mode",
+        "sharpen",
+        "--sharpen",
+        "0.5",
+        "--out",
+        dir.join("g.png").to_str().unwrap(),
+        "--dump",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
+    let enhanced = image::open(dir.join("enhanced_normal.exr")).unwrap().to_rgba32f();
+    let curvature = image::open(dir.join("curvature.exr")).unwrap().to_rgba32f();
+    assert_eq!(curvature.dimensions(), (80, 60));
+    let c = curvature.get_pixel(40, 30).0;
+    assert!((-1.0..=1.0).contains(&c[0]) && c[1] <= c[2] && (0.0..=1.0).contains(&c[3]), "curvature texel {c:?}");
+    assert!(enhanced.get_pixel(40, 30).0[3] > 0.0);
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("frame.json")).unwrap()).unwrap();
+    assert_eq!(json["params"]["enhancement"]["kernel"], 7);
+    assert_eq!(json["params"]["enhancement"]["normal_mode"], "sharpen");
+    assert_eq!(json["passes_run"]["curvature"], true);
+    let passes: Vec<&str> =
+        json["timings_ms"]["passes"].as_array().unwrap().iter().map(|p| p[0].as_str().unwrap()).collect();
+    assert_eq!(passes, ["gbuffer", "blur_h", "blur_v+enhance", "curvature", "shade"]);
+}
+
+#[test]
+fn every_style_and_technique_renders_under_validation() {
+    let dir = common::output_dir("cli_styles");
+    for style in ["phong", "toon", "gooch", "normals", "enhanced-normals", "curvature", "depth"] {
+        for technique in ["none", "gbs"] {
+            let png = dir.join(format!("{style}-{technique}.png"));
+            let out = gbshade(&[
+                "render",
+                "--size",
+                "48x36",
+                "--style",
+                style,
+                "--technique",
+                technique,
+                "--out",
+                png.to_str().unwrap(),
+            ]);
+            assert_eq!(out.status.code(), Some(0), "{style} / {technique}: {}", stderr(&out));
+        }
+    }
+    // The toon variant that scales before quantizing, and two lights.
+    let png = dir.join("toon-scale-first.png");
+    let out = gbshade(&[
+        "render",
+        "--size",
+        "48x36",
+        "--style",
+        "toon",
+        "--toon-order",
+        "scale-first",
+        "--light",
+        "1,1,1",
+        "--light",
+        "-1,0,1",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}
+
+#[test]
+fn compare_writes_a_montage_and_its_timings() {
+    let dir = common::output_dir("cli_compare");
+    let png = dir.join("cmp.png");
+    let out = gbshade(&[
+        "compare",
+        "--size",
+        "64x48",
+        "--out",
+        png.to_str().unwrap(),
+        "--variant",
+        "a: --technique none",
+        "--variant",
+        "b: --style curvature --kernel 3",
+        "--variant",
+        "c: --style gooch",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let montage = image::open(&png).unwrap().to_rgba8();
+    assert!(montage.width() > 3 * 64 && montage.height() > 48);
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("cmp.json")).unwrap()).unwrap();
+    let variants = json["variants"].as_array().unwrap();
+    assert_eq!(variants.len(), 3);
+    assert_eq!(variants[1]["params"]["style"]["style"], "curvature");
+    assert_eq!(variants[1]["params"]["enhancement"]["kernel"], 3);
+    assert_eq!(variants[0]["params"]["technique"], "none");
+    assert!(variants[2]["timings_ms"]["frame"]["median"].as_f64().unwrap() > 0.0);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("curvature"));
+}
+
+#[test]
 fn ortho_dump_records_the_pixel_size() {
     let dir = common::output_dir("cli_ortho");
     let out = gbshade(&[
@@ -120,6 +224,18 @@ fn usage_errors_exit_2_and_say_what_is_allowed() {
     let lights: Vec<&str> = std::iter::repeat(["--light", "0,0,1"]).take(9).flatten().collect();
     assert_exit(&gbshade(&[&["render"], lights.as_slice()].concat()), 2, "allowed: 1 to 8");
     assert_exit(&gbshade(&["frobnicate"]), 2, "unrecognized subcommand");
+    assert_exit(&gbshade(&["render", "--kernel", "4"]), 2, "odd size from 3 to 15");
+    assert_exit(&gbshade(&["render", "--kernel", "17"]), 2, "odd size from 3 to 15");
+    assert_exit(&gbshade(&["render", "--sigma", "0"]), 2, "from 0.3 to 16");
+    assert_exit(&gbshade(&["render", "--sharpen", "inf"]), 2, "not a finite number");
+    assert_exit(&gbshade(&["render", "--diffuse-alpha", "0"]), 2, "--diffuse-alpha is 0");
+    assert_exit(&gbshade(&["render", "--toon-levels", "0"]), 2, "allowed: 1 to 64");
+    assert_exit(&gbshade(&["render", "--style", "watercolour"]), 2, "phong");
+    assert_exit(&gbshade(&["render", "--technique", "magic"]), 2, "gbs");
+    assert_exit(&gbshade(&["render", "--normal-mode", "blur"]), 2, "sharpen");
+    assert_exit(&gbshade(&["compare", "--variant", "no colon"]), 2, "LABEL: FLAGS");
+    assert_exit(&gbshade(&["compare", "--variant", "x: --kernel 8"]), 2, "odd size");
+    assert_exit(&gbshade(&["compare", "--variant", "x: --bogus"]), 2, "--bogus");
 }
 
 #[test]
