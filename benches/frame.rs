@@ -1,7 +1,7 @@
-//! `cargo bench`: the default scene at 800x600 and 1024x768, the original shading and
-//! Geometry-based Shading at kernels 3, 5 and 7 (Blinn-Phong, one light), each rendered
-//! for N frames after W warm-up frames, printing each pass's median, p5 and p95 GPU
-//! milliseconds. The paper's Table 1 sweep grows from this.
+//! `cargo bench`: the default scene at 800x600 and 1024x768, the original shading, then
+//! Radiance Scaling and Geometry-based Shading at kernels 3, 5 and 7 (Blinn-Phong, one
+//! light: the paper's Table 1 sweep on one model), each rendered for N frames after W
+//! warm-up frames, printing each pass's median, p5 and p95 GPU milliseconds.
 //!
 //! Environment: GBSHADE_BENCH_FRAMES (default 30), GBSHADE_BENCH_WARMUP (default 5),
 //! GBSHADE_DEVICE (a device name substring; default: the preferred device).
@@ -27,14 +27,14 @@ fn main() -> Result<(), gbshade::Error> {
         mesh.triangle_count(),
         renderer.device_name()
     );
-    let configs = [
-        ("original", Technique::None, 3),
-        ("GBS k=3", Technique::Gbs, 3),
-        ("GBS k=5", Technique::Gbs, 5),
-        ("GBS k=7", Technique::Gbs, 7),
-    ];
+    let mut configs = vec![("original".to_string(), Technique::None, 3)];
+    for kernel in [3, 5, 7] {
+        configs.push((format!("RS k={kernel}"), Technique::Rs, kernel));
+        configs.push((format!("GBS k={kernel}"), Technique::Gbs, kernel));
+    }
     for (width, height) in [(800, 600), (1024, 768)] {
-        for (label, technique, kernel) in configs {
+        for (label, technique, kernel) in &configs {
+            let (technique, kernel) = (*technique, *kernel);
             let mut params = RenderParams { width, height, technique, ..Default::default() };
             params.enhancement.kernel = kernel;
             let out = renderer.render(&gpu_mesh, &params, &RunOptions { warmup, frames, read_buffers: false })?;

@@ -20,8 +20,10 @@ layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normals;
 layout(set = 1, binding = 1, rgba32f) uniform writeonly image2D curvature_out;
 layout(set = 1, binding = 2, rgba32f) uniform writeonly image2D direction_out;
 
+// D = -n_xy / n_z, or / n_z^0.4 for MeshLab's softened Radiance Scaling (curvature.w).
 vec2 depth_slope(vec3 n) {
-    return -n.xy / max(n.z, frame.curvature.z);
+    float nz = max(n.z, frame.curvature.z);
+    return -n.xy / (frame.curvature.w == 1.0 ? nz : pow(nz, frame.curvature.w));
 }
 
 void estimate(ivec2 p) {

@@ -26,10 +26,10 @@ void main() {
         return;
     }
     const uint style = STYLE;
-    const bool scaled = TECHNIQUE != TECHNIQUE_NONE;
+    const bool scaled = TECHNIQUE == TECHNIQUE_GBS || TECHNIQUE == TECHNIQUE_RS;
     vec3 n = imageLoad(shading_normals, pixel).xyz;
     float k = (scaled || style == STYLE_CURVATURE) ? imageLoad(curvature, pixel).x : 0.0;
-    Scaling s = scaled ? scaling_for(k) : Scaling(0.0, 0.0);
+    Scaling s = scaling_for(TECHNIQUE, k);
     vec3 v = view_direction(gl_FragCoord.xy, g.w);
 
     vec3 color;

@@ -46,10 +46,10 @@ pub struct FramePlan {
 
 impl FramePlan {
     pub fn for_params(params: &RenderParams) -> FramePlan {
-        let gbs = params.technique == Technique::Gbs;
+        let scales = matches!(params.technique, Technique::Gbs | Technique::Rs);
         FramePlan {
-            enhance: gbs && params.enhancement.normal_mode != NormalMode::None,
-            curvature: gbs || params.style.style == Style::Curvature,
+            enhance: params.effective_normal_mode() != NormalMode::None,
+            curvature: scales || params.style.style == Style::Curvature,
         }
     }
 }

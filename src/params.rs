@@ -36,6 +36,12 @@ impl Default for Material {
 pub enum Technique {
     /// The original shading: n' = n, P = 0; the enhancement passes do not run.
     None,
+    /// Normal enhancement only (Cignoni et al. 2005, screen-space): n' sharpened by eq. 6
+    /// with --sigma and --sharpen, whatever --normal-mode says; P = 0.
+    Normal,
+    /// Radiance Scaling (Vergne et al. 2010): curvature of the unenhanced normals, each
+    /// lobe's reflectance scaled by sigma around the fixed point --rs-alpha.
+    Rs,
     /// Geometry-based Shading: enhanced normals and curvature-based reflectance scaling.
     Gbs,
 }
@@ -144,6 +150,26 @@ impl Default for Enhancement {
     }
 }
 
+/// Radiance Scaling's parameters (SPEC section 7).
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct RadianceScaling {
+    /// a in (0, 1): the reflectance left unchanged (sigma = 1 where delta = a).
+    pub alpha: f32,
+    /// gamma >= 0: the enhancement; the scaling uses gamma * kappa, kappa = -k.
+    pub gamma: f32,
+    /// MeshLab's softening: D = -n_xy / n_z^0.4 instead of / n_z for RS's curvature.
+    pub soften: bool,
+}
+
+impl Default for RadianceScaling {
+    fn default() -> Self {
+        RadianceScaling { alpha: 0.5, gamma: 2.0, soften: false }
+    }
+}
+
+/// The exponent MeshLab's Radiance Scaling applies to n_z in the depth slope.
+pub const RS_SOFTENED_NZ_EXPONENT: f32 = 0.4;
+
 /// Style parameters (SPEC section 6).
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct StyleParams {
@@ -195,6 +221,7 @@ pub struct RenderParams {
     pub background: [f32; 3],
     pub technique: Technique,
     pub enhancement: Enhancement,
+    pub radiance_scaling: RadianceScaling,
     pub style: StyleParams,
 }
 
@@ -209,6 +236,7 @@ impl Default for RenderParams {
             background: [1.0; 3],
             technique: Technique::Gbs,
             enhancement: Enhancement::default(),
+            radiance_scaling: RadianceScaling::default(),
             style: StyleParams::default(),
         }
     }
@@ -230,6 +258,16 @@ fn check_color(name: &str, c: [f32; 3]) -> Result<()> {
 }
 
 impl RenderParams {
+    /// The normal mode the enhancement pass runs with: --normal-mode for GBS, sharpen for
+    /// normal enhancement only, none for the techniques that do not enhance normals.
+    pub fn effective_normal_mode(&self) -> NormalMode {
+        match self.technique {
+            Technique::Gbs => self.enhancement.normal_mode,
+            Technique::Normal => NormalMode::Sharpen,
+            Technique::None | Technique::Rs => NormalMode::None,
+        }
+    }
+
     pub fn validate(&self) -> Result<()> {
         for (name, side) in [("image width", self.width), ("image height", self.height)] {
             if side == 0 || side > MAX_IMAGE_SIDE {
@@ -272,6 +310,9 @@ impl RenderParams {
             check_range(&format!("{name}-lambda"), lobe.lambda, 0.0, 1000.0)?;
             check_range(&format!("{name}-alpha"), lobe.alpha, 0.05, 10.0)?;
         }
+        let rs = &self.radiance_scaling;
+        check_range("--rs-alpha", rs.alpha, 0.01, 0.99)?;
+        check_range("--rs-gamma", rs.gamma, 0.0, 100.0)?;
         let st = &self.style;
         if st.toon_levels < 1 || st.toon_levels > 64 {
             return Err(Error::usage(format!("--toon-levels is {}; allowed: 1 to 64", st.toon_levels)));

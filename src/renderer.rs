@@ -115,7 +115,7 @@ impl Renderer {
     }
 
     /// Evaluates a shading function on the GPU (for tests of the GLSL itself).
-    pub fn probe(&self, function: crate::passes::probe::ProbeFunction, inputs: &[[f32; 4]]) -> Result<Vec<f32>> {
+    pub fn probe(&self, function: crate::passes::probe::ProbeFunction, inputs: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
         crate::passes::probe::evaluate(&self.gpu, function, inputs)
     }
 

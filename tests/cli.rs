@@ -113,7 +113,7 @@ fn gbs_dump_writes_enhanced_normals_and_curvature() {
 fn every_style_and_technique_renders_under_validation() {
     let dir = common::output_dir("cli_styles");
     for style in ["phong", "toon", "gooch", "normals", "enhanced-normals", "curvature", "depth"] {
-        for technique in ["none", "gbs"] {
+        for technique in ["none", "normal", "rs", "gbs"] {
             let png = dir.join(format!("{style}-{technique}.png"));
             let out = gbshade(&[
                 "render",
@@ -129,6 +129,24 @@ fn every_style_and_technique_renders_under_validation() {
             assert_eq!(out.status.code(), Some(0), "{style} / {technique}: {}", stderr(&out));
         }
     }
+    // Radiance Scaling with MeshLab's softened slope.
+    let png = dir.join("rs-soft.png");
+    let out = gbshade(&[
+        "render",
+        "--size",
+        "48x36",
+        "--technique",
+        "rs",
+        "--rs-soften",
+        "true",
+        "--rs-gamma",
+        "4",
+        "--rs-alpha",
+        "0.3",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     // The toon variant that scales before quantizing, and two lights.
     let png = dir.join("toon-scale-first.png");
     let out = gbshade(&[
@@ -233,6 +251,8 @@ fn usage_errors_exit_2_and_say_what_is_allowed() {
     assert_exit(&gbshade(&["render", "--style", "watercolour"]), 2, "phong");
     assert_exit(&gbshade(&["render", "--technique", "magic"]), 2, "gbs");
     assert_exit(&gbshade(&["render", "--normal-mode", "blur"]), 2, "sharpen");
+    assert_exit(&gbshade(&["render", "--rs-alpha", "1"]), 2, "from 0.01 to 0.99");
+    assert_exit(&gbshade(&["render", "--rs-soften", "maybe"]), 2, "true");
     assert_exit(&gbshade(&["compare", "--variant", "no colon"]), 2, "LABEL: FLAGS");
     assert_exit(&gbshade(&["compare", "--variant", "x: --kernel 8"]), 2, "odd size");
     assert_exit(&gbshade(&["compare", "--variant", "x: --bogus"]), 2, "--bogus");

@@ -13,7 +13,7 @@ fn technique(params: &RenderParams, technique: Technique) -> RenderParams {
 }
 
 #[test]
-fn planes_have_zero_curvature_and_render_as_the_original() {
+fn planes_have_zero_curvature_and_every_technique_renders_them_as_the_original() {
     let mut renderer = common::renderer();
     let plane = builtin::by_name("plane").unwrap();
     let views = [
@@ -26,6 +26,10 @@ fn planes_have_zero_curvature_and_render_as_the_original() {
             params.enhancement.normal_mode = mode;
             let gbs = common::render(&mut renderer, &plane, &params);
             let original = common::render(&mut renderer, &plane, &technique(&params, Technique::None));
+            for other in [Technique::Normal, Technique::Rs] {
+                let out = common::render(&mut renderer, &plane, &technique(&params, other));
+                assert!(out.color == original.color, "{camera:?} {mode:?}: {other:?} changes a plane");
+            }
             let curvature = gbs.curvature.as_ref().unwrap();
             let covered = curvature
                 .chunks_exact(4)

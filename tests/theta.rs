@@ -20,7 +20,7 @@ fn theta_matches_the_cpu_reference_and_its_identities() {
     let deltas: Vec<f32> = (0..=40).map(|i| i as f32 / 40.0).collect();
     let ps: Vec<f32> = (-24..=24).map(|i| i as f32 / 4.0).collect();
     let inputs: Vec<[f32; 4]> = deltas.iter().flat_map(|&d| ps.iter().map(move |&p| [d, p, 0.0, 0.0])).collect();
-    let gpu = renderer.probe(ProbeFunction::Theta, &inputs).unwrap();
+    let gpu: Vec<f32> = renderer.probe(ProbeFunction::Theta, &inputs).unwrap().iter().map(|v| v[0]).collect();
     for (input, &got) in inputs.iter().zip(&gpu) {
         let (delta, p) = (input[0], input[1]);
         let expected = theta_cpu(delta as f64, p as f64);
@@ -63,7 +63,8 @@ fn curvature_mapping_keeps_the_sign() {
             }
         }
     }
-    let gpu = renderer.probe(ProbeFunction::CurvatureMapping, &inputs).unwrap();
+    let gpu: Vec<f32> =
+        renderer.probe(ProbeFunction::CurvatureMapping, &inputs).unwrap().iter().map(|v| v[0]).collect();
     for (input, &got) in inputs.iter().zip(&gpu) {
         let [k, lambda, alpha, _] = *input;
         let m = lambda as f64 * (k as f64).abs();

@@ -23,7 +23,9 @@
 
 // Technique indices (params.rs, Technique): the shading pass's constant TECHNIQUE.
 #define TECHNIQUE_NONE 0u
-#define TECHNIQUE_GBS 1u
+#define TECHNIQUE_NORMAL 1u
+#define TECHNIQUE_RS 2u
+#define TECHNIQUE_GBS 3u
 
 // Normal modes (params.rs, NormalMode).
 #define NORMAL_NONE 0u
@@ -47,8 +49,9 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     uvec4 counts;        // x: number of lights
     uvec4 mode;          // x: normal mode, y: FLAG_* bits
     vec4 blur;           // x: sigma, y: radius (pixels), z: lambda_n (sharpen), w: depth threshold
-    vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum
+    vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum, w: exponent of n_z in D
     vec4 lobes;          // x: lambda_d, y: alpha_d, z: lambda_s, w: alpha_s
+    vec4 radiance_scaling;  // x: fixed point a, y: enhancement gamma
     vec4 toon;           // x: levels Q_L, y: power r
     vec4 gooch_cool;     // rgb: (0, 0, b); a: alpha_g
     vec4 gooch_warm;     // rgb: (y, y, 0); a: beta_g

@@ -1,6 +1,8 @@
-// The styles of SPEC section 6 with curvature-based reflectance scaling: each lobe of
-// each light is scaled by Theta with its own P before the lights are summed (Theta is not
-// linear). With P_d = P_s = 0 every style is its original.
+// The styles of SPEC section 6 with the reflectance scaling of the technique: each lobe
+// of each light is scaled before the lights are summed (the scalings are not linear).
+// GBS scales by Theta with the lobe's P; Radiance Scaling by sigma around its fixed point
+// (every Blinn-Phong lobe, the diffuse term of the other styles); the original and
+// normal-enhancement-only techniques leave the reflectances alone.
 
 #ifndef SHADING_GLSL
 #define SHADING_GLSL
@@ -8,15 +10,36 @@
 #include "frame.glsl"
 #include "theta.glsl"
 
-// The two lobes' mapped curvature.
+// What scales a pixel's reflectances: the technique, the curvature k and, for GBS, the
+// two lobes' mapped curvature P.
 struct Scaling {
+    uint technique;
+    float k;
     float P_d;
     float P_s;
 };
 
-Scaling scaling_for(float k) {
-    return Scaling(curvature_mapping(k, frame.lobes.x, frame.lobes.y), curvature_mapping(k, frame.lobes.z, frame.lobes.w));
+Scaling scaling_for(uint technique, float k) {
+    if (technique != TECHNIQUE_GBS) {
+        return Scaling(technique, k, 0.0, 0.0);
+    }
+    return Scaling(technique, k, curvature_mapping(k, frame.lobes.x, frame.lobes.y), curvature_mapping(k, frame.lobes.z, frame.lobes.w));
 }
+
+// One lobe's reflectance delta, scaled; P is that lobe's mapped curvature.
+float scale_lobe(float delta, Scaling s, float P) {
+    if (s.technique == TECHNIQUE_GBS) {
+        return theta(delta, P);
+    }
+    if (s.technique == TECHNIQUE_RS) {
+        // RS's convention: kappa > 0 convex, so kappa = -k.
+        return radiance_scaling(delta, -s.k, frame.radiance_scaling.y, frame.radiance_scaling.x);
+    }
+    return delta;
+}
+
+float scale_diffuse(float delta, Scaling s) { return scale_lobe(delta, s, s.P_d); }
+float scale_specular(float delta, Scaling s) { return scale_lobe(delta, s, s.P_s); }
 
 // rho_s = max(n.h, 0)^f, zero where rho_d is.
 float specular_reflectance(vec3 n, vec3 l, vec3 v, float rho_d) {
@@ -31,7 +54,7 @@ vec3 shade_phong(vec3 n, vec3 v, Scaling s) {
         vec3 l = frame.light_direction[i].xyz;
         float rho_d = max(dot(n, l), 0.0);
         float rho_s = specular_reflectance(n, l, v, rho_d);
-        color += frame.light_color[i].rgb * (frame.diffuse.rgb * theta(rho_d, s.P_d) + frame.specular.rgb * theta(rho_s, s.P_s));
+        color += frame.light_color[i].rgb * (frame.diffuse.rgb * scale_diffuse(rho_d, s) + frame.specular.rgb * scale_specular(rho_s, s));
     }
     return color;
 }
@@ -48,7 +71,7 @@ vec3 shade_toon(vec3 n, Scaling s) {
     bool scale_first = (frame.mode.y & FLAG_TOON_SCALE_FIRST) != 0u;
     for (uint i = 0u; i < frame.counts.x; ++i) {
         float rho_d = max(dot(n, frame.light_direction[i].xyz), 0.0);
-        float delta = scale_first ? toon_quantize(theta(rho_d, s.P_d)) : theta(toon_quantize(rho_d), s.P_d);
+        float delta = scale_first ? toon_quantize(scale_diffuse(rho_d, s)) : scale_diffuse(toon_quantize(rho_d), s);
         color += frame.light_color[i].rgb * frame.diffuse.rgb * delta;
     }
     return color;
@@ -64,10 +87,12 @@ vec3 shade_gooch(vec3 n, vec3 v, Scaling s) {
     vec3 highlight = vec3(0.0);
     for (uint i = 0u; i < frame.counts.x; ++i) {
         vec3 l = frame.light_direction[i].xyz;
-        float t = theta(0.5 * (1.0 + dot(n, l)), s.P_d);
+        float t = scale_diffuse(0.5 * (1.0 + dot(n, l)), s);
         tone += t * cool + (1.0 - t) * warm;
         float rho_s = specular_reflectance(n, l, v, max(dot(n, l), 0.0));
-        highlight += frame.light_color[i].rgb * frame.specular.rgb * theta(rho_s, s.P_s);
+        // Radiance Scaling scales only the diffuse term outside Blinn-Phong.
+        float scaled_s = s.technique == TECHNIQUE_RS ? rho_s : scale_specular(rho_s, s);
+        highlight += frame.light_color[i].rgb * frame.specular.rgb * scaled_s;
     }
     return tone / float(max(frame.counts.x, 1u)) + highlight;
 }

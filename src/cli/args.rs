@@ -7,7 +7,7 @@ use gbshade::params::{
 };
 use gbshade::scene::{builtin, CameraParams, DirectionalLight, Projection};
 
-/// What is rendered and from where: the model, image, camera, lights, material, device.
+/// What is rendered and from where: the model, image, camera, lights, frames, device.
 #[derive(Args)]
 pub struct SceneArgs {
     /// A .gltf or .glb file, or builtin:NAME (relief, sphere, torus, cylinder, plane).
@@ -32,18 +32,6 @@ pub struct SceneArgs {
     /// repeat for up to 8 lights. Default: -0.4,0.6,1.
     #[arg(long, value_name = "X,Y,Z", value_parser = params::parse_direction, allow_hyphen_values = true)]
     pub light: Vec<[f32; 3]>,
-    /// Ambient term k_a L_a, linear RGB in [0, 1]. [default: 0.08,0.08,0.08]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
-    pub ambient: Option<[f32; 3]>,
-    /// Diffuse colour k_d, linear RGB in [0, 1]. [default: 0.72,0.72,0.72]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
-    pub diffuse: Option<[f32; 3]>,
-    /// Specular colour k_s, linear RGB in [0, 1]. [default: 0.25,0.25,0.25]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
-    pub specular: Option<[f32; 3]>,
-    /// Blinn-Phong exponent f, 1 to 10000. [default: 40]
-    #[arg(long, value_parser = params::parse_finite)]
-    pub shininess: Option<f32>,
     /// Frames to render and measure (the image is the last one).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100000))]
     pub frames: u32,
@@ -59,7 +47,6 @@ impl SceneArgs {
     /// The parameters these arguments give, with `default_size` when --size is absent
     /// (not yet validated: the caller applies overrides, then validates once).
     pub fn params(&self, default_size: (u32, u32)) -> RenderParams {
-        let defaults = Material::default();
         let (width, height) = self.size.unwrap_or(default_size);
         RenderParams {
             width,
@@ -76,12 +63,6 @@ impl SceneArgs {
             } else {
                 self.light.iter().map(|&d| DirectionalLight { direction: d, color: [1.0; 3] }).collect()
             },
-            material: Material {
-                ambient: self.ambient.unwrap_or(defaults.ambient),
-                diffuse: self.diffuse.unwrap_or(defaults.diffuse),
-                specular: self.specular.unwrap_or(defaults.specular),
-                shininess: self.shininess.unwrap_or(defaults.shininess),
-            },
             ..Default::default()
         }
     }
@@ -91,7 +72,8 @@ impl SceneArgs {
 #[derive(Args)]
 pub struct TechniqueArgs {
     /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
-    /// skipped). [default: gbs]
+    /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance
+    /// Scaling (Vergne et al.). [default: gbs]
     #[arg(long, value_enum)]
     technique: Option<Technique>,
     /// A lighting style, or a view of a buffer (normals, enhanced-normals, curvature,
@@ -134,6 +116,27 @@ pub struct TechniqueArgs {
     /// alpha of the specular lobe, 0.05 to 10. [default: 0.7]
     #[arg(long, value_parser = params::parse_finite)]
     specular_alpha: Option<f32>,
+    /// Radiance Scaling's fixed point a, 0.01 to 0.99 (reflectance left unchanged). [default: 0.5]
+    #[arg(long, value_parser = params::parse_finite)]
+    rs_alpha: Option<f32>,
+    /// Radiance Scaling's enhancement gamma, 0 to 100. [default: 2]
+    #[arg(long, value_parser = params::parse_finite)]
+    rs_gamma: Option<f32>,
+    /// Radiance Scaling with MeshLab's softened slope -n_xy / n_z^0.4. [default: false]
+    #[arg(long, value_name = "BOOL")]
+    rs_soften: Option<bool>,
+    /// Ambient term k_a L_a, linear RGB in [0, 1]. [default: 0.08,0.08,0.08]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    ambient: Option<[f32; 3]>,
+    /// Diffuse colour k_d, linear RGB in [0, 1]. [default: 0.72,0.72,0.72]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    diffuse: Option<[f32; 3]>,
+    /// Specular colour k_s, linear RGB in [0, 1]. [default: 0.25,0.25,0.25]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    specular: Option<[f32; 3]>,
+    /// Blinn-Phong exponent f, 1 to 10000. [default: 40]
+    #[arg(long, value_parser = params::parse_finite)]
+    shininess: Option<f32>,
     /// Cartoon bands Q_L, 1 to 64. [default: 4]
     #[arg(long, value_parser = parse_whole)]
     toon_levels: Option<u32>,
@@ -189,6 +192,21 @@ impl TechniqueArgs {
         };
         lobe(&mut e.diffuse, self.diffuse_lambda, self.diffuse_alpha);
         lobe(&mut e.specular, self.specular_lambda, self.specular_alpha);
+        let rs = &mut params.radiance_scaling;
+        set(&mut rs.alpha, self.rs_alpha);
+        set(&mut rs.gamma, self.rs_gamma);
+        if let Some(b) = self.rs_soften {
+            rs.soften = b;
+        }
+        let m: &mut Material = &mut params.material;
+        for (target, value) in
+            [(&mut m.ambient, self.ambient), (&mut m.diffuse, self.diffuse), (&mut m.specular, self.specular)]
+        {
+            if let Some(v) = value {
+                *target = v;
+            }
+        }
+        set(&mut m.shininess, self.shininess);
         let st: &mut StyleParams = &mut params.style;
         if let Some(style) = self.style {
             st.style = style;

@@ -14,9 +14,9 @@ pub struct CompareArgs {
     /// Technique and style flags here are the base every variant starts from.
     #[command(flatten)]
     pub technique: TechniqueArgs,
-    /// One tile: "LABEL: FLAGS", FLAGS being technique and style options (for example
-    /// "enhanced: --technique gbs --style toon"); repeat for more tiles. Without any, the
-    /// tiles are "original" (--technique none) and "GBS" (--technique gbs).
+    /// One tile: "LABEL: FLAGS", FLAGS being technique, style and material options (for
+    /// example "enhanced: --technique gbs --style toon"); repeat for more tiles. Without
+    /// any, the tiles are the four techniques: none, normal, rs, gbs.
     #[arg(long, value_name = "LABEL: FLAGS")]
     pub variant: Vec<String>,
     /// Tiles per row. [default: all in one row, up to 4]
@@ -42,7 +42,14 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
     let mut base = args.scene.params(DEFAULT_TILE);
     args.technique.apply(&mut base);
     let specs: Vec<String> = if args.variant.is_empty() {
-        vec!["original: --technique none".into(), "GBS: --technique gbs".into()]
+        [
+            "original: --technique none",
+            "normal enhancement: --technique normal",
+            "Radiance Scaling: --technique rs",
+            "GBS: --technique gbs",
+        ]
+        .map(String::from)
+        .to_vec()
     } else {
         args.variant.clone()
     };

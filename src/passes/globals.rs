@@ -1,6 +1,6 @@
 //! The per-frame uniform block every pass reads at set 0 (glsl/include/frame.glsl).
 
-use crate::params::{self, NormalMode, RenderParams, ToonOrder};
+use crate::params::{self, NormalMode, RenderParams, Technique, ToonOrder};
 use crate::scene::{BoundingSphere, Camera, Projection, MAX_LIGHTS};
 use glam::{Mat3, Mat4, UVec4, Vec3, Vec4};
 
@@ -27,6 +27,7 @@ pub struct FrameUniforms {
     pub blur: Vec4,
     pub curvature: Vec4,
     pub lobes: Vec4,
+    pub radiance_scaling: Vec4,
     pub toon: Vec4,
     pub gooch_cool: Vec4,
     pub gooch_warm: Vec4,
@@ -56,7 +57,7 @@ impl FrameUniforms {
             light_color[i] = Vec3::from(light.color).extend(0.0);
         }
         let ortho = camera.projection == Projection::Ortho;
-        let normal_mode = match e.normal_mode {
+        let normal_mode = match params.effective_normal_mode() {
             NormalMode::None => 0,
             NormalMode::Smooth => 1,
             NormalMode::Sharpen => 2,
@@ -69,6 +70,9 @@ impl FrameUniforms {
             flags |= FLAG_TOON_SCALE_FIRST;
         }
         let (smooth, diff) = params::derivative_filter(e.kernel);
+        let rs = &params.radiance_scaling;
+        let nz_exponent =
+            if params.technique == Technique::Rs && rs.soften { params::RS_SOFTENED_NZ_EXPONENT } else { 1.0 };
         // The model's depth range: its bounding sphere seen from the camera.
         let centre_depth = -camera.view.transform_point3(Vec3::from(bounds.center)).z;
         FrameUniforms {
@@ -89,8 +93,9 @@ impl FrameUniforms {
             counts: UVec4::new(params.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0),
             mode: UVec4::new(normal_mode, flags, 0, 0),
             blur: Vec4::new(e.sigma, (3.0 * e.sigma).ceil(), e.sharpen, e.depth_threshold),
-            curvature: Vec4::new((e.kernel / 2) as f32, e.curvature_scale, e.nz_min, 0.0),
+            curvature: Vec4::new((e.kernel / 2) as f32, e.curvature_scale, e.nz_min, nz_exponent),
             lobes: Vec4::new(e.diffuse.lambda, e.diffuse.alpha, e.specular.lambda, e.specular.alpha),
+            radiance_scaling: Vec4::new(rs.alpha, rs.gamma, 0.0, 0.0),
             toon: Vec4::new(st.toon_levels as f32, st.toon_power, 0.0, 0.0),
             gooch_cool: Vec3::from(st.gooch_cool).extend(st.gooch_alpha),
             gooch_warm: Vec3::from(st.gooch_warm).extend(st.gooch_beta),

@@ -15,11 +15,13 @@ pub enum ProbeFunction {
     Theta = 0,
     /// x = curvature_mapping(k = in[0], lambda_k = in[1], alpha = in[2]).
     CurvatureMapping = 1,
+    /// x = rs_sigma(g = in[0], delta = in[1], a = in[2]); y = the clamped delta * sigma.
+    RadianceScaling = 2,
 }
 
-/// Runs `function` on every input (four floats each) and returns the first output float
+/// Runs `function` on every input (four floats each) and returns the four output floats
 /// of each.
-pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) -> Result<Vec<f32>> {
+pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
     let bytes = (inputs.len().max(1) * 16) as u64;
     let mut input =
         Buffer::new(gpu, "probe.inputs", bytes, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::CpuToGpu)?;
@@ -60,5 +62,5 @@ pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) ->
     commands.submit_and_wait("the shader probe")?;
     output.invalidate()?;
     let values: &[[f32; 4]] = bytemuck::cast_slice(&output.mapped()[..inputs.len() * 16]);
-    Ok(values.iter().map(|v| v[0]).collect())
+    Ok(values.to_vec())
 }
