@@ -96,6 +96,13 @@ struct TargetSets {
 }
 
 impl Targets {
+    /// The bytes a frame's targets and readback buffers take at this size.
+    pub fn bytes(width: u32, height: u32) -> u64 {
+        let pixels = width as u64 * height as u64;
+        // Five RGBA32F images, depth, colour; readbacks: colour and four float buffers.
+        pixels * (5 * 16 + 4 + 4) + pixels * (4 + 4 * 16)
+    }
+
     pub fn new(gpu: &Arc<Gpu>, passes: &Passes, extent: vk::Extent2D) -> Result<Targets> {
         use vk::ImageUsageFlags as U;
         let color_aspect = vk::ImageAspectFlags::COLOR;

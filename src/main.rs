@@ -86,18 +86,20 @@ fn render(args: RenderArgs) -> Result<(), Error> {
     let mut params = args.scene.params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
     args.technique.apply(&mut params);
     params.validate()?;
+    let limits = args.scene.limits()?;
     // Output locations are checked before any GPU work.
     if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
         return Err(Error::usage(format!("--out {:?}: the output must be a .png file", args.out)));
     }
-    output::prepare_dir(&output::parent_dir(&args.out))?;
+    output::prepare_dir(&output::parent_dir(&args.out), false)?;
     if let Some(dir) = &args.dump {
-        output::prepare_dir(dir)?;
+        output::prepare_dir(dir, true)?;
     }
 
     let model = &args.scene.model;
-    let mesh = scene::load_model(model)?;
+    let mesh = scene::load_model_with_limits(model, &limits)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
+    renderer.check_memory(&mesh, params.width, params.height, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: args.dump.is_some() };
     let out = renderer.render(&gpu_mesh, &params, &run)?;

@@ -7,12 +7,27 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// Fails unless `dir` exists (or can be created) and a file can be written in it; run
-/// before any GPU work so a bad output path costs nothing.
-pub fn prepare_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+/// Fails unless `dir` is an existing folder a file can be written in; with `create`, a
+/// missing `dir` is made first (its parent must exist). Run before any GPU work, so a bad
+/// output path costs nothing.
+pub fn prepare_dir(dir: &Path, create: bool) -> Result<()> {
+    if !dir.exists() {
+        let parent = parent_dir(dir);
+        if !create || !parent.is_dir() {
+            return Err(Error::io(
+                dir,
+                std::io::Error::new(std::io::ErrorKind::NotFound, "the output folder does not exist"),
+            ));
+        }
+        std::fs::create_dir(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    if !dir.is_dir() {
+        return Err(Error::io(dir, std::io::Error::other("not a folder")));
+    }
     let probe = dir.join(format!(".gbshade-probe-{}", std::process::id()));
-    File::create(&probe).map_err(|e| Error::io(dir, e))?;
+    File::create(&probe).map_err(|e| {
+        Error::io(dir, std::io::Error::new(e.kind(), format!("cannot write in the output folder: {e}")))
+    })?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
 }

@@ -204,6 +204,41 @@ impl Default for StyleParams {
     }
 }
 
+/// Ceilings on what a run may load and allocate, checked before anything is uploaded.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Limits {
+    /// The most triangles a model may have (counted before its data is read).
+    pub max_triangles: u64,
+    /// The most GPU memory, in MiB, the mesh and the frame's targets may take.
+    pub max_gpu_memory_mib: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits { max_triangles: 20_000_000, max_gpu_memory_mib: 4096 }
+    }
+}
+
+impl Limits {
+    pub fn validate(&self) -> Result<()> {
+        if self.max_triangles == 0 || self.max_triangles > u32::MAX as u64 / 3 {
+            return Err(Error::usage(format!(
+                "--max-triangles is {}; allowed: 1 to {}",
+                self.max_triangles,
+                u32::MAX / 3
+            )));
+        }
+        if self.max_gpu_memory_mib == 0 || self.max_gpu_memory_mib > 1 << 20 {
+            return Err(Error::usage(format!(
+                "--max-gpu-memory is {} MiB; allowed: 1 to {}",
+                self.max_gpu_memory_mib,
+                1 << 20
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// The largest derivative filter (taps per side of the r x r neighbourhood).
 pub const MAX_KERNEL: u32 = 15;
 /// The largest blur scale; the radius is ceil(3 sigma) pixels.

@@ -10,7 +10,7 @@ use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Ow
 use crate::params::RenderParams;
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
-use crate::passes::{blur, curvature, FrameUniforms, GBufferPass, GpuMesh, ShadePass};
+use crate::passes::{blur, curvature, gbuffer, FrameUniforms, GBufferPass, GpuMesh, ShadePass};
 use crate::scene::{Camera, Mesh};
 use ash::vk;
 use std::sync::Arc;
@@ -122,6 +122,35 @@ impl Renderer {
     /// Validation messages so far (empty when validation is off).
     pub fn validation_messages(&self) -> Vec<String> {
         self.gpu.validation_messages()
+    }
+
+    /// Fails, before anything is allocated, when `mesh` and the targets of a
+    /// `width` x `height` frame would take more GPU memory than `limits` allows or than
+    /// the device's largest device-local heap holds.
+    pub fn check_memory(&self, mesh: &Mesh, width: u32, height: u32, limits: &crate::params::Limits) -> Result<()> {
+        let mesh_bytes = mesh.positions.len() as u64 * gbuffer::VERTEX_STRIDE as u64 + mesh.indices.len() as u64 * 4;
+        let needed = 2 * mesh_bytes + frame::Targets::bytes(width, height);
+        let limit = limits.max_gpu_memory_mib << 20;
+        let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+        if needed > limit {
+            return Err(Error::Memory(format!(
+                "this run needs about {:.0} MiB of GPU memory (mesh and staging {:.0} MiB, {width}x{height} targets {:.0} MiB); --max-gpu-memory is {} MiB",
+                mib(needed),
+                mib(2 * mesh_bytes),
+                mib(frame::Targets::bytes(width, height)),
+                limits.max_gpu_memory_mib
+            )));
+        }
+        let heap = self.gpu.largest_device_heap();
+        if needed > heap {
+            return Err(Error::Memory(format!(
+                "this run needs about {:.0} MiB of GPU memory; {} has {:.0} MiB",
+                mib(needed),
+                self.gpu.properties.name,
+                mib(heap)
+            )));
+        }
+        Ok(())
     }
 
     /// Uploads a validated mesh into device-local vertex and index buffers.

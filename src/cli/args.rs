@@ -3,7 +3,7 @@
 
 use clap::Args;
 use gbshade::params::{
-    self, Enhancement, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique, ToonOrder,
+    self, Enhancement, Limits, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique, ToonOrder,
 };
 use gbshade::scene::{builtin, CameraParams, DirectionalLight, Projection};
 
@@ -41,9 +41,22 @@ pub struct SceneArgs {
     /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
     #[arg(long, value_name = "NAME")]
     pub device: Option<String>,
+    /// Refuse models with more triangles than this (counted before the data is read).
+    #[arg(long, value_name = "N", default_value_t = Limits::default().max_triangles)]
+    pub max_triangles: u64,
+    /// Refuse runs whose mesh and targets would take more GPU memory than this, MiB.
+    #[arg(long, value_name = "MIB", default_value_t = Limits::default().max_gpu_memory_mib)]
+    pub max_gpu_memory: u64,
 }
 
 impl SceneArgs {
+    /// The load and memory ceilings, validated.
+    pub fn limits(&self) -> Result<Limits, gbshade::Error> {
+        let limits = Limits { max_triangles: self.max_triangles, max_gpu_memory_mib: self.max_gpu_memory };
+        limits.validate()?;
+        Ok(limits)
+    }
+
     /// The parameters these arguments give, with `default_size` when --size is absent
     /// (not yet validated: the caller applies overrides, then validates once).
     pub fn params(&self, default_size: (u32, u32)) -> RenderParams {

@@ -39,6 +39,7 @@ struct VariantFlags {
 const DEFAULT_TILE: (u32, u32) = (400, 300);
 
 pub fn run(args: CompareArgs) -> Result<(), Error> {
+    let limits = args.scene.limits()?;
     let mut base = args.scene.params(DEFAULT_TILE);
     args.technique.apply(&mut base);
     let specs: Vec<String> = if args.variant.is_empty() {
@@ -70,10 +71,12 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
     if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
         return Err(Error::usage(format!("--out {:?}: the output must be a .png file", args.out)));
     }
-    output::prepare_dir(&output::parent_dir(&args.out))?;
+    output::prepare_dir(&output::parent_dir(&args.out), false)?;
 
-    let mesh = scene::load_model(&args.scene.model)?;
+    let mesh = scene::load_model_with_limits(&args.scene.model, &limits)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
+    let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| (p.width.max(w), p.height.max(h)));
+    renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
     println!("{} on {}: {} triangles", args.scene.model, renderer.device_name(), mesh.triangle_count());

@@ -389,6 +389,17 @@ impl Gpu {
         }
     }
 
+    /// The size of the largest device-local memory heap, in bytes.
+    pub fn largest_device_heap(&self) -> u64 {
+        let props = unsafe { self.instance.get_physical_device_memory_properties(self.physical_device) };
+        props.memory_heaps[..props.memory_heap_count as usize]
+            .iter()
+            .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Whether `format` supports all of `features` with optimal tiling.
     pub fn supports_format(&self, format: vk::Format, features: vk::FormatFeatureFlags) -> bool {
         let props = unsafe { self.instance.get_physical_device_format_properties(self.physical_device, format) };

@@ -27,6 +27,14 @@ fn allocate(
         .map_err(|e| Error::Memory(format!("cannot allocate {} bytes for {name}: {e}", requirements.size)))
 }
 
+/// Says which object a memory error was for.
+fn named(error: Error, name: &str) -> Error {
+    match error {
+        Error::Memory(message) => Error::Memory(format!("{name}: {message}")),
+        other => other,
+    }
+}
+
 pub struct Buffer {
     gpu: Arc<Gpu>,
     pub raw: vk::Buffer,
@@ -44,7 +52,7 @@ impl Buffer {
     ) -> Result<Buffer> {
         let info =
             vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
-        let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer").map_err(|e| named(e, name))?;
         // Owned by `buffer` from here, so an allocation failure still destroys it.
         let mut buffer = Buffer { gpu: gpu.clone(), raw, size, allocation: None };
         gpu.set_name(raw, name);
@@ -140,7 +148,7 @@ impl Image {
             .usage(usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
-        let raw = unsafe { gpu.device.create_image(&info, None) }.vk("vkCreateImage")?;
+        let raw = unsafe { gpu.device.create_image(&info, None) }.vk("vkCreateImage").map_err(|e| named(e, name))?;
         let mut image = Image {
             gpu: gpu.clone(),
             raw,

@@ -14,20 +14,26 @@ pub const MAX_FILE_BYTES: u64 = 2 << 30;
 
 type LoadResult<T> = Result<T, String>;
 
-pub fn load(path: &Path) -> LoadResult<Mesh> {
+pub fn load(path: &Path, max_triangles: u64) -> LoadResult<Mesh> {
     let size = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
     if size > MAX_FILE_BYTES {
         return Err(format!("the file is {size} bytes; the limit is {MAX_FILE_BYTES}"));
     }
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let folder = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
-    from_bytes(&bytes, Some(&folder))
+    from_bytes(&bytes, Some(&folder), max_triangles)
 }
 
 /// Parses glTF JSON or GLB bytes; external buffers are looked up in `folder` (none
-/// allowed when it is `None`).
-pub fn from_bytes(bytes: &[u8], folder: Option<&Path>) -> LoadResult<Mesh> {
+/// allowed when it is `None`). Models with more than `max_triangles` are refused before
+/// any buffer is read.
+pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, max_triangles: u64) -> LoadResult<Mesh> {
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("not a valid glTF or GLB file: {e}"))?;
+    let scene = gltf.default_scene().or_else(|| gltf.scenes().next()).ok_or("the file has no scene")?;
+    let declared = declared_triangles(&scene)?;
+    if declared > max_triangles {
+        return Err(format!("{declared} triangles exceed --max-triangles {max_triangles}"));
+    }
     let buffers = gltf
         .buffers()
         .map(|buffer| {
@@ -50,7 +56,6 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>) -> LoadResult<Mesh> {
         })
         .collect::<LoadResult<Vec<Vec<u8>>>>()?;
 
-    let scene = gltf.default_scene().or_else(|| gltf.scenes().next()).ok_or("the file has no scene")?;
     let mut mesh = Mesh::default();
     for node in scene.nodes() {
         add_node(&node, Mat4::IDENTITY, &buffers, &mut mesh, 0)?;
@@ -61,9 +66,45 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>) -> LoadResult<Mesh> {
     Ok(mesh)
 }
 
+/// The triangles the scene's primitives declare (from index or vertex counts, every
+/// instance of a mesh counted), without reading any data.
+fn declared_triangles(scene: &gltf::Scene) -> LoadResult<u64> {
+    fn visit(node: &gltf::Node, depth: usize, total: &mut u64) -> LoadResult<()> {
+        if depth > MAX_NODE_DEPTH {
+            return Err(format!("node hierarchy deeper than {MAX_NODE_DEPTH} levels (a cycle?)"));
+        }
+        if let Some(mesh) = node.mesh() {
+            for primitive in mesh.primitives() {
+                let count = match primitive.indices() {
+                    Some(indices) => indices.count(),
+                    None => primitive.get(&gltf::Semantic::Positions).map(|a| a.count()).unwrap_or(0),
+                } as u64;
+                let triangles = match primitive.mode() {
+                    Mode::Triangles => count / 3,
+                    Mode::TriangleStrip | Mode::TriangleFan => count.saturating_sub(2),
+                    _ => 0,
+                };
+                *total = total.saturating_add(triangles);
+            }
+        }
+        for child in node.children() {
+            visit(&child, depth + 1, total)?;
+        }
+        Ok(())
+    }
+    let mut total = 0;
+    for node in scene.nodes() {
+        visit(&node, 0, &mut total)?;
+    }
+    Ok(total)
+}
+
+/// Deeper node hierarchies are refused (glTF forbids cycles; this bounds the recursion).
+const MAX_NODE_DEPTH: usize = 64;
+
 fn add_node(node: &gltf::Node, parent: Mat4, buffers: &[Vec<u8>], out: &mut Mesh, depth: usize) -> LoadResult<()> {
-    if depth > 64 {
-        return Err("node hierarchy deeper than 64 levels (a cycle?)".into());
+    if depth > MAX_NODE_DEPTH {
+        return Err(format!("node hierarchy deeper than {MAX_NODE_DEPTH} levels (a cycle?)"));
     }
     let transform = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
     if !transform.is_finite() {
@@ -83,12 +124,16 @@ fn add_node(node: &gltf::Node, parent: Mat4, buffers: &[Vec<u8>], out: &mut Mesh
 }
 
 fn read_primitive(primitive: &gltf::Primitive, buffers: &[Vec<u8>]) -> LoadResult<Mesh> {
+    use gltf::accessor::{DataType, Dimensions};
     let positions_accessor = primitive.get(&gltf::Semantic::Positions).ok_or("no POSITION attribute")?;
+    check_type("POSITION", &positions_accessor, Dimensions::Vec3, &[DataType::F32])?;
     check_accessor(&positions_accessor, buffers)?;
     if let Some(a) = primitive.get(&gltf::Semantic::Normals) {
+        check_type("NORMAL", &a, Dimensions::Vec3, &[DataType::F32])?;
         check_accessor(&a, buffers)?;
     }
     if let Some(a) = primitive.indices() {
+        check_type("indices", &a, Dimensions::Scalar, &[DataType::U8, DataType::U16, DataType::U32])?;
         check_accessor(&a, buffers)?;
     }
     let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
@@ -106,7 +151,13 @@ fn read_primitive(primitive: &gltf::Primitive, buffers: &[Vec<u8>]) -> LoadResul
     }
     let indices = triangles(primitive.mode(), &raw)?;
     let normals = match reader.read_normals() {
-        Some(n) => n.map(|n| unit_or_z(Vec3::from(n))).collect(),
+        Some(n) => {
+            let normals: Vec<Vec3> = n.map(Vec3::from).collect();
+            if let Some(i) = normals.iter().position(|n| !n.is_finite()) {
+                return Err(format!("normal {i} is not finite"));
+            }
+            normals.into_iter().map(unit_or_z).collect()
+        }
         None => area_weighted_normals(&positions, &indices),
     };
     if normals.len() != positions.len() {
@@ -127,6 +178,35 @@ fn triangles(mode: Mode, raw: &[u32]) -> LoadResult<Vec<u32>> {
             "primitive mode {other:?} is not triangles; gbshade renders triangle lists, strips and fans only"
         )),
     }
+}
+
+/// Refuses an attribute whose element type is not the one gbshade reads; quantized
+/// attributes (KHR_mesh_quantization) are named as such.
+fn check_type(
+    semantic: &str,
+    accessor: &gltf::Accessor,
+    dimensions: gltf::accessor::Dimensions,
+    types: &[gltf::accessor::DataType],
+) -> LoadResult<()> {
+    let (dims, ty) = (accessor.dimensions(), accessor.data_type());
+    if dims != dimensions {
+        return Err(format!("{semantic} accessor {} is {dims:?}; gbshade reads {dimensions:?}", accessor.index()));
+    }
+    if !types.contains(&ty) {
+        let quantized = semantic != "indices" && ty != gltf::accessor::DataType::F32;
+        let hint = if quantized { " (quantized attributes, KHR_mesh_quantization, are not supported)" } else { "" };
+        return Err(format!(
+            "{semantic} accessor {} has component type {ty:?}; gbshade reads {types:?}{hint}",
+            accessor.index()
+        ));
+    }
+    if semantic != "indices" && accessor.normalized() {
+        return Err(format!(
+            "{semantic} accessor {} is normalized integer data, which gbshade does not read",
+            accessor.index()
+        ));
+    }
+    Ok(())
 }
 
 /// Refuses accessors whose bytes lie outside their view or buffer, so reading cannot panic.
@@ -160,6 +240,9 @@ fn check_accessor(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> LoadResult<
 fn read_uri(uri: &str, folder: Option<&Path>) -> LoadResult<Vec<u8>> {
     if let Some(rest) = uri.strip_prefix("data:") {
         let (_, payload) = rest.split_once(";base64,").ok_or("data URI is not base64")?;
+        if payload.len() as u64 / 4 * 3 > MAX_FILE_BYTES {
+            return Err(format!("a data URI holds more than the {MAX_FILE_BYTES}-byte limit"));
+        }
         return base64::engine::general_purpose::STANDARD.decode(payload).map_err(|e| format!("data URI: {e}"));
     }
     let folder = folder.ok_or_else(|| format!("buffer URI {uri:?} needs a folder to read from"))?;
@@ -215,6 +298,15 @@ mod tests {
 
     #[test]
     fn escaping_uris_are_refused() {
+        let outside = std::env::temp_dir().join(format!("gbshade-outside-{}", std::process::id()));
+        let inside = std::env::temp_dir().join(format!("gbshade-inside-{}", std::process::id()));
+        std::fs::create_dir_all(&outside).unwrap();
+        std::fs::create_dir_all(&inside).unwrap();
+        std::fs::write(outside.join("secret.bin"), [0u8; 16]).unwrap();
+        let link = inside.join("link.bin");
+        let _ = std::fs::remove_file(&link);
+        std::os::unix::fs::symlink(outside.join("secret.bin"), &link).unwrap();
+        assert!(read_uri("link.bin", Some(&inside)).unwrap_err().contains("outside the model's folder"));
         let dir = std::env::temp_dir();
         for uri in ["/etc/passwd", "../x.bin", "http://example.com/x.bin", "file:///etc/passwd", "a/../../x.bin"] {
             assert!(read_uri(uri, Some(&dir)).unwrap_err().contains("refused"), "{uri}");

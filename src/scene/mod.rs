@@ -11,13 +11,20 @@ pub use light::{DirectionalLight, MAX_LIGHTS};
 pub use mesh::{BoundingSphere, Mesh};
 
 use crate::error::{Error, Result};
+use crate::params::Limits;
 use std::path::Path;
 
 /// The prefix that names a procedural mesh instead of a file.
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
-/// Loads `builtin:NAME` or a `.gltf` / `.glb` file, and validates the result.
+/// Loads `builtin:NAME` or a `.gltf` / `.glb` file within the default limits.
 pub fn load_model(spec: &str) -> Result<Mesh> {
+    load_model_with_limits(spec, &Limits::default())
+}
+
+/// Loads `builtin:NAME` or a `.gltf` / `.glb` file, refusing models over `limits`, and
+/// validates the result: nothing this returns can make the GPU read out of bounds.
+pub fn load_model_with_limits(spec: &str, limits: &Limits) -> Result<Mesh> {
     let mesh = if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
         builtin::by_name(name).ok_or_else(|| {
             let names: Vec<_> = builtin::NAMES.iter().map(|(n, _)| format!("{BUILTIN_PREFIX}{n}")).collect();
@@ -30,8 +37,14 @@ pub fn load_model(spec: &str) -> Result<Mesh> {
             Some("gltf" | "glb") => {}
             _ => return Err(Error::usage(format!("model {spec:?}: expected a .gltf or .glb file or builtin:NAME"))),
         }
-        gltf_loader::load(path).map_err(|message| Error::model(spec, message))?
+        gltf_loader::load(path, limits.max_triangles).map_err(|message| Error::model(spec, message))?
     };
+    if mesh.triangle_count() as u64 > limits.max_triangles {
+        return Err(Error::model(
+            spec,
+            format!("{} triangles exceed --max-triangles {}", mesh.triangle_count(), limits.max_triangles),
+        ));
+    }
     mesh.validate().map_err(|message| Error::model(spec, message))?;
     Ok(mesh)
 }

@@ -1,0 +1,389 @@
+//! Bad input is a clear error, never a crash: each malformed model, refused URI, limit and
+//! bad output path below is fed to the CLI, which must exit 1 (2 for usage errors) with a
+//! message naming the problem. Models are refused before any GPU work.
+
+mod common;
+
+use base64::Engine;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn gbshade(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(args)
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .output()
+        .unwrap()
+}
+
+/// Renders `model` (tiny image) and returns (exit code, stderr).
+fn render(model: &Path, extra: &[&str]) -> (Option<i32>, String) {
+    let out_png = model.with_extension("png");
+    let mut args =
+        vec!["render", "--size", "32x24", "--model", model.to_str().unwrap(), "--out", out_png.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let out = gbshade(&args);
+    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+fn assert_refused(model: &Path, message: &str) {
+    let (code, stderr) = render(model, &[]);
+    assert_eq!(code, Some(1), "{}: expected exit 1, stderr: {stderr}", model.display());
+    assert!(stderr.contains(message), "{}: expected {message:?} in: {stderr}", model.display());
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// A valid glTF: one triangle (positions, u16 indices, normals) in a data URI buffer.
+fn triangle() -> (Value, Vec<u8>) {
+    let positions: [f32; 9] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    let normals: [f32; 9] = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
+    let indices: [u16; 4] = [0, 1, 2, 0]; // padded to 4-byte alignment
+    let mut bytes: Vec<u8> = bytemuck::cast_slice(&positions).to_vec();
+    bytes.extend_from_slice(bytemuck::cast_slice(&normals));
+    bytes.extend_from_slice(bytemuck::cast_slice(&indices));
+    let json = json!({
+        "asset": { "version": "2.0" },
+        "scene": 0,
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0, "NORMAL": 1 }, "indices": 2 }] }],
+        "buffers": [{ "byteLength": bytes.len(), "uri": data_uri(&bytes) }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": 36, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": 72, "byteLength": 6 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5123, "count": 3, "type": "SCALAR" }
+        ]
+    });
+    (json, bytes)
+}
+
+fn data_uri(bytes: &[u8]) -> String {
+    format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes))
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = common::output_dir(&format!("bad_input/{name}"));
+    d
+}
+
+fn write_json(dir: &Path, name: &str, json: &Value) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, serde_json::to_vec(json).unwrap()).unwrap();
+    path
+}
+
+/// A GLB container around `json` and `bin`.
+fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
+    let mut j = serde_json::to_vec(json).unwrap();
+    while j.len() % 4 != 0 {
+        j.push(b' ');
+    }
+    let mut b = bin.to_vec();
+    while b.len() % 4 != 0 {
+        b.push(0);
+    }
+    let total = 12 + 8 + j.len() + 8 + b.len();
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&j);
+    out.extend_from_slice(&(b.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&b);
+    out
+}
+
+/// Applies `edit` to the valid triangle and writes it as NAME.gltf.
+fn variant(dir: &Path, name: &str, edit: impl FnOnce(&mut Value)) -> PathBuf {
+    let (mut json, _) = triangle();
+    edit(&mut json);
+    write_json(dir, &format!("{name}.gltf"), &json)
+}
+
+#[test]
+fn the_valid_triangle_renders() {
+    let d = dir("valid");
+    let (json, bytes) = triangle();
+    let path = write_json(&d, "triangle.gltf", &json);
+    let (code, stderr) = render(&path, &[]);
+    assert_eq!(code, Some(0), "{stderr}");
+    // The same as GLB, its buffer in the binary chunk.
+    let mut glb_json = json.clone();
+    glb_json["buffers"][0] = json!({ "byteLength": bytes.len() });
+    let path = d.join("triangle.glb");
+    std::fs::write(&path, glb(&glb_json, &bytes)).unwrap();
+    let (code, stderr) = render(&path, &[]);
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
+#[test]
+fn malformed_containers_are_refused() {
+    let d = dir("containers");
+    let path = d.join("broken.gltf");
+    std::fs::write(&path, b"{ \"asset\": { \"version\": \"2.0\" }, \"meshes\": [").unwrap();
+    assert_refused(&path, "not a valid glTF or GLB file");
+
+    let (json, bytes) = triangle();
+    let mut glb_json = json.clone();
+    glb_json["buffers"][0] = json!({ "byteLength": bytes.len() });
+    let whole = glb(&glb_json, &bytes);
+    let path = d.join("truncated.glb");
+    std::fs::write(&path, &whole[..whole.len() - 40]).unwrap();
+    assert_refused(&path, "not a valid glTF or GLB file");
+
+    let mut wrong_magic = whole.clone();
+    wrong_magic[..4].copy_from_slice(b"glTf");
+    let path = d.join("magic.glb");
+    std::fs::write(&path, &wrong_magic).unwrap();
+    assert_refused(&path, "not a valid glTF or GLB file");
+
+    let mut version1 = whole.clone();
+    version1[4..8].copy_from_slice(&1u32.to_le_bytes());
+    let path = d.join("version1.glb");
+    std::fs::write(&path, &version1).unwrap();
+    assert_refused(&path, "not a valid glTF or GLB file");
+
+    let path = d.join("empty.glb");
+    std::fs::write(&path, b"").unwrap();
+    assert_refused(&path, "not a valid glTF or GLB file");
+}
+
+#[test]
+fn bad_buffers_and_accessors_are_refused() {
+    let d = dir("accessors");
+    assert_refused(
+        &variant(&d, "short_buffer", |j| j["buffers"][0]["byteLength"] = json!(4000)),
+        "declares 4000 bytes but has 80",
+    );
+    assert_refused(&variant(&d, "missing_buffer", |j| j["buffers"][0]["uri"] = json!("nowhere.bin")), "nowhere.bin");
+    assert_refused(
+        &variant(&d, "view_past_buffer", |j| j["bufferViews"][1]["byteLength"] = json!(400)),
+        "runs past the end of its buffer",
+    );
+    assert_refused(
+        &variant(&d, "offset_past_view", |j| j["accessors"][0]["byteOffset"] = json!(24)),
+        "reads past the end of buffer view",
+    );
+    assert_refused(
+        &variant(&d, "stride_past_view", |j| j["bufferViews"][0]["byteStride"] = json!(32)),
+        "reads past the end of buffer view",
+    );
+    assert_refused(
+        &variant(&d, "count_past_view", |j| j["accessors"][2]["count"] = json!(30)),
+        "reads past the end of buffer view",
+    );
+    assert_refused(
+        &variant(&d, "positions_vec2", |j| j["accessors"][0]["type"] = json!("VEC2")),
+        "POSITION accessor 0 is Vec2",
+    );
+    assert_refused(
+        &variant(&d, "quantized_positions", |j| j["accessors"][0]["componentType"] = json!(5123)),
+        "KHR_mesh_quantization",
+    );
+    assert_refused(
+        &variant(&d, "float_indices", |j| j["accessors"][2]["componentType"] = json!(5126)),
+        "indices accessor 2 has component type F32",
+    );
+    assert_refused(
+        &variant(
+            &d,
+            "sparse",
+            |j| j["accessors"][0]["sparse"] = json!({ "count": 1, "indices": { "bufferView": 2, "componentType": 5123 }, "values": { "bufferView": 0 } }),
+        ),
+        "sparse",
+    );
+    assert_refused(
+        &variant(&d, "no_view", |j| {
+            j["accessors"][0].as_object_mut().unwrap().remove("bufferView").map(|_| ()).unwrap()
+        }),
+        "accessors[0].bufferView: Missing data",
+    );
+}
+
+#[test]
+fn bad_geometry_is_refused_or_tolerated() {
+    let d = dir("geometry");
+    let (mut json, mut bytes) = triangle();
+    // Index 3 on 3 vertices.
+    bytes[72..74].copy_from_slice(&3u16.to_le_bytes());
+    json["buffers"][0]["uri"] = json!(data_uri(&bytes));
+    assert_refused(&write_json(&d, "index_past_end.gltf", &json), "index 0 is 3, past the 3 vertices");
+
+    let (mut json, mut bytes) = triangle();
+    bytes[4..8].copy_from_slice(&f32::NAN.to_le_bytes());
+    json["buffers"][0]["uri"] = json!(data_uri(&bytes));
+    assert_refused(&write_json(&d, "nan_position.gltf", &json), "position 0 is not finite");
+
+    let (mut json, mut bytes) = triangle();
+    bytes[40..44].copy_from_slice(&f32::INFINITY.to_le_bytes());
+    json["buffers"][0]["uri"] = json!(data_uri(&bytes));
+    assert_refused(&write_json(&d, "inf_normal.gltf", &json), "normal 0 is not finite");
+
+    assert_refused(
+        &variant(&d, "points", |j| j["meshes"][0]["primitives"][0]["mode"] = json!(0)),
+        "Points is not triangles",
+    );
+    assert_refused(
+        &variant(&d, "lines", |j| j["meshes"][0]["primitives"][0]["mode"] = json!(1)),
+        "Lines is not triangles",
+    );
+    assert_refused(&variant(&d, "empty_scene", |j| j["scenes"][0]["nodes"] = json!([])), "no triangles");
+    assert_refused(
+        &variant(&d, "no_scene", |j| {
+            j.as_object_mut().unwrap().remove("scene");
+            j["scenes"] = json!([]);
+        }),
+        "no scene",
+    );
+
+    // A strip and a fan of three vertices are one triangle each, and render.
+    for (mode, name) in [(5, "strip"), (6, "fan")] {
+        let path = variant(&d, name, |j| j["meshes"][0]["primitives"][0]["mode"] = json!(mode));
+        let (code, stderr) = render(&path, &[]);
+        assert_eq!(code, Some(0), "{name}: {stderr}");
+    }
+    // A zero-area triangle (all three vertices equal) next to a good one, with no normals:
+    // tolerated, every normal a unit vector.
+    let positions: [f32; 18] =
+        [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 2.0, 2.0, 0.0, 2.0, 2.0, 0.0, 2.0, 2.0, 0.0];
+    let bytes: Vec<u8> = bytemuck::cast_slice(&positions).to_vec();
+    let json = json!({
+        "asset": { "version": "2.0" }, "scenes": [{ "nodes": [0] }], "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 } }] }],
+        "buffers": [{ "byteLength": bytes.len(), "uri": data_uri(&bytes) }],
+        "bufferViews": [{ "buffer": 0, "byteLength": bytes.len() }],
+        "accessors": [{ "bufferView": 0, "componentType": 5126, "count": 6, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [2.0, 2.0, 0.0] }]
+    });
+    let path = write_json(&d, "degenerate.gltf", &json);
+    let mesh = gbshade::scene::load_model(path.to_str().unwrap()).unwrap();
+    assert!(mesh.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-6));
+    let (code, stderr) = render(&path, &[]);
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
+#[test]
+fn buffer_uris_outside_the_model_folder_are_refused() {
+    let d = dir("uris");
+    let outside = common::output_dir("bad_input_outside");
+    std::fs::write(outside.join("secret.bin"), [0u8; 80]).unwrap();
+    for (name, uri) in [
+        ("absolute", outside.join("secret.bin").to_str().unwrap().to_string()),
+        ("dotdot", "../bad_input_outside/secret.bin".to_string()),
+        ("http", "http://example.com/secret.bin".to_string()),
+        ("file", format!("file://{}", outside.join("secret.bin").display())),
+    ] {
+        assert_refused(&variant(&d, name, |j| j["buffers"][0]["uri"] = json!(uri)), "refused");
+    }
+    let link = d.join("link.bin");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(outside.join("secret.bin"), &link).unwrap();
+    assert_refused(
+        &variant(&d, "symlink", |j| j["buffers"][0]["uri"] = json!("link.bin")),
+        "outside the model's folder",
+    );
+    // A relative buffer inside the folder is fine.
+    let (json, bytes) = triangle();
+    std::fs::write(d.join("triangle.bin"), &bytes).unwrap();
+    let mut external = json.clone();
+    external["buffers"][0]["uri"] = json!("triangle.bin");
+    let (code, stderr) = render(&write_json(&d, "external.gltf", &external), &[]);
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
+#[test]
+fn limits_are_checked_before_upload() {
+    let d = dir("limits");
+    let (json, _) = triangle();
+    let path = write_json(&d, "triangle.gltf", &json);
+    let (code, stderr) = render(&path, &["--max-triangles", "0"]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("--max-triangles is 0"), "{stderr}");
+    let (code, stderr) = render(Path::new("builtin:relief"), &["--max-triangles", "1000"]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains("307200 triangles exceed --max-triangles 1000"), "{stderr}");
+    // The glTF path counts before reading: two instances of the triangle exceed 1.
+    let path = variant(&d, "two", |j| {
+        j["nodes"] = json!([{ "children": [1, 2] }, { "mesh": 0 }, { "mesh": 0, "translation": [2.0, 0.0, 0.0] }]);
+    });
+    let (code, stderr) = render(&path, &["--max-triangles", "1"]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains("2 triangles exceed --max-triangles 1"), "{stderr}");
+    // GPU memory: 4096x4096 targets need far more than 64 MiB.
+    let out = gbshade(&[
+        "render",
+        "--size",
+        "4096x4096",
+        "--max-gpu-memory",
+        "64",
+        "--out",
+        d.join("big.png").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("--max-gpu-memory is 64 MiB"), "{stderr}");
+    // Image sizes past the device's limit are usage errors.
+    let out = gbshade(&[
+        "render",
+        "--size",
+        "16384x16384",
+        "--out",
+        d.join("huge.png").to_str().unwrap(),
+        "--max-gpu-memory",
+        "1000000",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.code() == Some(1) || out.status.code() == Some(2), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn bad_output_paths_fail_before_gpu_work_and_leave_nothing() {
+    let d = dir("outputs");
+    let out = gbshade(&["render", "--out", d.join("missing/x.png").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the output folder does not exist"));
+    let out = gbshade(&["render", "--out", "x.png", "--dump", d.join("missing/deeper").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("does not exist"));
+    // A file where the dump folder should be.
+    std::fs::write(d.join("a_file"), b"x").unwrap();
+    let out =
+        gbshade(&["render", "--out", d.join("y.png").to_str().unwrap(), "--dump", d.join("a_file").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a folder"));
+    assert!(!d.join("y.png").exists(), "nothing is written when the run fails before rendering");
+    // A read-only folder (root ignores permissions, so /proc stands in for one).
+    let out = gbshade(&["render", "--out", "/proc/x.png"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write in the output folder"));
+}
+
+#[test]
+fn out_of_memory_is_an_error_not_a_panic() {
+    let renderer = common::renderer();
+    let result = gbshade::gpu::Buffer::new(
+        renderer.gpu(),
+        "huge",
+        1 << 50,
+        ash::vk::BufferUsageFlags::STORAGE_BUFFER,
+        gbshade::gpu::MemoryLocation::GpuOnly,
+    );
+    match result {
+        Err(gbshade::Error::Memory(message)) => assert!(message.contains("huge"), "{message}"),
+        Err(other) => panic!("expected a memory error, got {other}"),
+        Ok(_) => panic!("a 1 PiB buffer was allocated"),
+    }
+    // The buffer handle created before the failed allocation is destroyed: no validation
+    // message about leaked objects.
+    common::finish(renderer);
+}
