@@ -28,7 +28,7 @@ pub fn load(path: &Path, max_triangles: u64) -> LoadResult<Mesh> {
 /// allowed when it is `None`). Models with more than `max_triangles` are refused before
 /// any buffer is read.
 pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, max_triangles: u64) -> LoadResult<Mesh> {
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("not a valid glTF or GLB file: {e}"))?;
+    let gltf = parse(bytes)?;
     let scene = gltf.default_scene().or_else(|| gltf.scenes().next()).ok_or("the file has no scene")?;
     let declared = declared_triangles(&scene)?;
     if declared > max_triangles {
@@ -63,7 +63,32 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, max_triangles: u64) -> Lo
     if mesh.indices.is_empty() {
         return Err("the scene has no triangles".into());
     }
+    // Transforms can still carry finite input out of range (a huge scale): what leaves
+    // the loader is a mesh the GPU can take.
+    mesh.validate()?;
     Ok(mesh)
+}
+
+/// Parses and validates the document. gltf-json's validation indexes the accessor a
+/// primitive's POSITION names without a bounds check (a panic found by fuzzing), so the
+/// references it would follow are checked first.
+fn parse(bytes: &[u8]) -> LoadResult<gltf::Gltf> {
+    let invalid = |e: gltf::Error| format!("not a valid glTF or GLB file: {e}");
+    let gltf::Gltf { document, blob } = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
+    let root = document.into_json();
+    let accessors = root.accessors.len();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let targets = primitive.targets.iter().flatten();
+            let target_refs = targets.flat_map(|t| [t.positions, t.normals, t.tangents]).flatten();
+            let refs = primitive.attributes.values().copied().chain(primitive.indices).chain(target_refs);
+            if let Some(bad) = refs.map(|i| i.value()).find(|&i| i >= accessors) {
+                return Err(format!("not a valid glTF or GLB file: mesh {m} primitive {p} names accessor {bad}, but there are {accessors}"));
+            }
+        }
+    }
+    let document = gltf::Document::from_json(root).map_err(invalid)?;
+    Ok(gltf::Gltf { document, blob })
 }
 
 /// The triangles the scene's primitives declare (from index or vertex counts, every
