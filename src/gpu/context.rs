@@ -274,7 +274,10 @@ fn choose(candidates: Vec<Candidate>, wanted: Option<&str>) -> Result<Candidate>
         .min_by_key(|&i| kind_rank(candidates[i].kind));
     match best {
         Some(i) => Ok(candidates.into_iter().nth(i).unwrap()),
-        None => Err(Error::Device(format!("no usable Vulkan device; the devices are:\n{}", listing()))),
+        None => Err(Error::Device(format!(
+            "no usable Vulkan device; the devices are:\n{}\n  (gbshade needs Vulkan 1.3 with synchronization2 and maintenance4; Mesa's lavapipe has them: apt-get install mesa-vulkan-drivers)",
+            listing()
+        ))),
     }
 }
 
