@@ -153,6 +153,13 @@ fn malformed_containers_are_refused() {
     std::fs::write(&path, &version1).unwrap();
     assert_refused(&path, "not a valid glTF or GLB file");
 
+    // Found by fuzzing: a declared length below the header's 12 bytes.
+    let mut short_length = whole.clone();
+    short_length[8..12].copy_from_slice(&4u32.to_le_bytes());
+    let path = d.join("short_length.glb");
+    std::fs::write(&path, &short_length).unwrap();
+    assert_refused(&path, "less than the header itself");
+
     let path = d.join("empty.glb");
     std::fs::write(&path, b"").unwrap();
     assert_refused(&path, "not a valid glTF or GLB file");

@@ -69,11 +69,19 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, max_triangles: u64) -> Lo
     Ok(mesh)
 }
 
-/// Parses and validates the document. gltf-json's validation indexes the accessor a
-/// primitive's POSITION names without a bounds check (a panic found by fuzzing), so the
-/// references it would follow are checked first.
+/// Parses and validates the document. The gltf crate trusts two things it should not
+/// (both panics found by fuzzing), so they are checked first: a GLB's declared length,
+/// and the accessor a primitive's POSITION names, which its validation indexes unchecked.
 fn parse(bytes: &[u8]) -> LoadResult<gltf::Gltf> {
     let invalid = |e: gltf::Error| format!("not a valid glTF or GLB file: {e}");
+    // The gltf crate subtracts the header size from the declared length unchecked (an
+    // overflow panic in debug builds, found by fuzzing).
+    if bytes.starts_with(b"glTF") {
+        let declared = bytes.get(8..12).map(|b| u32::from_le_bytes(b.try_into().unwrap()));
+        if declared.is_none_or(|length| length < 12) {
+            return Err(format!("not a valid glTF or GLB file: the GLB header declares a length of {declared:?} bytes, less than the header itself"));
+        }
+    }
     let gltf::Gltf { document, blob } = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
     let root = document.into_json();
     let accessors = root.accessors.len();
