@@ -335,7 +335,7 @@ impl RenderParams {
         let e = &self.enhancement;
         check_range("--sigma", e.sigma, 0.3, MAX_SIGMA)?;
         check_range("--sharpen", e.sharpen, 0.0, 20.0)?;
-        if e.kernel < 3 || e.kernel > MAX_KERNEL || e.kernel % 2 == 0 {
+        if e.kernel < 3 || e.kernel > MAX_KERNEL || e.kernel.is_multiple_of(2) {
             return Err(Error::usage(format!("--kernel is {}; allowed: an odd size from 3 to {MAX_KERNEL}", e.kernel)));
         }
         check_range("--curvature-scale", e.curvature_scale, 0.01, 1000.0)?;

@@ -4,19 +4,11 @@
 
 mod common;
 
+use common::gbshade;
+
 use base64::Engine;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn gbshade(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gbshade"))
-        .args(args)
-        .env("GBSHADE_VALIDATION", "1")
-        .env("GBSHADE_QUIET_VALIDATION", "1")
-        .output()
-        .unwrap()
-}
 
 /// Renders `model` (tiny image) and returns (exit code, stderr).
 fn render(model: &Path, extra: &[&str]) -> (Option<i32>, String) {
@@ -82,11 +74,11 @@ fn write_json(dir: &Path, name: &str, json: &Value) -> PathBuf {
 /// A GLB container around `json` and `bin`.
 fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
     let mut j = serde_json::to_vec(json).unwrap();
-    while j.len() % 4 != 0 {
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
+    while !b.len().is_multiple_of(4) {
         b.push(0);
     }
     let total = 12 + 8 + j.len() + 8 + b.len();

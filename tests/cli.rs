@@ -3,17 +3,10 @@
 
 mod common;
 
+use common::gbshade;
+
 use std::path::Path;
 use std::process::{Command, Output};
-
-fn gbshade(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gbshade"))
-        .args(args)
-        .env("GBSHADE_VALIDATION", "1")
-        .env("GBSHADE_QUIET_VALIDATION", "1")
-        .output()
-        .expect("run gbshade")
-}
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -239,7 +232,7 @@ fn usage_errors_exit_2_and_say_what_is_allowed() {
     assert_exit(&gbshade(&["render", "--model", "builtin:nope"]), 2, "builtin:sphere");
     assert_exit(&gbshade(&["render", "--model", "mesh.obj"]), 2, ".gltf or .glb");
     assert_exit(&gbshade(&["render", "--out", "picture.jpg"]), 2, ".png");
-    let lights: Vec<&str> = std::iter::repeat(["--light", "0,0,1"]).take(9).flatten().collect();
+    let lights: Vec<&str> = std::iter::repeat_n(["--light", "0,0,1"], 9).flatten().collect();
     assert_exit(&gbshade(&[&["render"], lights.as_slice()].concat()), 2, "allowed: 1 to 8");
     assert_exit(&gbshade(&["frobnicate"]), 2, "unrecognized subcommand");
     assert_exit(&gbshade(&["render", "--kernel", "4"]), 2, "odd size from 3 to 15");

@@ -77,9 +77,9 @@ pub struct Gpu {
     pub queue_family: u32,
     pub properties: DeviceProperties,
     pub allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// Also the messenger's user data: the Arc keeps the log where the pointer says until
+    /// the messenger is destroyed in `drop`.
     validation: Option<Arc<ValidationLog>>,
-    // Boxed so the pointer handed to the messenger stays valid.
-    _callback_data: Option<Box<Arc<ValidationLog>>>,
 }
 
 unsafe extern "system" fn validation_callback(
@@ -88,7 +88,7 @@ unsafe extern "system" fn validation_callback(
     data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
     user: *mut c_void,
 ) -> vk::Bool32 {
-    let log = &*(user as *const Arc<ValidationLog>);
+    let log = &*(user as *const ValidationLog);
     let message = if data.is_null() || (*data).p_message.is_null() {
         String::from("(no message)")
     } else {
@@ -292,11 +292,10 @@ impl Gpu {
         let debug_utils = has_instance_extension(&entry, ash::ext::debug_utils::NAME);
         let instance = create_instance(&entry, options.validation, debug_utils)?;
         // From here on, `partial` destroys what exists if a later step fails.
-        let mut partial = PartialGpu { instance: Some(instance.clone()), messenger: None, device: None };
+        let mut partial = PartialGpu { _log: None, instance: Some(instance.clone()), messenger: None, device: None };
 
-        let (validation, callback_data, messenger) = if options.validation && debug_utils {
+        let (validation, messenger) = if options.validation && debug_utils {
             let log = Arc::new(ValidationLog::default());
-            let data = Box::new(log.clone());
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
             let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
                 .message_severity(
@@ -308,15 +307,16 @@ impl Gpu {
                         | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
                 )
                 .pfn_user_callback(Some(validation_callback))
-                .user_data(&*data as *const Arc<ValidationLog> as *mut c_void);
+                .user_data(Arc::as_ptr(&log) as *mut c_void);
             let handle =
                 unsafe { loader.create_debug_utils_messenger(&info, None) }.vk("vkCreateDebugUtilsMessengerEXT")?;
             partial.messenger = Some((loader.clone(), handle));
-            (Some(log), Some(data), Some((loader, handle)))
+            partial._log = Some(log.clone());
+            (Some(log), Some((loader, handle)))
         } else if options.validation {
             return Err(Error::NoDriver("validation needs VK_EXT_debug_utils, which this loader lacks".into()));
         } else {
-            (None, None, None)
+            (None, None)
         };
 
         let chosen = choose(candidates(&instance)?, options.device.as_deref())?;
@@ -366,7 +366,6 @@ impl Gpu {
             },
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             validation,
-            _callback_data: callback_data,
         };
         gpu.set_name(gpu.queue, "queue");
         Ok(Arc::new(gpu))
@@ -435,6 +434,8 @@ impl Drop for Gpu {
 
 /// Destroys a partly built context when `Gpu::new` fails half way.
 struct PartialGpu {
+    /// Keeps the messenger's user data alive while the messenger is destroyed.
+    _log: Option<Arc<ValidationLog>>,
     instance: Option<ash::Instance>,
     messenger: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
     device: Option<ash::Device>,

@@ -146,3 +146,13 @@ pub fn hash_noise(i: u32, salt: u32) -> f32 {
     x ^= x >> 16;
     (x as f32 / u32::MAX as f32) * 2.0 - 1.0
 }
+
+/// Runs the gbshade binary with validation on (any message makes it exit 1).
+pub fn gbshade(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(args)
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .output()
+        .expect("run gbshade")
+}
