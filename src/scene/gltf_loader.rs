@@ -72,6 +72,7 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, max_triangles: u64) -> Lo
 /// Parses and validates the document. The gltf crate trusts two things it should not
 /// (both panics found by fuzzing), so they are checked first: a GLB's declared length,
 /// and the accessor a primitive's POSITION names, which its validation indexes unchecked.
+/// (A third, accessors with count 0, is refused in `check_accessor`.)
 fn parse(bytes: &[u8]) -> LoadResult<gltf::Gltf> {
     let invalid = |e: gltf::Error| format!("not a valid glTF or GLB file: {e}");
     // The gltf crate subtracts the header size from the declared length unchecked (an
@@ -258,7 +259,12 @@ fn check_accessor(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> LoadResult<
         return Err(format!("buffer view {} has stride {stride} below the element size {element}", view.index()));
     }
     let count = accessor.count();
-    if count > 0 {
+    // The gltf crate computes count - 1 unchecked (an overflow panic, found by fuzzing);
+    // glTF requires count >= 1 anyway.
+    if count == 0 {
+        return Err(format!("accessor {} has count 0; glTF requires at least 1", accessor.index()));
+    }
+    {
         let end = (count - 1)
             .checked_mul(stride)
             .and_then(|v| v.checked_add(accessor.offset()))
