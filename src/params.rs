@@ -211,21 +211,34 @@ pub struct Limits {
     pub max_triangles: u64,
     /// The most GPU memory, in MiB, the mesh and the frame's targets may take.
     pub max_gpu_memory_mib: u64,
+    /// The largest model file, external buffer or decoded data URI, in MiB.
+    pub max_file_mib: u64,
 }
 
 impl Default for Limits {
     fn default() -> Self {
-        Limits { max_triangles: 20_000_000, max_gpu_memory_mib: 4096 }
+        Limits { max_triangles: 20_000_000, max_gpu_memory_mib: 4096, max_file_mib: 2048 }
     }
 }
 
 impl Limits {
+    pub fn max_file_bytes(&self) -> u64 {
+        self.max_file_mib << 20
+    }
+
     pub fn validate(&self) -> Result<()> {
         if self.max_triangles == 0 || self.max_triangles > u32::MAX as u64 / 3 {
             return Err(Error::usage(format!(
                 "--max-triangles is {}; allowed: 1 to {}",
                 self.max_triangles,
                 u32::MAX / 3
+            )));
+        }
+        if self.max_file_mib == 0 || self.max_file_mib > 1 << 20 {
+            return Err(Error::usage(format!(
+                "--max-model-size is {} MiB; allowed: 1 to {}",
+                self.max_file_mib,
+                1 << 20
             )));
         }
         if self.max_gpu_memory_mib == 0 || self.max_gpu_memory_mib > 1 << 20 {

@@ -237,6 +237,7 @@ fn bad_geometry_is_refused_or_tolerated() {
         "Lines is not triangles",
     );
     assert_refused(&variant(&d, "empty_scene", |j| j["scenes"][0]["nodes"] = json!([])), "no triangles");
+    assert_refused(&variant(&d, "empty_mesh", |j| j["meshes"][0]["primitives"] = json!([])), "no triangles");
     assert_refused(
         &variant(&d, "no_scene", |j| {
             j.as_object_mut().unwrap().remove("scene");
@@ -317,6 +318,20 @@ fn limits_are_checked_before_upload() {
     let (code, stderr) = render(&path, &["--max-triangles", "1"]);
     assert_eq!(code, Some(1), "{stderr}");
     assert!(stderr.contains("2 triangles exceed --max-triangles 1"), "{stderr}");
+    // File and data URI sizes: a 1.5 MiB data URI over a 1 MiB limit, and the file itself.
+    let big = vec![0u8; 3 << 19];
+    let path = variant(&d, "big_data_uri", |j| {
+        j["buffers"][0]["uri"] = json!(data_uri(&big));
+        j["buffers"][0]["byteLength"] = json!(big.len());
+    });
+    let (code, stderr) = render(&path, &["--max-model-size", "4"]);
+    assert_eq!(code, Some(0), "within the limit: {stderr}");
+    let (code, stderr) = render(&path, &["--max-model-size", "1"]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("is 2097") && stderr.contains("--max-model-size is 1 MiB"),
+        "the file (2 MiB of base64) is refused first: {stderr}"
+    );
     // GPU memory: 4096x4096 targets need far more than 64 MiB.
     let out = gbshade(&[
         "render",

@@ -44,6 +44,9 @@ pub struct SceneArgs {
     /// Refuse models with more triangles than this (counted before the data is read).
     #[arg(long, value_name = "N", default_value_t = Limits::default().max_triangles)]
     pub max_triangles: u64,
+    /// Refuse model files, external buffers and data URIs larger than this, MiB.
+    #[arg(long, value_name = "MIB", default_value_t = Limits::default().max_file_mib)]
+    pub max_model_size: u64,
     /// Refuse runs whose mesh and targets would take more GPU memory than this, MiB.
     #[arg(long, value_name = "MIB", default_value_t = Limits::default().max_gpu_memory_mib)]
     pub max_gpu_memory: u64,
@@ -52,7 +55,11 @@ pub struct SceneArgs {
 impl SceneArgs {
     /// The load and memory ceilings, validated.
     pub fn limits(&self) -> Result<Limits, gbshade::Error> {
-        let limits = Limits { max_triangles: self.max_triangles, max_gpu_memory_mib: self.max_gpu_memory };
+        let limits = Limits {
+            max_triangles: self.max_triangles,
+            max_gpu_memory_mib: self.max_gpu_memory,
+            max_file_mib: self.max_model_size,
+        };
         limits.validate()?;
         Ok(limits)
     }

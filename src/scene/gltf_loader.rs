@@ -4,30 +4,29 @@
 //! every accessor is bounds-checked before it is read.
 
 use super::mesh::{area_weighted_normals, unit_or_z, Mesh};
+use crate::params::Limits;
 use base64::Engine;
 use glam::{Mat4, Vec3};
 use gltf::mesh::Mode;
 use std::path::{Component, Path, PathBuf};
 
-/// The largest model file or external buffer gbshade reads.
-pub const MAX_FILE_BYTES: u64 = 2 << 30;
-
 type LoadResult<T> = Result<T, String>;
 
-pub fn load(path: &Path, max_triangles: u64) -> LoadResult<Mesh> {
+pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
     let size = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
-    if size > MAX_FILE_BYTES {
-        return Err(format!("the file is {size} bytes; the limit is {MAX_FILE_BYTES}"));
+    if size > limits.max_file_bytes() {
+        return Err(format!("the file is {size} bytes; --max-model-size is {} MiB", limits.max_file_mib));
     }
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let folder = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
-    from_bytes(&bytes, Some(&folder), max_triangles)
+    from_bytes(&bytes, Some(&folder), limits)
 }
 
 /// Parses glTF JSON or GLB bytes; external buffers are looked up in `folder` (none
-/// allowed when it is `None`). Models with more than `max_triangles` are refused before
-/// any buffer is read.
-pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, max_triangles: u64) -> LoadResult<Mesh> {
+/// allowed when it is `None`). Models over `limits` (triangles, buffer sizes) are refused
+/// before any buffer is read.
+pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, limits: &Limits) -> LoadResult<Mesh> {
+    let max_triangles = limits.max_triangles;
     let gltf = parse(bytes)?;
     let scene = gltf.default_scene().or_else(|| gltf.scenes().next()).ok_or("the file has no scene")?;
     let declared = declared_triangles(&scene)?;
@@ -42,7 +41,7 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, max_triangles: u64) -> Lo
                     .blob
                     .clone()
                     .ok_or_else(|| "buffer refers to a GLB binary chunk that is missing".to_string())?,
-                gltf::buffer::Source::Uri(uri) => read_uri(uri, folder)?,
+                gltf::buffer::Source::Uri(uri) => read_uri(uri, folder, limits)?,
             };
             if data.len() < buffer.length() {
                 return Err(format!(
@@ -276,11 +275,12 @@ fn check_accessor(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> LoadResult<
     Ok(())
 }
 
-fn read_uri(uri: &str, folder: Option<&Path>) -> LoadResult<Vec<u8>> {
+fn read_uri(uri: &str, folder: Option<&Path>, limits: &Limits) -> LoadResult<Vec<u8>> {
+    let max = limits.max_file_bytes();
     if let Some(rest) = uri.strip_prefix("data:") {
         let (_, payload) = rest.split_once(";base64,").ok_or("data URI is not base64")?;
-        if payload.len() as u64 / 4 * 3 > MAX_FILE_BYTES {
-            return Err(format!("a data URI holds more than the {MAX_FILE_BYTES}-byte limit"));
+        if payload.len() as u64 / 4 * 3 > max {
+            return Err(format!("a data URI holds more than --max-model-size {} MiB", limits.max_file_mib));
         }
         return base64::engine::general_purpose::STANDARD.decode(payload).map_err(|e| format!("data URI: {e}"));
     }
@@ -300,8 +300,8 @@ fn read_uri(uri: &str, folder: Option<&Path>) -> LoadResult<Vec<u8>> {
         return Err(format!("buffer URI {uri:?} is refused: it resolves (through a link) outside the model's folder"));
     }
     let size = std::fs::metadata(&path).map_err(|e| format!("buffer {uri:?}: {e}"))?.len();
-    if size > MAX_FILE_BYTES {
-        return Err(format!("buffer {uri:?} is {size} bytes; the limit is {MAX_FILE_BYTES}"));
+    if size > max {
+        return Err(format!("buffer {uri:?} is {size} bytes; --max-model-size is {} MiB", limits.max_file_mib));
     }
     std::fs::read(&path).map_err(|e| format!("buffer {uri:?}: {e}"))
 }
@@ -345,10 +345,12 @@ mod tests {
         let link = inside.join("link.bin");
         let _ = std::fs::remove_file(&link);
         std::os::unix::fs::symlink(outside.join("secret.bin"), &link).unwrap();
-        assert!(read_uri("link.bin", Some(&inside)).unwrap_err().contains("outside the model's folder"));
+        assert!(read_uri("link.bin", Some(&inside), &Limits::default())
+            .unwrap_err()
+            .contains("outside the model's folder"));
         let dir = std::env::temp_dir();
         for uri in ["/etc/passwd", "../x.bin", "http://example.com/x.bin", "file:///etc/passwd", "a/../../x.bin"] {
-            assert!(read_uri(uri, Some(&dir)).unwrap_err().contains("refused"), "{uri}");
+            assert!(read_uri(uri, Some(&dir), &Limits::default()).unwrap_err().contains("refused"), "{uri}");
         }
     }
 

@@ -37,7 +37,7 @@ pub fn load_model_with_limits(spec: &str, limits: &Limits) -> Result<Mesh> {
             Some("gltf" | "glb") => {}
             _ => return Err(Error::usage(format!("model {spec:?}: expected a .gltf or .glb file or builtin:NAME"))),
         }
-        gltf_loader::load(path, limits.max_triangles).map_err(|message| Error::model(spec, message))?
+        gltf_loader::load(path, limits).map_err(|message| Error::model(spec, message))?
     };
     if mesh.triangle_count() as u64 > limits.max_triangles {
         return Err(Error::model(
