@@ -13,13 +13,13 @@ pub struct SceneArgs {
     /// A .gltf or .glb file, or builtin:NAME (relief, sphere, torus, cylinder, plane).
     #[arg(long, value_name = "PATH|builtin:NAME", default_value_t = format!("builtin:{}", builtin::DEFAULT))]
     pub model: String,
-    /// Image size in pixels (for `compare`, of each tile). [default: 800x600]
+    /// Image size in pixels. [default: 800x600; for `compare`, 400x300 per tile]
     #[arg(long, value_name = "WxH", value_parser = params::parse_size)]
     pub size: Option<(u32, u32)>,
     /// Camera projection; both frame the model's bounding sphere.
     #[arg(long, value_enum, default_value_t = Projection::Perspective)]
     pub camera: Projection,
-    /// Orbit around the model's vertical axis, degrees (any finite value).
+    /// Orbit around the model's vertical axis, degrees, -3600 to 3600.
     #[arg(long, default_value_t = 0.0, value_parser = params::parse_finite, allow_hyphen_values = true)]
     pub yaw: f32,
     /// Orbit above (+) or below (-) the model, degrees, -89 to 89.
