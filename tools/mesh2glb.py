@@ -29,48 +29,35 @@ def read_ply(data):
         elif words[:1] == ["property"]:
             elements[-1][2].append(tuple(words[1:]))
     body = data[header_end:]
-    sizes = {"char": "b", "uchar": "B", "int8": "b", "uint8": "B", "short": "h", "ushort": "H",
+    codes = {"char": "b", "uchar": "B", "int8": "b", "uint8": "B", "short": "h", "ushort": "H",
              "int16": "h", "uint16": "H", "int": "i", "uint": "I", "int32": "i", "uint32": "I",
              "float": "f", "float32": "f", "double": "d", "float64": "d"}
-    positions, faces = [], []
     if fmt == "ascii":
-        tokens = body.split()
-        at = 0
-        for name, count, props in elements:
-            for _ in range(count):
-                values = {}
-                for prop in props:
-                    if prop[0] == "list":
-                        n = int(tokens[at]); at += 1
-                        values[prop[3]] = [int(t) for t in tokens[at:at + n]]; at += n
-                    else:
-                        values[prop[1]] = float(tokens[at]); at += 1
-                if name == "vertex":
-                    positions.append((values["x"], values["y"], values["z"]))
-                elif name == "face":
-                    faces.append(values.get("vertex_indices") or values.get("vertex_index"))
+        tokens = iter(body.split())
+        read = lambda kind: float(next(tokens))
     elif fmt == "binary_little_endian":
-        at = 0
-        for name, count, props in elements:
-            for _ in range(count):
-                values = {}
-                for prop in props:
-                    if prop[0] == "list":
-                        n = struct.unpack_from("<" + sizes[prop[1]], body, at)[0]
-                        at += struct.calcsize(sizes[prop[1]])
-                        item = sizes[prop[2]]
-                        values[prop[3]] = list(struct.unpack_from("<%d%s" % (n, item), body, at))
-                        at += n * struct.calcsize(item)
-                    else:
-                        code = sizes[prop[0]]
-                        values[prop[1]] = struct.unpack_from("<" + code, body, at)[0]
-                        at += struct.calcsize(code)
-                if name == "vertex":
-                    positions.append((values["x"], values["y"], values["z"]))
-                elif name == "face":
-                    faces.append(values.get("vertex_indices") or values.get("vertex_index"))
+        offset = [0]
+
+        def read(kind):
+            value = struct.unpack_from("<" + codes[kind], body, offset[0])[0]
+            offset[0] += struct.calcsize(codes[kind])
+            return value
     else:
         sys.exit("unsupported PLY format: " + fmt)
+    positions, faces = [], []
+    for name, count, props in elements:
+        for _ in range(count):
+            values = {}
+            for prop in props:
+                if prop[0] == "list":
+                    n = int(read(prop[1]))
+                    values[prop[3]] = [int(read(prop[2])) for _ in range(n)]
+                else:
+                    values[prop[1]] = read(prop[0])
+            if name == "vertex":
+                positions.append((values["x"], values["y"], values["z"]))
+            elif name == "face":
+                faces.append(values.get("vertex_indices") or values.get("vertex_index"))
     triangles = [(f[0], f[i], f[i + 1]) for f in faces for i in range(1, len(f) - 1)]
     return positions, triangles
 
