@@ -119,6 +119,25 @@ fn the_valid_triangle_renders() {
 }
 
 #[test]
+fn u8_and_u32_indices_load_like_u16() {
+    let d = dir("index_types");
+    let reference = gbshade::scene::load_model(write_json(&d, "u16.gltf", &triangle().0).to_str().unwrap()).unwrap();
+    for (component_type, bytes) in [(5121u32, vec![0u8, 1, 2, 0]), (5125, bytemuck::cast_slice(&[0u32, 1, 2]).to_vec())]
+    {
+        let (mut json, mut buffer) = triangle();
+        buffer.truncate(72);
+        buffer.extend_from_slice(&bytes);
+        json["buffers"][0] = json!({ "byteLength": buffer.len(), "uri": data_uri(&buffer) });
+        json["bufferViews"][2]["byteLength"] = json!(bytes.len());
+        json["accessors"][2]["componentType"] = json!(component_type);
+        let path = write_json(&d, &format!("indices_{component_type}.gltf"), &json);
+        let mesh = gbshade::scene::load_model(path.to_str().unwrap()).unwrap();
+        assert_eq!(mesh.indices, reference.indices, "component type {component_type}");
+        assert_eq!(mesh.positions, reference.positions);
+    }
+}
+
+#[test]
 fn malformed_containers_are_refused() {
     let d = dir("containers");
     let path = d.join("broken.gltf");
