@@ -88,10 +88,7 @@ fn render(args: RenderArgs) -> Result<(), Error> {
     params.validate()?;
     let limits = args.scene.limits()?;
     // Output locations are checked before any GPU work.
-    if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
-        return Err(Error::usage(format!("--out {:?}: the output must be a .png file", args.out)));
-    }
-    output::prepare_dir(&output::parent_dir(&args.out), false)?;
+    output::prepare_png(&args.out)?;
     if let Some(dir) = &args.dump {
         output::prepare_dir(dir, true)?;
     }
@@ -120,11 +117,7 @@ fn render(args: RenderArgs) -> Result<(), Error> {
         print!("{}", out.timings.table());
     }
     eprintln!("wrote {}", args.out.display());
-    let messages = renderer.validation_messages();
-    if !messages.is_empty() {
-        return Err(Error::Device(format!("{} validation message(s) reported (see above)", messages.len())));
-    }
-    Ok(())
+    renderer.check_validation()
 }
 
 fn write_dump(

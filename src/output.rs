@@ -32,6 +32,15 @@ pub fn prepare_dir(dir: &Path, create: bool) -> Result<()> {
     Ok(())
 }
 
+/// Checks an output PNG path before any GPU work: a `.png` name (a usage error otherwise)
+/// in an existing, writable folder.
+pub fn prepare_png(path: &Path) -> Result<()> {
+    if path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
+        return Err(Error::usage(format!("--out {path:?}: the output must be a .png file")));
+    }
+    prepare_dir(&parent_dir(path), false)
+}
+
 /// The folder a file will be written into ("." for a bare file name).
 pub fn parent_dir(path: &Path) -> PathBuf {
     match path.parent() {

@@ -119,6 +119,16 @@ impl Renderer {
         crate::passes::probe::evaluate(&self.gpu, function, inputs)
     }
 
+    /// An error when the validation layer has reported anything (each message was printed
+    /// as it came); Ok when it has not, or when validation is off.
+    pub fn check_validation(&self) -> Result<()> {
+        let messages = self.validation_messages();
+        if messages.is_empty() {
+            return Ok(());
+        }
+        Err(Error::Device(format!("{} validation message(s) reported (see above)", messages.len())))
+    }
+
     /// Validation messages so far (empty when validation is off).
     pub fn validation_messages(&self) -> Vec<String> {
         self.gpu.validation_messages()

@@ -68,10 +68,7 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
         params.validate().map_err(|e| Error::usage(format!("--variant {label:?}: {e}")))?;
         variants.push((label.trim().to_string(), params));
     }
-    if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
-        return Err(Error::usage(format!("--out {:?}: the output must be a .png file", args.out)));
-    }
-    output::prepare_dir(&output::parent_dir(&args.out), false)?;
+    output::prepare_png(&args.out)?;
 
     let mesh = scene::load_model_with_limits(&args.scene.model, &limits)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
@@ -99,9 +96,5 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
     let json = serde_json::json!({ "model": args.scene.model, "device": renderer.device_name(), "variants": report });
     output::write_json(&json_path, &json)?;
     eprintln!("wrote {} and {}", args.out.display(), json_path.display());
-    let messages = renderer.validation_messages();
-    if !messages.is_empty() {
-        return Err(Error::Device(format!("{} validation message(s) reported (see above)", messages.len())));
-    }
-    Ok(())
+    renderer.check_validation()
 }
