@@ -3,13 +3,18 @@
 // which yields n_s, and the normal enhancement of SPEC section 3 in the same loop:
 //   smooth:  n' = normalize(n_s)                    (eq. 5)
 //   sharpen: n' = normalize(n + lambda_n (n - n_s)) (eq. 6)
-// Output: (n', linear depth); background stays (0, 0, 0, 0).
+// Output: (n', linear depth); background stays (0, 0, 0, 0). With FLAG_WRITE_BLURRED
+// (set only when the buffers are read back, e.g. for --dump) also (n_s, linear depth), the
+// blurred normals of the paper's Fig. 5; otherwise that store is skipped, since on lavapipe
+// every full-image store costs.
 #include "frame.glsl"
 #include "compute.glsl"
+#include "enhance.glsl"
 
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;
 layout(set = 1, binding = 1, rgba32f) uniform readonly image2D partial;
 layout(set = 1, binding = 2, rgba32f) uniform writeonly image2D enhanced;
+layout(set = 1, binding = 3, rgba32f) uniform writeonly image2D blurred;
 
 float gauss(int offset) {
     float s = frame.blur.x;
@@ -18,8 +23,10 @@ float gauss(int offset) {
 
 void blur_column_and_enhance(ivec2 p) {
     vec4 c = imageLoad(normal_depth, p);
+    bool write_blurred = (frame.mode.y & FLAG_WRITE_BLURRED) != 0u;
     if (c.w <= 0.0) {
         imageStore(enhanced, p, vec4(0.0));
+        if (write_blurred) imageStore(blurred, p, vec4(0.0));
         return;
     }
     bool depth_aware = (frame.mode.y & FLAG_DEPTH_AWARE_BLUR) != 0u;
@@ -39,15 +46,8 @@ void blur_column_and_enhance(ivec2 p) {
     }
     vec3 n = c.xyz;
     vec3 n_s = n + sum / weight;  // weight > 0: the centre tap always counts
-    vec3 n_enhanced = n;
-    // Where the field is locally constant the difference is exactly zero and n' = n
-    // bit for bit (renormalizing a unit vector may change its last bit).
-    if (frame.mode.x == NORMAL_SMOOTH && n_s != n) {
-        n_enhanced = normalize(n_s);
-    } else if (frame.mode.x == NORMAL_SHARPEN && n_s != n) {
-        n_enhanced = normalize(n + frame.blur.z * (n - n_s));
-    }
-    imageStore(enhanced, p, vec4(n_enhanced, c.w));
+    imageStore(enhanced, p, vec4(enhance_normal(n, n_s, frame.mode.x, frame.blur.z), c.w));
+    if (write_blurred) imageStore(blurred, p, vec4(n_s, c.w));
 }
 
 void main() {

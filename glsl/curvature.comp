@@ -10,11 +10,12 @@
 //   k_u <= k_v: eigenvalues of H; u: unit eigenvector of k_u (view x, y)
 //   w: share of the filter's weight on taps of the same surface; other taps take the
 //      centre's D, so nothing is differentiated across background or depth jumps
-//   k = tanh(s_k (k_u + k_v)) * w
+//   k = tanh(s_k (k_u + k_v)) * w, the tanh argument clamped to +-10 (theta.glsl)
 // Entries of H below a float noise floor are zero (see below), so planes give k = 0.
 // Outputs: curvature = (k, k_u, k_v, w); direction = (u.x, u.y, 0, 0).
 #include "frame.glsl"
 #include "compute.glsl"
+#include "theta.glsl"
 
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normals;
 layout(set = 1, binding = 1, rgba32f) uniform writeonly image2D curvature_out;
@@ -76,7 +77,7 @@ void estimate(ivec2 p) {
     float angle = radius > 0.0 ? 0.5 * atan(2.0 * hxy, hxx - hyy) : 0.0;
     vec2 u = vec2(-sin(angle), cos(angle));
     float w = clamp(valid, 0.0, 1.0);
-    float k = tanh(frame.curvature.y * (k_u + k_v)) * w;
+    float k = curvature_measure(k_u + k_v, frame.curvature.y) * w;
     imageStore(curvature_out, p, vec4(k, k_u, k_v, w));
     imageStore(direction_out, p, vec4(u, 0.0, 0.0));
 }

@@ -36,7 +36,7 @@ void main() {
     if (style == STYLE_PHONG) {
         color = shade_phong(n, v, s);
     } else if (style == STYLE_TOON) {
-        color = shade_toon(n, s);
+        color = shade_toon(n, v, s);
     } else if (style == STYLE_GOOCH) {
         color = shade_gooch(n, v, s);
     } else if (style == STYLE_NORMALS) {
@@ -44,7 +44,7 @@ void main() {
     } else if (style == STYLE_ENHANCED_NORMALS) {
         color = display(n * 0.5 + 0.5);
     } else if (style == STYLE_CURVATURE) {
-        color = display(curvature_color(k));
+        color = curvature_color(k);
     } else {
         float t = (g.w - frame.depth_range.x) / max(frame.depth_range.y - frame.depth_range.x, 1e-6);
         color = display(vec3(1.0 - clamp(t, 0.0, 1.0)));

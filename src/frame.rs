@@ -5,7 +5,7 @@
 //! ```text
 //!  mesh ─► [gbuffer] render pass ─► normal_depth (RGBA32F: n.xyz, linear depth; 0 = background)
 //!  normal_depth ─► [blur_h] ─► partial (horizontal Gaussian sums)
-//!  normal_depth, partial ─► [blur_v+enhance] ─► enhanced (n'.xyz, depth)
+//!  normal_depth, partial ─► [blur_v+enhance] ─► enhanced (n'.xyz, depth) (+ blurred n_s for --dump)
 //!  enhanced (or normal_depth) ─► [curvature] ─► curvature (k, k_u, k_v, w), direction (u.xy)
 //!  normal_depth, enhanced (or normal_depth), curvature ─► [shade] fullscreen ─► color (RGBA8 sRGB)
 //!  color (+ the float buffers when asked) ─► copies to host-visible readback buffers
@@ -59,6 +59,7 @@ pub struct Readbacks {
     pub color: Buffer,
     pub normal_depth: Buffer,
     pub enhanced: Buffer,
+    pub blurred: Buffer,
     pub curvature: Buffer,
     pub direction: Buffer,
 }
@@ -73,6 +74,9 @@ pub struct Targets {
     pub partial: Image,
     /// Enhanced normal n' in xyz, linear depth in w.
     pub enhanced: Image,
+    /// Blurred normal n_s in xyz, linear depth in w; written only when the float buffers
+    /// are read back (FLAG_WRITE_BLURRED).
+    pub blurred: Image,
     /// k, k_u, k_v (per pixel, before tanh), w.
     pub curvature: Image,
     /// Unit direction of k_u in view x, y.
@@ -99,8 +103,8 @@ impl Targets {
     /// The bytes a frame's targets and readback buffers take at this size.
     pub fn bytes(width: u32, height: u32) -> u64 {
         let pixels = width as u64 * height as u64;
-        // Five RGBA32F images, depth, colour; readbacks: colour and four float buffers.
-        pixels * (5 * 16 + 4 + 4) + pixels * (4 + 4 * 16)
+        // Six RGBA32F images, depth, colour; readbacks: colour and five float buffers.
+        pixels * (6 * 16 + 4 + 4) + pixels * (4 + 5 * 16)
     }
 
     pub fn new(gpu: &Arc<Gpu>, passes: &Passes, extent: vk::Extent2D) -> Result<Targets> {
@@ -120,6 +124,7 @@ impl Targets {
         )?;
         let partial = float_image("partial", U::empty())?;
         let enhanced = float_image("enhanced", U::empty())?;
+        let blurred = float_image("blurred", U::empty())?;
         let curvature = float_image("curvature", U::empty())?;
         let direction = float_image("direction", U::empty())?;
         let color =
@@ -139,6 +144,7 @@ impl Targets {
             color: readback("color.readback", 4)?,
             normal_depth: readback("normal_depth.readback", 16)?,
             enhanced: readback("enhanced.readback", 16)?,
+            blurred: readback("blurred.readback", 16)?,
             curvature: readback("curvature.readback", 16)?,
             direction: readback("direction.readback", 16)?,
         };
@@ -152,7 +158,7 @@ impl Targets {
         )?;
         let shade_framebuffer =
             pipeline::framebuffer(gpu, "shade.framebuffer", &passes.shade.render_pass, &[color.view], extent)?;
-        let pool = descriptors::pool(gpu, "targets.descriptors", 6, 3)?;
+        let pool = descriptors::pool(gpu, "targets.descriptors", 6, 4)?;
         let set =
             |layout: &Owned<vk::DescriptorSetLayout>, name: &str, images: &[&Image]| -> Result<vk::DescriptorSet> {
                 let s = descriptors::allocate(gpu, &pool, layout, name)?;
@@ -164,7 +170,7 @@ impl Targets {
             blur_v_enhance: set(
                 &passes.blur_v_enhance.images,
                 "blur_v+enhance.images",
-                &[&normal_depth, &partial, &enhanced],
+                &[&normal_depth, &partial, &enhanced, &blurred],
             )?,
             curvature_of_n: set(
                 &passes.curvature.images,
@@ -189,6 +195,7 @@ impl Targets {
             depth,
             partial,
             enhanced,
+            blurred,
             curvature,
             direction,
             color,
@@ -207,7 +214,7 @@ pub struct FrameInputs<'a> {
     /// Set 0 of every pass: the frame uniforms.
     pub globals: vk::DescriptorSet,
     pub plan: FramePlan,
-    /// Also copy the float buffers (G-buffer, n', curvature, direction) to the host.
+    /// Also copy the float buffers (G-buffer, n', n_s, curvature, direction) to the host.
     pub read_buffers: bool,
     /// The shading pipeline (prepared by the caller).
     pub shading: (Style, Technique),
@@ -249,6 +256,7 @@ pub fn record(
             sync::image(&t.depth, Use::discard_after(Stage::LATE_FRAGMENT_TESTS), sync::DEPTH_ATTACHMENT),
             sync::image(&t.partial, previous, sync::COMPUTE_WRITE),
             sync::image(&t.enhanced, previous, sync::COMPUTE_WRITE),
+            sync::image(&t.blurred, previous, sync::COMPUTE_WRITE),
             sync::image(&t.curvature, previous, sync::COMPUTE_WRITE),
             sync::image(&t.direction, previous, sync::COMPUTE_WRITE),
             sync::image(&t.color, previous, sync::COLOR_ATTACHMENT),
@@ -269,7 +277,15 @@ pub fn record(
         timer.scope(cmd, passes.blur_v_enhance.name, || {
             passes.blur_v_enhance.record(gpu, cmd, globals, t.sets.blur_v_enhance, t.extent)
         });
-        sync::barrier(gpu, cmd, &[sync::image(&t.enhanced, sync::COMPUTE_WRITE, SHADER_READ)], &[]);
+        sync::barrier(
+            gpu,
+            cmd,
+            &[
+                sync::image(&t.enhanced, sync::COMPUTE_WRITE, SHADER_READ),
+                sync::image(&t.blurred, sync::COMPUTE_WRITE, SHADER_READ),
+            ],
+            &[],
+        );
     }
 
     // Pass 4: curvature, of n' when it was computed, else of n.
@@ -301,6 +317,7 @@ pub fn record(
         copies.extend([
             (&t.normal_depth, &r.normal_depth, SHADER_READ),
             (&t.enhanced, &r.enhanced, SHADER_READ),
+            (&t.blurred, &r.blurred, SHADER_READ),
             (&t.curvature, &r.curvature, sync::FRAGMENT_READ),
             (&t.direction, &r.direction, SHADER_READ),
         ]);

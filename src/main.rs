@@ -131,6 +131,18 @@ fn write_dump(
     let mut written = vec!["normal.exr", "enhanced_normal.exr"];
     output::write_exr(&dir.join("normal.exr"), w, h, out.normal_depth.as_ref().expect("requested with --dump"))?;
     output::write_exr(&dir.join("enhanced_normal.exr"), w, h, out.enhanced.as_ref().expect("requested with --dump"))?;
+    if let Some(blurred) = &out.blurred {
+        output::write_exr(&dir.join("blurred_normal.exr"), w, h, blurred)?;
+        let lambda = params.enhancement.sharpen;
+        let normals = out.normal_depth.as_ref().expect("requested with --dump");
+        output::write_exr(
+            &dir.join("sharpen_difference.exr"),
+            w,
+            h,
+            &output::sharpen_difference(normals, blurred, lambda),
+        )?;
+        written.extend(["blurred_normal.exr", "sharpen_difference.exr"]);
+    }
     if let Some(curvature) = &out.curvature {
         output::write_exr(&dir.join("curvature.exr"), w, h, curvature)?;
         written.push("curvature.exr");

@@ -112,7 +112,24 @@ pub fn frame_report(
         "buffers": {
             "normal.exr": "RGB: view-space unit normal (x right, y up, z toward the eye); A: linear depth (-z_view), 0 where no surface",
             "enhanced_normal.exr": "RGB: enhanced normal n' (the G-buffer normal when no enhancement ran); A: linear depth",
+            "blurred_normal.exr": "RGB: the blurred normal n_s (not renormalized: |n_s| <= 1); A: linear depth. Only when the enhancement passes ran",
+            "sharpen_difference.exr": "RGB: the scaled difference lambda_n (n - n_s) of eq. 6 (the paper's Fig. 5), with lambda_n = --sharpen; A: linear depth. Only when the enhancement passes ran",
             "curvature.exr": "R: k = tanh(s_k (k_u + k_v)) * w, k < 0 convex; G: k_u, B: k_v (per pixel, before tanh, k_u <= k_v); A: w, the discontinuity weight. Absent when the curvature pass did not run",
         },
     })
+}
+
+/// The scaled difference lambda_n (n - n_s) of eq. 6 per pixel (RGB), depth in A, from the
+/// G-buffer and the blurred normals (both RGBA32F); background stays 0.
+pub fn sharpen_difference(normal_depth: &[f32], blurred: &[f32], lambda_n: f32) -> Vec<f32> {
+    normal_depth
+        .chunks_exact(4)
+        .zip(blurred.chunks_exact(4))
+        .flat_map(|(n, s)| {
+            if n[3] <= 0.0 {
+                return [0.0; 4];
+            }
+            [lambda_n * (n[0] - s[0]), lambda_n * (n[1] - s[1]), lambda_n * (n[2] - s[2]), n[3]]
+        })
+        .collect()
 }

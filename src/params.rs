@@ -102,6 +102,17 @@ pub enum ToonOrder {
     ScaleFirst,
 }
 
+/// Which end of Gooch's tone scale the light falls on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GoochOrder {
+    /// Warm toward the light, cool away from it (Gooch et al. 1998; Real-Time Rendering).
+    WarmLit,
+    /// Eq. 14 as the paper prints it: cool at full light, warm away from it (the lit side
+    /// renders darker than the unlit side, and brightening a tone cools it).
+    Eq14AsPrinted,
+}
+
 /// Curvature mapping of one lobe: P = sign(k) (lambda |k|)^alpha (SPEC section 5).
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct Lobe {
@@ -125,7 +136,9 @@ pub struct Enhancement {
     pub kernel: u32,
     /// s_k in k = tanh(s_k (k_u + k_v)); k_u and k_v are per pixel.
     pub curvature_scale: f32,
-    /// n'_z is clamped to at least this before D = -n'_xy / n'_z.
+    /// Grazing-normal threshold: pixels and taps with n'_z below this are treated as a
+    /// discontinuity (not differentiated across), and n'_z is kept at least this in
+    /// D = -n'_xy / n'_z only as a guard against division by zero.
     pub nz_min: f32,
     /// A tap whose |z_tap - z| / z exceeds this is across a discontinuity.
     pub depth_threshold: f32,
@@ -179,6 +192,10 @@ pub struct StyleParams {
     /// r in (0, 1]: the cartoon's power on rho_d.
     pub toon_power: f32,
     pub toon_order: ToonOrder,
+    /// The cartoon's specular term: a hard highlight, scaled as in Blinn-Phong.
+    pub toon_specular: bool,
+    /// Where Gooch's warm and cool tones fall.
+    pub gooch_order: GoochOrder,
     /// Gooch's cool base (0, 0, b).
     pub gooch_cool: [f32; 3],
     /// Gooch's warm base (y, y, 0).
@@ -196,10 +213,13 @@ impl Default for StyleParams {
             toon_levels: 4,
             toon_power: 1.0,
             toon_order: ToonOrder::QuantizeFirst,
-            gooch_cool: [0.0, 0.0, 0.55],
-            gooch_warm: [0.3, 0.3, 0.0],
-            gooch_alpha: 0.25,
-            gooch_beta: 0.5,
+            toon_specular: true,
+            gooch_order: GoochOrder::WarmLit,
+            // Gooch et al. 1998, section 4.2: b = 0.4, y = 0.4, alpha = 0.2, beta = 0.6.
+            gooch_cool: [0.0, 0.0, 0.4],
+            gooch_warm: [0.4, 0.4, 0.0],
+            gooch_alpha: 0.2,
+            gooch_beta: 0.6,
         }
     }
 }

@@ -43,6 +43,8 @@ pub struct RenderOutput {
     /// RGBA32F enhanced normals n' and depth (equal to the G-buffer when no enhancement
     /// ran), if requested.
     pub enhanced: Option<Vec<f32>>,
+    /// RGBA32F blurred normals n_s and depth, if requested and the enhancement passes ran.
+    pub blurred: Option<Vec<f32>>,
     /// RGBA32F (k, k_u, k_v, w) per pixel, if requested and the curvature pass ran.
     pub curvature: Option<Vec<f32>>,
     /// RGBA32F (u.x, u.y, 0, 0): the direction of k_u, when `curvature` is there.
@@ -269,7 +271,10 @@ impl Renderer {
         let targets = self.targets.as_ref().unwrap();
 
         let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
-        let uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
+        let mut uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
+        if run.read_buffers {
+            uniforms.mode.y |= crate::passes::globals::FLAG_WRITE_BLURRED;
+        }
         self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
@@ -296,10 +301,14 @@ impl Renderer {
         };
         r.color.invalidate()?;
         let color = r.color.mapped().to_vec();
-        let (mut normal_depth, mut enhanced, mut curvature, mut direction) = (None, None, None, None);
+        let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) =
+            (None, None, None, None, None);
         if run.read_buffers {
             normal_depth = Some(floats(&r.normal_depth)?);
             enhanced = if plan.enhance { Some(floats(&r.enhanced)?) } else { normal_depth.clone() };
+            if plan.enhance {
+                blurred = Some(floats(&r.blurred)?);
+            }
             if plan.curvature {
                 curvature = Some(floats(&r.curvature)?);
                 direction = Some(floats(&r.direction)?);
@@ -311,6 +320,7 @@ impl Renderer {
             color,
             normal_depth,
             enhanced,
+            blurred,
             curvature,
             direction,
             camera,

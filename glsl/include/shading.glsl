@@ -64,31 +64,55 @@ float toon_quantize(float x) {
     return floor(0.5 + levels * pow(x, frame.toon.y)) / levels;
 }
 
+// The cartoon's hard highlight: rho_s quantized to one level (1 where rho_s >= 0.5).
+float toon_highlight(float rho_s) {
+    return floor(0.5 + rho_s);
+}
+
 // Cartoon, eq. 13: delta_d = floor(0.5 + Q_L rho_d^r) / Q_L, then Theta; or, with
-// FLAG_TOON_SCALE_FIRST, Theta first and the quantization after it.
-vec3 shade_toon(vec3 n, Scaling s) {
+// FLAG_TOON_SCALE_FIRST, Theta first and the quantization after it. With
+// FLAG_TOON_SPECULAR the specular lobe is scaled "as Blinn-Phong" (section 6.2) too, as a
+// hard highlight in the same order. Theta leaves 0 and 1 unchanged, so in quantize-first
+// order the highlight's shape does not move with curvature; in scale-first order its
+// border does.
+vec3 shade_toon(vec3 n, vec3 v, Scaling s) {
     vec3 color = frame.ambient.rgb;
     bool scale_first = (frame.mode.y & FLAG_TOON_SCALE_FIRST) != 0u;
+    bool specular = (frame.mode.y & FLAG_TOON_SPECULAR) != 0u;
     for (uint i = 0u; i < frame.counts.x; ++i) {
-        float rho_d = max(dot(n, frame.light_direction[i].xyz), 0.0);
+        vec3 l = frame.light_direction[i].xyz;
+        float rho_d = max(dot(n, l), 0.0);
         float delta = scale_first ? toon_quantize(scale_diffuse(rho_d, s)) : scale_diffuse(toon_quantize(rho_d), s);
         color += frame.light_color[i].rgb * frame.diffuse.rgb * delta;
+        if (specular) {
+            float rho_s = specular_reflectance(n, l, v, rho_d);
+            float delta_s =
+                scale_first ? toon_highlight(scale_specular(rho_s, s)) : scale_specular(toon_highlight(rho_s), s);
+            color += frame.light_color[i].rgb * frame.specular.rgb * delta_s;
+        }
     }
     return color;
 }
 
-// Gooch, eq. 14: t = (1 + n.l) / 2, t' = Theta(t, P_d), t' k_cool + (1 - t') k_warm, with
-// k_cool = (0, 0, b) + alpha_g k_d and k_warm = (y, y, 0) + beta_g k_d; the tone is
-// averaged over the lights (it is a colour, not a radiance) and the specular lobe added.
+// Gooch (eq. 14): t = (1 + n.l) / 2, t' = Theta(t, P_d), the tone between k_cool and
+// k_warm, with k_cool = (0, 0, b) + alpha_g k_d and k_warm = (y, y, 0) + beta_g k_d; the
+// tone is averaged over the lights (it is a colour, not a radiance) and the specular lobe
+// added. By default warm toward the light, t' k_warm + (1 - t') k_cool (Gooch et al. 1998,
+// Real-Time Rendering): then a brighter t' is a warmer, lighter tone, so "convex
+// brightened" holds. FLAG_GOOCH_AS_PRINTED uses eq. 14's printed order, t' k_cool +
+// (1 - t') k_warm, which puts the cool colour at full light.
 vec3 shade_gooch(vec3 n, vec3 v, Scaling s) {
     vec3 cool = frame.gooch_cool.rgb + frame.gooch_cool.a * frame.diffuse.rgb;
     vec3 warm = frame.gooch_warm.rgb + frame.gooch_warm.a * frame.diffuse.rgb;
+    bool as_printed = (frame.mode.y & FLAG_GOOCH_AS_PRINTED) != 0u;
+    vec3 lit = as_printed ? cool : warm;
+    vec3 unlit = as_printed ? warm : cool;
     vec3 tone = vec3(0.0);
     vec3 highlight = vec3(0.0);
     for (uint i = 0u; i < frame.counts.x; ++i) {
         vec3 l = frame.light_direction[i].xyz;
         float t = scale_diffuse(0.5 * (1.0 + dot(n, l)), s);
-        tone += t * cool + (1.0 - t) * warm;
+        tone += t * lit + (1.0 - t) * unlit;
         float rho_s = specular_reflectance(n, l, v, max(dot(n, l), 0.0));
         // Radiance Scaling scales only the diffuse term outside Blinn-Phong.
         float scaled_s = s.technique == TECHNIQUE_RS ? rho_s : scale_specular(rho_s, s);
@@ -97,12 +121,51 @@ vec3 shade_gooch(vec3 n, vec3 v, Scaling s) {
     return tone / float(max(frame.counts.x, 1u)) + highlight;
 }
 
-// The paper's curvature colour scale (Fig. 3): convex blue, planar yellow, concave red.
+// Oklab (Ottosson 2020) from and to linear sRGB.
+vec3 linear_srgb_to_oklab(vec3 c) {
+    vec3 lms = mat3(0.4122214708, 0.2119034982, 0.0883024619,
+                    0.5363325363, 0.6806995451, 0.2817188376,
+                    0.0514459929, 0.1073969566, 0.6299787005) * c;
+    lms = sign(lms) * pow(abs(lms), vec3(1.0 / 3.0));
+    return mat3(0.2104542553, 1.9779984951, 0.0259040371,
+                0.7936177850, -2.4285922050, 0.7827717662,
+                -0.0040720468, 0.4505937099, -0.8086757660) * lms;
+}
+
+vec3 oklab_to_linear_srgb(vec3 lab) {
+    vec3 lms = mat3(1.0, 1.0, 1.0,
+                    0.3963377774, -0.1055613458, -0.0894841775,
+                    0.2158037573, -0.0638541728, -1.2914855480) * lab;
+    lms = lms * lms * lms;
+    return mat3(4.0767416621, -1.2684380046, -0.0041960863,
+                -3.3077115913, 2.6097574011, -0.7034186147,
+                0.2309699292, -0.3413193965, 1.7076147010) * lms;
+}
+
+// Oklab to polar (lightness, chroma, hue in radians) and back.
+vec3 oklab_to_lch(vec3 lab) { return vec3(lab.x, length(lab.yz), atan(lab.z, lab.y)); }
+vec3 lch_to_oklab(vec3 lch) { return vec3(lch.x, lch.y * cos(lch.z), lch.y * sin(lch.z)); }
+
+// Blends two linear colours through hue: lightness, chroma and hue (the shorter way round)
+// interpolated in OkLCh, so the blend keeps its chroma instead of passing through grey as
+// a linear RGB (or Oklab) blend of yellow and blue does.
+vec3 mix_through_hue(vec3 a, vec3 b, float t) {
+    vec3 p = oklab_to_lch(linear_srgb_to_oklab(a));
+    vec3 q = oklab_to_lch(linear_srgb_to_oklab(b));
+    const float PI = 3.14159265358979;
+    float dh = q.z - p.z;
+    dh -= 2.0 * PI * floor((dh + PI) / (2.0 * PI));  // into [-pi, pi)
+    vec3 lch = vec3(mix(p.x, q.x, t), mix(p.y, q.y, t), p.z + t * dh);
+    return clamp(oklab_to_linear_srgb(lch_to_oklab(lch)), 0.0, 1.0);
+}
+
+// The paper's curvature colour scale (Fig. 3), linear RGB: convex blue, planar yellow,
+// concave red, blended through hue (yellow -> green -> blue, yellow -> orange -> red).
 vec3 curvature_color(float k) {
-    const vec3 convex = vec3(0.10, 0.25, 0.95);
-    const vec3 planar = vec3(1.00, 0.92, 0.25);
-    const vec3 concave = vec3(0.90, 0.10, 0.08);
-    return k < 0.0 ? mix(planar, convex, min(-k, 1.0)) : mix(planar, concave, min(k, 1.0));
+    const vec3 convex = vec3(0.010, 0.051, 0.890);
+    const vec3 planar = vec3(1.000, 0.830, 0.051);
+    const vec3 concave = vec3(0.787, 0.010, 0.007);
+    return k < 0.0 ? mix_through_hue(planar, convex, min(-k, 1.0)) : mix_through_hue(planar, concave, min(k, 1.0));
 }
 
 // For the study views, which show values as colours: the sRGB target encodes linear

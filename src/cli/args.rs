@@ -3,7 +3,8 @@
 
 use clap::Args;
 use gbshade::params::{
-    self, Enhancement, Limits, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique, ToonOrder,
+    self, Enhancement, GoochOrder, Limits, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique,
+    ToonOrder,
 };
 use gbshade::scene::{builtin, CameraParams, DirectionalLight, Projection};
 
@@ -118,7 +119,8 @@ pub struct TechniqueArgs {
     /// s_k in k = tanh(s_k (k_u + k_v)), curvature per pixel; 0.01 to 1000. [default: 8]
     #[arg(long, value_parser = params::parse_finite)]
     curvature_scale: Option<f32>,
-    /// Lower clamp of n'_z before D = -n'_xy / n'_z, 0.001 to 0.5. [default: 0.05]
+    /// Grazing-normal threshold: pixels and taps with n'_z below this are not
+    /// differentiated across (D = -n'_xy / n'_z explodes there), 0.001 to 0.5. [default: 0.05]
     #[arg(long, value_parser = params::parse_finite)]
     nz_min: Option<f32>,
     /// Relative depth jump |z_tap - z| / z treated as a discontinuity, 0.001 to 1. [default: 0.04]
@@ -166,16 +168,23 @@ pub struct TechniqueArgs {
     /// Quantize before the scaling (eq. 13) or after it. [default: quantize-first]
     #[arg(long, value_enum)]
     toon_order: Option<ToonOrder>,
-    /// Gooch cool base colour, linear RGB. [default: 0,0,0.55]
+    /// The cartoon's hard specular highlight, scaled like Blinn-Phong's. [default: true]
+    #[arg(long, value_name = "BOOL")]
+    toon_specular: Option<bool>,
+    /// warm-lit: warm toward the light, cool away (Gooch et al. 1998); eq14-as-printed:
+    /// the paper's printed order, cool at full light. [default: warm-lit]
+    #[arg(long, value_enum)]
+    gooch_order: Option<GoochOrder>,
+    /// Gooch cool base colour (0, 0, b), linear RGB. [default: 0,0,0.4]
     #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
     gooch_cool: Option<[f32; 3]>,
-    /// Gooch warm base colour, linear RGB. [default: 0.3,0.3,0]
+    /// Gooch warm base colour (y, y, 0), linear RGB. [default: 0.4,0.4,0]
     #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
     gooch_warm: Option<[f32; 3]>,
-    /// Share of k_d in the cool colour, 0 to 1. [default: 0.25]
+    /// Share alpha_g of k_d in the cool colour, 0 to 1. [default: 0.2]
     #[arg(long, value_parser = params::parse_finite)]
     gooch_alpha: Option<f32>,
-    /// Share of k_d in the warm colour, 0 to 1. [default: 0.5]
+    /// Share beta_g of k_d in the warm colour, 0 to 1. [default: 0.6]
     #[arg(long, value_parser = params::parse_finite)]
     gooch_beta: Option<f32>,
 }
@@ -237,6 +246,12 @@ impl TechniqueArgs {
         set(&mut st.toon_power, self.toon_power);
         if let Some(order) = self.toon_order {
             st.toon_order = order;
+        }
+        if let Some(b) = self.toon_specular {
+            st.toon_specular = b;
+        }
+        if let Some(order) = self.gooch_order {
+            st.gooch_order = order;
         }
         if let Some(c) = self.gooch_cool {
             st.gooch_cool = c;

@@ -15,8 +15,9 @@ pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> R
     ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, 2, globals)
 }
 
-/// normal_depth, partial -> enhanced (n', depth): the vertical sums, n_s, then eq. 5 or 6.
-/// Bindings: 0 normal_depth, 1 partial, 2 enhanced.
+/// normal_depth, partial -> enhanced (n', depth): the vertical sums, n_s, then eq. 5 or 6;
+/// with FLAG_WRITE_BLURRED also blurred (n_s, depth).
+/// Bindings: 0 normal_depth, 1 partial, 2 enhanced, 3 blurred.
 pub fn vertical_and_enhance(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, 3, globals)
+    ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, 4, globals)
 }

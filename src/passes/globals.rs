@@ -1,12 +1,16 @@
 //! The per-frame uniform block every pass reads at set 0 (glsl/include/frame.glsl).
 
-use crate::params::{self, NormalMode, RenderParams, Technique, ToonOrder};
+use crate::params::{self, GoochOrder, NormalMode, RenderParams, Technique, ToonOrder};
 use crate::scene::{BoundingSphere, Camera, Projection, MAX_LIGHTS};
 use glam::{Mat3, Mat4, UVec4, Vec3, Vec4};
 
 /// Bits of `mode.y` (FLAG_* in frame.glsl).
 const FLAG_DEPTH_AWARE_BLUR: u32 = 1;
 const FLAG_TOON_SCALE_FIRST: u32 = 2;
+const FLAG_GOOCH_AS_PRINTED: u32 = 4;
+const FLAG_TOON_SPECULAR: u32 = 8;
+/// Set by the renderer, not the parameters: blur_v+enhance also stores n_s (for --dump).
+pub const FLAG_WRITE_BLURRED: u32 = 16;
 
 /// std140 mirror of `FrameUniforms` in glsl/include/frame.glsl: vec4 and mat4 only, so
 /// the Rust and GLSL layouts agree without padding rules.
@@ -68,6 +72,12 @@ impl FrameUniforms {
         }
         if st.toon_order == ToonOrder::ScaleFirst {
             flags |= FLAG_TOON_SCALE_FIRST;
+        }
+        if st.toon_specular {
+            flags |= FLAG_TOON_SPECULAR;
+        }
+        if st.gooch_order == GoochOrder::Eq14AsPrinted {
+            flags |= FLAG_GOOCH_AS_PRINTED;
         }
         let (smooth, diff) = params::derivative_filter(e.kernel);
         let rs = &params.radiance_scaling;

@@ -1,5 +1,5 @@
-//! Evaluates shader functions (glsl/include/theta.glsl) on the GPU for tests: the same
-//! GLSL the shading pass runs, on inputs chosen by the caller, compared on the CPU.
+//! Evaluates shader functions (glsl/include/theta.glsl, enhance.glsl) on the GPU for
+//! tests: the same GLSL the passes run, on inputs chosen by the caller, compared on the CPU.
 
 use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
@@ -17,6 +17,12 @@ pub enum ProbeFunction {
     CurvatureMapping = 1,
     /// x = rs_sigma(g = in[0], delta = in[1], a = in[2]); y = the clamped delta * sigma.
     RadianceScaling = 2,
+    /// x = curvature_measure(k_sum = in[0], s_k = in[1]); y = the argument it hands to
+    /// tanh, s_k k_sum clamped to +-10.
+    CurvatureMeasure = 3,
+    /// Inputs in pairs: element 2i = (n, mode), element 2i + 1 = (n_s, lambda_n); output
+    /// element 2i holds enhance_normal's n' in xyz (mode 0 none, 1 smooth, 2 sharpen).
+    EnhanceNormal = 4,
 }
 
 /// Runs `function` on every input (four floats each) and returns the four output floats
