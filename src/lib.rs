@@ -12,6 +12,7 @@ pub mod params;
 pub mod passes;
 mod renderer;
 pub mod scene;
+pub mod shader_constants;
 
 pub use error::{Error, Result};
 pub use gpu::{GpuOptions, TimingReport};

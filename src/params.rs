@@ -4,6 +4,7 @@
 
 use crate::error::{Error, Result};
 use crate::scene::{CameraParams, DirectionalLight, MAX_LIGHTS};
+use crate::shader_constants as sc;
 use glam::Vec3;
 
 /// The largest image side gbshade accepts before asking the device (which may allow less).
@@ -33,48 +34,50 @@ impl Default for Material {
 /// Which shading technique runs (SPEC sections 5 and 7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
+#[repr(u32)]
 pub enum Technique {
     /// The original shading: n' = n, P = 0; the enhancement passes do not run.
     None,
     /// Normal enhancement only (Cignoni et al. 2005, screen-space): n' sharpened by eq. 6
     /// with --sigma and --sharpen, whatever --normal-mode says; P = 0.
-    Normal,
+    Normal = sc::TECHNIQUE_NORMAL,
     /// Radiance Scaling (Vergne et al. 2010): curvature of the unenhanced normals, each
     /// lobe's reflectance scaled by sigma around the fixed point --rs-alpha.
-    Rs,
+    Rs = sc::TECHNIQUE_RS,
     /// Geometry-based Shading: enhanced normals and curvature-based reflectance scaling.
-    Gbs,
+    Gbs = sc::TECHNIQUE_GBS,
 }
 
 /// What the shading pass draws: a lighting style or a view of an intermediate buffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
+#[repr(u32)]
 pub enum Style {
     /// Blinn-Phong (eq. 12).
-    Phong,
+    Phong = sc::STYLE_PHONG,
     /// Cartoon shading (eq. 13).
-    Toon,
+    Toon = sc::STYLE_TOON,
     /// Gooch cool-to-warm shading (eq. 14).
-    Gooch,
+    Gooch = sc::STYLE_GOOCH,
     /// The G-buffer normals as colours (n * 0.5 + 0.5).
-    Normals,
+    Normals = sc::STYLE_NORMALS,
     /// The enhanced normals n' as colours.
-    EnhancedNormals,
+    EnhancedNormals = sc::STYLE_ENHANCED_NORMALS,
     /// Signed curvature k: convex blue, planar yellow, concave red (Fig. 3).
-    Curvature,
+    Curvature = sc::STYLE_CURVATURE,
     /// Linear depth, near white to far black.
-    Depth,
+    Depth = sc::STYLE_DEPTH,
 }
 
 impl Style {
-    /// The shading pass's specialization constant STYLE (glsl/include/frame.glsl, STYLE_*).
+    /// The shading pass's specialization constant STYLE (STYLE_* in src/shader_constants.rs).
     pub fn index(self) -> u32 {
         self as u32
     }
 }
 
 impl Technique {
-    /// The shading pass's specialization constant TECHNIQUE (frame.glsl, TECHNIQUE_*).
+    /// The shading pass's specialization constant TECHNIQUE (TECHNIQUE_*).
     pub fn index(self) -> u32 {
         self as u32
     }
@@ -83,13 +86,21 @@ impl Technique {
 /// How the normal field is changed before curvature and shading (SPEC section 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
+#[repr(u32)]
 pub enum NormalMode {
     /// n' = n.
-    None,
+    None = sc::NORMAL_NONE,
     /// n' = normalize(n_s), eq. 5.
-    Smooth,
+    Smooth = sc::NORMAL_SMOOTH,
     /// n' = normalize(n + lambda_n (n - n_s)), eq. 6 (unsharp masking).
-    Sharpen,
+    Sharpen = sc::NORMAL_SHARPEN,
+}
+
+impl NormalMode {
+    /// The uniform block's mode.x (NORMAL_* in src/shader_constants.rs).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
 }
 
 /// When the cartoon quantization happens relative to the reflectance scaling.
@@ -273,7 +284,7 @@ impl Limits {
 }
 
 /// The largest derivative filter (taps per side of the r x r neighbourhood).
-pub const MAX_KERNEL: u32 = 15;
+pub const MAX_KERNEL: u32 = crate::shader_constants::MAX_KERNEL;
 /// The largest blur scale; the radius is ceil(3 sigma) pixels.
 pub const MAX_SIGMA: f32 = 16.0;
 

@@ -273,7 +273,7 @@ impl Renderer {
         let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
         let mut uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
         if run.read_buffers {
-            uniforms.mode.y |= crate::passes::globals::FLAG_WRITE_BLURRED;
+            uniforms.mode.y |= crate::shader_constants::FLAG_WRITE_BLURRED;
         }
         self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;

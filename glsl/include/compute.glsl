@@ -5,8 +5,8 @@
 #ifndef COMPUTE_GLSL
 #define COMPUTE_GLSL
 
-#define PIXELS_PER_INVOCATION 4
-layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+// PIXELS_PER_INVOCATION and LOCAL_SIZE come from constants.glsl (src/shader_constants.rs).
+layout(local_size_x = LOCAL_SIZE, local_size_y = LOCAL_SIZE, local_size_z = 1) in;
 
 ivec2 image_size() { return ivec2(frame.viewport.xy); }
 

@@ -6,6 +6,7 @@ pub mod descriptors;
 pub mod memory;
 pub mod object;
 pub mod pipeline;
+pub mod reflect;
 pub mod shaders;
 pub mod sync;
 pub mod timing;

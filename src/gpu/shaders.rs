@@ -22,6 +22,21 @@ pub const BLUR_V_ENHANCE_COMP: Spirv = spirv!("blur_v_enhance.comp");
 pub const CURVATURE_COMP: Spirv = spirv!("curvature.comp");
 pub const PROBE_COMP: Spirv = spirv!("probe.comp");
 
+/// What build.rs reflected from every compiled shader (src/gpu/reflect.rs).
+pub mod table {
+    use super::super::reflect::{Binding, BindingKind, Block, ShaderInfo};
+    use std::borrow::Cow;
+    include!(concat!(env!("OUT_DIR"), "/shaders/reflection.rs"));
+}
+
+/// The reflection of the embedded shader `name` (e.g. "curvature.comp").
+pub fn info(name: &str) -> Result<&'static super::reflect::ShaderInfo> {
+    table::SHADERS
+        .iter()
+        .find(|s| s.file == name)
+        .ok_or_else(|| Error::Device(format!("no reflection for shader {name} (build.rs did not compile it)")))
+}
+
 /// A shader module for one embedded shader; drop it once its pipelines exist.
 pub fn module(gpu: &Arc<Gpu>, (name, bytes): Spirv) -> Result<Owned<vk::ShaderModule>> {
     let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes))

@@ -8,9 +8,7 @@ use crate::gpu::{descriptors, shaders::Spirv, Gpu, Owned};
 use ash::vk;
 use std::sync::Arc;
 
-/// Must equal PIXELS_PER_INVOCATION and the local size in glsl/include/compute.glsl.
-pub const PIXELS_PER_INVOCATION: u32 = 4;
-const LOCAL_SIZE: u32 = 8;
+pub use crate::shader_constants::{LOCAL_SIZE, PIXELS_PER_INVOCATION};
 
 pub struct ComputePass {
     pub name: &'static str,

@@ -1,16 +1,12 @@
 //! The per-frame uniform block every pass reads at set 0 (glsl/include/frame.glsl).
 
-use crate::params::{self, GoochOrder, NormalMode, RenderParams, Technique, ToonOrder};
+use crate::params::{self, GoochOrder, RenderParams, Technique, ToonOrder};
 use crate::scene::{BoundingSphere, Camera, Projection, MAX_LIGHTS};
 use glam::{Mat3, Mat4, UVec4, Vec3, Vec4};
 
-/// Bits of `mode.y` (FLAG_* in frame.glsl).
-const FLAG_DEPTH_AWARE_BLUR: u32 = 1;
-const FLAG_TOON_SCALE_FIRST: u32 = 2;
-const FLAG_GOOCH_AS_PRINTED: u32 = 4;
-const FLAG_TOON_SPECULAR: u32 = 8;
-/// Set by the renderer, not the parameters: blur_v+enhance also stores n_s (for --dump).
-pub const FLAG_WRITE_BLURRED: u32 = 16;
+use crate::shader_constants::{
+    FLAG_DEPTH_AWARE_BLUR, FLAG_GOOCH_AS_PRINTED, FLAG_TOON_SCALE_FIRST, FLAG_TOON_SPECULAR,
+};
 
 /// std140 mirror of `FrameUniforms` in glsl/include/frame.glsl: vec4 and mat4 only, so
 /// the Rust and GLSL layouts agree without padding rules.
@@ -61,11 +57,7 @@ impl FrameUniforms {
             light_color[i] = Vec3::from(light.color).extend(0.0);
         }
         let ortho = camera.projection == Projection::Ortho;
-        let normal_mode = match params.effective_normal_mode() {
-            NormalMode::None => 0,
-            NormalMode::Smooth => 1,
-            NormalMode::Sharpen => 2,
-        };
+        let normal_mode = params.effective_normal_mode().index();
         let mut flags = 0;
         if e.depth_aware_blur {
             flags |= FLAG_DEPTH_AWARE_BLUR;
@@ -115,5 +107,55 @@ impl FrameUniforms {
             light_direction,
             light_color,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::shaders::table::SHADERS;
+    use std::mem::{offset_of, size_of};
+
+    /// The Rust mirror agrees with the std140 layout glslang gave the block, in every shader
+    /// that reads it: each member at the same offset, the same total size (CPU only: the
+    /// layouts come from build.rs's reflection of the compiled SPIR-V).
+    #[test]
+    fn the_uniform_block_matches_its_reflection() {
+        let rust = [
+            ("view", offset_of!(FrameUniforms, view)),
+            ("proj", offset_of!(FrameUniforms, proj)),
+            ("normal_matrix", offset_of!(FrameUniforms, normal_matrix)),
+            ("viewport", offset_of!(FrameUniforms, viewport)),
+            ("projection", offset_of!(FrameUniforms, projection)),
+            ("ambient", offset_of!(FrameUniforms, ambient)),
+            ("diffuse", offset_of!(FrameUniforms, diffuse)),
+            ("specular", offset_of!(FrameUniforms, specular)),
+            ("background", offset_of!(FrameUniforms, background)),
+            ("counts", offset_of!(FrameUniforms, counts)),
+            ("mode", offset_of!(FrameUniforms, mode)),
+            ("blur", offset_of!(FrameUniforms, blur)),
+            ("curvature", offset_of!(FrameUniforms, curvature)),
+            ("lobes", offset_of!(FrameUniforms, lobes)),
+            ("radiance_scaling", offset_of!(FrameUniforms, radiance_scaling)),
+            ("toon", offset_of!(FrameUniforms, toon)),
+            ("gooch_cool", offset_of!(FrameUniforms, gooch_cool)),
+            ("gooch_warm", offset_of!(FrameUniforms, gooch_warm)),
+            ("depth_range", offset_of!(FrameUniforms, depth_range)),
+            ("derivative_smooth", offset_of!(FrameUniforms, derivative_smooth)),
+            ("derivative_diff", offset_of!(FrameUniforms, derivative_diff)),
+            ("light_direction", offset_of!(FrameUniforms, light_direction)),
+            ("light_color", offset_of!(FrameUniforms, light_color)),
+        ];
+        let mut readers = 0;
+        for shader in SHADERS.iter() {
+            for block in shader.uniform_blocks.iter().filter(|b| b.name == "FrameUniforms") {
+                readers += 1;
+                assert_eq!(block.size as usize, size_of::<FrameUniforms>(), "{}: block size", shader.file);
+                let members: Vec<(&str, usize)> =
+                    block.members.iter().map(|(n, o)| (n.as_ref(), *o as usize)).collect();
+                assert_eq!(members, rust, "{}: member offsets", shader.file);
+            }
+        }
+        assert!(readers >= 6, "only {readers} shaders read FrameUniforms");
     }
 }

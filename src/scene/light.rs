@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 /// The most lights a frame takes (the size of the uniform array in glsl/include/frame.glsl).
-pub const MAX_LIGHTS: usize = 8;
+pub const MAX_LIGHTS: usize = crate::shader_constants::MAX_LIGHTS as usize;
 
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct DirectionalLight {

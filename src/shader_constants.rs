@@ -1,0 +1,54 @@
+//! The constants the shaders and the Rust side share, written once. build.rs includes this
+//! file too and writes them as `#define`s into the generated `constants.glsl` that every
+//! shader includes, so a value changed here changes on both sides.
+//!
+//! `int` constants become plain GLSL integers (loop bounds, array sizes, layout
+//! qualifiers), `uint` constants `Nu` literals (compared with `uint` values in GLSL).
+
+macro_rules! shared_constants {
+    ($($(#[doc = $doc:literal])* $kind:ident $name:ident = $value:expr;)*) => {
+        $($(#[doc = $doc])* pub const $name: u32 = $value;)*
+        /// Every constant: (name, value, GLSL type).
+        #[allow(dead_code)]
+        pub const ALL: &[(&str, u32, &str)] = &[$((stringify!($name), $value, stringify!($kind)),)*];
+    };
+}
+
+shared_constants! {
+    /// The most directional lights a frame takes (the uniform block's light arrays).
+    int MAX_LIGHTS = 8;
+    /// The largest derivative filter (taps per side of the r x r neighbourhood).
+    int MAX_KERNEL = 15;
+    /// Compute passes: the workgroup is LOCAL_SIZE x LOCAL_SIZE invocations.
+    int LOCAL_SIZE = 8;
+    /// Compute passes: horizontally adjacent pixels each invocation handles.
+    int PIXELS_PER_INVOCATION = 4;
+
+    /// Style indices: the shading pass's specialization constant STYLE.
+    uint STYLE_PHONG = 0;
+    uint STYLE_TOON = 1;
+    uint STYLE_GOOCH = 2;
+    uint STYLE_NORMALS = 3;
+    uint STYLE_ENHANCED_NORMALS = 4;
+    uint STYLE_CURVATURE = 5;
+    uint STYLE_DEPTH = 6;
+
+    /// Technique indices: the shading pass's specialization constant TECHNIQUE.
+    uint TECHNIQUE_NONE = 0;
+    uint TECHNIQUE_NORMAL = 1;
+    uint TECHNIQUE_RS = 2;
+    uint TECHNIQUE_GBS = 3;
+
+    /// Normal modes (the uniform block's mode.x).
+    uint NORMAL_NONE = 0;
+    uint NORMAL_SMOOTH = 1;
+    uint NORMAL_SHARPEN = 2;
+
+    /// Bits of the uniform block's mode.y.
+    uint FLAG_DEPTH_AWARE_BLUR = 1;
+    uint FLAG_TOON_SCALE_FIRST = 2;
+    uint FLAG_GOOCH_AS_PRINTED = 4;
+    uint FLAG_TOON_SPECULAR = 8;
+    /// Set by the renderer when buffers are read back: blur_v+enhance also stores n_s.
+    uint FLAG_WRITE_BLURRED = 16;
+}
