@@ -5,8 +5,8 @@
 mod common;
 
 use common::gbshade;
+use common::gltf::{data_uri, glb, triangle, write_json};
 
-use base64::Engine;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -27,72 +27,9 @@ fn assert_refused(model: &Path, message: &str) {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
-/// A valid glTF: one triangle (positions, u16 indices, normals) in a data URI buffer.
-fn triangle() -> (Value, Vec<u8>) {
-    let positions: [f32; 9] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
-    let normals: [f32; 9] = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
-    let indices: [u16; 4] = [0, 1, 2, 0]; // padded to 4-byte alignment
-    let mut bytes: Vec<u8> = bytemuck::cast_slice(&positions).to_vec();
-    bytes.extend_from_slice(bytemuck::cast_slice(&normals));
-    bytes.extend_from_slice(bytemuck::cast_slice(&indices));
-    let json = json!({
-        "asset": { "version": "2.0" },
-        "scene": 0,
-        "scenes": [{ "nodes": [0] }],
-        "nodes": [{ "mesh": 0 }],
-        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0, "NORMAL": 1 }, "indices": 2 }] }],
-        "buffers": [{ "byteLength": bytes.len(), "uri": data_uri(&bytes) }],
-        "bufferViews": [
-            { "buffer": 0, "byteOffset": 0, "byteLength": 36 },
-            { "buffer": 0, "byteOffset": 36, "byteLength": 36 },
-            { "buffer": 0, "byteOffset": 72, "byteLength": 6 }
-        ],
-        "accessors": [
-            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
-            { "bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3" },
-            { "bufferView": 2, "componentType": 5123, "count": 3, "type": "SCALAR" }
-        ]
-    });
-    (json, bytes)
-}
-
-fn data_uri(bytes: &[u8]) -> String {
-    format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes))
-}
-
 fn dir(name: &str) -> PathBuf {
     let d = common::output_dir(&format!("bad_input/{name}"));
     d
-}
-
-fn write_json(dir: &Path, name: &str, json: &Value) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, serde_json::to_vec(json).unwrap()).unwrap();
-    path
-}
-
-/// A GLB container around `json` and `bin`.
-fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut j = serde_json::to_vec(json).unwrap();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let mut b = bin.to_vec();
-    while !b.len().is_multiple_of(4) {
-        b.push(0);
-    }
-    let total = 12 + 8 + j.len() + 8 + b.len();
-    let mut out = Vec::new();
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&j);
-    out.extend_from_slice(&(b.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&b);
-    out
 }
 
 /// Applies `edit` to the valid triangle and writes it as NAME.gltf.

@@ -3,6 +3,8 @@
 //! written on mismatch.
 #![allow(dead_code)]
 
+pub mod gltf;
+
 use gbshade::params::RenderParams;
 use gbshade::scene::{CameraParams, Mesh, Projection};
 use gbshade::{GpuOptions, RenderOutput, Renderer, RunOptions};
@@ -149,7 +151,13 @@ pub fn hash_noise(i: u32, salt: u32) -> f32 {
 
 /// Runs the gbshade binary with validation on (any message makes it exit 1).
 pub fn gbshade(args: &[&str]) -> std::process::Output {
+    gbshade_in(std::path::Path::new("."), args)
+}
+
+/// Runs the gbshade binary as `gbshade`, from the folder `dir`.
+pub fn gbshade_in(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .current_dir(dir)
         .args(args)
         .env("GBSHADE_VALIDATION", "1")
         .env("GBSHADE_QUIET_VALIDATION", "1")
