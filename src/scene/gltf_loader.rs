@@ -18,7 +18,11 @@ pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
         return Err(format!("the file is {size} bytes; --max-model-size is {} MiB", limits.max_file_mib));
     }
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
-    let folder = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+    // The parent of a bare file name is "", which names no folder: it means ".".
+    let folder = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
     from_bytes(&bytes, Some(&folder), limits)
 }
 
