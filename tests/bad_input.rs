@@ -149,14 +149,7 @@ fn bad_buffers_and_accessors_are_refused() {
         &variant(&d, "float_indices", |j| j["accessors"][2]["componentType"] = json!(5126)),
         "indices accessor 2 has component type F32",
     );
-    assert_refused(
-        &variant(
-            &d,
-            "sparse",
-            |j| j["accessors"][0]["sparse"] = json!({ "count": 1, "indices": { "bufferView": 2, "componentType": 5123 }, "values": { "bufferView": 0 } }),
-        ),
-        "sparse",
-    );
+    // Sparse accessors are read now; tests/loader.rs refuses the bad ones.
     assert_refused(
         &variant(&d, "no_view", |j| {
             j["accessors"][0].as_object_mut().unwrap().remove("bufferView").map(|_| ()).unwrap()

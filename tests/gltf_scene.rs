@@ -57,8 +57,10 @@ fn loader_applies_transforms_and_computes_normals() {
     assert_eq!(mesh.triangle_count(), 4);
     let [left, right] = node_transforms();
     let corner = Vec3::new(0.5, 0.5, 0.0);
-    assert!(mesh.positions[2].distance(left.transform_point3(corner)) < 1e-5);
-    assert!(mesh.positions[6].distance(right.transform_point3(corner)) < 1e-5);
+    // The loader recentres the scene; `origin` says where its zero was.
+    let world = |i: usize| mesh.positions[i] + mesh.origin.as_vec3();
+    assert!(world(2).distance(left.transform_point3(corner)) < 1e-5);
+    assert!(world(6).distance(right.transform_point3(corner)) < 1e-5);
     let turned = Quat::from_rotation_y(40f32.to_radians()) * Vec3::Z;
     for k in 0..4 {
         assert!(mesh.normals[k].distance(Vec3::Z) < 1e-5);
@@ -85,7 +87,8 @@ fn transformed_squares_render_where_their_nodes_put_them() {
         .iter()
         .map(|t| {
             let normal = (out.camera.view * t.transform_vector3(Vec3::Z).extend(0.0)).xyz().normalize();
-            (corners.map(|c| to_pixel(t.transform_point3(c))), normal)
+            // The mesh's positions are relative to its origin (the loader recentres).
+            (corners.map(|c| to_pixel(t.transform_point3(c) - mesh.origin.as_vec3())), normal)
         })
         .collect();
     // Signed distance (pixels) from p to the inside of a convex quad; > 0 inside.

@@ -1,12 +1,16 @@
 //! Loads `.gltf` and `.glb` files: every triangle primitive of the default scene, node
-//! transforms applied, into one `Mesh`. Buffers are resolved here rather than by the gltf
-//! crate so that a file can only reach data inside its own folder (or in data URIs), and
-//! every accessor is bounds-checked before it is read.
+//! transforms and default morph target weights applied, into one `Mesh`. Buffers are
+//! resolved here rather than by the gltf crate so that a file can only reach data inside
+//! its own folder (or in data URIs), and every accessor is bounds-checked as it is read
+//! (`accessor.rs`). Transforms are composed and applied in f64, and the scene recentred
+//! before it becomes f32, so that models far from the origin keep their detail.
 
+use super::accessor::{self, VEC3_F32};
 use super::mesh::{area_weighted_normals, unit_or_z, Mesh};
 use crate::params::Limits;
 use base64::Engine;
-use glam::{Mat4, Vec3};
+use glam::{DMat3, DMat4, DVec3, Vec3};
+use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
 use std::path::{Component, Path, PathBuf};
 
@@ -59,13 +63,15 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, limits: &Limits) -> LoadR
         })
         .collect::<LoadResult<Vec<Vec<u8>>>>()?;
 
-    let mut mesh = Mesh::default();
+    let mut world = World::default();
+    let reading = Reading { buffers: &buffers, max_bytes: limits.max_file_bytes() };
     for node in scene.nodes() {
-        add_node(&node, Mat4::IDENTITY, &buffers, &mut mesh, 0)?;
+        add_node(&node, DMat4::IDENTITY, &reading, &mut world, 0)?;
     }
-    if mesh.indices.is_empty() {
+    if world.indices.is_empty() {
         return Err("the scene has no triangles".into());
     }
+    let mesh = world.recentred();
     // Transforms can still carry finite input out of range (a huge scale): what leaves
     // the loader is a mesh the GPU can take.
     mesh.validate()?;
@@ -75,7 +81,7 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, limits: &Limits) -> LoadR
 /// Parses and validates the document. The gltf crate trusts two things it should not
 /// (both panics found by fuzzing), so they are checked first: a GLB's declared length,
 /// and the accessor a primitive's POSITION names, which its validation indexes unchecked.
-/// (A third, accessors with count 0, is refused in `check_accessor`.)
+/// (A third, accessors with count 0, is refused in `accessor::read`.)
 fn parse(bytes: &[u8]) -> LoadResult<gltf::Gltf> {
     let invalid = |e: gltf::Error| format!("not a valid glTF or GLB file: {e}");
     // The gltf crate subtracts the header size from the declared length unchecked (an
@@ -139,68 +145,183 @@ fn declared_triangles(scene: &gltf::Scene) -> LoadResult<u64> {
 /// Deeper node hierarchies are refused (glTF forbids cycles; this bounds the recursion).
 const MAX_NODE_DEPTH: usize = 64;
 
-fn add_node(node: &gltf::Node, parent: Mat4, buffers: &[Vec<u8>], out: &mut Mesh, depth: usize) -> LoadResult<()> {
+/// The buffers every accessor reads from, and the most bytes a view-less accessor may
+/// allocate (`--max-model-size`, as for a buffer).
+struct Reading<'a> {
+    buffers: &'a [Vec<u8>],
+    max_bytes: u64,
+}
+
+impl Reading<'_> {
+    fn vec3(&self, accessor: &gltf::Accessor) -> LoadResult<Vec<Vec3>> {
+        Ok(accessor::read(accessor, &VEC3_F32, self.buffers, self.max_bytes)?.into_iter().map(Vec3::from).collect())
+    }
+}
+
+/// The scene as it is gathered: world positions in f64, so that a node far from the
+/// origin loses nothing before `recentred` brings the whole scene back to it.
+#[derive(Default)]
+struct World {
+    positions: Vec<DVec3>,
+    normals: Vec<Vec3>,
+    indices: Vec<u32>,
+}
+
+impl World {
+    /// Appends `part` transformed by `transform` (normals by its inverse transpose). A
+    /// mirroring transform flips the winding so front faces stay front faces.
+    fn append(&mut self, part: &Mesh, transform: DMat4) -> LoadResult<()> {
+        let base = self.positions.len();
+        u32::try_from(base + part.positions.len())
+            .map_err(|_| "the scene has more vertices than u32 indices address")?;
+        let linear = DMat3::from_mat4(transform);
+        let normal_matrix = linear.inverse().transpose();
+        self.positions.extend(part.positions.iter().map(|p| transform.transform_point3(p.as_dvec3())));
+        self.normals.extend(part.normals.iter().map(|n| unit_or_z((normal_matrix * n.as_dvec3()).as_vec3())));
+        let (base, mirrored) = (base as u32, linear.determinant() < 0.0);
+        for tri in part.indices.chunks_exact(3) {
+            let [a, b, c] = [tri[0] + base, tri[1] + base, tri[2] + base];
+            self.indices.extend(if mirrored { [a, c, b] } else { [a, b, c] });
+        }
+        Ok(())
+    }
+
+    /// The mesh relative to the centre of the scene's bounding box, in f32.
+    fn recentred(self) -> Mesh {
+        let (lo, hi) = self
+            .positions
+            .iter()
+            .fold((DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        let origin = (lo + hi) * 0.5;
+        Mesh {
+            positions: self.positions.iter().map(|&p| (p - origin).as_vec3()).collect(),
+            normals: self.normals,
+            indices: self.indices,
+            origin,
+        }
+    }
+}
+
+fn add_node(node: &gltf::Node, parent: DMat4, reading: &Reading, out: &mut World, depth: usize) -> LoadResult<()> {
     if depth > MAX_NODE_DEPTH {
         return Err(format!("node hierarchy deeper than {MAX_NODE_DEPTH} levels (a cycle?)"));
     }
-    let transform = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+    // The gltf crate gives the node's own matrix in f32; composing in f64 keeps a far
+    // parent's translation from swallowing a near child's detail.
+    let local = node.transform().matrix().map(|column| column.map(f64::from));
+    let transform = parent * DMat4::from_cols_array_2d(&local);
     if !transform.is_finite() {
         return Err(format!("node {} has a non-finite transform", node.index()));
     }
     if let Some(gltf_mesh) = node.mesh() {
+        // A node's weights override its mesh's (glTF 2.0, 3.7.2.2); none means all zero.
+        let weights = node.weights().or(gltf_mesh.weights()).unwrap_or(&[]);
         for primitive in gltf_mesh.primitives() {
-            let part = read_primitive(&primitive, buffers)
+            let part = read_primitive(&primitive, weights, reading)
                 .map_err(|e| format!("mesh {} primitive {}: {e}", gltf_mesh.index(), primitive.index()))?;
-            out.append_transformed(&part, transform);
+            out.append(&part, transform)?;
         }
     }
     for child in node.children() {
-        add_node(&child, transform, buffers, out, depth + 1)?;
+        add_node(&child, transform, reading, out, depth + 1)?;
     }
     Ok(())
 }
 
-fn read_primitive(primitive: &gltf::Primitive, buffers: &[Vec<u8>]) -> LoadResult<Mesh> {
-    use gltf::accessor::{DataType, Dimensions};
+fn read_primitive(primitive: &gltf::Primitive, weights: &[f32], reading: &Reading) -> LoadResult<Mesh> {
     let positions_accessor = primitive.get(&gltf::Semantic::Positions).ok_or("no POSITION attribute")?;
     check_type("POSITION", &positions_accessor, Dimensions::Vec3, &[DataType::F32])?;
-    check_accessor(&positions_accessor, buffers)?;
-    if let Some(a) = primitive.get(&gltf::Semantic::Normals) {
-        check_type("NORMAL", &a, Dimensions::Vec3, &[DataType::F32])?;
-        check_accessor(&a, buffers)?;
-    }
-    if let Some(a) = primitive.indices() {
-        check_type("indices", &a, Dimensions::Scalar, &[DataType::U8, DataType::U16, DataType::U32])?;
-        check_accessor(&a, buffers)?;
-    }
-    let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
-    let positions: Vec<Vec3> = reader.read_positions().ok_or("POSITION cannot be read")?.map(Vec3::from).collect();
+    let mut positions = reading.vec3(&positions_accessor)?;
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
         return Err(format!("position {i} is not finite"));
     }
+    let normals_accessor = primitive.get(&gltf::Semantic::Normals);
+    let mut normals = match &normals_accessor {
+        Some(a) => {
+            check_type("NORMAL", a, Dimensions::Vec3, &[DataType::F32])?;
+            let normals = reading.vec3(a)?;
+            if let Some(i) = normals.iter().position(|n| !n.is_finite()) {
+                return Err(format!("normal {i} is not finite"));
+            }
+            if normals.len() != positions.len() {
+                return Err(format!("{} normals for {} positions", normals.len(), positions.len()));
+            }
+            Some(normals)
+        }
+        None => None,
+    };
+    morph(primitive, weights, reading, &mut positions, normals.as_mut())?;
     let count = positions.len() as u32;
-    let raw: Vec<u32> = match reader.read_indices() {
-        Some(indices) => indices.into_u32().collect(),
+    let raw: Vec<u32> = match primitive.indices() {
+        Some(a) => {
+            check_type("indices", &a, Dimensions::Scalar, &[DataType::U8, DataType::U16, DataType::U32])?;
+            accessor::read(&a, &accessor::unsigned(a.data_type().size()), reading.buffers, reading.max_bytes)?
+        }
         None => (0..count).collect(),
     };
     if let Some((i, &v)) = raw.iter().enumerate().find(|(_, &v)| v >= count) {
         return Err(format!("index {i} is {v}, past the {count} vertices"));
     }
     let indices = triangles(primitive.mode(), &raw)?;
-    let normals = match reader.read_normals() {
-        Some(n) => {
-            let normals: Vec<Vec3> = n.map(Vec3::from).collect();
-            if let Some(i) = normals.iter().position(|n| !n.is_finite()) {
-                return Err(format!("normal {i} is not finite"));
-            }
-            normals.into_iter().map(unit_or_z).collect()
-        }
+    let normals = match normals {
+        Some(normals) => normals.into_iter().map(unit_or_z).collect(),
         None => area_weighted_normals(&positions, &indices),
     };
-    if normals.len() != positions.len() {
-        return Err(format!("{} normals for {} positions", normals.len(), positions.len()));
+    Ok(Mesh { positions, normals, indices, ..Default::default() })
+}
+
+/// Applies the morph targets with non-zero `weights` to `positions` and, when the file
+/// has them, `normals` (which the caller normalizes). Targets weighted zero contribute
+/// nothing and are not read. Tangent targets are ignored: gbshade reads no tangents.
+fn morph(
+    primitive: &gltf::Primitive,
+    weights: &[f32],
+    reading: &Reading,
+    positions: &mut [Vec3],
+    mut normals: Option<&mut Vec<Vec3>>,
+) -> LoadResult<()> {
+    let targets = primitive.morph_targets().len();
+    if targets == 0 {
+        return Ok(());
     }
-    Ok(Mesh { positions, normals, indices })
+    if !weights.is_empty() && weights.len() != targets {
+        return Err(format!("{} weights for {targets} morph targets", weights.len()));
+    }
+    if let Some(w) = weights.iter().find(|w| !w.is_finite()) {
+        return Err(format!("morph weight {w} is not finite"));
+    }
+    let count = positions.len();
+    let read = |semantic: &str, k: usize, accessor: &gltf::Accessor| -> LoadResult<Vec<Vec3>> {
+        let what = format!("morph target {k} {semantic}");
+        check_type(&what, accessor, Dimensions::Vec3, &[DataType::F32])?;
+        let deltas = reading.vec3(accessor)?;
+        if deltas.len() != count {
+            return Err(format!("{what} has {} elements for {count} vertices", deltas.len()));
+        }
+        Ok(deltas)
+    };
+    for (k, (target, &weight)) in primitive.morph_targets().zip(weights).enumerate() {
+        if weight == 0.0 {
+            continue;
+        }
+        if let Some(a) = target.positions() {
+            for (p, d) in positions.iter_mut().zip(read("POSITION", k, &a)?) {
+                *p += weight * d;
+            }
+        }
+        if let (Some(normals), Some(a)) = (normals.as_deref_mut(), target.normals()) {
+            for (n, d) in normals.iter_mut().zip(read("NORMAL", k, &a)?) {
+                *n += weight * d;
+            }
+        }
+    }
+    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(format!("morphed position {i} is not finite"));
+    }
+    if let Some(i) = normals.and_then(|n| n.iter().position(|n| !n.is_finite())) {
+        return Err(format!("morphed normal {i} is not finite"));
+    }
+    Ok(())
 }
 
 /// Triangle lists, strips and fans as a triangle list; other modes are refused.
@@ -242,39 +363,6 @@ fn check_type(
             "{semantic} accessor {} is normalized integer data, which gbshade does not read",
             accessor.index()
         ));
-    }
-    Ok(())
-}
-
-/// Refuses accessors whose bytes lie outside their view or buffer, so reading cannot panic.
-fn check_accessor(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> LoadResult<()> {
-    if accessor.sparse().is_some() {
-        return Err(format!("accessor {} is sparse, which gbshade does not read", accessor.index()));
-    }
-    let view = accessor.view().ok_or_else(|| format!("accessor {} has no buffer view", accessor.index()))?;
-    let buffer_len = buffers[view.buffer().index()].len();
-    if view.offset().checked_add(view.length()).is_none_or(|end| end > buffer_len) {
-        return Err(format!("buffer view {} runs past the end of its buffer", view.index()));
-    }
-    let element = accessor.size();
-    let stride = view.stride().unwrap_or(element);
-    if stride < element {
-        return Err(format!("buffer view {} has stride {stride} below the element size {element}", view.index()));
-    }
-    let count = accessor.count();
-    // The gltf crate computes count - 1 unchecked (an overflow panic, found by fuzzing);
-    // glTF requires count >= 1 anyway.
-    if count == 0 {
-        return Err(format!("accessor {} has count 0; glTF requires at least 1", accessor.index()));
-    }
-    {
-        let end = (count - 1)
-            .checked_mul(stride)
-            .and_then(|v| v.checked_add(accessor.offset()))
-            .and_then(|v| v.checked_add(element));
-        if end.is_none_or(|end| end > view.length()) {
-            return Err(format!("accessor {} reads past the end of buffer view {}", accessor.index(), view.index()));
-        }
     }
     Ok(())
 }

@@ -1,14 +1,24 @@
 //! A triangle mesh as the G-buffer pass draws it: world-space positions, unit normals and
 //! u32 indices, three per triangle. Nothing reaches the GPU without `validate`.
 
-use glam::{Mat3, Mat4, Vec3};
+use glam::{DVec3, Mat3, Mat4, Vec3};
 
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
+    /// Relative to `origin`.
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
     pub indices: Vec<u32>,
+    /// Where the positions' zero lies in the model's own coordinates. The glTF loader
+    /// recentres each scene on its bounding box (in f64) so that a model far from the
+    /// origin keeps its detail in f32; the camera frames the bounding sphere, so this
+    /// changes nothing on screen. Zero for the builtin meshes.
+    pub origin: DVec3,
 }
+
+/// The largest coordinate `validate` lets through: squared distances (the bounding
+/// sphere, lengths in the shaders) must stay finite in f32, whose largest value is 3.4e38.
+pub const MAX_COORDINATE: f32 = 1e18;
 
 /// The smallest-effort bounding sphere: the box centre and the farthest vertex from it.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
@@ -43,6 +53,12 @@ impl Mesh {
         }
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(format!("position {i} is not finite"));
+        }
+        if let Some(i) = self.positions.iter().position(|p| p.abs().max_element() > MAX_COORDINATE) {
+            return Err(format!(
+                "position {i} lies {:e} units from the origin, past the {MAX_COORDINATE:e} whose squares f32 can hold (a huge scale?)",
+                self.positions[i].abs().max_element()
+            ));
         }
         if let Some(i) = self.normals.iter().position(|n| !n.is_finite() || (n.length() - 1.0).abs() > 1e-3) {
             return Err(format!("normal {i} is not a unit vector"));
@@ -130,14 +146,23 @@ mod tests {
 
     #[test]
     fn validation_rejects_out_of_range_indices() {
-        let mesh = Mesh { positions: vec![Vec3::ZERO; 3], normals: vec![Vec3::Z; 3], indices: vec![0, 1, 3] };
+        let mesh = Mesh {
+            positions: vec![Vec3::ZERO; 3],
+            normals: vec![Vec3::Z; 3],
+            indices: vec![0, 1, 3],
+            ..Default::default()
+        };
         assert!(mesh.validate().unwrap_err().contains("past the 3 vertices"));
     }
 
     #[test]
     fn mirroring_flips_the_winding() {
-        let tri =
-            Mesh { positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y], normals: vec![Vec3::Z; 3], indices: vec![0, 1, 2] };
+        let tri = Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            normals: vec![Vec3::Z; 3],
+            indices: vec![0, 1, 2],
+            ..Default::default()
+        };
         let mut out = Mesh::default();
         out.append_transformed(&tri, Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)));
         assert_eq!(out.indices, vec![0, 2, 1]);

@@ -1,5 +1,6 @@
 //! What a frame renders: one triangle mesh, a camera, directional lights. Nothing more.
 
+mod accessor;
 pub mod builtin;
 pub mod camera;
 pub mod gltf_loader;
