@@ -108,9 +108,10 @@ fn mirroring_far_from_the_origin_keeps_normals_and_winding() {
     for n in &mesh.normals {
         assert!(n.distance(Vec3::Z) < 1e-6, "inverse transpose keeps the normal on z: {n}");
     }
-    // Sheared by a rotation inside a non-uniform scale, normals stay perpendicular.
+    // Sheared by a rotation (45 degrees about y) inside a stretch along x, the triangle's
+    // plane turns; its normals must stay perpendicular (the matrix itself would tilt them).
     json["nodes"] = json!([
-        { "scale": [1.0, 3.0, 1.0], "translation": [1e7, 0.0, 0.0], "children": [1] },
+        { "scale": [3.0, 1.0, 1.0], "translation": [1e7, 0.0, 0.0], "children": [1] },
         { "mesh": 0, "rotation": [0.0, 0.3826834, 0.0, 0.9238795] }
     ]);
     json["scenes"][0]["nodes"] = json!([0]);
