@@ -1,0 +1,54 @@
+//! Which passes each technique and normal mode runs (src/frame.rs, FramePlan): the exact
+//! list of timed passes, in recording order, and the plan the output reports. A skipped
+//! pass is not run as a no-op (SPEC section 7: the baselines are timed without the
+//! enhancement passes), so it must not appear in the timings, and its buffers are not
+//! read back.
+
+mod common;
+
+use gbshade::params::{NormalMode, RenderParams, Style, Technique};
+use gbshade::scene::builtin;
+
+#[test]
+fn each_technique_and_normal_mode_times_exactly_its_passes() {
+    let mut renderer = common::renderer();
+    let mesh = builtin::by_name("sphere").unwrap();
+    let all = ["gbuffer", "blur_h", "blur_v+enhance", "curvature", "shade"];
+    let cases: [(Technique, NormalMode, Style, &[&str]); 8] = [
+        (Technique::None, NormalMode::Smooth, Style::Phong, &["gbuffer", "shade"]),
+        // Normal enhancement only: sharpened normals whatever --normal-mode says, P = 0.
+        (Technique::Normal, NormalMode::None, Style::Phong, &["gbuffer", "blur_h", "blur_v+enhance", "shade"]),
+        // Radiance Scaling: curvature of the unenhanced normals.
+        (Technique::Rs, NormalMode::Sharpen, Style::Phong, &["gbuffer", "curvature", "shade"]),
+        (Technique::Gbs, NormalMode::None, Style::Phong, &["gbuffer", "curvature", "shade"]),
+        (Technique::Gbs, NormalMode::Smooth, Style::Phong, &all),
+        (Technique::Gbs, NormalMode::Sharpen, Style::Phong, &all),
+        // The curvature view needs k even for the original technique.
+        (Technique::None, NormalMode::Smooth, Style::Curvature, &["gbuffer", "curvature", "shade"]),
+        (Technique::None, NormalMode::Sharpen, Style::Toon, &["gbuffer", "shade"]),
+    ];
+    for (technique, mode, style, expected) in cases {
+        let mut params = RenderParams { width: 48, height: 40, technique, ..Default::default() };
+        params.enhancement.normal_mode = mode;
+        params.style.style = style;
+        let out = common::render(&mut renderer, &mesh, &params);
+        let case = format!("{technique:?} / {mode:?} / {style:?}");
+        let names: Vec<&str> = out.timings.passes.iter().map(|(name, _)| name.as_str()).collect();
+        assert_eq!(names, expected, "{case}: timed passes");
+        assert_eq!(out.timings.frames, 1, "{case}");
+        let enhance = expected.contains(&"blur_h");
+        let curvature = expected.contains(&"curvature");
+        assert_eq!(expected.contains(&"blur_v+enhance"), enhance, "the blur's two halves run together");
+        assert_eq!((out.plan.enhance, out.plan.curvature), (enhance, curvature), "{case}: plan {:?}", out.plan);
+        // Buffers of passes that did not run are not read back; n' is n without enhancement.
+        assert_eq!(out.curvature.is_some(), curvature, "{case}: curvature read back");
+        assert_eq!(out.direction.is_some(), curvature, "{case}: direction read back");
+        if !enhance {
+            assert_eq!(out.enhanced, out.normal_depth, "{case}: n' is the G-buffer normal");
+        } else {
+            assert_ne!(out.enhanced, out.normal_depth, "{case}: the enhancement changed n");
+        }
+        eprintln!("{case}: {names:?}");
+    }
+    common::finish(renderer);
+}
