@@ -179,6 +179,8 @@ fn no_halo_at_a_silhouette_against_a_distant_plane() {
         };
         let (mut lo, mut hi) = (f32::MAX, f32::MIN);
         let mut edge = Vec::new();
+        // Plane pixels within 2 px outside the silhouette: (|k|, i, j), the worst first.
+        let mut outside = Vec::new();
         for j in 0..size {
             for i in 0..size {
                 if common::gbuffer_at(&out, i, j).1 <= 0.0 {
@@ -186,7 +188,12 @@ fn no_halo_at_a_silhouette_against_a_distant_plane() {
                 }
                 let k = common::curvature_at(&out, i, j)[0];
                 match near_edge(i, j) {
-                    d if d <= 2 => edge.push((i, j, k)),
+                    d if d <= 2 => {
+                        edge.push((i, j, k));
+                        if !on_sphere(i, j) {
+                            outside.push((k.abs(), i, j));
+                        }
+                    }
                     5 => {
                         lo = lo.min(k);
                         hi = hi.max(k);
@@ -196,13 +203,29 @@ fn no_halo_at_a_silhouette_against_a_distant_plane() {
             }
         }
         assert!(edge.len() > 500, "{} silhouette pixels", edge.len());
+        // The interval test below is one-sided: [lo, hi] holds the sphere's own convex k
+        // (down to -0.99 near its rim), so a convex halo on the plane would pass it. The
+        // plane outside the silhouette must stay planar: its taps across the depth jump take
+        // the centre's slope, so k is 0 there as on the rest of the plane (the noise floor,
+        // planes_have_zero_curvature...). Bound 1e-3: with the default lambda 2, alpha 0.7 it
+        // gives |P| = 0.013, which moves a reflectance by at most 0.013 / 4 = 0.0033, under
+        // one 8-bit step.
+        outside.sort_by(|a, b| b.0.total_cmp(&a.0));
+        assert!(outside.len() > 300, "{} plane pixels outside the silhouette", outside.len());
+        let (worst, i, j) = outside[0];
+        assert!(worst < 1e-3, "{mode:?}: |k| = {worst} at ({i}, {j}) on the plane just outside the silhouette: a halo");
         for &(i, j, k) in &edge {
             assert!(
                 k >= lo && k <= hi,
                 "{mode:?}: k = {k} at ({i}, {j}) near the silhouette, outside the interior's [{lo}, {hi}]"
             );
         }
-        eprintln!("{mode:?}: interior k in [{lo:.3}, {hi:.3}], {} silhouette pixels inside it", edge.len());
+        eprintln!(
+            "{mode:?}: interior k in [{lo:.3}, {hi:.3}], {} silhouette pixels inside it; |k| <= {worst:.1e} on {} plane \
+             pixels outside",
+            edge.len(),
+            outside.len()
+        );
     }
     common::finish(renderer);
 }
