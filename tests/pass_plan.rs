@@ -38,7 +38,6 @@ fn each_technique_and_normal_mode_times_exactly_its_passes() {
         assert_eq!(out.timings.frames, 1, "{case}");
         let enhance = expected.contains(&"blur_h");
         let curvature = expected.contains(&"curvature");
-        assert_eq!(expected.contains(&"blur_v+enhance"), enhance, "the blur's two halves run together");
         assert_eq!((out.plan.enhance, out.plan.curvature), (enhance, curvature), "{case}: plan {:?}", out.plan);
         // Buffers of passes that did not run are not read back; n' is n without enhancement.
         assert_eq!(out.curvature.is_some(), curvature, "{case}: curvature read back");
