@@ -39,6 +39,7 @@ fn sphere_shading_matches_the_cpu_formula() {
             if r2 >= 1.0 - 0.5f32.powi(2) {
                 continue; // interior pixels only: n_z >= 0.5
             }
+            assert!(common::gbuffer_at(&out, i, j).1 > 0.0, "pixel ({i}, {j}) inside the disc is not covered");
             let n = xy.extend((1.0 - r2).sqrt());
             let mut c = Vec3::from(m.ambient);
             for light in &params.lights {

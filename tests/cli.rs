@@ -5,7 +5,6 @@ mod common;
 
 use common::gbshade;
 
-use std::path::Path;
 use std::process::{Command, Output};
 
 fn stderr(out: &Output) -> String {
@@ -187,7 +186,26 @@ fn compare_writes_a_montage_and_its_timings() {
     assert_eq!(variants[1]["params"]["enhancement"]["kernel"], 3);
     assert_eq!(variants[0]["params"]["technique"], "none");
     assert!(variants[2]["timings_ms"]["frame"]["median"].as_f64().unwrap() > 0.0);
-    assert!(String::from_utf8_lossy(&out.stdout).contains("curvature"));
+    // stdout: one block per variant, in order, headed by its label and size, listing the
+    // passes that variant ran (the original technique skips the enhancement passes; the
+    // curvature view and Gooch under GBS run all five).
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    let all = ["gbuffer", "blur_h", "blur_v+enhance", "curvature", "shade"];
+    let expected: [(&str, &[&str]); 3] = [("a", &["gbuffer", "shade"]), ("b", &all), ("c", &all)];
+    let mut at = 0;
+    for (label, passes) in expected {
+        let header = format!("{label}: 64x48");
+        let found = lines[at..].iter().position(|l| *l == header);
+        let start = at + found.unwrap_or_else(|| panic!("no line {header:?} after line {at} of:\n{stdout}")) + 1;
+        assert_eq!(lines.iter().filter(|l| **l == header).count(), 1, "{header:?} more than once:\n{stdout}");
+        let end = lines[start..].iter().position(|l| l.starts_with("frame ")).map(|e| start + e);
+        let end = end.unwrap_or_else(|| panic!("no frame line after {header:?}:\n{stdout}"));
+        // The table's header line, then one line per pass.
+        let names: Vec<&str> = lines[start + 1..end].iter().map(|l| l.split_whitespace().next().unwrap()).collect();
+        assert_eq!(names, passes, "variant {label}'s passes in:\n{stdout}");
+        at = end;
+    }
 }
 
 #[test]
@@ -277,6 +295,7 @@ fn devices_lists_the_test_device_and_help_explains_options() {
     let text = String::from_utf8_lossy(&out.stdout).to_lowercase();
     assert!(text.contains(&common::test_device().to_lowercase()) && text.contains("usable"), "{text}");
     let help = gbshade(&["render", "--help"]);
+    assert_eq!(help.status.code(), Some(0), "{}", stderr(&help));
     let help = String::from_utf8_lossy(&help.stdout);
     for flag in [
         "--model",
@@ -293,5 +312,23 @@ fn devices_lists_the_test_device_and_help_explains_options() {
     ] {
         assert!(help.contains(flag), "--help lacks {flag}");
     }
-    assert!(Path::new(env!("CARGO_BIN_EXE_gbshade")).exists());
+    // The help states the defaults of params.rs, the one place they live.
+    let defaults = gbshade::params::Enhancement::default();
+    for (flag, default) in [
+        ("--kernel <R>", defaults.kernel.to_string()),
+        ("--sigma <SIGMA>", defaults.sigma.to_string()),
+        ("--curvature-scale <CURVATURE_SCALE>", defaults.curvature_scale.to_string()),
+        ("--sharpen <LAMBDA_N>", defaults.sharpen.to_string()),
+        ("--nz-min <NZ_MIN>", defaults.nz_min.to_string()),
+        ("--depth-threshold <DEPTH_THRESHOLD>", defaults.depth_threshold.to_string()),
+        ("--depth-aware-blur <BOOL>", defaults.depth_aware_blur.to_string()),
+    ] {
+        let entry =
+            help.split(&format!("      {flag}\n")).nth(1).unwrap_or_else(|| panic!("no {flag} entry in:\n{help}"));
+        let entry = entry.split("\n\n").next().unwrap();
+        assert!(
+            entry.contains(&format!("[default: {default}]")),
+            "{flag}: {entry:?} does not give the default {default}"
+        );
+    }
 }

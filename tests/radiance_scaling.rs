@@ -60,7 +60,13 @@ fn sigma_matches_the_cpu_reference_and_raises_contrast_around_its_fixed_point() 
             assert!((scaled as f64 - product).abs() < 1e-5, "scaled {scaled}, expected {product}");
         }
     }
-    assert!(clamped > 0, "the grid reaches delta * sigma > 1, so the clamp is exercised");
+    // The shader's own sigma passes 1 / delta on exactly the inputs where the reference's
+    // does (so the clamp fires where it should, and the grid exercises it).
+    let gpu_over = inputs.iter().zip(&out).filter(|(input, result)| input[1] * result[0] > 1.0).count();
+    assert!(
+        clamped > 0 && gpu_over == clamped,
+        "delta * sigma > 1 on {gpu_over} inputs on the GPU, {clamped} on the CPU"
+    );
     common::finish(renderer);
 }
 
