@@ -222,30 +222,29 @@ impl Default for Limits {
 }
 
 impl Limits {
+    /// The most --max-triangles allows: three u32 indices per triangle.
+    pub const MAX_TRIANGLES: u64 = u32::MAX as u64 / 3;
+    /// The most --max-model-size and --max-gpu-memory allow, MiB (1 TiB).
+    pub const MAX_MIB: u64 = 1 << 20;
+
     pub fn max_file_bytes(&self) -> u64 {
         self.max_file_mib << 20
     }
 
     pub fn validate(&self) -> Result<()> {
-        if self.max_triangles == 0 || self.max_triangles > u32::MAX as u64 / 3 {
-            return Err(Error::usage(format!(
-                "--max-triangles is {}; allowed: 1 to {}",
-                self.max_triangles,
-                u32::MAX / 3
-            )));
-        }
-        if self.max_file_mib == 0 || self.max_file_mib > 1 << 20 {
+        check_whole("--max-triangles", self.max_triangles.into(), 1, Self::MAX_TRIANGLES.into())?;
+        if self.max_file_mib == 0 || self.max_file_mib > Self::MAX_MIB {
             return Err(Error::usage(format!(
                 "--max-model-size is {} MiB; allowed: 1 to {}",
                 self.max_file_mib,
-                1 << 20
+                Self::MAX_MIB
             )));
         }
-        if self.max_gpu_memory_mib == 0 || self.max_gpu_memory_mib > 1 << 20 {
+        if self.max_gpu_memory_mib == 0 || self.max_gpu_memory_mib > Self::MAX_MIB {
             return Err(Error::usage(format!(
                 "--max-gpu-memory is {} MiB; allowed: 1 to {}",
                 self.max_gpu_memory_mib,
-                1 << 20
+                Self::MAX_MIB
             )));
         }
         Ok(())
@@ -256,6 +255,8 @@ impl Limits {
 pub const MAX_KERNEL: u32 = 15;
 /// The largest blur scale; the radius is ceil(3 sigma) pixels.
 pub const MAX_SIGMA: f32 = 16.0;
+/// The most cartoon bands --toon-levels allows.
+pub const MAX_TOON_LEVELS: u32 = 64;
 
 /// Everything one frame is rendered with.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -294,6 +295,24 @@ impl Default for RenderParams {
 pub fn check_range(name: &str, value: f32, min: f32, max: f32) -> Result<()> {
     if !value.is_finite() || value < min || value > max {
         return Err(Error::usage(format!("{name} is {value}; allowed: a number from {min} to {max}")));
+    }
+    Ok(())
+}
+
+/// Checks a whole number against [min, max]; the error names the range. It takes i128 so
+/// that the command line can check, with validation's message, a number that the
+/// parameter's unsigned type cannot hold (a negative one).
+pub fn check_whole(name: &str, value: i128, min: i128, max: i128) -> Result<()> {
+    if value < min || value > max {
+        return Err(Error::usage(format!("{name} is {value}; allowed: {min} to {max}")));
+    }
+    Ok(())
+}
+
+/// Checks the derivative filter size: odd, 3 to MAX_KERNEL (i128 as for `check_whole`).
+pub fn check_kernel(kernel: i128) -> Result<()> {
+    if kernel < 3 || kernel > MAX_KERNEL.into() || kernel % 2 == 0 {
+        return Err(Error::usage(format!("--kernel is {kernel}; allowed: an odd size from 3 to {MAX_KERNEL}")));
     }
     Ok(())
 }
@@ -348,9 +367,7 @@ impl RenderParams {
         let e = &self.enhancement;
         check_range("--sigma", e.sigma, 0.3, MAX_SIGMA)?;
         check_range("--sharpen", e.sharpen, 0.0, 20.0)?;
-        if e.kernel < 3 || e.kernel > MAX_KERNEL || e.kernel.is_multiple_of(2) {
-            return Err(Error::usage(format!("--kernel is {}; allowed: an odd size from 3 to {MAX_KERNEL}", e.kernel)));
-        }
+        check_kernel(e.kernel.into())?;
         check_range("--curvature-scale", e.curvature_scale, 0.01, 1000.0)?;
         check_range("--nz-min", e.nz_min, 0.001, 0.5)?;
         check_range("--depth-threshold", e.depth_threshold, 0.001, 1.0)?;
@@ -362,9 +379,7 @@ impl RenderParams {
         check_range("--rs-alpha", rs.alpha, 0.01, 0.99)?;
         check_range("--rs-gamma", rs.gamma, 0.0, 100.0)?;
         let st = &self.style;
-        if st.toon_levels < 1 || st.toon_levels > 64 {
-            return Err(Error::usage(format!("--toon-levels is {}; allowed: 1 to 64", st.toon_levels)));
-        }
+        check_whole("--toon-levels", st.toon_levels.into(), 1, MAX_TOON_LEVELS.into())?;
         check_range("--toon-power", st.toon_power, 0.01, 1.0)?;
         check_color("--gooch-cool", st.gooch_cool)?;
         check_color("--gooch-warm", st.gooch_warm)?;

@@ -20,35 +20,63 @@ pub struct SceneArgs {
     #[arg(long, value_enum, default_value_t = Projection::Perspective)]
     pub camera: Projection,
     /// Orbit around the model's vertical axis, degrees, -3600 to 3600.
-    #[arg(long, default_value_t = 0.0, value_parser = params::parse_finite, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = params::parse_finite, allow_negative_numbers = true)]
     pub yaw: f32,
     /// Orbit above (+) or below (-) the model, degrees, -89 to 89.
-    #[arg(long, default_value_t = 0.0, value_parser = params::parse_finite, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = params::parse_finite, allow_negative_numbers = true)]
     pub pitch: f32,
     /// Magnification, 0.01 to 100; 1 fits the model with a margin.
-    #[arg(long, default_value_t = 1.0, value_parser = params::parse_finite)]
+    #[arg(long, default_value_t = 1.0, value_parser = params::parse_finite, allow_negative_numbers = true)]
     pub zoom: f32,
     /// A directional light toward X,Y,Z in view space (x right, y up, z toward the eye);
     /// repeat for up to 8 lights. Default: -0.4,0.6,1.
     #[arg(long, value_name = "X,Y,Z", value_parser = params::parse_direction, allow_hyphen_values = true)]
     pub light: Vec<[f32; 3]>,
-    /// Frames to render and measure (the image is the last one).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100000))]
+    /// Frames to render and measure (the image is the last one), 1 to 100000.
+    #[arg(
+        long,
+        default_value_t = 1,
+        value_parser = clap::value_parser!(u32).range(1..=100000),
+        allow_negative_numbers = true
+    )]
     pub frames: u32,
-    /// Frames to render before measuring.
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=100000))]
+    /// Frames to render before measuring, 0 to 100000.
+    #[arg(
+        long,
+        default_value_t = 0,
+        value_parser = clap::value_parser!(u32).range(0..=100000),
+        allow_negative_numbers = true
+    )]
     pub warmup: u32,
     /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
     #[arg(long, value_name = "NAME")]
     pub device: Option<String>,
     /// Refuse models with more triangles than this (counted before the data is read).
-    #[arg(long, value_name = "N", default_value_t = Limits::default().max_triangles)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = Limits::default().max_triangles,
+        value_parser = whole::<u64>(|v| params::check_whole("--max-triangles", v, 1, Limits::MAX_TRIANGLES.into())),
+        allow_negative_numbers = true
+    )]
     pub max_triangles: u64,
     /// Refuse model files, external buffers and data URIs larger than this, MiB.
-    #[arg(long, value_name = "MIB", default_value_t = Limits::default().max_file_mib)]
+    #[arg(
+        long,
+        value_name = "MIB",
+        default_value_t = Limits::default().max_file_mib,
+        value_parser = whole::<u64>(|v| params::check_whole("--max-model-size", v, 1, Limits::MAX_MIB.into())),
+        allow_negative_numbers = true
+    )]
     pub max_model_size: u64,
     /// Refuse runs whose mesh and targets would take more GPU memory than this, MiB.
-    #[arg(long, value_name = "MIB", default_value_t = Limits::default().max_gpu_memory_mib)]
+    #[arg(
+        long,
+        value_name = "MIB",
+        default_value_t = Limits::default().max_gpu_memory_mib,
+        value_parser = whole::<u64>(|v| params::check_whole("--max-gpu-memory", v, 1, Limits::MAX_MIB.into())),
+        allow_negative_numbers = true
+    )]
     pub max_gpu_memory: u64,
 }
 
@@ -104,79 +132,83 @@ pub struct TechniqueArgs {
     #[arg(long, value_enum)]
     normal_mode: Option<NormalMode>,
     /// Gaussian blur scale of the normal field, pixels, 0.3 to 16. [default: 1]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     sigma: Option<f32>,
     /// Sharpening strength lambda_n of eq. 6, 0 to 20. [default: 1]
-    #[arg(long, value_name = "LAMBDA_N", value_parser = params::parse_finite)]
+    #[arg(long, value_name = "LAMBDA_N", value_parser = params::parse_finite, allow_negative_numbers = true)]
     sharpen: Option<f32>,
     /// Blur only within one surface (no mixing across depth jumps). [default: true]
     #[arg(long, value_name = "BOOL")]
     depth_aware_blur: Option<bool>,
     /// Derivative filter size R for the curvature (odd, 3 to 15; 3 is Sobel). [default: 5]
-    #[arg(long, value_name = "R", value_parser = parse_whole)]
+    #[arg(long, value_name = "R", value_parser = whole::<u32>(params::check_kernel), allow_negative_numbers = true)]
     kernel: Option<u32>,
     /// s_k in k = tanh(s_k (k_u + k_v)), curvature per pixel; 0.01 to 1000. [default: 8]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     curvature_scale: Option<f32>,
     /// Lower clamp of n'_z before D = -n'_xy / n'_z, 0.001 to 0.5. [default: 0.05]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     nz_min: Option<f32>,
     /// Relative depth jump |z_tap - z| / z treated as a discontinuity, 0.001 to 1. [default: 0.04]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     depth_threshold: Option<f32>,
     /// lambda_k of the diffuse lobe, 0 to 1000. [default: 2]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     diffuse_lambda: Option<f32>,
     /// alpha of the diffuse lobe, 0.05 to 10 (< 1 exaggerates). [default: 0.7]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     diffuse_alpha: Option<f32>,
     /// lambda_k of the specular lobe, 0 to 1000. [default: 2]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     specular_lambda: Option<f32>,
     /// alpha of the specular lobe, 0.05 to 10. [default: 0.7]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     specular_alpha: Option<f32>,
     /// Radiance Scaling's fixed point a, 0.01 to 0.99 (reflectance left unchanged). [default: 0.5]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     rs_alpha: Option<f32>,
     /// Radiance Scaling's enhancement gamma, 0 to 100. [default: 2]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     rs_gamma: Option<f32>,
     /// Radiance Scaling with MeshLab's softened slope -n_xy / n_z^0.4. [default: false]
     #[arg(long, value_name = "BOOL")]
     rs_soften: Option<bool>,
     /// Ambient term k_a L_a, linear RGB in [0, 1]. [default: 0.08,0.08,0.08]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3, allow_hyphen_values = true)]
     ambient: Option<[f32; 3]>,
     /// Diffuse colour k_d, linear RGB in [0, 1]. [default: 0.72,0.72,0.72]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3, allow_hyphen_values = true)]
     diffuse: Option<[f32; 3]>,
     /// Specular colour k_s, linear RGB in [0, 1]. [default: 0.25,0.25,0.25]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3, allow_hyphen_values = true)]
     specular: Option<[f32; 3]>,
     /// Blinn-Phong exponent f, 1 to 10000. [default: 40]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     shininess: Option<f32>,
     /// Cartoon bands Q_L, 1 to 64. [default: 4]
-    #[arg(long, value_parser = parse_whole)]
+    #[arg(
+        long,
+        value_parser = whole::<u32>(|v| params::check_whole("--toon-levels", v, 1, params::MAX_TOON_LEVELS.into())),
+        allow_negative_numbers = true
+    )]
     toon_levels: Option<u32>,
     /// Cartoon power r on rho_d, 0.01 to 1. [default: 1]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     toon_power: Option<f32>,
     /// Quantize before the scaling (eq. 13) or after it. [default: quantize-first]
     #[arg(long, value_enum)]
     toon_order: Option<ToonOrder>,
     /// Gooch cool base colour, linear RGB. [default: 0,0,0.55]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3, allow_hyphen_values = true)]
     gooch_cool: Option<[f32; 3]>,
     /// Gooch warm base colour, linear RGB. [default: 0.3,0.3,0]
-    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3)]
+    #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3, allow_hyphen_values = true)]
     gooch_warm: Option<[f32; 3]>,
     /// Share of k_d in the cool colour, 0 to 1. [default: 0.25]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     gooch_alpha: Option<f32>,
     /// Share of k_d in the warm colour, 0 to 1. [default: 0.5]
-    #[arg(long, value_parser = params::parse_finite)]
+    #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     gooch_beta: Option<f32>,
 }
 
@@ -249,6 +281,17 @@ impl TechniqueArgs {
     }
 }
 
-pub fn parse_whole(text: &str) -> Result<u32, String> {
-    text.trim().parse().map_err(|_| format!("{text:?} is not a whole number"))
+/// A parser of whole numbers into the unsigned type T. A whole number that T cannot hold
+/// (a negative one, say) gets `check`'s message, the one validation gives, so that it
+/// names the allowed range rather than saying "not a whole number".
+fn whole<T: TryFrom<i128>>(
+    check: fn(i128) -> Result<(), gbshade::Error>,
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static {
+    move |text| {
+        let value: i128 = text.trim().parse().map_err(|_| format!("{text:?} is not a whole number"))?;
+        T::try_from(value).map_err(|_| match check(value) {
+            Err(e) => e.to_string(),
+            Ok(()) => format!("{value} is out of range"),
+        })
+    }
 }
