@@ -86,6 +86,9 @@ fn render(args: RenderArgs) -> Result<(), Error> {
     let mut params = args.scene.params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
     args.technique.apply(&mut params);
     params.validate()?;
+    for (flag, why) in args.technique.ignored(&params) {
+        cli::args::warn(&format!("{flag} has no effect: {why}"));
+    }
     let limits = args.scene.limits()?;
     // Output locations are checked before any GPU work.
     output::prepare_png(&args.out)?;

@@ -2,6 +2,7 @@
 //! `RenderParams` (whose defaults, ranges and validation live in the library's params.rs).
 
 use clap::Args;
+use gbshade::frame::FramePlan;
 use gbshade::params::{
     self, Enhancement, Limits, Lobe, Material, NormalMode, RenderParams, Style, StyleParams, Technique, ToonOrder,
 };
@@ -279,6 +280,108 @@ impl TechniqueArgs {
         set(&mut st.gooch_alpha, self.gooch_alpha);
         set(&mut st.gooch_beta, self.gooch_beta);
     }
+}
+
+/// What a run must do for a flag to change its image.
+#[derive(Clone, Copy)]
+enum Reads {
+    /// The enhancement sharpens the normals (eq. 6).
+    Sharpening,
+    /// The normals are blurred (any effective normal mode but none).
+    Blur,
+    /// The technique is this one.
+    Technique(Technique),
+    /// The curvature pass runs.
+    Curvature,
+    /// The curvature pass or the depth-aware blur runs (both compare depths).
+    CurvatureOrDepthAwareBlur,
+    /// The style is this one.
+    Style(Style),
+}
+
+/// A value-enum's command-line name, as the messages spell it.
+fn name(value: impl clap::ValueEnum) -> String {
+    value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+}
+
+impl Reads {
+    /// Why a run with `p` does not read the flag, or None when it does.
+    fn unread_because(self, p: &RenderParams) -> Option<String> {
+        let plan = FramePlan::for_params(p);
+        let (technique, style) = (name(p.technique), name(p.style.style));
+        let no_enhancement = || match p.technique {
+            Technique::Gbs => format!("--normal-mode is {}", name(p.enhancement.normal_mode)),
+            _ => format!("--technique {technique} does not enhance the normals"),
+        };
+        let no_curvature = || {
+            format!("the curvature pass does not run under --technique {technique} with --style {style} (it runs for gbs, rs or --style curvature)")
+        };
+        match self {
+            Reads::Sharpening => (p.effective_normal_mode() != NormalMode::Sharpen).then(|| {
+                format!(
+                    "{}; sharpening needs --normal-mode sharpen under --technique gbs, or --technique normal",
+                    no_enhancement()
+                )
+            }),
+            Reads::Blur => (!plan.enhance).then(|| format!("{}, so the normals are not blurred", no_enhancement())),
+            Reads::Technique(t) => (p.technique != t)
+                .then(|| format!("only --technique {} reads it, and the technique is {technique}", name(t))),
+            Reads::Curvature => (!plan.curvature).then(no_curvature),
+            Reads::CurvatureOrDepthAwareBlur => {
+                let aware_blur = plan.enhance && p.enhancement.depth_aware_blur;
+                (!plan.curvature && !aware_blur).then(|| format!("{}, and no depth-aware blur runs", no_curvature()))
+            }
+            Reads::Style(s) => {
+                (p.style.style != s).then(|| format!("only --style {} reads it, and the style is {style}", name(s)))
+            }
+        }
+    }
+}
+
+impl TechniqueArgs {
+    /// The flags that only some runs read, whether each was given, and what reads it: the
+    /// one table of these rules.
+    fn conditional_flags(&self) -> [(&'static str, bool, Reads); 22] {
+        use Reads as R;
+        [
+            ("--sharpen", self.sharpen.is_some(), R::Sharpening),
+            ("--sigma", self.sigma.is_some(), R::Blur),
+            ("--depth-aware-blur", self.depth_aware_blur.is_some(), R::Blur),
+            ("--normal-mode", self.normal_mode.is_some(), R::Technique(Technique::Gbs)),
+            ("--diffuse-lambda", self.diffuse_lambda.is_some(), R::Technique(Technique::Gbs)),
+            ("--diffuse-alpha", self.diffuse_alpha.is_some(), R::Technique(Technique::Gbs)),
+            ("--specular-lambda", self.specular_lambda.is_some(), R::Technique(Technique::Gbs)),
+            ("--specular-alpha", self.specular_alpha.is_some(), R::Technique(Technique::Gbs)),
+            ("--rs-alpha", self.rs_alpha.is_some(), R::Technique(Technique::Rs)),
+            ("--rs-gamma", self.rs_gamma.is_some(), R::Technique(Technique::Rs)),
+            ("--rs-soften", self.rs_soften.is_some(), R::Technique(Technique::Rs)),
+            ("--kernel", self.kernel.is_some(), R::Curvature),
+            ("--curvature-scale", self.curvature_scale.is_some(), R::Curvature),
+            ("--nz-min", self.nz_min.is_some(), R::Curvature),
+            ("--depth-threshold", self.depth_threshold.is_some(), R::CurvatureOrDepthAwareBlur),
+            ("--toon-levels", self.toon_levels.is_some(), R::Style(Style::Toon)),
+            ("--toon-power", self.toon_power.is_some(), R::Style(Style::Toon)),
+            ("--toon-order", self.toon_order.is_some(), R::Style(Style::Toon)),
+            ("--gooch-cool", self.gooch_cool.is_some(), R::Style(Style::Gooch)),
+            ("--gooch-warm", self.gooch_warm.is_some(), R::Style(Style::Gooch)),
+            ("--gooch-alpha", self.gooch_alpha.is_some(), R::Style(Style::Gooch)),
+            ("--gooch-beta", self.gooch_beta.is_some(), R::Style(Style::Gooch)),
+        ]
+    }
+
+    /// The flags given here that a run with `params` does not read, each with the reason.
+    pub fn ignored(&self, params: &RenderParams) -> Vec<(&'static str, String)> {
+        self.conditional_flags()
+            .into_iter()
+            .filter(|&(_, given, _)| given)
+            .filter_map(|(flag, _, reads)| reads.unread_because(params).map(|why| (flag, why)))
+            .collect()
+    }
+}
+
+/// Prints one warning line on stderr.
+pub fn warn(message: &str) {
+    eprintln!("gbshade: warning: {message}");
 }
 
 /// A parser of whole numbers into the unsigned type T. A whole number that T cannot hold

@@ -1,7 +1,7 @@
 //! `gbshade compare`: one scene rendered with several techniques or parameter sets into
 //! one labelled montage, with each variant's GPU timings from the same run.
 
-use super::args::{SceneArgs, TechniqueArgs};
+use super::args::{warn, SceneArgs, TechniqueArgs};
 use clap::{Args, Parser};
 use gbshade::montage::{self, Tile};
 use gbshade::{output, scene, Error, GpuOptions, Renderer, RunOptions};
@@ -35,6 +35,28 @@ struct VariantFlags {
     technique: TechniqueArgs,
 }
 
+/// Warns of the base flags that no variant reads. A base flag that some variant reads
+/// changes the montage, so it is not worth a warning for the variants that ignore it.
+fn warn_base_flags(base: &TechniqueArgs, variants: &[(String, gbshade::RenderParams)]) {
+    let per_variant: Vec<_> = variants.iter().map(|(label, params)| (label, base.ignored(params))).collect();
+    let Some((_, first)) = per_variant.first() else { return };
+    for (flag, why) in first {
+        let reasons: Vec<(&String, &String)> = per_variant
+            .iter()
+            .filter_map(|(label, ignored)| ignored.iter().find(|(f, _)| f == flag).map(|(_, w)| (*label, w)))
+            .collect();
+        if reasons.len() < variants.len() {
+            continue;
+        }
+        if reasons.iter().all(|(_, w)| *w == why) {
+            warn(&format!("{flag} has no effect in any variant: {why}"));
+        } else {
+            let each: Vec<String> = reasons.iter().map(|(label, w)| format!("{label:?}: {w}")).collect();
+            warn(&format!("{flag} has no effect in any variant: {}", each.join("; ")));
+        }
+    }
+}
+
 /// The size of each tile when --size is absent.
 const DEFAULT_TILE: (u32, u32) = (400, 300);
 
@@ -66,8 +88,13 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
         let mut params = base.clone();
         parsed.technique.apply(&mut params);
         params.validate().map_err(|e| Error::usage(format!("--variant {label:?}: {e}")))?;
-        variants.push((label.trim().to_string(), params));
+        let label = label.trim().to_string();
+        for (flag, why) in parsed.technique.ignored(&params) {
+            warn(&format!("--variant {label:?}: {flag} has no effect: {why}"));
+        }
+        variants.push((label, params));
     }
+    warn_base_flags(&args.technique, &variants);
     output::prepare_png(&args.out)?;
 
     let mesh = scene::load_model_with_limits(&args.scene.model, &limits)?;
