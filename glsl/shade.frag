@@ -22,7 +22,7 @@ void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     vec4 g = imageLoad(normal_depth, pixel);
     if (g.w <= 0.0) {
-        out_color = vec4(frame.background.rgb, 1.0);
+        out_color = frame.background;
         return;
     }
     const uint style = STYLE;

@@ -266,8 +266,8 @@ pub struct RenderParams {
     pub camera: CameraParams,
     pub lights: Vec<DirectionalLight>,
     pub material: Material,
-    /// Colour of pixels no triangle covers, linear RGB.
-    pub background: [f32; 3],
+    /// Colour of pixels no triangle covers, linear RGB, and their alpha (0: transparent).
+    pub background: [f32; 4],
     pub technique: Technique,
     pub enhancement: Enhancement,
     pub radiance_scaling: RadianceScaling,
@@ -282,7 +282,7 @@ impl Default for RenderParams {
             camera: CameraParams::default(),
             lights: vec![DirectionalLight::default()],
             material: Material::default(),
-            background: [1.0; 3],
+            background: [1.0; 4],
             technique: Technique::Gbs,
             enhancement: Enhancement::default(),
             radiance_scaling: RadianceScaling::default(),
@@ -363,7 +363,9 @@ impl RenderParams {
         check_color("--diffuse", m.diffuse)?;
         check_color("--specular", m.specular)?;
         check_range("--shininess", m.shininess, 1.0, 10000.0)?;
-        check_color("--background", self.background)?;
+        for v in self.background {
+            check_range("--background", v, 0.0, 1.0)?;
+        }
         let e = &self.enhancement;
         check_range("--sigma", e.sigma, 0.3, MAX_SIGMA)?;
         check_range("--sharpen", e.sharpen, 0.0, 20.0)?;
@@ -456,6 +458,35 @@ pub fn parse_direction(text: &str) -> Result<[f32; 3], String> {
         return Err(format!("{text:?} has no direction (it is zero)"));
     }
     Ok(v.normalize().to_array())
+}
+
+/// Parses a light "X,Y,Z[:R,G,B]": the direction toward it (made unit) and its linear RGB
+/// colour, white when absent (the colour's range is checked by validation).
+pub fn parse_light(text: &str) -> Result<DirectionalLight, String> {
+    let (direction, color) = match text.split_once(':') {
+        Some((_, c)) if c.split(',').count() != 3 => {
+            return Err(format!("light colour {c:?} is not three numbers R,G,B"))
+        }
+        Some((d, c)) => (d, parse_vec3(c).map_err(|e| format!("light colour: {e}"))?),
+        None => (text, [1.0; 3]),
+    };
+    Ok(DirectionalLight { direction: parse_direction(direction)?, color })
+}
+
+/// Parses a background "R,G,B[,A]"; the alpha is 1 (opaque) when absent.
+pub fn parse_background(text: &str) -> Result<[f32; 4], String> {
+    match text.split(',').count() {
+        3 => {
+            let [r, g, b] = parse_vec3(text)?;
+            Ok([r, g, b, 1.0])
+        }
+        4 => {
+            let (rgb, a) = text.rsplit_once(',').expect("four parts");
+            let [r, g, b] = parse_vec3(rgb)?;
+            Ok([r, g, b, parse_finite(a)?])
+        }
+        _ => Err(format!("{text:?} is not R,G,B or R,G,B,A")),
+    }
 }
 
 /// Parses a finite number.

@@ -1,10 +1,10 @@
-//! Command-line options: negative numbers reach validation, and flags that the chosen
-//! technique, mode or style does not read are warned about. Every render runs with
-//! GBSHADE_VALIDATION=1.
+//! Command-line options: negative numbers reach validation, flags that the chosen
+//! technique, mode or style does not read are warned about, and lights have colours and
+//! the background an alpha. Every render runs with GBSHADE_VALIDATION=1.
 
 mod common;
 
-use common::gbshade;
+use common::{gbshade, srgb_encode};
 use std::collections::BTreeSet;
 use std::process::Output;
 
@@ -196,4 +196,81 @@ fn compare_warns_per_variant_and_of_base_flags_no_variant_reads() {
     // The default variants, no flags: nothing to warn of.
     let out = gbshade(&["compare", "--size", "8x8", "--out", png.to_str().unwrap()]);
     assert_eq!(warned(&out), set(&[]));
+}
+
+/// The 8-bit sRGB value the target stores for a linear value.
+fn srgb8(linear: f32) -> u8 {
+    (srgb_encode(linear) * 255.0).round() as u8
+}
+
+fn assert_near(actual: u8, expected: u8, what: &str) {
+    assert!(actual.abs_diff(expected) <= 1, "{what}: {actual}, expected {expected} (within 1)");
+}
+
+#[test]
+fn transparent_background_keeps_its_colour_and_surfaces_stay_opaque() {
+    let png = common::output_dir("cli_options").join("transparent.png");
+    let out = gbshade(&["render", "--size", "48x36", "--background", "0.2,0.4,0.6,0", "--out", png.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
+    let image = image::open(&png).unwrap().to_rgba8();
+    let corner = image.get_pixel(0, 0).0;
+    let centre = image.get_pixel(24, 18).0;
+    assert_eq!(corner[3], 0, "corner {corner:?} should be transparent");
+    assert_eq!(centre[3], 255, "centre {centre:?} (the model) should be opaque");
+    for (c, linear) in [0.2f32, 0.4, 0.6].into_iter().enumerate() {
+        assert_near(corner[c], srgb8(linear), &format!("corner channel {c}"));
+    }
+}
+
+#[test]
+fn a_red_light_leaves_green_and_blue_at_the_ambient_level() {
+    let png = common::output_dir("cli_options").join("red.png");
+    // RGB background without alpha: opaque.
+    let out = gbshade(&[
+        "render",
+        "--size",
+        "48x36",
+        "--light",
+        "0,0,1:1,0,0",
+        "--background",
+        "0,0,0",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
+    let image = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(image.get_pixel(0, 0).0, [0, 0, 0, 255], "background without alpha is opaque");
+    // Blinn-Phong: k_a L_a + L (k_d Theta(rho_d) + k_s Theta(rho_s)); with L = (1, 0, 0)
+    // the green and blue channels are the ambient term alone, whatever the scaling does.
+    let ambient = gbshade::params::Material::default().ambient;
+    let centre = image.get_pixel(24, 18).0;
+    assert_eq!(centre[3], 255, "centre {centre:?} should be on the model");
+    assert_near(centre[1], srgb8(ambient[1]), "green");
+    assert_near(centre[2], srgb8(ambient[2]), "blue");
+    // The light faces the model's centre, so red is well above the ambient level.
+    assert!(centre[0] > srgb8(ambient[0]) + 60, "red {}", centre[0]);
+}
+
+#[test]
+fn bad_light_colours_and_backgrounds_are_usage_errors() {
+    assert_exit(&gbshade(&["render", "--light", "0,0,1:1,1"]), 2, "light colour \"1,1\" is not three numbers R,G,B");
+    assert_exit(
+        &gbshade(&["render", "--light", "0,0,1:-1,0,0"]),
+        2,
+        "light colour is -1; allowed: a number from 0 to 100",
+    );
+    assert_exit(&gbshade(&["render", "--light", "0,0,1:101,0,0"]), 2, "allowed: a number from 0 to 100");
+    assert_exit(&gbshade(&["render", "--light", "0,0,1:nan,0,0"]), 2, "\"nan\" is not a finite number");
+    assert_exit(&gbshade(&["render", "--light", "0,0,0:1,1,1"]), 2, "no direction");
+    assert_exit(&gbshade(&["render", "--background", "1,1"]), 2, "is not R,G,B or R,G,B,A");
+    assert_exit(
+        &gbshade(&["render", "--background", "0,0,0,2"]),
+        2,
+        "--background is 2; allowed: a number from 0 to 1",
+    );
+    assert_exit(&gbshade(&["render", "--background", "-0.5,0,0"]), 2, "--background is -0.5; allowed");
+    assert_exit(&gbshade(&["compare", "--light", "0,0,1:1,1"]), 2, "R,G,B");
+    let help = gbshade(&["render", "--help"]);
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(help.contains("--light <X,Y,Z[:R,G,B]>") && help.contains("--background <R,G,B[,A]>"), "{help}");
 }

@@ -45,7 +45,7 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     vec4 ambient;        // rgb: k_a L_a
     vec4 diffuse;        // rgb: k_d
     vec4 specular;       // rgb: k_s; a: Blinn-Phong exponent f
-    vec4 background;     // rgb: colour where no surface is
+    vec4 background;     // rgb: colour where no surface is; a: its alpha (0 transparent)
     uvec4 counts;        // x: number of lights
     uvec4 mode;          // x: normal mode, y: FLAG_* bits
     vec4 blur;           // x: sigma, y: radius (pixels), z: lambda_n (sharpen), w: depth threshold

@@ -29,10 +29,15 @@ pub struct SceneArgs {
     /// Magnification, 0.01 to 100; 1 fits the model with a margin.
     #[arg(long, default_value_t = 1.0, value_parser = params::parse_finite, allow_negative_numbers = true)]
     pub zoom: f32,
-    /// A directional light toward X,Y,Z in view space (x right, y up, z toward the eye);
-    /// repeat for up to 8 lights. Default: -0.4,0.6,1.
-    #[arg(long, value_name = "X,Y,Z", value_parser = params::parse_direction, allow_hyphen_values = true)]
-    pub light: Vec<[f32; 3]>,
+    /// A directional light toward X,Y,Z in view space (x right, y up, z toward the eye),
+    /// with its linear RGB colour R,G,B, each 0 to 100 (default 1,1,1, white); repeat for
+    /// up to 8 lights. [default: -0.4,0.6,1]
+    #[arg(long, value_name = "X,Y,Z[:R,G,B]", value_parser = params::parse_light, allow_hyphen_values = true)]
+    pub light: Vec<DirectionalLight>,
+    /// Colour where no surface is, linear RGB in [0, 1], and its alpha A in [0, 1] (0: the
+    /// PNG is transparent there; surfaces stay opaque). [default: 1,1,1,1]
+    #[arg(long, value_name = "R,G,B[,A]", value_parser = params::parse_background, allow_hyphen_values = true)]
+    pub background: Option<[f32; 4]>,
     /// Frames to render and measure (the image is the last one), 1 to 100000.
     #[arg(
         long,
@@ -107,11 +112,8 @@ impl SceneArgs {
                 zoom: self.zoom,
                 ..Default::default()
             },
-            lights: if self.light.is_empty() {
-                vec![DirectionalLight::default()]
-            } else {
-                self.light.iter().map(|&d| DirectionalLight { direction: d, color: [1.0; 3] }).collect()
-            },
+            lights: if self.light.is_empty() { vec![DirectionalLight::default()] } else { self.light.clone() },
+            background: self.background.unwrap_or(RenderParams::default().background),
             ..Default::default()
         }
     }

@@ -89,7 +89,7 @@ impl FrameUniforms {
             ambient: Vec3::from(m.ambient).extend(0.0),
             diffuse: Vec3::from(m.diffuse).extend(0.0),
             specular: Vec3::from(m.specular).extend(m.shininess),
-            background: Vec3::from(params.background).extend(1.0),
+            background: Vec4::from(params.background),
             counts: UVec4::new(params.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0),
             mode: UVec4::new(normal_mode, flags, 0, 0),
             blur: Vec4::new(e.sigma, (3.0 * e.sigma).ceil(), e.sharpen, e.depth_threshold),
