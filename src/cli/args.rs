@@ -131,19 +131,25 @@ pub struct TechniqueArgs {
     /// depth). [default: phong]
     #[arg(long, value_enum)]
     style: Option<Style>,
-    /// How n' is made from n: none, smooth (eq. 5) or sharpen (eq. 6). [default: smooth]
+    /// How n' is made from n: none, smooth (eq. 5) or sharpen (eq. 6); --technique gbs
+    /// only (normal always sharpens). [default: smooth]
     #[arg(long, value_enum)]
     normal_mode: Option<NormalMode>,
-    /// Gaussian blur scale of the normal field, pixels, 0.3 to 16. [default: 1]
+    /// Gaussian blur scale of the normal field, pixels, 0.3 to 16; read when the normals
+    /// are blurred (--technique normal, or gbs with a --normal-mode other than none). [default: 1]
     #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     sigma: Option<f32>,
-    /// Sharpening strength lambda_n of eq. 6, 0 to 20. [default: 1]
+    /// Sharpening strength lambda_n of eq. 6, 0 to 20; read with --normal-mode sharpen
+    /// (gbs) or --technique normal. [default: 1]
     #[arg(long, value_name = "LAMBDA_N", value_parser = params::parse_finite, allow_negative_numbers = true)]
     sharpen: Option<f32>,
-    /// Blur only within one surface (no mixing across depth jumps). [default: true]
+    /// Blur only within one surface (no mixing across depth jumps); read when the normals
+    /// are blurred. [default: true]
     #[arg(long, value_name = "BOOL")]
     depth_aware_blur: Option<bool>,
-    /// Derivative filter size R for the curvature (odd, 3 to 15; 3 is Sobel). [default: 5]
+    /// Derivative filter size R for the curvature (odd, 3 to 15; 3 is Sobel); this and
+    /// the next two are read when the curvature pass runs (--technique gbs or rs, or
+    /// --style curvature). [default: 5]
     #[arg(long, value_name = "R", value_parser = whole::<u32>(params::check_kernel), allow_negative_numbers = true)]
     kernel: Option<u32>,
     /// s_k in k = tanh(s_k (k_u + k_v)), curvature per pixel; 0.01 to 1000. [default: 8]
@@ -152,10 +158,12 @@ pub struct TechniqueArgs {
     /// Lower clamp of n'_z before D = -n'_xy / n'_z, 0.001 to 0.5. [default: 0.05]
     #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     nz_min: Option<f32>,
-    /// Relative depth jump |z_tap - z| / z treated as a discontinuity, 0.001 to 1. [default: 0.04]
+    /// Relative depth jump |z_tap - z| / z treated as a discontinuity, 0.001 to 1; read
+    /// by the curvature pass and the depth-aware blur. [default: 0.04]
     #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     depth_threshold: Option<f32>,
-    /// lambda_k of the diffuse lobe, 0 to 1000. [default: 2]
+    /// lambda_k of the diffuse lobe, 0 to 1000; this and the next three are read by
+    /// --technique gbs only. [default: 2]
     #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     diffuse_lambda: Option<f32>,
     /// alpha of the diffuse lobe, 0.05 to 10 (< 1 exaggerates). [default: 0.7]
@@ -167,7 +175,8 @@ pub struct TechniqueArgs {
     /// alpha of the specular lobe, 0.05 to 10. [default: 0.7]
     #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     specular_alpha: Option<f32>,
-    /// Radiance Scaling's fixed point a, 0.01 to 0.99 (reflectance left unchanged). [default: 0.5]
+    /// Radiance Scaling's fixed point a, 0.01 to 0.99 (reflectance left unchanged); this
+    /// and the next two are read by --technique rs only. [default: 0.5]
     #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     rs_alpha: Option<f32>,
     /// Radiance Scaling's enhancement gamma, 0 to 100. [default: 2]
@@ -188,7 +197,8 @@ pub struct TechniqueArgs {
     /// Blinn-Phong exponent f, 1 to 10000. [default: 40]
     #[arg(long, value_parser = params::parse_finite, allow_negative_numbers = true)]
     shininess: Option<f32>,
-    /// Cartoon bands Q_L, 1 to 64. [default: 4]
+    /// Cartoon bands Q_L, 1 to 64; this and the next two are read by --style toon
+    /// only. [default: 4]
     #[arg(
         long,
         value_parser = whole::<u32>(|v| params::check_whole("--toon-levels", v, 1, params::MAX_TOON_LEVELS.into())),
@@ -201,10 +211,11 @@ pub struct TechniqueArgs {
     /// Quantize before the scaling (eq. 13) or after it. [default: quantize-first]
     #[arg(long, value_enum)]
     toon_order: Option<ToonOrder>,
-    /// Gooch cool base colour, linear RGB. [default: 0,0,0.55]
+    /// Gooch cool base colour, linear RGB in [0, 1]; this and the next three are read by
+    /// --style gooch only. [default: 0,0,0.55]
     #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3, allow_hyphen_values = true)]
     gooch_cool: Option<[f32; 3]>,
-    /// Gooch warm base colour, linear RGB. [default: 0.3,0.3,0]
+    /// Gooch warm base colour, linear RGB in [0, 1]. [default: 0.3,0.3,0]
     #[arg(long, value_name = "R,G,B", value_parser = params::parse_vec3, allow_hyphen_values = true)]
     gooch_warm: Option<[f32; 3]>,
     /// Share of k_d in the cool colour, 0 to 1. [default: 0.25]
