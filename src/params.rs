@@ -253,30 +253,29 @@ impl Default for Limits {
 }
 
 impl Limits {
+    /// The most --max-triangles allows: three u32 indices per triangle.
+    pub const MAX_TRIANGLES: u64 = u32::MAX as u64 / 3;
+    /// The most --max-model-size and --max-gpu-memory allow, MiB (1 TiB).
+    pub const MAX_MIB: u64 = 1 << 20;
+
     pub fn max_file_bytes(&self) -> u64 {
         self.max_file_mib << 20
     }
 
     pub fn validate(&self) -> Result<()> {
-        if self.max_triangles == 0 || self.max_triangles > u32::MAX as u64 / 3 {
-            return Err(Error::usage(format!(
-                "--max-triangles is {}; allowed: 1 to {}",
-                self.max_triangles,
-                u32::MAX / 3
-            )));
-        }
-        if self.max_file_mib == 0 || self.max_file_mib > 1 << 20 {
+        check_whole("--max-triangles", self.max_triangles.into(), 1, Self::MAX_TRIANGLES.into())?;
+        if self.max_file_mib == 0 || self.max_file_mib > Self::MAX_MIB {
             return Err(Error::usage(format!(
                 "--max-model-size is {} MiB; allowed: 1 to {}",
                 self.max_file_mib,
-                1 << 20
+                Self::MAX_MIB
             )));
         }
-        if self.max_gpu_memory_mib == 0 || self.max_gpu_memory_mib > 1 << 20 {
+        if self.max_gpu_memory_mib == 0 || self.max_gpu_memory_mib > Self::MAX_MIB {
             return Err(Error::usage(format!(
                 "--max-gpu-memory is {} MiB; allowed: 1 to {}",
                 self.max_gpu_memory_mib,
-                1 << 20
+                Self::MAX_MIB
             )));
         }
         Ok(())
@@ -287,6 +286,8 @@ impl Limits {
 pub const MAX_KERNEL: u32 = crate::shader_constants::MAX_KERNEL;
 /// The largest blur scale; the radius is ceil(3 sigma) pixels.
 pub const MAX_SIGMA: f32 = 16.0;
+/// The most cartoon bands --toon-levels allows.
+pub const MAX_TOON_LEVELS: u32 = 64;
 
 /// Everything one frame is rendered with.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -296,8 +297,8 @@ pub struct RenderParams {
     pub camera: CameraParams,
     pub lights: Vec<DirectionalLight>,
     pub material: Material,
-    /// Colour of pixels no triangle covers, linear RGB.
-    pub background: [f32; 3],
+    /// Colour of pixels no triangle covers, linear RGB, and their alpha (0: transparent).
+    pub background: [f32; 4],
     pub technique: Technique,
     pub enhancement: Enhancement,
     pub radiance_scaling: RadianceScaling,
@@ -312,7 +313,7 @@ impl Default for RenderParams {
             camera: CameraParams::default(),
             lights: vec![DirectionalLight::default()],
             material: Material::default(),
-            background: [1.0; 3],
+            background: [1.0; 4],
             technique: Technique::Gbs,
             enhancement: Enhancement::default(),
             radiance_scaling: RadianceScaling::default(),
@@ -325,6 +326,24 @@ impl Default for RenderParams {
 pub fn check_range(name: &str, value: f32, min: f32, max: f32) -> Result<()> {
     if !value.is_finite() || value < min || value > max {
         return Err(Error::usage(format!("{name} is {value}; allowed: a number from {min} to {max}")));
+    }
+    Ok(())
+}
+
+/// Checks a whole number against [min, max]; the error names the range. It takes i128 so
+/// that the command line can check, with validation's message, a number that the
+/// parameter's unsigned type cannot hold (a negative one).
+pub fn check_whole(name: &str, value: i128, min: i128, max: i128) -> Result<()> {
+    if value < min || value > max {
+        return Err(Error::usage(format!("{name} is {value}; allowed: {min} to {max}")));
+    }
+    Ok(())
+}
+
+/// Checks the derivative filter size: odd, 3 to MAX_KERNEL (i128 as for `check_whole`).
+pub fn check_kernel(kernel: i128) -> Result<()> {
+    if kernel < 3 || kernel > MAX_KERNEL.into() || kernel % 2 == 0 {
+        return Err(Error::usage(format!("--kernel is {kernel}; allowed: an odd size from 3 to {MAX_KERNEL}")));
     }
     Ok(())
 }
@@ -375,13 +394,13 @@ impl RenderParams {
         check_color("--diffuse", m.diffuse)?;
         check_color("--specular", m.specular)?;
         check_range("--shininess", m.shininess, 1.0, 10000.0)?;
-        check_color("--background", self.background)?;
+        for v in self.background {
+            check_range("--background", v, 0.0, 1.0)?;
+        }
         let e = &self.enhancement;
         check_range("--sigma", e.sigma, 0.3, MAX_SIGMA)?;
         check_range("--sharpen", e.sharpen, 0.0, 20.0)?;
-        if e.kernel < 3 || e.kernel > MAX_KERNEL || e.kernel.is_multiple_of(2) {
-            return Err(Error::usage(format!("--kernel is {}; allowed: an odd size from 3 to {MAX_KERNEL}", e.kernel)));
-        }
+        check_kernel(e.kernel.into())?;
         check_range("--curvature-scale", e.curvature_scale, 0.01, 1000.0)?;
         check_range("--nz-min", e.nz_min, 0.001, 0.5)?;
         check_range("--depth-threshold", e.depth_threshold, 0.001, 1.0)?;
@@ -393,9 +412,7 @@ impl RenderParams {
         check_range("--rs-alpha", rs.alpha, 0.01, 0.99)?;
         check_range("--rs-gamma", rs.gamma, 0.0, 100.0)?;
         let st = &self.style;
-        if st.toon_levels < 1 || st.toon_levels > 64 {
-            return Err(Error::usage(format!("--toon-levels is {}; allowed: 1 to 64", st.toon_levels)));
-        }
+        check_whole("--toon-levels", st.toon_levels.into(), 1, MAX_TOON_LEVELS.into())?;
         check_range("--toon-power", st.toon_power, 0.01, 1.0)?;
         check_color("--gooch-cool", st.gooch_cool)?;
         check_color("--gooch-warm", st.gooch_warm)?;
@@ -472,6 +489,35 @@ pub fn parse_direction(text: &str) -> Result<[f32; 3], String> {
         return Err(format!("{text:?} has no direction (it is zero)"));
     }
     Ok(v.normalize().to_array())
+}
+
+/// Parses a light "X,Y,Z[:R,G,B]": the direction toward it (made unit) and its linear RGB
+/// colour, white when absent (the colour's range is checked by validation).
+pub fn parse_light(text: &str) -> Result<DirectionalLight, String> {
+    let (direction, color) = match text.split_once(':') {
+        Some((_, c)) if c.split(',').count() != 3 => {
+            return Err(format!("light colour {c:?} is not three numbers R,G,B"))
+        }
+        Some((d, c)) => (d, parse_vec3(c).map_err(|e| format!("light colour: {e}"))?),
+        None => (text, [1.0; 3]),
+    };
+    Ok(DirectionalLight { direction: parse_direction(direction)?, color })
+}
+
+/// Parses a background "R,G,B[,A]"; the alpha is 1 (opaque) when absent.
+pub fn parse_background(text: &str) -> Result<[f32; 4], String> {
+    match text.split(',').count() {
+        3 => {
+            let [r, g, b] = parse_vec3(text)?;
+            Ok([r, g, b, 1.0])
+        }
+        4 => {
+            let (rgb, a) = text.rsplit_once(',').expect("four parts");
+            let [r, g, b] = parse_vec3(rgb)?;
+            Ok([r, g, b, parse_finite(a)?])
+        }
+        _ => Err(format!("{text:?} is not R,G,B or R,G,B,A")),
+    }
 }
 
 /// Parses a finite number.
