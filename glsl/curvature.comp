@@ -18,8 +18,8 @@
 #include "theta.glsl"
 
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normals;
-layout(set = 1, binding = 1, rgba32f) uniform writeonly image2D curvature_out;
-layout(set = 1, binding = 2, rgba32f) uniform writeonly image2D direction_out;
+layout(set = 1, binding = 1, rgba32f) uniform writeonly image2D curvature;
+layout(set = 1, binding = 2, rgba32f) uniform writeonly image2D direction;
 
 // D = -n_xy / n_z, or / n_z^0.4 for MeshLab's softened Radiance Scaling (curvature.w).
 vec2 depth_slope(vec3 n) {
@@ -30,8 +30,8 @@ vec2 depth_slope(vec3 n) {
 void estimate(ivec2 p) {
     vec4 c = imageLoad(normals, p);
     if (c.w <= 0.0 || c.z < frame.curvature.z) {
-        imageStore(curvature_out, p, vec4(0.0));
-        imageStore(direction_out, p, vec4(0.0));
+        imageStore(curvature, p, vec4(0.0));
+        imageStore(direction, p, vec4(0.0));
         return;
     }
     vec2 d_centre = depth_slope(c.xyz);
@@ -78,8 +78,8 @@ void estimate(ivec2 p) {
     vec2 u = vec2(-sin(angle), cos(angle));
     float w = clamp(valid, 0.0, 1.0);
     float k = curvature_measure(k_u + k_v, frame.curvature.y) * w;
-    imageStore(curvature_out, p, vec4(k, k_u, k_v, w));
-    imageStore(direction_out, p, vec4(u, 0.0, 0.0));
+    imageStore(curvature, p, vec4(k, k_u, k_v, w));
+    imageStore(direction, p, vec4(u, 0.0, 0.0));
 }
 
 void main() {

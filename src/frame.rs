@@ -1,6 +1,6 @@
 //! THE frame. Everything the GPU does for one image is recorded by `record` below, top to
-//! bottom: the targets it renders into, each pass in order inside its timing scope, the
-//! barrier (with its layout transitions) between each pair, and the readback copies.
+//! bottom: the targets it renders into, each pass in order inside its timing scope, where
+//! each image goes before the pass that uses it (the barriers), and the readback copies.
 //!
 //! ```text
 //!  mesh ─► [gbuffer] render pass ─► normal_depth (RGBA32F: n.xyz, linear depth; 0 = background)
@@ -13,12 +13,15 @@
 //!
 //! `FramePlan` says which of the middle passes run: with `--technique none` or
 //! `--normal-mode none` the enhancement passes are skipped, not run as no-ops, so the
-//! baselines are timed without them.
+//! baselines are timed without them. Every image remembers its last use (gpu/sync.rs), so
+//! the barriers here name only where an image goes next, and one that needs no barrier
+//! (a skipped pass's output, a read after a read) records nothing.
+//! `gbshade render --print-frame` prints what this function recorded.
 
 use crate::error::Result;
-use crate::gpu::descriptors::{self, Resource};
+use crate::gpu::recorder::{Recorder, Slot};
 use crate::gpu::sync::{self, Use};
-use crate::gpu::{pipeline, Buffer, Gpu, GpuTimer, Image, MemoryLocation, Owned};
+use crate::gpu::{pipeline, Buffer, Gpu, Image, MemoryLocation, Owned};
 use crate::params::{NormalMode, RenderParams, Style, Technique};
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
@@ -54,156 +57,131 @@ impl FramePlan {
     }
 }
 
-/// Host-visible copies of the targets, filled at the end of every frame.
-pub struct Readbacks {
-    pub color: Buffer,
-    pub normal_depth: Buffer,
-    pub enhanced: Buffer,
-    pub blurred: Buffer,
-    pub curvature: Buffer,
-    pub direction: Buffer,
+/// One render target: what `Targets::new` allocates and `Targets::bytes` counts.
+struct Target {
+    name: &'static str,
+    format: vk::Format,
+    usage: vk::ImageUsageFlags,
+    /// Has a host-visible readback buffer of its own size.
+    read_back: bool,
+}
+
+impl Target {
+    fn bytes_per_pixel(&self) -> u64 {
+        match self.format {
+            NORMAL_DEPTH_FORMAT => 16,
+            DEPTH_FORMAT | COLOR_FORMAT => 4,
+            other => unreachable!("no target has format {other:?}"),
+        }
+    }
+}
+
+const FLOAT: vk::ImageUsageFlags =
+    vk::ImageUsageFlags::from_raw(vk::ImageUsageFlags::STORAGE.as_raw() | vk::ImageUsageFlags::TRANSFER_SRC.as_raw());
+
+/// Every target, in the order of `Targets`' fields.
+const TARGETS: [Target; 8] = [
+    Target {
+        name: "normal_depth",
+        format: NORMAL_DEPTH_FORMAT,
+        usage: vk::ImageUsageFlags::from_raw(FLOAT.as_raw() | vk::ImageUsageFlags::COLOR_ATTACHMENT.as_raw()),
+        read_back: true,
+    },
+    Target {
+        name: "depth",
+        format: DEPTH_FORMAT,
+        usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+        read_back: false,
+    },
+    Target { name: "partial", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: false },
+    Target { name: "enhanced", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
+    Target { name: "blurred", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
+    Target { name: "curvature", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
+    Target { name: "direction", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
+    Target {
+        name: "color",
+        format: COLOR_FORMAT,
+        usage: vk::ImageUsageFlags::from_raw(
+            vk::ImageUsageFlags::COLOR_ATTACHMENT.as_raw() | vk::ImageUsageFlags::TRANSFER_SRC.as_raw(),
+        ),
+        read_back: true,
+    },
+];
+
+/// An image and, for those read back, its host-visible copy.
+pub struct Target2d {
+    pub image: Image,
+    pub readback: Option<Buffer>,
 }
 
 /// Everything a frame renders into, for one image size.
 pub struct Targets {
     pub extent: vk::Extent2D,
     /// G-buffer: view-space normal in xyz, linear depth in w; (0, 0, 0, 0) is background.
-    pub normal_depth: Image,
-    pub depth: Image,
+    pub normal_depth: Target2d,
+    pub depth: Target2d,
     /// Horizontal blur sums (sum w m (n - n_c), sum w m).
-    pub partial: Image,
+    pub partial: Target2d,
     /// Enhanced normal n' in xyz, linear depth in w.
-    pub enhanced: Image,
+    pub enhanced: Target2d,
     /// Blurred normal n_s in xyz, linear depth in w; written only when the float buffers
     /// are read back (FLAG_WRITE_BLURRED).
-    pub blurred: Image,
+    pub blurred: Target2d,
     /// k, k_u, k_v (per pixel, before tanh), w.
-    pub curvature: Image,
+    pub curvature: Target2d,
     /// Unit direction of k_u in view x, y.
-    pub direction: Image,
-    pub color: Image,
-    pub readbacks: Readbacks,
+    pub direction: Target2d,
+    pub color: Target2d,
     gbuffer_framebuffer: Owned<vk::Framebuffer>,
     shade_framebuffer: Owned<vk::Framebuffer>,
-    sets: TargetSets,
-    _descriptor_pool: Owned<vk::DescriptorPool>,
-}
-
-/// The passes' image bindings, for both sources of the normals where that varies.
-struct TargetSets {
-    blur_h: vk::DescriptorSet,
-    blur_v_enhance: vk::DescriptorSet,
-    curvature_of_n: vk::DescriptorSet,
-    curvature_of_enhanced: vk::DescriptorSet,
-    shade_with_n: vk::DescriptorSet,
-    shade_with_enhanced: vk::DescriptorSet,
 }
 
 impl Targets {
     /// The bytes a frame's targets and readback buffers take at this size.
     pub fn bytes(width: u32, height: u32) -> u64 {
         let pixels = width as u64 * height as u64;
-        // Six RGBA32F images, depth, colour; readbacks: colour and five float buffers.
-        pixels * (6 * 16 + 4 + 4) + pixels * (4 + 5 * 16)
+        TARGETS.iter().map(|t| t.bytes_per_pixel() * if t.read_back { 2 } else { 1 }).sum::<u64>() * pixels
     }
 
     pub fn new(gpu: &Arc<Gpu>, passes: &Passes, extent: vk::Extent2D) -> Result<Targets> {
-        use vk::ImageUsageFlags as U;
-        let color_aspect = vk::ImageAspectFlags::COLOR;
-        let float_image = |name: &str, extra: U| {
-            Image::new_2d(gpu, name, extent, NORMAL_DEPTH_FORMAT, U::STORAGE | U::TRANSFER_SRC | extra, color_aspect)
-        };
-        let normal_depth = float_image("normal_depth", U::COLOR_ATTACHMENT)?;
-        let depth = Image::new_2d(
-            gpu,
-            "depth",
-            extent,
-            DEPTH_FORMAT,
-            U::DEPTH_STENCIL_ATTACHMENT,
-            vk::ImageAspectFlags::DEPTH,
-        )?;
-        let partial = float_image("partial", U::empty())?;
-        let enhanced = float_image("enhanced", U::empty())?;
-        let blurred = float_image("blurred", U::empty())?;
-        let curvature = float_image("curvature", U::empty())?;
-        let direction = float_image("direction", U::empty())?;
-        let color =
-            Image::new_2d(gpu, "color", extent, COLOR_FORMAT, U::COLOR_ATTACHMENT | U::TRANSFER_SRC, color_aspect)?;
-
         let pixels = extent.width as u64 * extent.height as u64;
-        let readback = |name: &str, bytes_per_pixel: u64| {
-            Buffer::new(
-                gpu,
-                name,
-                pixels * bytes_per_pixel,
-                vk::BufferUsageFlags::TRANSFER_DST,
-                MemoryLocation::GpuToCpu,
-            )
+        let make = |t: &Target| -> Result<Target2d> {
+            let aspect =
+                if t.format == DEPTH_FORMAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR };
+            let image = Image::new_2d(gpu, t.name, extent, t.format, t.usage, aspect)?;
+            let readback = if t.read_back {
+                let name = format!("{}.readback", t.name);
+                let bytes = pixels * t.bytes_per_pixel();
+                Some(Buffer::new(gpu, &name, bytes, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?)
+            } else {
+                None
+            };
+            Ok(Target2d { image, readback })
         };
-        let readbacks = Readbacks {
-            color: readback("color.readback", 4)?,
-            normal_depth: readback("normal_depth.readback", 16)?,
-            enhanced: readback("enhanced.readback", 16)?,
-            blurred: readback("blurred.readback", 16)?,
-            curvature: readback("curvature.readback", 16)?,
-            direction: readback("direction.readback", 16)?,
-        };
-
+        let [normal_depth, depth, partial, enhanced, blurred, curvature, direction, color] = &TARGETS;
+        let (normal_depth, depth) = (make(normal_depth)?, make(depth)?);
+        let color = make(color)?;
         let gbuffer_framebuffer = pipeline::framebuffer(
             gpu,
             "gbuffer.framebuffer",
             &passes.gbuffer.render_pass,
-            &[normal_depth.view, depth.view],
+            &[normal_depth.image.view, depth.image.view],
             extent,
         )?;
         let shade_framebuffer =
-            pipeline::framebuffer(gpu, "shade.framebuffer", &passes.shade.render_pass, &[color.view], extent)?;
-        let pool = descriptors::pool(gpu, "targets.descriptors", 6, 4)?;
-        let set =
-            |layout: &Owned<vk::DescriptorSetLayout>, name: &str, images: &[&Image]| -> Result<vk::DescriptorSet> {
-                let s = descriptors::allocate(gpu, &pool, layout, name)?;
-                descriptors::write(gpu, s, &images.iter().map(|i| Resource::Storage(i)).collect::<Vec<_>>());
-                Ok(s)
-            };
-        let sets = TargetSets {
-            blur_h: set(&passes.blur_h.images, "blur_h.images", &[&normal_depth, &partial])?,
-            blur_v_enhance: set(
-                &passes.blur_v_enhance.images,
-                "blur_v+enhance.images",
-                &[&normal_depth, &partial, &enhanced, &blurred],
-            )?,
-            curvature_of_n: set(
-                &passes.curvature.images,
-                "curvature.images(n)",
-                &[&normal_depth, &curvature, &direction],
-            )?,
-            curvature_of_enhanced: set(
-                &passes.curvature.images,
-                "curvature.images(n')",
-                &[&enhanced, &curvature, &direction],
-            )?,
-            shade_with_n: set(&passes.shade.inputs, "shade.inputs(n)", &[&normal_depth, &normal_depth, &curvature])?,
-            shade_with_enhanced: set(
-                &passes.shade.inputs,
-                "shade.inputs(n')",
-                &[&normal_depth, &enhanced, &curvature],
-            )?,
-        };
+            pipeline::framebuffer(gpu, "shade.framebuffer", &passes.shade.render_pass, &[color.image.view], extent)?;
         Ok(Targets {
             extent,
             normal_depth,
             depth,
-            partial,
-            enhanced,
-            blurred,
-            curvature,
-            direction,
+            partial: make(partial)?,
+            enhanced: make(enhanced)?,
+            blurred: make(blurred)?,
+            curvature: make(curvature)?,
+            direction: make(direction)?,
             color,
-            readbacks,
             gbuffer_framebuffer,
             shade_framebuffer,
-            sets,
-            _descriptor_pool: pool,
         })
     }
 }
@@ -216,122 +194,83 @@ pub struct FrameInputs<'a> {
     pub plan: FramePlan,
     /// Also copy the float buffers (G-buffer, n', n_s, curvature, direction) to the host.
     pub read_buffers: bool,
-    /// The shading pipeline (prepared by the caller).
-    pub shading: (Style, Technique),
+    /// The shading pipeline for this frame's style and technique (ShadePass::prepare).
+    pub shading: vk::Pipeline,
 }
 
-/// Read by compute shaders and the shading pass alike.
-const SHADER_READ: Use = Use {
-    stage: vk::PipelineStageFlags2::from_raw(
-        vk::PipelineStageFlags2::COMPUTE_SHADER.as_raw() | vk::PipelineStageFlags2::FRAGMENT_SHADER.as_raw(),
-    ),
-    access: vk::AccessFlags2::SHADER_STORAGE_READ,
-    layout: vk::ImageLayout::GENERAL,
-};
+/// Records one whole frame.
+pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameInputs) -> Result<()> {
+    use sync::{COLOR_ATTACHMENT, COMPUTE_READ, COMPUTE_WRITE, DEPTH_ATTACHMENT, FRAGMENT_READ, SHADER_READ, STORAGE};
+    let (plan, globals, extent) = (inputs.plan, inputs.globals, t.extent);
+    let (nd, depth, color) = (&t.normal_depth.image, &t.depth.image, &t.color.image);
+    let (partial, enhanced, blurred) = (&t.partial.image, &t.enhanced.image, &t.blurred.image);
+    let (curvature, direction) = (&t.curvature.image, &t.direction.image);
 
-/// Records one whole frame into `cmd`.
-pub fn record(
-    gpu: &Gpu,
-    cmd: vk::CommandBuffer,
-    timer: &mut GpuTimer,
-    passes: &Passes,
-    t: &Targets,
-    inputs: &FrameInputs,
-) -> Result<()> {
-    use vk::PipelineStageFlags2 as Stage;
-    let plan = inputs.plan;
-    let globals = inputs.globals;
-    // The previous frame's last use of any target: a shader read or a readback copy.
-    let previous = Use::discard_after(Stage::COMPUTE_SHADER | Stage::FRAGMENT_SHADER | Stage::COPY);
-    timer.reset(cmd);
-
-    // Every target starts the frame discarded, once the previous frame (submitted on the
-    // same queue) has finished with it. The middle targets go straight to GENERAL: a
-    // skipped pass leaves its target unwritten but in the layout its descriptors name.
-    sync::barrier(
-        gpu,
-        cmd,
-        &[
-            sync::image(&t.normal_depth, previous, sync::COLOR_ATTACHMENT),
-            sync::image(&t.depth, Use::discard_after(Stage::LATE_FRAGMENT_TESTS), sync::DEPTH_ATTACHMENT),
-            sync::image(&t.partial, previous, sync::COMPUTE_WRITE),
-            sync::image(&t.enhanced, previous, sync::COMPUTE_WRITE),
-            sync::image(&t.blurred, previous, sync::COMPUTE_WRITE),
-            sync::image(&t.curvature, previous, sync::COMPUTE_WRITE),
-            sync::image(&t.direction, previous, sync::COMPUTE_WRITE),
-            sync::image(&t.color, previous, sync::COLOR_ATTACHMENT),
-        ],
-        &[],
-    );
+    // Every target starts the frame discarded, once all earlier work on the queue is done
+    // with it, in the layout of its first use. The storage images go to GENERAL for any
+    // shader use: a skipped pass leaves its output unwritten but in the layout the shading
+    // pass's descriptors name.
+    rec.discard(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT), (color, COLOR_ATTACHMENT)]);
+    rec.discard(&[
+        (partial, STORAGE),
+        (enhanced, STORAGE),
+        (blurred, STORAGE),
+        (curvature, STORAGE),
+        (direction, STORAGE),
+    ]);
 
     // Pass 1: G-buffer.
-    timer.scope(cmd, "gbuffer", || {
-        passes.gbuffer.record(gpu, cmd, &t.gbuffer_framebuffer, t.extent, globals, inputs.mesh)
-    });
-    sync::barrier(gpu, cmd, &[sync::image(&t.normal_depth, sync::COLOR_ATTACHMENT, SHADER_READ)], &[]);
+    rec.to(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT)]);
+    passes.gbuffer.record(rec, &t.gbuffer_framebuffer, globals, inputs.mesh, (nd, depth))?;
+    rec.to(&[(nd, SHADER_READ)]);
 
     // Passes 2 and 3: normal blur, then its vertical half fused with the enhancement.
     if plan.enhance {
-        timer.scope(cmd, passes.blur_h.name, || passes.blur_h.record(gpu, cmd, globals, t.sets.blur_h, t.extent));
-        sync::barrier(gpu, cmd, &[sync::image(&t.partial, sync::COMPUTE_WRITE, sync::COMPUTE_READ)], &[]);
-        timer.scope(cmd, passes.blur_v_enhance.name, || {
-            passes.blur_v_enhance.record(gpu, cmd, globals, t.sets.blur_v_enhance, t.extent)
-        });
-        sync::barrier(
-            gpu,
-            cmd,
-            &[
-                sync::image(&t.enhanced, sync::COMPUTE_WRITE, SHADER_READ),
-                sync::image(&t.blurred, sync::COMPUTE_WRITE, SHADER_READ),
-            ],
-            &[],
-        );
+        rec.to(&[(partial, COMPUTE_WRITE)]);
+        passes.blur_h.dispatch(rec, globals, &[nd, partial], extent)?;
+        rec.to(&[(partial, COMPUTE_READ), (enhanced, COMPUTE_WRITE), (blurred, COMPUTE_WRITE)]);
+        passes.blur_v_enhance.dispatch(rec, globals, &[nd, partial, enhanced, blurred], extent)?;
+        rec.to(&[(enhanced, SHADER_READ)]); // blurred is only read back
     }
+    // n' where it was computed, else n itself.
+    let normals = if plan.enhance { enhanced } else { nd };
 
-    // Pass 4: curvature, of n' when it was computed, else of n.
+    // Pass 4: curvature of those normals.
     if plan.curvature {
-        let set = if plan.enhance { t.sets.curvature_of_enhanced } else { t.sets.curvature_of_n };
-        timer.scope(cmd, passes.curvature.name, || passes.curvature.record(gpu, cmd, globals, set, t.extent));
+        rec.to(&[(curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
+        passes.curvature.dispatch(rec, globals, &[normals, curvature, direction], extent)?;
     }
-    // Curvature written (or, skipped, left unread) -> read by the shading pass.
-    sync::barrier(
-        gpu,
-        cmd,
-        &[
-            sync::image(&t.curvature, sync::COMPUTE_WRITE, sync::FRAGMENT_READ),
-            sync::image(&t.direction, sync::COMPUTE_WRITE, SHADER_READ),
-        ],
-        &[],
-    );
 
     // Pass 5: shading.
-    let shade_set = if plan.enhance { t.sets.shade_with_enhanced } else { t.sets.shade_with_n };
-    timer.scope(cmd, "shade", || {
-        passes.shade.record(gpu, cmd, &t.shade_framebuffer, t.extent, globals, shade_set, inputs.shading)
-    })?;
+    rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
+    passes.shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, [nd, normals, curvature], color)?;
 
     // Readback (not a pass of the technique, so outside the timing scopes).
-    let r = &t.readbacks;
-    let mut copies = vec![(&t.color, &r.color, sync::COLOR_ATTACHMENT)];
+    let mut copies = vec![&t.color];
     if inputs.read_buffers {
-        copies.extend([
-            (&t.normal_depth, &r.normal_depth, SHADER_READ),
-            (&t.enhanced, &r.enhanced, SHADER_READ),
-            (&t.blurred, &r.blurred, SHADER_READ),
-            (&t.curvature, &r.curvature, sync::FRAGMENT_READ),
-            (&t.direction, &r.direction, SHADER_READ),
-        ]);
+        copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction]);
     }
-    let to_copy: Vec<_> =
-        copies.iter().map(|(image, _, from)| sync::image(image, *from, sync::TRANSFER_READ)).collect();
-    sync::barrier(gpu, cmd, &to_copy, &[]);
-    for (image, buffer, _) in &copies {
-        copy_to_buffer(gpu, cmd, image, buffer);
+    let to_copy: Vec<(&Image, Use)> = copies.iter().map(|c| (&c.image, sync::TRANSFER_READ)).collect();
+    rec.to(&to_copy);
+    let buffers: Vec<&Buffer> = copies.iter().map(|c| c.readback.as_ref().expect("read back")).collect();
+    for b in &buffers {
+        sync::forget(b); // the host read the previous frame's copy before this submission
     }
-    let to_host: Vec<_> =
-        copies.iter().map(|(_, buffer, _)| sync::buffer(buffer, sync::TRANSFER_WRITE, sync::HOST_READ)).collect();
-    sync::barrier(gpu, cmd, &[], &to_host);
+    rec.buffers_to(&buffers.iter().map(|&b| (b, sync::TRANSFER_WRITE)).collect::<Vec<_>>());
+    let bound: Vec<_> = to_copy.iter().map(|&(image, u)| (Slot::read(image_name(image)), image, u)).collect();
+    let gpu = rec.gpu;
+    rec.untimed("readback", "copy", &bound, |cmd| {
+        for c in &copies {
+            copy_to_buffer(gpu, cmd, &c.image, c.readback.as_ref().expect("read back"));
+        }
+    });
+    rec.buffers_to(&buffers.iter().map(|&b| (b, sync::HOST_READ)).collect::<Vec<_>>());
     Ok(())
+}
+
+/// The name of a target (they are named after `TARGETS`, which are 'static).
+fn image_name(image: &Image) -> &'static str {
+    TARGETS.iter().find(|t| t.name == image.name).map(|t| t.name).unwrap_or("image")
 }
 
 /// Copies the whole of `image` (in TRANSFER_SRC_OPTIMAL) into `buffer`, tightly packed.

@@ -50,6 +50,10 @@ struct RenderArgs {
     /// Print each pass's GPU milliseconds and the frame's.
     #[arg(long)]
     timings: bool,
+    /// Print the frame as recorded: each pass with the images it read and wrote and the
+    /// barriers before it (stage / access / layout, from -> to).
+    #[arg(long)]
+    print_frame: bool,
 }
 
 fn main() -> ExitCode {
@@ -107,6 +111,9 @@ fn render(args: RenderArgs) -> Result<(), Error> {
     output::write_png(&args.out, out.width, out.height, &out.color)?;
     if let Some(dir) = &args.dump {
         write_dump(dir, model, &params, &out, renderer.device_name())?;
+    }
+    if args.print_frame {
+        print!("{}", out.listing);
     }
     if args.timings {
         println!(

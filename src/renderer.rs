@@ -4,8 +4,10 @@
 use crate::error::{Error, Result};
 use crate::frame::{self, FrameInputs, FramePlan, Passes, Targets};
 use crate::gpu::descriptors::{self, Resource};
+use crate::gpu::recorder::{FrameListing, Recorder};
 use crate::gpu::sync;
 use crate::gpu::timing::FrameTimes;
+use crate::gpu::upload::{self, Upload};
 use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport};
 use crate::params::RenderParams;
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
@@ -52,6 +54,8 @@ pub struct RenderOutput {
     pub camera: Camera,
     /// Which optional passes ran.
     pub plan: FramePlan,
+    /// The frame as recorded: each pass, what it read and wrote, the barriers before it.
+    pub listing: FrameListing,
     pub timings: TimingReport,
 }
 
@@ -170,76 +174,23 @@ impl Renderer {
         mesh.validate().map_err(|m| Error::model("mesh", m))?;
         let vertices: Vec<[f32; 6]> =
             mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z]).collect();
-        let vertex_bytes: &[u8] = bytemuck::cast_slice(&vertices);
-        let index_bytes: &[u8] = bytemuck::cast_slice(&mesh.indices);
         use vk::BufferUsageFlags as U;
-        let vertex_buffer = Buffer::new(
-            &self.gpu,
-            "mesh.vertices",
-            vertex_bytes.len() as u64,
-            U::VERTEX_BUFFER | U::TRANSFER_DST,
-            MemoryLocation::GpuOnly,
-        )?;
-        let index_buffer = Buffer::new(
-            &self.gpu,
-            "mesh.indices",
-            index_bytes.len() as u64,
-            U::INDEX_BUFFER | U::TRANSFER_DST,
-            MemoryLocation::GpuOnly,
-        )?;
-        let mut staging = Buffer::new(
-            &self.gpu,
-            "mesh.staging",
-            (vertex_bytes.len() + index_bytes.len()) as u64,
-            U::TRANSFER_SRC,
-            MemoryLocation::CpuToGpu,
-        )?;
-        staging.mapped_mut()[..vertex_bytes.len()].copy_from_slice(vertex_bytes);
-        staging.mapped_mut()[vertex_bytes.len()..].copy_from_slice(index_bytes);
-        staging.flush()?;
-
-        let upload = Commands::new(&self.gpu, "upload")?;
-        let cmd = upload.begin()?;
-        let d = &self.gpu.device;
-        unsafe {
-            d.cmd_copy_buffer(
-                cmd,
-                staging.raw,
-                vertex_buffer.raw,
-                &[vk::BufferCopy { src_offset: 0, dst_offset: 0, size: vertex_bytes.len() as u64 }],
-            );
-            d.cmd_copy_buffer(
-                cmd,
-                staging.raw,
-                index_buffer.raw,
-                &[vk::BufferCopy {
-                    src_offset: vertex_bytes.len() as u64,
-                    dst_offset: 0,
-                    size: index_bytes.len() as u64,
-                }],
-            );
-        }
-        let vertex_read = sync::Use {
-            stage: vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT,
-            access: vk::AccessFlags2::VERTEX_ATTRIBUTE_READ,
-            layout: vk::ImageLayout::UNDEFINED,
-        };
-        let index_read = sync::Use {
-            stage: vk::PipelineStageFlags2::INDEX_INPUT,
-            access: vk::AccessFlags2::INDEX_READ,
-            layout: vk::ImageLayout::UNDEFINED,
-        };
-        sync::barrier(
-            &self.gpu,
-            cmd,
-            &[],
-            &[
-                sync::buffer(&vertex_buffer, sync::TRANSFER_WRITE, vertex_read),
-                sync::buffer(&index_buffer, sync::TRANSFER_WRITE, index_read),
-            ],
-        );
-        upload.end()?;
-        upload.submit_and_wait("the mesh upload")?;
+        let uploads = [
+            Upload {
+                name: "mesh.vertices",
+                bytes: bytemuck::cast_slice(&vertices),
+                usage: U::VERTEX_BUFFER,
+                first_use: sync::VERTEX_READ,
+            },
+            Upload {
+                name: "mesh.indices",
+                bytes: bytemuck::cast_slice(&mesh.indices),
+                usage: U::INDEX_BUFFER,
+                first_use: sync::INDEX_READ,
+            },
+        ];
+        let [vertex_buffer, index_buffer]: [Buffer; 2] =
+            upload::device_local(&self.gpu, &uploads)?.try_into().map_err(|_| Error::Device("upload".into()))?;
         Ok(GpuMesh {
             vertices: vertex_buffer,
             indices: index_buffer,
@@ -278,12 +229,13 @@ impl Renderer {
         self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
-        let cmd = self.commands.begin()?;
         let plan = FramePlan::for_params(params);
-        let shading = (params.style.style, params.technique);
-        self.passes.shade.prepare(&self.gpu, shading.0, shading.1)?;
+        let shading = self.passes.shade.prepare(&self.gpu, params.style.style, params.technique)?;
         let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: run.read_buffers, shading };
-        frame::record(&self.gpu, cmd, &mut self.timer, &self.passes, targets, &inputs)?;
+        let cmd = self.commands.begin()?;
+        let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);
+        frame::record(&mut rec, &self.passes, targets, &inputs)?;
+        let listing = rec.finish();
         self.commands.end()?;
 
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
@@ -294,24 +246,26 @@ impl Renderer {
             }
         }
 
-        let r = &targets.readbacks;
-        let floats = |buffer: &Buffer| -> Result<Vec<f32>> {
+        fn readback(t: &frame::Target2d) -> Result<&Buffer> {
+            let buffer = t.readback.as_ref().expect("targets read back have a readback buffer");
             buffer.invalidate()?;
-            Ok(bytemuck::cast_slice::<u8, f32>(buffer.mapped()).to_vec())
+            Ok(buffer)
+        }
+        let floats = |t: &frame::Target2d| -> Result<Vec<f32>> {
+            Ok(bytemuck::cast_slice::<u8, f32>(readback(t)?.mapped()).to_vec())
         };
-        r.color.invalidate()?;
-        let color = r.color.mapped().to_vec();
+        let color = readback(&targets.color)?.mapped().to_vec();
         let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) =
             (None, None, None, None, None);
         if run.read_buffers {
-            normal_depth = Some(floats(&r.normal_depth)?);
-            enhanced = if plan.enhance { Some(floats(&r.enhanced)?) } else { normal_depth.clone() };
+            normal_depth = Some(floats(&targets.normal_depth)?);
+            enhanced = if plan.enhance { Some(floats(&targets.enhanced)?) } else { normal_depth.clone() };
             if plan.enhance {
-                blurred = Some(floats(&r.blurred)?);
+                blurred = Some(floats(&targets.blurred)?);
             }
             if plan.curvature {
-                curvature = Some(floats(&r.curvature)?);
-                direction = Some(floats(&r.direction)?);
+                curvature = Some(floats(&targets.curvature)?);
+                direction = Some(floats(&targets.direction)?);
             }
         }
         Ok(RenderOutput {
@@ -325,6 +279,7 @@ impl Renderer {
             direction,
             camera,
             plan,
+            listing,
             timings: TimingReport::from_frames(&measured),
         })
     }

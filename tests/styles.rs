@@ -5,6 +5,8 @@
 //! enhanced-normals, depth and curvature views. Plus Gooch's convention (warm and light
 //! toward the light) and the curvature colour scale's chroma.
 
+#![allow(clippy::excessive_precision)] // Ottosson's published Oklab matrices, as the shader has them
+
 mod common;
 
 use gbshade::params::{GoochOrder, Material, NormalMode, RenderParams, Style, Technique, ToonOrder};

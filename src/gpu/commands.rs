@@ -69,3 +69,13 @@ impl Commands {
         }
     }
 }
+
+/// Records `record` into a command buffer of its own, submits it and waits for it: the
+/// set-up work outside frames (uploads, shader probes).
+pub fn one_shot(gpu: &Arc<Gpu>, name: &str, what: &'static str, record: impl FnOnce(vk::CommandBuffer)) -> Result<()> {
+    let commands = Commands::new(gpu, name)?;
+    let cmd = commands.begin()?;
+    record(cmd);
+    commands.end()?;
+    commands.submit_and_wait(what)
+}

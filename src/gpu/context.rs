@@ -71,6 +71,8 @@ pub struct Gpu {
     messenger: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
     /// Present when VK_EXT_debug_utils is: object names and command-buffer labels.
     pub debug: Option<ash::ext::debug_utils::Device>,
+    /// VK_KHR_push_descriptor: images bound per dispatch.
+    pub push_descriptor: ash::khr::push_descriptor::Device,
     pub physical_device: vk::PhysicalDevice,
     pub device: ash::Device,
     pub queue: vk::Queue,
@@ -197,6 +199,9 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
         let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
         unsafe { instance.get_physical_device_features2(physical, &mut features2) };
+        let push_descriptors = unsafe { instance.enumerate_device_extension_properties(physical) }
+            .map(|exts| exts.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::push_descriptor::NAME)))
+            .unwrap_or(false);
         let unusable = if props.api_version < vk::API_VERSION_1_3 {
             Some(format!("supports Vulkan {} but gbshade needs 1.3", version_string(props.api_version)))
         } else if queue_family.is_none() {
@@ -205,6 +210,8 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
             Some("no timestamp queries on graphics and compute queues".into())
         } else if v13.synchronization2 == vk::FALSE || v13.maintenance4 == vk::FALSE {
             Some("lacks the synchronization2 or maintenance4 feature".into())
+        } else if !push_descriptors {
+            Some("lacks VK_KHR_push_descriptor".into())
         } else {
             None
         };
@@ -275,7 +282,7 @@ fn choose(candidates: Vec<Candidate>, wanted: Option<&str>) -> Result<Candidate>
     match best {
         Some(i) => Ok(candidates.into_iter().nth(i).unwrap()),
         None => Err(Error::Device(format!(
-            "no usable Vulkan device; the devices are:\n{}\n  (gbshade needs Vulkan 1.3 with synchronization2 and maintenance4; Mesa's lavapipe has them: apt-get install mesa-vulkan-drivers)",
+            "no usable Vulkan device; the devices are:\n{}\n  (gbshade needs Vulkan 1.3 with synchronization2, maintenance4 and VK_KHR_push_descriptor; Mesa's lavapipe has them: apt-get install mesa-vulkan-drivers)",
             listing()
         ))),
     }
@@ -330,7 +337,13 @@ impl Gpu {
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // glslang's Vulkan 1.3 target emits LocalSizeId, which needs maintenance4.
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).maintenance4(true);
-        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).push_next(&mut v13);
+        // Push descriptors: each dispatch binds its images by slot (gpu/descriptors.rs), so no
+        // descriptor set per combination of images is kept.
+        let extensions = [ash::khr::push_descriptor::NAME.as_ptr()];
+        let info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_extension_names(&extensions)
+            .push_next(&mut v13);
         let device = unsafe { instance.create_device(physical_device, &info, None) }.vk("vkCreateDevice")?;
         partial.device = Some(device.clone());
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
@@ -346,12 +359,14 @@ impl Gpu {
         .map_err(|e| Error::Memory(format!("cannot create the allocator: {e}")))?;
 
         let debug = debug_utils.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
+        let push_descriptor = ash::khr::push_descriptor::Device::new(&instance, &device);
         std::mem::forget(partial);
         let gpu = Gpu {
             _entry: entry,
             instance,
             messenger,
             debug,
+            push_descriptor,
             physical_device,
             device,
             queue,

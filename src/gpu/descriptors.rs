@@ -12,6 +12,60 @@ pub fn set_layout(
     bindings: &[vk::DescriptorType],
     stages: vk::ShaderStageFlags,
 ) -> Result<Owned<vk::DescriptorSetLayout>> {
+    layout_with_flags(gpu, name, bindings, stages, vk::DescriptorSetLayoutCreateFlags::empty())
+}
+
+/// A push-descriptor set layout of `count` storage images (binding i = image i), visible
+/// to `stages`: the images a pass binds per dispatch with `push_images`.
+pub fn push_layout(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    count: usize,
+    stages: vk::ShaderStageFlags,
+) -> Result<Owned<vk::DescriptorSetLayout>> {
+    let bindings = vec![vk::DescriptorType::STORAGE_IMAGE; count];
+    layout_with_flags(gpu, name, &bindings, stages, vk::DescriptorSetLayoutCreateFlags::PUSH_DESCRIPTOR_KHR)
+}
+
+/// Binds `images` (in GENERAL layout) to bindings 0.. of push-descriptor set `set`.
+pub fn push_images(
+    gpu: &Gpu,
+    cmd: vk::CommandBuffer,
+    bind_point: vk::PipelineBindPoint,
+    layout: &Owned<vk::PipelineLayout>,
+    set: u32,
+    images: &[&Image],
+) {
+    let infos: Vec<[vk::DescriptorImageInfo; 1]> = images
+        .iter()
+        .map(|i| {
+            [vk::DescriptorImageInfo {
+                sampler: vk::Sampler::null(),
+                image_view: i.view,
+                image_layout: vk::ImageLayout::GENERAL,
+            }]
+        })
+        .collect();
+    let writes: Vec<_> = infos
+        .iter()
+        .enumerate()
+        .map(|(i, info)| {
+            vk::WriteDescriptorSet::default()
+                .dst_binding(i as u32)
+                .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+                .image_info(info)
+        })
+        .collect();
+    unsafe { gpu.push_descriptor.cmd_push_descriptor_set(cmd, bind_point, layout.raw(), set, &writes) };
+}
+
+fn layout_with_flags(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    bindings: &[vk::DescriptorType],
+    stages: vk::ShaderStageFlags,
+    flags: vk::DescriptorSetLayoutCreateFlags,
+) -> Result<Owned<vk::DescriptorSetLayout>> {
     let bindings: Vec<_> = bindings
         .iter()
         .enumerate()
@@ -23,7 +77,7 @@ pub fn set_layout(
                 .stage_flags(stages)
         })
         .collect();
-    let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+    let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings).flags(flags);
     let raw = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
     Ok(Owned::new(gpu, raw, name))
 }

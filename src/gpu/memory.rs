@@ -1,10 +1,12 @@
 //! Buffers and images with their memory from gpu-allocator, freed on drop.
 
+use super::sync::Use;
 use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 pub use gpu_allocator::MemoryLocation;
+use std::cell::Cell;
 use std::sync::Arc;
 
 fn allocate(
@@ -39,6 +41,9 @@ pub struct Buffer {
     gpu: Arc<Gpu>,
     pub raw: vk::Buffer,
     pub size: vk::DeviceSize,
+    pub name: String,
+    /// How the buffer was last used in recorded commands (gpu/sync.rs).
+    pub state: Cell<Use>,
     allocation: Option<Allocation>,
 }
 
@@ -54,7 +59,8 @@ impl Buffer {
             vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer").map_err(|e| named(e, name))?;
         // Owned by `buffer` from here, so an allocation failure still destroys it.
-        let mut buffer = Buffer { gpu: gpu.clone(), raw, size, allocation: None };
+        let mut buffer =
+            Buffer { gpu: gpu.clone(), raw, size, name: name.into(), state: Cell::new(Use::NOTHING), allocation: None };
         gpu.set_name(raw, name);
         let requirements = unsafe { gpu.device.get_buffer_memory_requirements(raw) };
         let allocation = allocate(gpu, name, requirements, location, true)?;
@@ -125,6 +131,9 @@ pub struct Image {
     pub format: vk::Format,
     pub extent: vk::Extent2D,
     pub aspect: vk::ImageAspectFlags,
+    pub name: String,
+    /// How the image was last used in recorded commands, layout included (gpu/sync.rs).
+    pub state: Cell<Use>,
     allocation: Option<Allocation>,
 }
 
@@ -157,6 +166,8 @@ impl Image {
             format,
             extent,
             aspect,
+            name: name.into(),
+            state: Cell::new(Use::NOTHING),
             allocation: None,
         };
         gpu.set_name(raw, name);

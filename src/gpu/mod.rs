@@ -6,10 +6,12 @@ pub mod descriptors;
 pub mod memory;
 pub mod object;
 pub mod pipeline;
+pub mod recorder;
 pub mod reflect;
 pub mod shaders;
 pub mod sync;
 pub mod timing;
+pub mod upload;
 
 pub use commands::Commands;
 pub use context::{list_devices, DeviceInfo, Gpu, GpuOptions, ValidationLog};

@@ -1,6 +1,8 @@
-//! Barrier helpers on synchronization2. A barrier is written as "from this use to that
-//! use", each use naming its pipeline stage, access and image layout, so that every
-//! barrier in `frame.rs` reads as one line of intent.
+//! Barriers on synchronization2, from tracked state. Every image and buffer remembers how
+//! it was last used (`Image::state`, `Buffer::state`); a transition names only where the
+//! resource goes next (`to`), and the barrier's source is that remembered use. A
+//! transition that needs no barrier (a read after a read in the same layout, or the first
+//! use after a discard) emits nothing, so a skipped pass costs nothing either.
 
 use super::{Buffer, Gpu, Image};
 use ash::vk;
@@ -9,21 +11,37 @@ type Stage = vk::PipelineStageFlags2;
 type Access = vk::AccessFlags2;
 type Layout = vk::ImageLayout;
 
-/// One way a pass uses an image: the stage, the access and the layout it needs.
-#[derive(Clone, Copy, Debug)]
+/// One way a pass uses a resource: the stage, the access and (images) the layout it needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Use {
     pub stage: Stage,
     pub access: Access,
     pub layout: Layout,
 }
 
+const WRITES: Access = Access::from_raw(
+    Access::SHADER_STORAGE_WRITE.as_raw()
+        | Access::SHADER_WRITE.as_raw()
+        | Access::COLOR_ATTACHMENT_WRITE.as_raw()
+        | Access::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw()
+        | Access::TRANSFER_WRITE.as_raw()
+        | Access::HOST_WRITE.as_raw()
+        | Access::MEMORY_WRITE.as_raw(),
+);
+
 impl Use {
-    /// The previous frame's last use, in `stage`, whose contents are not kept: the
-    /// barrier waits for that work (a write-after-read needs only an execution
-    /// dependency) and the layout becomes UNDEFINED, so the old contents are discarded.
-    pub const fn discard_after(stage: Stage) -> Use {
-        Use { stage, access: Access::NONE, layout: Layout::UNDEFINED }
+    /// No access since creation or since a discard: the next use needs no barrier for it.
+    pub const NOTHING: Use = Use { stage: Stage::NONE, access: Access::NONE, layout: Layout::UNDEFINED };
+
+    pub fn writes(&self) -> bool {
+        self.access.intersects(WRITES)
     }
+}
+
+/// Whether a resource in state `current` is ready for `next` without another barrier: the
+/// same layout, and every stage and access of `next` already in `current`'s scope.
+pub fn covers(current: &Use, next: &Use) -> bool {
+    next.layout == current.layout && current.stage.contains(next.stage) && current.access.contains(next.access)
 }
 
 pub const COLOR_ATTACHMENT: Use = Use {
@@ -52,17 +70,121 @@ pub const COMPUTE_WRITE: Use =
 pub const FRAGMENT_READ: Use =
     Use { stage: Stage::FRAGMENT_SHADER, access: Access::SHADER_STORAGE_READ, layout: Layout::GENERAL };
 
+/// Read as a storage image by compute and fragment shaders alike.
+pub const SHADER_READ: Use = Use {
+    stage: Stage::from_raw(Stage::COMPUTE_SHADER.as_raw() | Stage::FRAGMENT_SHADER.as_raw()),
+    access: Access::SHADER_STORAGE_READ,
+    layout: Layout::GENERAL,
+};
+
+/// Any storage-image use, by compute or fragment shaders: where a discarded storage image
+/// goes at the start of a frame, whichever pass touches it first (or none).
+pub const STORAGE: Use = Use {
+    stage: Stage::from_raw(Stage::COMPUTE_SHADER.as_raw() | Stage::FRAGMENT_SHADER.as_raw()),
+    access: Access::from_raw(Access::SHADER_STORAGE_READ.as_raw() | Access::SHADER_STORAGE_WRITE.as_raw()),
+    layout: Layout::GENERAL,
+};
+
 /// Read by vkCmdCopyImageToBuffer.
 pub const TRANSFER_READ: Use =
     Use { stage: Stage::COPY, access: Access::TRANSFER_READ, layout: Layout::TRANSFER_SRC_OPTIMAL };
 
-/// Written by a copy (readback buffers).
+/// Written by a copy.
 pub const TRANSFER_WRITE: Use = Use { stage: Stage::COPY, access: Access::TRANSFER_WRITE, layout: Layout::UNDEFINED };
 
 /// Read by the host after the fence (readback buffers).
 pub const HOST_READ: Use = Use { stage: Stage::HOST, access: Access::HOST_READ, layout: Layout::UNDEFINED };
 
-pub fn image(image: &Image, from: Use, to: Use) -> vk::ImageMemoryBarrier2<'static> {
+/// Read as vertex attributes.
+pub const VERTEX_READ: Use =
+    Use { stage: Stage::VERTEX_ATTRIBUTE_INPUT, access: Access::VERTEX_ATTRIBUTE_READ, layout: Layout::UNDEFINED };
+
+/// Read as indices.
+pub const INDEX_READ: Use = Use { stage: Stage::INDEX_INPUT, access: Access::INDEX_READ, layout: Layout::UNDEFINED };
+
+/// One barrier that was recorded: the resource's name and its uses before and after.
+#[derive(Clone, Debug)]
+pub struct Transition {
+    pub resource: String,
+    pub from: Use,
+    pub to: Use,
+}
+
+/// What the next use of a resource currently in `current` needs: None when nothing, or the
+/// barrier's source use.
+fn needs(current: Use, next: Use) -> Option<Use> {
+    let layout_change = next.layout != current.layout;
+    let after_write = current.writes();
+    let write_after_access = next.writes() && current.stage != Stage::NONE;
+    (layout_change || after_write || write_after_access).then_some(current)
+}
+
+/// The state after a use that needed no barrier: reads accumulate, so a later write waits
+/// for all of them.
+fn merged(current: Use, next: Use) -> Use {
+    if current.stage == Stage::NONE {
+        return next;
+    }
+    Use { stage: current.stage | next.stage, access: current.access | next.access, layout: current.layout }
+}
+
+/// Moves each image to its next use, from the use it last had, in one barrier (none if no
+/// image needs one). Returns the transitions it recorded.
+pub fn to(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[(&Image, Use)], buffers: &[(&Buffer, Use)]) -> Vec<Transition> {
+    let mut image_barriers = Vec::new();
+    let mut buffer_barriers = Vec::new();
+    let mut log = Vec::new();
+    for &(image, next) in images {
+        let current = image.state.get();
+        match needs(current, next) {
+            Some(from) => {
+                image_barriers.push(image_barrier(image, from, next));
+                log.push(Transition { resource: image.name.clone(), from, to: next });
+                image.state.set(next);
+            }
+            None => image.state.set(merged(current, next)),
+        }
+    }
+    for &(buffer, next) in buffers {
+        let current = buffer.state.get();
+        match needs(Use { layout: next.layout, ..current }, next) {
+            Some(from) => {
+                buffer_barriers.push(buffer_barrier(buffer, from, next));
+                log.push(Transition { resource: buffer.name.clone(), from, to: next });
+                buffer.state.set(next);
+            }
+            None => buffer.state.set(merged(current, next)),
+        }
+    }
+    record(gpu, cmd, &image_barriers, &buffer_barriers);
+    log
+}
+
+/// Discards each image's contents (old layout UNDEFINED) once all earlier work on the queue
+/// is done with it, and puts it in the layout of `first`, visible to `first`'s stages and
+/// accesses: the start of a frame, whose targets hold nothing the frame needs. The source
+/// is every earlier command (ALL_COMMANDS), so no earlier use needs naming, whichever
+/// frame, or recording, came before. Afterwards the image counts as unused.
+pub fn discard(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[(&Image, Use)]) -> Vec<Transition> {
+    let before = Use { stage: Stage::ALL_COMMANDS, access: Access::NONE, layout: Layout::UNDEFINED };
+    let barriers: Vec<_> = images.iter().map(|&(image, first)| image_barrier(image, before, first)).collect();
+    record(gpu, cmd, &barriers, &[]);
+    images
+        .iter()
+        .map(|&(image, first)| {
+            image.state.set(Use { layout: first.layout, ..Use::NOTHING });
+            Transition { resource: image.name.clone(), from: before, to: first }
+        })
+        .collect()
+}
+
+/// Forgets a buffer's last use: the host finished with it (after the fence of the
+/// submission that used it) before the next submission, which orders everything after it.
+pub fn forget(buffer: &Buffer) {
+    buffer.state.set(Use::NOTHING);
+}
+
+fn image_barrier(image: &Image, from: Use, to: Use) -> vk::ImageMemoryBarrier2<'static> {
     vk::ImageMemoryBarrier2::default()
         .src_stage_mask(from.stage)
         .src_access_mask(from.access)
@@ -76,7 +198,7 @@ pub fn image(image: &Image, from: Use, to: Use) -> vk::ImageMemoryBarrier2<'stat
         .subresource_range(Image::range(image.aspect))
 }
 
-pub fn buffer(buffer: &Buffer, from: Use, to: Use) -> vk::BufferMemoryBarrier2<'static> {
+fn buffer_barrier(buffer: &Buffer, from: Use, to: Use) -> vk::BufferMemoryBarrier2<'static> {
     vk::BufferMemoryBarrier2::default()
         .src_stage_mask(from.stage)
         .src_access_mask(from.access)
@@ -89,13 +211,42 @@ pub fn buffer(buffer: &Buffer, from: Use, to: Use) -> vk::BufferMemoryBarrier2<'
         .size(vk::WHOLE_SIZE)
 }
 
-/// Records one vkCmdPipelineBarrier2 with the given image and buffer barriers.
-pub fn barrier(
-    gpu: &Gpu,
-    cmd: vk::CommandBuffer,
-    images: &[vk::ImageMemoryBarrier2],
-    buffers: &[vk::BufferMemoryBarrier2],
-) {
+fn record(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[vk::ImageMemoryBarrier2], buffers: &[vk::BufferMemoryBarrier2]) {
+    if images.is_empty() && buffers.is_empty() {
+        return;
+    }
     let info = vk::DependencyInfo::default().image_memory_barriers(images).buffer_memory_barriers(buffers);
     unsafe { gpu.device.cmd_pipeline_barrier2(cmd, &info) };
+}
+
+/// A readable name for a use, for frame listings: "COMPUTE_SHADER SHADER_STORAGE_READ GENERAL".
+pub fn describe(u: &Use) -> String {
+    let stage = if u.stage == Stage::NONE { "NONE".to_string() } else { format!("{:?}", u.stage) };
+    let access = if u.access == Access::NONE { "NONE".to_string() } else { format!("{:?}", u.access) };
+    format!("{stage} / {access} / {:?}", u.layout)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_after_reads_need_no_barrier_and_accumulate() {
+        assert_eq!(needs(COMPUTE_READ, FRAGMENT_READ), None);
+        let both = merged(COMPUTE_READ, FRAGMENT_READ);
+        assert_eq!(both.stage, Stage::COMPUTE_SHADER | Stage::FRAGMENT_SHADER);
+        // A write after both reads waits for both.
+        assert_eq!(needs(both, COMPUTE_WRITE), Some(both));
+        assert!(covers(&both, &SHADER_READ) && !covers(&both, &COMPUTE_WRITE));
+    }
+
+    #[test]
+    fn writes_layouts_and_fresh_resources() {
+        assert_eq!(needs(COMPUTE_WRITE, COMPUTE_READ), Some(COMPUTE_WRITE), "read after write");
+        assert_eq!(needs(COMPUTE_WRITE, COMPUTE_WRITE), Some(COMPUTE_WRITE), "write after write");
+        assert_eq!(needs(SHADER_READ, TRANSFER_READ), Some(SHADER_READ), "layout change");
+        let fresh = Use { layout: Layout::GENERAL, ..Use::NOTHING };
+        assert_eq!(needs(fresh, COMPUTE_WRITE), None, "first use after a discard");
+        assert_eq!(needs(fresh, FRAGMENT_READ), None);
+    }
 }

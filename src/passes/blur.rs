@@ -5,19 +5,23 @@
 
 use super::compute::ComputePass;
 use crate::error::Result;
+use crate::gpu::recorder::Slot;
 use crate::gpu::{shaders, Gpu, Owned};
 use ash::vk;
 use std::sync::Arc;
 
 /// normal_depth -> partial: the horizontal sums (sum w m (n - n_c), sum w m).
-/// Bindings: 0 normal_depth, 1 partial.
-pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, 2, globals)
-}
+pub const HORIZONTAL: &[Slot] = &[Slot::read("normal_depth"), Slot::write("partial")];
 
 /// normal_depth, partial -> enhanced (n', depth): the vertical sums, n_s, then eq. 5 or 6;
 /// with FLAG_WRITE_BLURRED also blurred (n_s, depth).
-/// Bindings: 0 normal_depth, 1 partial, 2 enhanced, 3 blurred.
+pub const VERTICAL_AND_ENHANCE: &[Slot] =
+    &[Slot::read("normal_depth"), Slot::read("partial"), Slot::write("enhanced"), Slot::write("blurred")];
+
+pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
+    ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, HORIZONTAL, globals)
+}
+
 pub fn vertical_and_enhance(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, 4, globals)
+    ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, VERTICAL_AND_ENHANCE, globals)
 }

@@ -1,10 +1,17 @@
 //! The shape every image-space compute pass shares: set 0 the frame uniforms, set 1 its
-//! storage images (binding i = image i, all RGBA32F in GENERAL layout), and a dispatch of
-//! 8 x 8 invocations per workgroup, each handling `PIXELS_PER_INVOCATION` pixels along a
-//! row (glsl/include/compute.glsl).
+//! storage images as push descriptors (binding i = slot i, all RGBA32F in GENERAL layout),
+//! and a dispatch of LOCAL_SIZE x LOCAL_SIZE invocations per workgroup, each handling
+//! PIXELS_PER_INVOCATION pixels along a row (src/shader_constants.rs, glsl/include/compute.glsl).
+//!
+//! A pass is declared by its name, its shader and its slots; `dispatch` binds the images
+//! for each slot, checks that each is ready for its use, and records the dispatch inside
+//! the pass's timing scope and debug label.
 
+use super::contract;
 use crate::error::Result;
-use crate::gpu::{descriptors, shaders::Spirv, Gpu, Owned};
+use crate::gpu::recorder::{Access, Recorder, Slot};
+use crate::gpu::shaders::Spirv;
+use crate::gpu::{descriptors, sync, Gpu, Image, Owned};
 use ash::vk;
 use std::sync::Arc;
 
@@ -12,54 +19,59 @@ pub use crate::shader_constants::{LOCAL_SIZE, PIXELS_PER_INVOCATION};
 
 pub struct ComputePass {
     pub name: &'static str,
-    /// Set 1: the pass's images.
-    pub images: Owned<vk::DescriptorSetLayout>,
+    pub slots: &'static [Slot],
     layout: Owned<vk::PipelineLayout>,
     pipeline: Owned<vk::Pipeline>,
+    _images: Owned<vk::DescriptorSetLayout>,
 }
 
 impl ComputePass {
+    /// Builds the pass after checking `shader` declares exactly `slots` (passes/contract.rs).
     pub fn new(
         gpu: &Arc<Gpu>,
         name: &'static str,
         shader: Spirv,
-        image_count: usize,
+        slots: &'static [Slot],
         globals: &Owned<vk::DescriptorSetLayout>,
     ) -> Result<ComputePass> {
-        let images = descriptors::set_layout(
-            gpu,
-            &format!("{name}.images"),
-            &vec![vk::DescriptorType::STORAGE_IMAGE; image_count],
-            vk::ShaderStageFlags::COMPUTE,
-        )?;
+        contract::check(name, shader, slots, true)?;
+        let images =
+            descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::COMPUTE)?;
         let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), images.raw()], 0)?;
         let pipeline = crate::gpu::pipeline::compute(gpu, &format!("{name}.pipeline"), &layout, shader)?;
-        Ok(ComputePass { name, images, layout, pipeline })
+        Ok(ComputePass { name, slots, layout, pipeline, _images: images })
     }
 
-    /// Dispatches over the whole image.
-    pub fn record(
+    /// Dispatches over the whole image with `images[i]` bound to slot i. Each image must
+    /// already have been moved to its use (sync::COMPUTE_READ or COMPUTE_WRITE).
+    pub fn dispatch(
         &self,
-        gpu: &Gpu,
-        cmd: vk::CommandBuffer,
+        rec: &mut Recorder,
         globals: vk::DescriptorSet,
-        images: vk::DescriptorSet,
+        images: &[&Image],
         extent: vk::Extent2D,
-    ) {
-        let groups_x = extent.width.div_ceil(LOCAL_SIZE * PIXELS_PER_INVOCATION);
-        let groups_y = extent.height.div_ceil(LOCAL_SIZE);
-        unsafe {
-            let d = &gpu.device;
-            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw());
-            d.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout.raw(),
-                0,
-                &[globals, images],
-                &[],
-            );
-            d.cmd_dispatch(cmd, groups_x, groups_y, 1);
-        }
+    ) -> Result<()> {
+        assert_eq!(images.len(), self.slots.len(), "{}: one image per slot", self.name);
+        let bound: Vec<_> = self
+            .slots
+            .iter()
+            .zip(images)
+            .map(|(&slot, &image)| {
+                (slot, image, if slot.access == Access::Read { sync::COMPUTE_READ } else { sync::COMPUTE_WRITE })
+            })
+            .collect();
+        let gpu = rec.gpu;
+        rec.pass(self.name, "compute", &bound, |cmd| {
+            let groups_x = extent.width.div_ceil(LOCAL_SIZE * PIXELS_PER_INVOCATION);
+            let groups_y = extent.height.div_ceil(LOCAL_SIZE);
+            let point = vk::PipelineBindPoint::COMPUTE;
+            unsafe {
+                let d = &gpu.device;
+                d.cmd_bind_pipeline(cmd, point, self.pipeline.raw());
+                d.cmd_bind_descriptor_sets(cmd, point, self.layout.raw(), 0, &[globals], &[]);
+            }
+            descriptors::push_images(gpu, cmd, point, &self.layout, 1, images);
+            unsafe { gpu.device.cmd_dispatch(cmd, groups_x, groups_y, 1) };
+        })
     }
 }

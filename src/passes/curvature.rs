@@ -4,11 +4,14 @@
 
 use super::compute::ComputePass;
 use crate::error::Result;
+use crate::gpu::recorder::Slot;
 use crate::gpu::{shaders, Gpu, Owned};
 use ash::vk;
 use std::sync::Arc;
 
-/// Bindings: 0 normals (n' or n, with depth), 1 curvature (k, k_u, k_v, w), 2 direction (u.xy).
+/// normals (n' or n, with depth) -> curvature (k, k_u, k_v, w), direction (u.xy).
+pub const SLOTS: &[Slot] = &[Slot::read("normals"), Slot::write("curvature"), Slot::write("direction")];
+
 pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "curvature", shaders::CURVATURE_COMP, 3, globals)
+    ComputePass::new(gpu, "curvature", shaders::CURVATURE_COMP, SLOTS, globals)
 }

@@ -2,9 +2,11 @@
 //! view-space normal + linear depth target (RGBA32F, see `NORMAL_DEPTH_FORMAT`) with a
 //! depth attachment for visibility.
 
+use super::contract;
 use crate::error::Result;
 use crate::gpu::pipeline::{self, GraphicsDesc};
-use crate::gpu::{descriptors, shaders, Buffer, Gpu, Owned};
+use crate::gpu::recorder::{Recorder, Slot};
+use crate::gpu::{descriptors, shaders, sync, Buffer, Gpu, Image, Owned};
 use ash::vk;
 use std::sync::Arc;
 
@@ -33,6 +35,8 @@ pub struct GBufferPass {
 
 impl GBufferPass {
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
+        contract::check("gbuffer", shaders::GBUFFER_VERT, &[], false)?;
+        contract::check("gbuffer", shaders::GBUFFER_FRAG, &[], false)?;
         let render_pass = pipeline::render_pass(
             gpu,
             "gbuffer.render_pass",
@@ -77,29 +81,36 @@ impl GBufferPass {
         Ok(GBufferPass { render_pass, layout, pipeline })
     }
 
-    /// Clears the targets to background (normal 0, depth 0; depth buffer 1) and draws.
+    /// Clears the targets to background (normal 0, depth 0; depth buffer 1) and draws
+    /// `mesh` into `normal_depth` and `depth` (the attachments of `framebuffer`).
     pub fn record(
         &self,
-        gpu: &Gpu,
-        cmd: vk::CommandBuffer,
+        rec: &mut Recorder,
         framebuffer: &Owned<vk::Framebuffer>,
-        extent: vk::Extent2D,
         globals: vk::DescriptorSet,
         mesh: &GpuMesh,
-    ) {
+        (normal_depth, depth): (&Image, &Image),
+    ) -> Result<()> {
         let clear = [
             vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } },
             vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } },
         ];
-        pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, extent, &clear);
-        unsafe {
-            let d = &gpu.device;
-            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw());
-            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
-            d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-            d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-            d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
-            d.cmd_end_render_pass(cmd);
-        }
+        let bound = [
+            (Slot::write("normal_depth"), normal_depth, sync::COLOR_ATTACHMENT),
+            (Slot::write("depth"), depth, sync::DEPTH_ATTACHMENT),
+        ];
+        let gpu = rec.gpu;
+        rec.pass("gbuffer", "render pass", &bound, |cmd| {
+            pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, normal_depth.extent, &clear);
+            unsafe {
+                let d = &gpu.device;
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw());
+                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
+                d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                d.cmd_end_render_pass(cmd);
+            }
+        })
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod blur;
 pub mod compute;
+pub mod contract;
 pub mod curvature;
 pub mod gbuffer;
 pub mod globals;

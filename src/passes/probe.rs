@@ -2,9 +2,10 @@
 //! tests: the same GLSL the passes run, on inputs chosen by the caller, compared on the CPU.
 
 use crate::error::Result;
+use crate::gpu::commands::one_shot;
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::sync;
-use crate::gpu::{pipeline, shaders, Buffer, Commands, Gpu, MemoryLocation};
+use crate::gpu::{pipeline, shaders, Buffer, Gpu, MemoryLocation};
 use ash::vk;
 use std::sync::Arc;
 
@@ -48,24 +49,23 @@ pub fn evaluate(gpu: &Arc<Gpu>, function: ProbeFunction, inputs: &[[f32; 4]]) ->
     let set = descriptors::allocate(gpu, &pool, &set_layout, "probe.buffers")?;
     descriptors::write(gpu, set, &[Resource::StorageBuffer(&input), Resource::StorageBuffer(&output)]);
 
-    let commands = Commands::new(gpu, "probe")?;
-    let cmd = commands.begin()?;
     let constants = [inputs.len() as u32, function as u32];
-    unsafe {
-        let d = &gpu.device;
-        d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw());
-        d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw(), 0, &[set], &[]);
-        d.cmd_push_constants(cmd, layout.raw(), vk::ShaderStageFlags::ALL, 0, bytemuck::cast_slice(&constants));
-        d.cmd_dispatch(cmd, (inputs.len() as u32).div_ceil(64), 1, 1);
-    }
     let shader_write = sync::Use {
         stage: vk::PipelineStageFlags2::COMPUTE_SHADER,
         access: vk::AccessFlags2::SHADER_STORAGE_WRITE,
         layout: vk::ImageLayout::UNDEFINED,
     };
-    sync::barrier(gpu, cmd, &[], &[sync::buffer(&output, shader_write, sync::HOST_READ)]);
-    commands.end()?;
-    commands.submit_and_wait("the shader probe")?;
+    one_shot(gpu, "probe", "the shader probe", |cmd| {
+        sync::to(gpu, cmd, &[], &[(&output, shader_write)]);
+        unsafe {
+            let d = &gpu.device;
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw());
+            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw(), 0, &[set], &[]);
+            d.cmd_push_constants(cmd, layout.raw(), vk::ShaderStageFlags::ALL, 0, bytemuck::cast_slice(&constants));
+            d.cmd_dispatch(cmd, (inputs.len() as u32).div_ceil(64), 1, 1);
+        }
+        sync::to(gpu, cmd, &[], &[(&output, sync::HOST_READ)]);
+    })?;
     output.invalidate()?;
     let values: &[[f32; 4]] = bytemuck::cast_slice(&output.mapped()[..inputs.len() * 16]);
     Ok(values.to_vec())

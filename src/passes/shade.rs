@@ -3,11 +3,14 @@
 //! reflectance scaling, and writes the sRGB colour target (glsl/shade.frag).
 //!
 //! The style and technique are specialization constants: one pipeline per pair, made the
-//! first time a frame asks for it (`prepare`) and kept.
+//! first time a frame asks for it (`prepare`) and kept. Its images are push descriptors
+//! bound by slot, like the compute passes'.
 
-use crate::error::{Error, Result};
+use super::contract;
+use crate::error::Result;
 use crate::gpu::pipeline::{self, GraphicsDesc};
-use crate::gpu::{descriptors, shaders, Gpu, Owned};
+use crate::gpu::recorder::{Recorder, Slot};
+use crate::gpu::{descriptors, shaders, sync, Gpu, Image, Owned};
 use crate::params::{Style, Technique};
 use ash::vk;
 use std::collections::HashMap;
@@ -16,34 +19,34 @@ use std::sync::Arc;
 /// 8-bit sRGB: the shader writes linear colour and the hardware encodes it.
 pub const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
+/// The G-buffer (for coverage and depth), the normals to shade with (n' or n), the curvature.
+pub const SLOTS: &[Slot] = &[Slot::read("normal_depth"), Slot::read("shading_normals"), Slot::read("curvature")];
+
+/// The colour target, as the render pass's attachment.
+const COLOR: Slot = Slot::write("color");
+
 pub struct ShadePass {
     pub render_pass: Owned<vk::RenderPass>,
-    /// Set 1 (RGBA32F storage images): 0 the G-buffer normal_depth, 1 the normals to shade
-    /// with (n' or n, with depth), 2 the curvature (k, k_u, k_v, w).
-    pub inputs: Owned<vk::DescriptorSetLayout>,
     layout: Owned<vk::PipelineLayout>,
     pipelines: HashMap<(Style, Technique), Owned<vk::Pipeline>>,
+    _inputs: Owned<vk::DescriptorSetLayout>,
 }
 
 impl ShadePass {
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ShadePass> {
+        contract::check("shade", shaders::SHADE_FRAG, SLOTS, false)?;
         // Every pixel is written, so the old contents need not be loaded.
         let render_pass =
             pipeline::render_pass(gpu, "shade.render_pass", COLOR_FORMAT, vk::AttachmentLoadOp::DONT_CARE, None)?;
-        let inputs = descriptors::set_layout(
-            gpu,
-            "shade.inputs",
-            &[vk::DescriptorType::STORAGE_IMAGE; 3],
-            vk::ShaderStageFlags::FRAGMENT,
-        )?;
+        let inputs = descriptors::push_layout(gpu, "shade.inputs", SLOTS.len(), vk::ShaderStageFlags::FRAGMENT)?;
         let layout = descriptors::pipeline_layout(gpu, "shade.layout", &[globals.raw(), inputs.raw()], 0)?;
-        Ok(ShadePass { render_pass, inputs, layout, pipelines: HashMap::new() })
+        Ok(ShadePass { render_pass, layout, pipelines: HashMap::new(), _inputs: inputs })
     }
 
-    /// Makes sure the pipeline for `style` and `technique` exists.
-    pub fn prepare(&mut self, gpu: &Arc<Gpu>, style: Style, technique: Technique) -> Result<()> {
-        if self.pipelines.contains_key(&(style, technique)) {
-            return Ok(());
+    /// The pipeline for `style` and `technique`, made on first use.
+    pub fn prepare(&mut self, gpu: &Arc<Gpu>, style: Style, technique: Technique) -> Result<vk::Pipeline> {
+        if let Some(p) = self.pipelines.get(&(style, technique)) {
+            return Ok(p.raw());
         }
         let name = format!("shade.pipeline({style:?}, {technique:?})");
         let pipeline = pipeline::graphics(
@@ -60,41 +63,40 @@ impl ShadePass {
                 fragment_constants: &[style.index(), technique.index()],
             },
         )?;
+        let raw = pipeline.raw();
         self.pipelines.insert((style, technique), pipeline);
-        Ok(())
+        Ok(raw)
     }
 
-    /// Records the pass with the pipeline `prepare` made for `style` and `technique`.
+    /// Records the pass with `pipeline` (from `prepare`), `inputs[i]` bound to slot i, into
+    /// `color` through `framebuffer`.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
-        gpu: &Gpu,
-        cmd: vk::CommandBuffer,
+        rec: &mut Recorder,
+        pipeline: vk::Pipeline,
         framebuffer: &Owned<vk::Framebuffer>,
-        extent: vk::Extent2D,
         globals: vk::DescriptorSet,
-        inputs: vk::DescriptorSet,
-        (style, technique): (Style, Technique),
+        inputs: [&Image; 3],
+        color: &Image,
     ) -> Result<()> {
-        let pipeline = self
-            .pipelines
-            .get(&(style, technique))
-            .ok_or_else(|| Error::Device(format!("no shading pipeline prepared for {style:?} / {technique:?}")))?;
-        pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, extent, &[]);
-        unsafe {
-            let d = &gpu.device;
-            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw());
-            d.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw(),
-                0,
-                &[globals, inputs],
-                &[],
-            );
-            d.cmd_draw(cmd, 3, 1, 0, 0);
-            d.cmd_end_render_pass(cmd);
-        }
-        Ok(())
+        let mut bound: Vec<_> =
+            SLOTS.iter().zip(inputs).map(|(&slot, image)| (slot, image, sync::FRAGMENT_READ)).collect();
+        bound.push((COLOR, color, sync::COLOR_ATTACHMENT));
+        let gpu = rec.gpu;
+        rec.pass("shade", "render pass", &bound, |cmd| {
+            pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, color.extent, &[]);
+            let point = vk::PipelineBindPoint::GRAPHICS;
+            unsafe {
+                let d = &gpu.device;
+                d.cmd_bind_pipeline(cmd, point, pipeline);
+                d.cmd_bind_descriptor_sets(cmd, point, self.layout.raw(), 0, &[globals], &[]);
+            }
+            descriptors::push_images(gpu, cmd, point, &self.layout, 1, &inputs);
+            unsafe {
+                gpu.device.cmd_draw(cmd, 3, 1, 0, 0);
+                gpu.device.cmd_end_render_pass(cmd);
+            }
+        })
     }
 }

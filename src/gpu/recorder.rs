@@ -1,0 +1,207 @@
+//! Records a frame: the barriers (through gpu/sync.rs), each pass inside its timing scope
+//! and debug label, and a listing of what was recorded, pass by pass, with the images it
+//! read and wrote and the barriers before it (`gbshade render --print-frame`). The listing
+//! is made by the same calls that record the commands, so it cannot drift from them.
+
+use super::sync::{self, Transition, Use};
+use super::{Buffer, Gpu, GpuTimer, Image};
+use crate::error::{Error, Result};
+use ash::vk;
+use std::fmt;
+
+/// Whether a pass reads or writes an image it binds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Access {
+    Read,
+    Write,
+}
+
+/// One named binding of a pass: the GLSL variable it is bound to and what the pass does
+/// with it. A pass declares its slots once; the shader's reflection is checked against
+/// them at start-up and the images bound to them at every dispatch.
+#[derive(Clone, Copy, Debug)]
+pub struct Slot {
+    pub name: &'static str,
+    pub access: Access,
+}
+
+impl Slot {
+    pub const fn read(name: &'static str) -> Slot {
+        Slot { name, access: Access::Read }
+    }
+    pub const fn write(name: &'static str) -> Slot {
+        Slot { name, access: Access::Write }
+    }
+}
+
+/// One step of a recorded frame.
+#[derive(Clone, Debug)]
+pub struct ListedPass {
+    pub name: String,
+    /// "render pass", "compute", "copy", "barrier".
+    pub kind: &'static str,
+    /// Whether the step has a timing scope of its own.
+    pub timed: bool,
+    /// (slot, image) pairs.
+    pub reads: Vec<(String, String)>,
+    pub writes: Vec<(String, String)>,
+    /// The barriers recorded since the previous step.
+    pub barriers: Vec<Transition>,
+}
+
+/// The frame as it was recorded.
+#[derive(Clone, Debug, Default)]
+pub struct FrameListing {
+    pub steps: Vec<ListedPass>,
+}
+
+impl fmt::Display for FrameListing {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        let mut number = 0;
+        for step in &self.steps {
+            for b in &step.barriers {
+                writeln!(
+                    f,
+                    "      barrier  {:<14} {}  ->  {}",
+                    b.resource,
+                    sync::describe(&b.from),
+                    sync::describe(&b.to)
+                )?;
+            }
+            if step.kind == "barrier" {
+                continue;
+            }
+            let label = if step.timed {
+                number += 1;
+                format!("{number:>3}.")
+            } else {
+                "   -".into()
+            };
+            let list = |v: &[(String, String)]| {
+                if v.is_empty() {
+                    "-".to_string()
+                } else {
+                    v.iter()
+                        .map(|(slot, image)| if slot == image { image.clone() } else { format!("{image} (as {slot})") })
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                }
+            };
+            writeln!(
+                f,
+                "{label} {:<15} {:<12} reads {}; writes {}",
+                step.name,
+                step.kind,
+                list(&step.reads),
+                list(&step.writes)
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// A frame being recorded into one command buffer.
+pub struct Recorder<'a> {
+    pub gpu: &'a Gpu,
+    pub cmd: vk::CommandBuffer,
+    timer: &'a mut GpuTimer,
+    pending: Vec<Transition>,
+    listing: FrameListing,
+}
+
+impl<'a> Recorder<'a> {
+    pub fn new(gpu: &'a Gpu, cmd: vk::CommandBuffer, timer: &'a mut GpuTimer) -> Recorder<'a> {
+        timer.reset(cmd);
+        Recorder { gpu, cmd, timer, pending: Vec::new(), listing: FrameListing::default() }
+    }
+
+    /// Discards the images' contents and puts each in the layout of its first use (sync::discard).
+    pub fn discard(&mut self, images: &[(&Image, Use)]) {
+        let log = sync::discard(self.gpu, self.cmd, images);
+        self.pending.extend(log);
+    }
+
+    /// Moves images (and buffers) to their next use (sync::to).
+    pub fn to(&mut self, images: &[(&Image, Use)]) {
+        let log = sync::to(self.gpu, self.cmd, images, &[]);
+        self.pending.extend(log);
+    }
+
+    pub fn buffers_to(&mut self, buffers: &[(&Buffer, Use)]) {
+        let log = sync::to(self.gpu, self.cmd, &[], buffers);
+        self.pending.extend(log);
+    }
+
+    /// Records a timed, labelled pass. `bound` pairs each declared slot with its image and
+    /// the use the pass makes of it; every image must already be in a state that covers
+    /// that use, or the frame is missing a barrier, which is an error here rather than a
+    /// race on the GPU.
+    pub fn pass<R>(
+        &mut self,
+        name: &'static str,
+        kind: &'static str,
+        bound: &[(Slot, &Image, Use)],
+        record: impl FnOnce(vk::CommandBuffer) -> R,
+    ) -> Result<R> {
+        for (slot, image, expected) in bound {
+            if !sync::covers(&image.state.get(), expected) {
+                return Err(Error::Device(format!(
+                    "frame.rs: {name} {} slot {} but image {} was last moved to {} (a barrier is missing)",
+                    if slot.access == Access::Read { "reads" } else { "writes" },
+                    slot.name,
+                    image.name,
+                    sync::describe(&image.state.get())
+                )));
+            }
+        }
+        self.list(name, kind, true, bound);
+        let cmd = self.cmd;
+        Ok(self.timer.scope(cmd, name, || record(cmd)))
+    }
+
+    /// Records an untimed step (the readback copies) and lists it.
+    pub fn untimed<R>(
+        &mut self,
+        name: &'static str,
+        kind: &'static str,
+        bound: &[(Slot, &Image, Use)],
+        record: impl FnOnce(vk::CommandBuffer) -> R,
+    ) -> R {
+        self.list(name, kind, false, bound);
+        record(self.cmd)
+    }
+
+    fn list(&mut self, name: &str, kind: &'static str, timed: bool, bound: &[(Slot, &Image, Use)]) {
+        let pick = |access| {
+            bound
+                .iter()
+                .filter(|(slot, ..)| slot.access == access)
+                .map(|(slot, image, _)| (slot.name.to_string(), image.name.clone()))
+                .collect()
+        };
+        self.listing.steps.push(ListedPass {
+            name: name.to_string(),
+            kind,
+            timed,
+            reads: pick(Access::Read),
+            writes: pick(Access::Write),
+            barriers: std::mem::take(&mut self.pending),
+        });
+    }
+
+    /// The listing, with any barriers recorded after the last step.
+    pub fn finish(mut self) -> FrameListing {
+        if !self.pending.is_empty() {
+            let barriers = std::mem::take(&mut self.pending);
+            self.listing.steps.push(ListedPass {
+                name: "end of frame".into(),
+                kind: "barrier",
+                timed: false,
+                reads: vec![],
+                writes: vec![],
+                barriers,
+            });
+        }
+        self.listing
+    }
+}
