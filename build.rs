@@ -98,6 +98,16 @@ fn main() {
         println!("cargo:rerun-if-changed={}", file.display());
     }
     std::fs::write(out.join("reflection.rs"), reflect::to_rust(&reflected)).expect("write reflection.rs");
+    // One constant per shader for src/gpu/shaders.rs: curvature.comp -> CURVATURE_COMP.
+    let embedded: String = sources
+        .iter()
+        .map(|p| {
+            let file = p.file_name().unwrap().to_string_lossy();
+            let name = file.replace('.', "_").to_uppercase();
+            format!("pub const {name}: Spirv = spirv!({file:?});\n")
+        })
+        .collect();
+    std::fs::write(out.join("embedded.rs"), embedded).expect("write embedded.rs");
     if !failures.is_empty() {
         for failure in &failures {
             eprintln!("{failure}");

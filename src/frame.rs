@@ -22,10 +22,9 @@ use crate::error::Result;
 use crate::gpu::recorder::{Recorder, Slot};
 use crate::gpu::sync::{self, Use};
 use crate::gpu::{pipeline, Buffer, Gpu, Image, MemoryLocation, Owned};
-use crate::params::{NormalMode, RenderParams, Style, Technique};
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
-use crate::passes::{ComputePass, GBufferPass, GpuMesh, ShadePass};
+use crate::passes::{blur, curvature, ComputePass, GBufferPass, GpuMesh, ShadePass};
 use ash::vk;
 use std::sync::Arc;
 
@@ -38,24 +37,20 @@ pub struct Passes {
     pub shade: ShadePass,
 }
 
-/// Which optional passes a frame runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub struct FramePlan {
-    /// blur_h and blur_v+enhance: n' differs from n.
-    pub enhance: bool,
-    /// curvature: k is used by the shading or shown.
-    pub curvature: bool,
-}
-
-impl FramePlan {
-    pub fn for_params(params: &RenderParams) -> FramePlan {
-        let scales = matches!(params.technique, Technique::Gbs | Technique::Rs);
-        FramePlan {
-            enhance: params.effective_normal_mode() != NormalMode::None,
-            curvature: scales || params.style.style == Style::Curvature,
-        }
+impl Passes {
+    /// Every pass, each checked against its shader's reflection (passes/contract.rs).
+    pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<Passes> {
+        Ok(Passes {
+            gbuffer: GBufferPass::new(gpu, globals)?,
+            blur_h: blur::horizontal(gpu, globals)?,
+            blur_v_enhance: blur::vertical_and_enhance(gpu, globals)?,
+            curvature: curvature::new(gpu, globals)?,
+            shade: ShadePass::new(gpu, globals)?,
+        })
     }
 }
+
+pub use crate::params::FramePlan;
 
 /// One render target: what `Targets::new` allocates and `Targets::bytes` counts.
 struct Target {

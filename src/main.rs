@@ -4,7 +4,7 @@
 mod cli;
 
 use clap::{Args, Parser, Subcommand};
-use cli::args::{SceneArgs, TechniqueArgs};
+use cli::args::{ParamArgs, SceneArgs};
 use gbshade::params::{self, RenderParams};
 use gbshade::scene;
 use gbshade::{output, Error, GpuOptions, Renderer, RunOptions};
@@ -40,7 +40,7 @@ struct RenderArgs {
     #[command(flatten)]
     scene: SceneArgs,
     #[command(flatten)]
-    technique: TechniqueArgs,
+    technique: ParamArgs,
     /// Output PNG.
     #[arg(long, value_name = "FILE.png", default_value = "gbshade.png")]
     out: PathBuf,

@@ -12,7 +12,7 @@ use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Ow
 use crate::params::RenderParams;
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
-use crate::passes::{blur, curvature, gbuffer, FrameUniforms, GBufferPass, GpuMesh, ShadePass};
+use crate::passes::{gbuffer, FrameUniforms, GpuMesh};
 use crate::scene::{Camera, Mesh};
 use ash::vk;
 use std::sync::Arc;
@@ -82,13 +82,7 @@ impl Renderer {
             &[vk::DescriptorType::UNIFORM_BUFFER],
             vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::COMPUTE,
         )?;
-        let passes = Passes {
-            gbuffer: GBufferPass::new(&gpu, &globals_layout)?,
-            blur_h: blur::horizontal(&gpu, &globals_layout)?,
-            blur_v_enhance: blur::vertical_and_enhance(&gpu, &globals_layout)?,
-            curvature: curvature::new(&gpu, &globals_layout)?,
-            shade: ShadePass::new(&gpu, &globals_layout)?,
-        };
+        let passes = Passes::new(&gpu, &globals_layout)?;
         let uniforms = Buffer::new(
             &gpu,
             "frame_uniforms",

@@ -1,7 +1,7 @@
 //! `gbshade compare`: one scene rendered with several techniques or parameter sets into
 //! one labelled montage, with each variant's GPU timings from the same run.
 
-use super::args::{warn, SceneArgs, TechniqueArgs};
+use super::args::{warn, ParamArgs, SceneArgs};
 use clap::{Args, Parser};
 use gbshade::montage::{self, Tile};
 use gbshade::{output, scene, Error, GpuOptions, Renderer, RunOptions};
@@ -13,7 +13,7 @@ pub struct CompareArgs {
     pub scene: SceneArgs,
     /// Technique and style flags here are the base every variant starts from.
     #[command(flatten)]
-    pub technique: TechniqueArgs,
+    pub technique: ParamArgs,
     /// One tile: "LABEL: FLAGS", FLAGS being technique, style and material options (for
     /// example "enhanced: --technique gbs --style toon"); repeat for more tiles. Without
     /// any, the tiles are the four techniques: none, normal, rs, gbs.
@@ -32,12 +32,12 @@ pub struct CompareArgs {
 #[command(name = "variant", no_binary_name = true)]
 struct VariantFlags {
     #[command(flatten)]
-    technique: TechniqueArgs,
+    technique: ParamArgs,
 }
 
 /// Warns of the base flags that no variant reads. A base flag that some variant reads
 /// changes the montage, so it is not worth a warning for the variants that ignore it.
-fn warn_base_flags(base: &TechniqueArgs, variants: &[(String, gbshade::RenderParams)]) {
+fn warn_base_flags(base: &ParamArgs, variants: &[(String, gbshade::RenderParams)]) {
     let per_variant: Vec<_> = variants.iter().map(|(label, params)| (label, base.ignored(params))).collect();
     let Some((_, first)) = per_variant.first() else { return };
     for (flag, why) in first {

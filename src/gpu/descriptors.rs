@@ -111,8 +111,6 @@ pub fn allocate(
 pub enum Resource<'a> {
     Uniform(&'a Buffer),
     StorageBuffer(&'a Buffer),
-    /// A storage image, always in GENERAL layout when it is accessed.
-    Storage(&'a Image),
 }
 
 /// Points binding i of `set` at `resources[i]`.
@@ -123,18 +121,6 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[Resource]) {
             Resource::Uniform(b) | Resource::StorageBuffer(b) => {
                 [vk::DescriptorBufferInfo { buffer: b.raw, offset: 0, range: vk::WHOLE_SIZE }]
             }
-            _ => [vk::DescriptorBufferInfo::default()],
-        })
-        .collect();
-    let images: Vec<[vk::DescriptorImageInfo; 1]> = resources
-        .iter()
-        .map(|r| match r {
-            Resource::Storage(i) => [vk::DescriptorImageInfo {
-                sampler: vk::Sampler::null(),
-                image_view: i.view,
-                image_layout: vk::ImageLayout::GENERAL,
-            }],
-            _ => [vk::DescriptorImageInfo::default()],
         })
         .collect();
     let writes: Vec<_> = resources
@@ -147,7 +133,6 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[Resource]) {
                 Resource::StorageBuffer(_) => {
                     w.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i])
                 }
-                Resource::Storage(_) => w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
             }
         })
         .collect();

@@ -1,4 +1,5 @@
-//! The SPIR-V that build.rs compiled from glsl/, embedded in the binary.
+//! The SPIR-V that build.rs compiled from glsl/, embedded in the binary, and what build.rs
+//! reflected from it.
 
 use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
@@ -13,14 +14,8 @@ macro_rules! spirv {
 
 pub type Spirv = (&'static str, &'static [u8]);
 
-pub const GBUFFER_VERT: Spirv = spirv!("gbuffer.vert");
-pub const GBUFFER_FRAG: Spirv = spirv!("gbuffer.frag");
-pub const FULLSCREEN_VERT: Spirv = spirv!("fullscreen.vert");
-pub const SHADE_FRAG: Spirv = spirv!("shade.frag");
-pub const BLUR_H_COMP: Spirv = spirv!("blur_h.comp");
-pub const BLUR_V_ENHANCE_COMP: Spirv = spirv!("blur_v_enhance.comp");
-pub const CURVATURE_COMP: Spirv = spirv!("curvature.comp");
-pub const PROBE_COMP: Spirv = spirv!("probe.comp");
+// Every shader under glsl/, named after its file (curvature.comp -> CURVATURE_COMP).
+include!(concat!(env!("OUT_DIR"), "/shaders/embedded.rs"));
 
 /// What build.rs reflected from every compiled shader (src/gpu/reflect.rs).
 pub mod table {

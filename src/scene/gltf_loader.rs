@@ -7,7 +7,7 @@
 
 use super::accessor::{self, VEC3_F32};
 use super::mesh::{area_weighted_normals, unit_or_z, Mesh};
-use crate::params::Limits;
+use super::Limits;
 use base64::Engine;
 use glam::{DMat3, DMat4, DVec3, Vec3};
 use gltf::accessor::{DataType, Dimensions};

@@ -5,14 +5,16 @@ pub mod builtin;
 pub mod camera;
 pub mod gltf_loader;
 pub mod light;
+pub mod limits;
 pub mod mesh;
 
 pub use camera::{Camera, CameraParams, Projection};
 pub use light::{DirectionalLight, MAX_LIGHTS};
+pub use limits::Limits;
 pub use mesh::{BoundingSphere, Mesh};
 
 use crate::error::{Error, Result};
-use crate::params::Limits;
+
 use std::path::Path;
 
 /// The prefix that names a procedural mesh instead of a file.

@@ -2,8 +2,14 @@
 //! text and its validation. Values are validated here, once, where they enter; the passes
 //! trust what they receive.
 
+mod kind;
+pub mod table;
+
+use crate::checks::check_range;
 use crate::error::{Error, Result};
-use crate::scene::{CameraParams, DirectionalLight, MAX_LIGHTS};
+/// The load limits live with the loaders; re-exported here with every other run setting.
+pub use crate::scene::Limits;
+use crate::scene::{CameraParams, DirectionalLight, Projection, MAX_LIGHTS};
 use crate::shader_constants as sc;
 use glam::Vec3;
 
@@ -26,8 +32,9 @@ pub struct Material {
 }
 
 impl Default for Material {
+    /// The table's defaults (params/table.rs).
     fn default() -> Self {
-        Material { ambient: [0.08; 3], diffuse: [0.72; 3], specular: [0.25; 3], shininess: 40.0 }
+        RenderParams::default().material
     }
 }
 
@@ -158,19 +165,9 @@ pub struct Enhancement {
 }
 
 impl Default for Enhancement {
+    /// The table's defaults (params/table.rs).
     fn default() -> Self {
-        Enhancement {
-            normal_mode: NormalMode::Smooth,
-            sigma: 1.0,
-            sharpen: 1.0,
-            depth_aware_blur: true,
-            kernel: 5,
-            curvature_scale: 8.0,
-            nz_min: 0.05,
-            depth_threshold: 0.04,
-            diffuse: Lobe { lambda: 2.0, alpha: 0.7 },
-            specular: Lobe { lambda: 2.0, alpha: 0.7 },
-        }
+        RenderParams::default().enhancement
     }
 }
 
@@ -186,8 +183,9 @@ pub struct RadianceScaling {
 }
 
 impl Default for RadianceScaling {
+    /// The table's defaults (params/table.rs).
     fn default() -> Self {
-        RadianceScaling { alpha: 0.5, gamma: 2.0, soften: false }
+        RenderParams::default().radiance_scaling
     }
 }
 
@@ -218,67 +216,9 @@ pub struct StyleParams {
 }
 
 impl Default for StyleParams {
+    /// The table's defaults (params/table.rs).
     fn default() -> Self {
-        StyleParams {
-            style: Style::Phong,
-            toon_levels: 4,
-            toon_power: 1.0,
-            toon_order: ToonOrder::QuantizeFirst,
-            toon_specular: true,
-            gooch_order: GoochOrder::WarmLit,
-            // Gooch et al. 1998, section 4.2: b = 0.4, y = 0.4, alpha = 0.2, beta = 0.6.
-            gooch_cool: [0.0, 0.0, 0.4],
-            gooch_warm: [0.4, 0.4, 0.0],
-            gooch_alpha: 0.2,
-            gooch_beta: 0.6,
-        }
-    }
-}
-
-/// Ceilings on what a run may load and allocate, checked before anything is uploaded.
-#[derive(Clone, Copy, Debug, serde::Serialize)]
-pub struct Limits {
-    /// The most triangles a model may have (counted before its data is read).
-    pub max_triangles: u64,
-    /// The most GPU memory, in MiB, the mesh and the frame's targets may take.
-    pub max_gpu_memory_mib: u64,
-    /// The largest model file, external buffer or decoded data URI, in MiB.
-    pub max_file_mib: u64,
-}
-
-impl Default for Limits {
-    fn default() -> Self {
-        Limits { max_triangles: 20_000_000, max_gpu_memory_mib: 4096, max_file_mib: 2048 }
-    }
-}
-
-impl Limits {
-    /// The most --max-triangles allows: three u32 indices per triangle.
-    pub const MAX_TRIANGLES: u64 = u32::MAX as u64 / 3;
-    /// The most --max-model-size and --max-gpu-memory allow, MiB (1 TiB).
-    pub const MAX_MIB: u64 = 1 << 20;
-
-    pub fn max_file_bytes(&self) -> u64 {
-        self.max_file_mib << 20
-    }
-
-    pub fn validate(&self) -> Result<()> {
-        check_whole("--max-triangles", self.max_triangles.into(), 1, Self::MAX_TRIANGLES.into())?;
-        if self.max_file_mib == 0 || self.max_file_mib > Self::MAX_MIB {
-            return Err(Error::usage(format!(
-                "--max-model-size is {} MiB; allowed: 1 to {}",
-                self.max_file_mib,
-                Self::MAX_MIB
-            )));
-        }
-        if self.max_gpu_memory_mib == 0 || self.max_gpu_memory_mib > Self::MAX_MIB {
-            return Err(Error::usage(format!(
-                "--max-gpu-memory is {} MiB; allowed: 1 to {}",
-                self.max_gpu_memory_mib,
-                Self::MAX_MIB
-            )));
-        }
-        Ok(())
+        RenderParams::default().style
     }
 }
 
@@ -288,6 +228,89 @@ pub const MAX_KERNEL: u32 = crate::shader_constants::MAX_KERNEL;
 pub const MAX_SIGMA: f32 = 16.0;
 /// The most cartoon bands --toon-levels allows.
 pub const MAX_TOON_LEVELS: u32 = 64;
+
+/// Which optional passes a frame runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct FramePlan {
+    /// blur_h and blur_v+enhance: n' differs from n.
+    pub enhance: bool,
+    /// curvature: k is used by the shading or shown.
+    pub curvature: bool,
+}
+
+impl FramePlan {
+    pub fn for_params(params: &RenderParams) -> FramePlan {
+        let scales = matches!(params.technique, Technique::Gbs | Technique::Rs);
+        FramePlan {
+            enhance: params.effective_normal_mode() != NormalMode::None,
+            curvature: scales || params.style.style == Style::Curvature,
+        }
+    }
+}
+
+/// What must be true of a run for a parameter to change its image (params/table.rs says
+/// which reads each parameter; `unread_because` is the one place the rules are decided).
+#[derive(Clone, Copy, Debug)]
+pub enum Reads {
+    /// Every run.
+    Always,
+    /// The perspective camera.
+    Perspective,
+    /// The enhancement sharpens the normals (eq. 6).
+    Sharpening,
+    /// The normals are blurred (any effective normal mode but none).
+    Blur,
+    /// The technique is this one.
+    Technique(Technique),
+    /// The curvature pass runs.
+    Curvature,
+    /// The curvature pass or the depth-aware blur runs (both compare depths).
+    CurvatureOrDepthAwareBlur,
+    /// The style is this one.
+    Style(Style),
+}
+
+/// A value-enum's command-line name, as the messages spell it.
+fn name(value: impl clap::ValueEnum) -> String {
+    value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+}
+
+impl Reads {
+    /// Why a run with `p` does not read the parameter, or None when it does.
+    pub fn unread_because(self, p: &RenderParams) -> Option<String> {
+        let plan = FramePlan::for_params(p);
+        let (technique, style) = (name(p.technique), name(p.style.style));
+        let no_enhancement = || match p.technique {
+            Technique::Gbs => format!("--normal-mode is {}", name(p.enhancement.normal_mode)),
+            _ => format!("--technique {technique} does not enhance the normals"),
+        };
+        let no_curvature = || {
+            format!("the curvature pass does not run under --technique {technique} with --style {style} (it runs for gbs, rs or --style curvature)")
+        };
+        match self {
+            Reads::Always => None,
+            Reads::Perspective => (p.camera.projection != Projection::Perspective)
+                .then(|| "the orthographic camera has no field of view".to_string()),
+            Reads::Sharpening => (p.effective_normal_mode() != NormalMode::Sharpen).then(|| {
+                format!(
+                    "{}; sharpening needs --normal-mode sharpen under --technique gbs, or --technique normal",
+                    no_enhancement()
+                )
+            }),
+            Reads::Blur => (!plan.enhance).then(|| format!("{}, so the normals are not blurred", no_enhancement())),
+            Reads::Technique(t) => (p.technique != t)
+                .then(|| format!("only --technique {} reads it, and the technique is {technique}", name(t))),
+            Reads::Curvature => (!plan.curvature).then(no_curvature),
+            Reads::CurvatureOrDepthAwareBlur => {
+                let aware_blur = plan.enhance && p.enhancement.depth_aware_blur;
+                (!plan.curvature && !aware_blur).then(|| format!("{}, and no depth-aware blur runs", no_curvature()))
+            }
+            Reads::Style(s) => {
+                (p.style.style != s).then(|| format!("only --style {} reads it, and the style is {style}", name(s)))
+            }
+        }
+    }
+}
 
 /// Everything one frame is rendered with.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -306,53 +329,46 @@ pub struct RenderParams {
 }
 
 impl Default for RenderParams {
+    /// The image size, one default light and an opaque white background; every other value
+    /// from the parameter table (params/table.rs), where each default is written once.
     fn default() -> Self {
-        RenderParams {
+        let mut p = RenderParams {
             width: DEFAULT_WIDTH,
             height: DEFAULT_HEIGHT,
             camera: CameraParams::default(),
             lights: vec![DirectionalLight::default()],
-            material: Material::default(),
+            material: Material { ambient: [0.0; 3], diffuse: [0.0; 3], specular: [0.0; 3], shininess: 1.0 },
             background: [1.0; 4],
             technique: Technique::Gbs,
-            enhancement: Enhancement::default(),
-            radiance_scaling: RadianceScaling::default(),
-            style: StyleParams::default(),
-        }
+            enhancement: Enhancement {
+                normal_mode: NormalMode::None,
+                sigma: 0.0,
+                sharpen: 0.0,
+                depth_aware_blur: false,
+                kernel: 0,
+                curvature_scale: 0.0,
+                nz_min: 0.0,
+                depth_threshold: 0.0,
+                diffuse: Lobe { lambda: 0.0, alpha: 0.0 },
+                specular: Lobe { lambda: 0.0, alpha: 0.0 },
+            },
+            radiance_scaling: RadianceScaling { alpha: 0.0, gamma: 0.0, soften: false },
+            style: StyleParams {
+                style: Style::Phong,
+                toon_levels: 0,
+                toon_power: 0.0,
+                toon_order: ToonOrder::QuantizeFirst,
+                toon_specular: false,
+                gooch_order: GoochOrder::WarmLit,
+                gooch_cool: [0.0; 3],
+                gooch_warm: [0.0; 3],
+                gooch_alpha: 0.0,
+                gooch_beta: 0.0,
+            },
+        };
+        table::set_defaults(&mut p);
+        p
     }
-}
-
-/// Checks `value` against [min, max], rejecting NaN and infinities; the error names the range.
-pub fn check_range(name: &str, value: f32, min: f32, max: f32) -> Result<()> {
-    if !value.is_finite() || value < min || value > max {
-        return Err(Error::usage(format!("{name} is {value}; allowed: a number from {min} to {max}")));
-    }
-    Ok(())
-}
-
-/// Checks a whole number against [min, max]; the error names the range. It takes i128 so
-/// that the command line can check, with validation's message, a number that the
-/// parameter's unsigned type cannot hold (a negative one).
-pub fn check_whole(name: &str, value: i128, min: i128, max: i128) -> Result<()> {
-    if value < min || value > max {
-        return Err(Error::usage(format!("{name} is {value}; allowed: {min} to {max}")));
-    }
-    Ok(())
-}
-
-/// Checks the derivative filter size: odd, 3 to MAX_KERNEL (i128 as for `check_whole`).
-pub fn check_kernel(kernel: i128) -> Result<()> {
-    if kernel < 3 || kernel > MAX_KERNEL.into() || kernel % 2 == 0 {
-        return Err(Error::usage(format!("--kernel is {kernel}; allowed: an odd size from 3 to {MAX_KERNEL}")));
-    }
-    Ok(())
-}
-
-fn check_color(name: &str, c: [f32; 3]) -> Result<()> {
-    for v in c {
-        check_range(name, v, 0.0, 1.0)?;
-    }
-    Ok(())
 }
 
 impl RenderParams {
@@ -372,11 +388,6 @@ impl RenderParams {
                 return Err(Error::usage(format!("{name} is {side}; allowed: 1 to {MAX_IMAGE_SIDE} pixels")));
             }
         }
-        let c = &self.camera;
-        check_range("--yaw", c.yaw, -3600.0, 3600.0)?;
-        check_range("--pitch", c.pitch, -89.0, 89.0)?;
-        check_range("--zoom", c.zoom, 0.01, 100.0)?;
-        check_range("field of view", c.fov_y, 1.0, 150.0)?;
         if self.lights.is_empty() || self.lights.len() > MAX_LIGHTS {
             return Err(Error::usage(format!("{} lights given; allowed: 1 to {MAX_LIGHTS}", self.lights.len())));
         }
@@ -389,36 +400,10 @@ impl RenderParams {
                 check_range("light colour", v, 0.0, 100.0)?;
             }
         }
-        let m = &self.material;
-        check_color("--ambient", m.ambient)?;
-        check_color("--diffuse", m.diffuse)?;
-        check_color("--specular", m.specular)?;
-        check_range("--shininess", m.shininess, 1.0, 10000.0)?;
         for v in self.background {
             check_range("--background", v, 0.0, 1.0)?;
         }
-        let e = &self.enhancement;
-        check_range("--sigma", e.sigma, 0.3, MAX_SIGMA)?;
-        check_range("--sharpen", e.sharpen, 0.0, 20.0)?;
-        check_kernel(e.kernel.into())?;
-        check_range("--curvature-scale", e.curvature_scale, 0.01, 1000.0)?;
-        check_range("--nz-min", e.nz_min, 0.001, 0.5)?;
-        check_range("--depth-threshold", e.depth_threshold, 0.001, 1.0)?;
-        for (name, lobe) in [("--diffuse", e.diffuse), ("--specular", e.specular)] {
-            check_range(&format!("{name}-lambda"), lobe.lambda, 0.0, 1000.0)?;
-            check_range(&format!("{name}-alpha"), lobe.alpha, 0.05, 10.0)?;
-        }
-        let rs = &self.radiance_scaling;
-        check_range("--rs-alpha", rs.alpha, 0.01, 0.99)?;
-        check_range("--rs-gamma", rs.gamma, 0.0, 100.0)?;
-        let st = &self.style;
-        check_whole("--toon-levels", st.toon_levels.into(), 1, MAX_TOON_LEVELS.into())?;
-        check_range("--toon-power", st.toon_power, 0.01, 1.0)?;
-        check_color("--gooch-cool", st.gooch_cool)?;
-        check_color("--gooch-warm", st.gooch_warm)?;
-        check_range("--gooch-alpha", st.gooch_alpha, 0.0, 1.0)?;
-        check_range("--gooch-beta", st.gooch_beta, 0.0, 1.0)?;
-        Ok(())
+        table::validate(self)
     }
 }
 

@@ -1,0 +1,137 @@
+//! The kinds of value a parameter can take, each knowing its range check, its command-line
+//! parser and how its range and default read in the help (params/table.rs uses them).
+
+use super::{parse_finite, parse_vec3};
+use crate::checks::{check_color, check_odd, check_range, check_whole};
+use crate::error::Result;
+
+use std::marker::PhantomData;
+
+pub trait Kind {
+    type Value: Clone + Send + Sync + 'static;
+    /// Checks a value against the range; `name` is the flag.
+    fn check(&self, name: &str, value: &Self::Value) -> Result<()>;
+    /// The option: `long` flag, value name, help with range and default, value parser.
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &Self::Value)
+        -> clap::Arg;
+    /// The value given on the command line, if it was.
+    fn given(&self, matches: &clap::ArgMatches, flag: &'static str) -> Option<Self::Value> {
+        matches.get_one::<Self::Value>(flag).cloned()
+    }
+}
+
+fn option(flag: &'static str, value_name: Option<&'static str>, help: String) -> clap::Arg {
+    let upper = flag.to_uppercase().replace('-', "_");
+    clap::Arg::new(flag).long(flag).value_name(value_name.map(str::to_string).unwrap_or(upper)).help(help)
+}
+
+/// A finite number in [min, max].
+pub struct Number(pub f32, pub f32);
+
+impl Kind for Number {
+    type Value = f32;
+    fn check(&self, name: &str, value: &f32) -> Result<()> {
+        check_range(name, *value, self.0, self.1)
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &f32) -> clap::Arg {
+        option(flag, value_name, format!("{help}, {} to {}. [default: {default}]", self.0, self.1))
+            .value_parser(parse_finite)
+            .allow_negative_numbers(true)
+    }
+}
+
+/// A whole number parsed wide, so that one the type cannot hold (a negative one, say) gets
+/// the range check's message rather than "not a whole number".
+fn whole_parser(
+    flag: &'static str,
+    check: impl Fn(&str, i128) -> Result<()> + Clone + Send + Sync + 'static,
+) -> impl Fn(&str) -> std::result::Result<u32, String> + Clone + Send + Sync + 'static {
+    move |text| {
+        let value: i128 = text.trim().parse().map_err(|_| format!("{text:?} is not a whole number"))?;
+        check(&format!("--{flag}"), value).map_err(|e| e.to_string())?;
+        u32::try_from(value).map_err(|_| format!("{value} is out of range"))
+    }
+}
+
+/// A whole number in [min, max].
+pub struct Whole(pub u32, pub u32);
+
+impl Kind for Whole {
+    type Value = u32;
+    fn check(&self, name: &str, value: &u32) -> Result<()> {
+        check_whole(name, (*value).into(), self.0.into(), self.1.into())
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &u32) -> clap::Arg {
+        let (min, max) = (self.0, self.1);
+        option(flag, value_name, format!("{help}, {min} to {max}. [default: {default}]"))
+            .value_parser(whole_parser(flag, move |n, v| check_whole(n, v, min.into(), max.into())))
+            .allow_negative_numbers(true)
+    }
+}
+
+/// An odd whole number in [min, max] (filter sizes).
+pub struct Odd(pub u32, pub u32);
+
+impl Kind for Odd {
+    type Value = u32;
+    fn check(&self, name: &str, value: &u32) -> Result<()> {
+        check_odd(name, (*value).into(), self.0.into(), self.1.into())
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &u32) -> clap::Arg {
+        let (min, max) = (self.0, self.1);
+        option(flag, value_name, format!("{help}; odd, {min} to {max}. [default: {default}]"))
+            .value_parser(whole_parser(flag, move |n, v| check_odd(n, v, min.into(), max.into())))
+            .allow_negative_numbers(true)
+    }
+}
+
+/// A linear RGB colour "R,G,B", each channel in [0, 1].
+pub struct Color;
+
+impl Kind for Color {
+    type Value = [f32; 3];
+    fn check(&self, name: &str, value: &[f32; 3]) -> Result<()> {
+        check_color(name, *value)
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &[f32; 3]) -> clap::Arg {
+        let d = default.map(|c| c.to_string()).join(",");
+        // Hyphen values: clap does not take "-1,0,0" for a negative number.
+        option(flag, value_name, format!("{help}, linear RGB, each 0 to 1. [default: {d}]"))
+            .value_parser(parse_vec3)
+            .allow_hyphen_values(true)
+    }
+}
+
+/// true or false.
+pub struct Switch;
+
+impl Kind for Switch {
+    type Value = bool;
+    fn check(&self, _: &str, _: &bool) -> Result<()> {
+        Ok(())
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &bool) -> clap::Arg {
+        option(flag, value_name, format!("{help}. [default: {default}]")).value_parser(clap::value_parser!(bool))
+    }
+}
+
+/// One of an enum's values, by its command-line name.
+pub struct Choice<T>(PhantomData<T>);
+
+impl<T> Choice<T> {
+    pub const fn new() -> Self {
+        Choice(PhantomData)
+    }
+}
+
+impl<T: clap::ValueEnum + Clone + Send + Sync + 'static> Kind for Choice<T> {
+    type Value = T;
+    fn check(&self, _: &str, _: &T) -> Result<()> {
+        Ok(())
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &T) -> clap::Arg {
+        let name = default.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default();
+        option(flag, value_name, format!("{help}. [default: {name}]"))
+            .value_parser(clap::builder::EnumValueParser::<T>::new())
+    }
+}

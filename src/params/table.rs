@@ -1,0 +1,200 @@
+//! Every tunable parameter, declared once: its flag, where it lives in `RenderParams`, its
+//! kind and range, its default, what reads it, and its help text. From this one table come
+//! the defaults (`set_defaults`), the range checks (`validate`), the command-line options
+//! with help built from the real default and range (`args`), the values given on a command
+//! line (`apply`), and the warning for a flag the run does not read (`unread`).
+//!
+//! Not here: the image size, the lights and the background, whose values have a syntax of
+//! their own (src/cli/args.rs), and the load limits (scene::Limits). The camera's defaults
+//! are the scene's own (scene::CameraParams::default), named here rather than repeated.
+
+use super::kind::{Choice, Color, Kind, Number, Odd, Switch, Whole};
+use super::{
+    GoochOrder, NormalMode, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL, MAX_SIGMA, MAX_TOON_LEVELS,
+};
+use crate::error::Result;
+use crate::scene::{CameraParams, Projection};
+
+/// One parameter's row, type-erased, for listings and the warnings.
+pub struct Row {
+    pub flag: &'static str,
+    pub reads: Reads,
+}
+
+macro_rules! parameters {
+    ($(
+        $(#[doc = $help:literal])+
+        $flag:literal $(<$value_name:literal>)? => $($field:ident).+ : $kind:expr, default $default:expr, read by $reads:expr;
+    )*) => {
+        /// Every row of the table, in order.
+        pub const ROWS: &[Row] = &[$(Row { flag: concat!("--", $flag), reads: $reads },)*];
+
+        /// Sets every parameter of the table to its default.
+        pub fn set_defaults(p: &mut RenderParams) {
+            $(p.$($field).+ = $default;)*
+        }
+
+        /// Checks every parameter of the table against its range.
+        pub fn validate(p: &RenderParams) -> Result<()> {
+            $($kind.check(concat!("--", $flag), &p.$($field).+)?;)*
+            Ok(())
+        }
+
+        /// The command-line options, one per row, help text with range and default.
+        pub fn args() -> Vec<clap::Arg> {
+            let defaults = RenderParams::default();
+            let mut out = Vec::new();
+            $(
+                let help = [$($help),+].map(str::trim).join(" ");
+                let help = help.trim_end_matches('.');
+                let value_name: Option<&str> = None $(.or(Some($value_name)))?;
+                out.push($kind.arg($flag, value_name, help, &defaults.$($field).+));
+            )*
+            out
+        }
+
+        /// The flags given in `matches` (from `args`).
+        pub fn given(matches: &clap::ArgMatches) -> Vec<&'static str> {
+            let mut given = Vec::new();
+            $(
+                if $kind.given(matches, $flag).is_some() {
+                    given.push(concat!("--", $flag));
+                }
+            )*
+            given
+        }
+
+        /// Sets the parameters given in `matches` (from `args`) and returns their flags.
+        pub fn apply(p: &mut RenderParams, matches: &clap::ArgMatches) -> Vec<&'static str> {
+            let mut given = Vec::new();
+            $(
+                if let Some(value) = $kind.given(matches, $flag) {
+                    p.$($field).+ = value;
+                    given.push(concat!("--", $flag));
+                }
+            )*
+            given
+        }
+    };
+}
+
+parameters! {
+    /// Camera projection; both frame the model's bounding sphere.
+    "camera" => camera.projection: Choice::<Projection>::new(), default CameraParams::default().projection,
+        read by Reads::Always;
+    /// Orbit around the model's vertical axis, degrees.
+    "yaw" <"DEG"> => camera.yaw: Number(-3600.0, 3600.0), default CameraParams::default().yaw, read by Reads::Always;
+    /// Orbit above (+) or below (-) the model, degrees.
+    "pitch" <"DEG"> => camera.pitch: Number(-89.0, 89.0), default CameraParams::default().pitch, read by Reads::Always;
+    /// Magnification; 1 fits the model with a margin.
+    "zoom" => camera.zoom: Number(0.01, 100.0), default CameraParams::default().zoom, read by Reads::Always;
+    /// Vertical field of view of the perspective camera, degrees.
+    "fov" <"DEG"> => camera.fov_y: Number(1.0, 150.0), default CameraParams::default().fov_y, read by Reads::Perspective;
+
+    /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
+    /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance
+    /// Scaling (Vergne et al.).
+    "technique" => technique: Choice::<Technique>::new(), default Technique::Gbs, read by Reads::Always;
+    /// A lighting style, or a view of a buffer (normals, enhanced-normals, curvature, depth).
+    "style" => style.style: Choice::<Style>::new(), default Style::Phong, read by Reads::Always;
+
+    /// How n' is made from n: none, smooth (eq. 5) or sharpen (eq. 6).
+    "normal-mode" => enhancement.normal_mode: Choice::<NormalMode>::new(), default NormalMode::Smooth,
+        read by Reads::Technique(Technique::Gbs);
+    /// Gaussian blur scale of the normal field, pixels (radius ceil(3 sigma)).
+    "sigma" => enhancement.sigma: Number(0.3, MAX_SIGMA), default 1.0, read by Reads::Blur;
+    /// Sharpening strength lambda_n of eq. 6.
+    "sharpen" <"LAMBDA_N"> => enhancement.sharpen: Number(0.0, 20.0), default 1.0, read by Reads::Sharpening;
+    /// Blur only within one surface (no mixing across depth jumps).
+    "depth-aware-blur" <"BOOL"> => enhancement.depth_aware_blur: Switch, default true, read by Reads::Blur;
+    /// Derivative filter size R for the curvature (3 is Sobel).
+    "kernel" <"R"> => enhancement.kernel: Odd(3, MAX_KERNEL), default 5, read by Reads::Curvature;
+    /// s_k in k = tanh(s_k (k_u + k_v)), curvature per pixel.
+    "curvature-scale" => enhancement.curvature_scale: Number(0.01, 1000.0), default 8.0, read by Reads::Curvature;
+    /// Grazing-normal threshold: pixels and taps with n'_z below this are not
+    /// differentiated across (D = -n'_xy / n'_z explodes there).
+    "nz-min" => enhancement.nz_min: Number(0.001, 0.5), default 0.05, read by Reads::Curvature;
+    /// Relative depth jump |z_tap - z| / z treated as a discontinuity, by the curvature
+    /// pass and the depth-aware blur.
+    "depth-threshold" => enhancement.depth_threshold: Number(0.001, 1.0), default 0.04,
+        read by Reads::CurvatureOrDepthAwareBlur;
+    /// lambda_k of the diffuse lobe's curvature mapping P = sign(k) (lambda |k|)^alpha.
+    "diffuse-lambda" => enhancement.diffuse.lambda: Number(0.0, 1000.0), default 2.0,
+        read by Reads::Technique(Technique::Gbs);
+    /// alpha of the diffuse lobe (< 1 exaggerates small curvature).
+    "diffuse-alpha" => enhancement.diffuse.alpha: Number(0.05, 10.0), default 0.7,
+        read by Reads::Technique(Technique::Gbs);
+    /// lambda_k of the specular lobe.
+    "specular-lambda" => enhancement.specular.lambda: Number(0.0, 1000.0), default 2.0,
+        read by Reads::Technique(Technique::Gbs);
+    /// alpha of the specular lobe.
+    "specular-alpha" => enhancement.specular.alpha: Number(0.05, 10.0), default 0.7,
+        read by Reads::Technique(Technique::Gbs);
+
+    /// Radiance Scaling's fixed point a (the reflectance left unchanged).
+    "rs-alpha" => radiance_scaling.alpha: Number(0.01, 0.99), default 0.5, read by Reads::Technique(Technique::Rs);
+    /// Radiance Scaling's enhancement gamma.
+    "rs-gamma" => radiance_scaling.gamma: Number(0.0, 100.0), default 2.0, read by Reads::Technique(Technique::Rs);
+    /// Radiance Scaling with MeshLab's softened slope -n_xy / n_z^0.4.
+    "rs-soften" <"BOOL"> => radiance_scaling.soften: Switch, default false, read by Reads::Technique(Technique::Rs);
+
+    /// Ambient term k_a L_a.
+    "ambient" <"R,G,B"> => material.ambient: Color, default [0.08; 3], read by Reads::Always;
+    /// Diffuse colour k_d.
+    "diffuse" <"R,G,B"> => material.diffuse: Color, default [0.72; 3], read by Reads::Always;
+    /// Specular colour k_s.
+    "specular" <"R,G,B"> => material.specular: Color, default [0.25; 3], read by Reads::Always;
+    /// Blinn-Phong exponent f.
+    "shininess" => material.shininess: Number(1.0, 10000.0), default 40.0, read by Reads::Always;
+
+    /// Cartoon bands Q_L.
+    "toon-levels" => style.toon_levels: Whole(1, MAX_TOON_LEVELS), default 4, read by Reads::Style(Style::Toon);
+    /// Cartoon power r on rho_d.
+    "toon-power" => style.toon_power: Number(0.01, 1.0), default 1.0, read by Reads::Style(Style::Toon);
+    /// Quantize before the scaling (eq. 13) or after it.
+    "toon-order" => style.toon_order: Choice::<ToonOrder>::new(), default ToonOrder::QuantizeFirst,
+        read by Reads::Style(Style::Toon);
+    /// The cartoon's hard specular highlight, scaled like Blinn-Phong's.
+    "toon-specular" <"BOOL"> => style.toon_specular: Switch, default true, read by Reads::Style(Style::Toon);
+    /// warm-lit: warm toward the light, cool away (Gooch et al. 1998); eq14-as-printed:
+    /// the paper's printed order, cool at full light.
+    "gooch-order" => style.gooch_order: Choice::<GoochOrder>::new(), default GoochOrder::WarmLit,
+        read by Reads::Style(Style::Gooch);
+    /// Gooch's cool base colour (0, 0, b) (Gooch et al. 1998: b = 0.4).
+    "gooch-cool" <"R,G,B"> => style.gooch_cool: Color, default [0.0, 0.0, 0.4], read by Reads::Style(Style::Gooch);
+    /// Gooch's warm base colour (y, y, 0) (Gooch et al. 1998: y = 0.4).
+    "gooch-warm" <"R,G,B"> => style.gooch_warm: Color, default [0.4, 0.4, 0.0], read by Reads::Style(Style::Gooch);
+    /// Share alpha_g of k_d in the cool colour (Gooch et al. 1998: 0.2).
+    "gooch-alpha" => style.gooch_alpha: Number(0.0, 1.0), default 0.2, read by Reads::Style(Style::Gooch);
+    /// Share beta_g of k_d in the warm colour (Gooch et al. 1998: 0.6).
+    "gooch-beta" => style.gooch_beta: Number(0.0, 1.0), default 0.6, read by Reads::Style(Style::Gooch);
+}
+
+/// The flags in `given` that a run with `p` does not read, each with the reason.
+pub fn unread(given: &[&str], p: &RenderParams) -> Vec<(&'static str, String)> {
+    ROWS.iter()
+        .filter(|row| given.contains(&row.flag))
+        .filter_map(|row| row.reads.unread_because(p).map(|why| (row.flag, why)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flags_are_unique_and_their_rows_match_the_options() {
+        let mut flags: Vec<&str> = ROWS.iter().map(|r| r.flag).collect();
+        flags.sort();
+        flags.dedup();
+        assert_eq!(flags.len(), ROWS.len());
+        assert_eq!(args().len(), ROWS.len());
+    }
+
+    #[test]
+    fn help_states_the_default_and_the_range() {
+        let sigma = args().into_iter().find(|a| a.get_id() == "sigma").unwrap();
+        let help = sigma.get_help().unwrap().to_string();
+        assert!(help.contains("0.3 to 16") && help.contains("[default: 1]"), "{help}");
+    }
+}
