@@ -221,9 +221,8 @@ fn record(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[vk::ImageMemoryBarrier2],
 
 /// A readable name for a use, for frame listings: "COMPUTE_SHADER SHADER_STORAGE_READ GENERAL".
 pub fn describe(u: &Use) -> String {
-    let stage = if u.stage == Stage::NONE { "NONE".to_string() } else { format!("{:?}", u.stage) };
-    let access = if u.access == Access::NONE { "NONE".to_string() } else { format!("{:?}", u.access) };
-    format!("{stage} / {access} / {:?}", u.layout)
+    let flags = |text: String| if text.is_empty() { "NONE".to_string() } else { text.replace(" | ", "|") };
+    format!("{} / {} / {:?}", flags(format!("{:?}", u.stage)), flags(format!("{:?}", u.access)), u.layout)
 }
 
 #[cfg(test)]
