@@ -114,6 +114,18 @@ impl Renderer {
         &self.gpu
     }
 
+    /// The floor at `width` x `height` (passes/floor.rs): the fastest read-write RGBA32F
+    /// compute pass over the image, over `frames` submissions after `warmup`.
+    pub fn measure_floor(
+        &mut self,
+        width: u32,
+        height: u32,
+        frames: u32,
+        warmup: u32,
+    ) -> Result<crate::passes::floor::Floor> {
+        crate::passes::floor::measure(&self.gpu, &mut self.timer, vk::Extent2D { width, height }, frames, warmup)
+    }
+
     /// Evaluates a shading function on the GPU (for tests of the GLSL itself).
     pub fn probe(&self, function: crate::passes::probe::ProbeFunction, inputs: &[[f32; 4]]) -> Result<Vec<[f32; 4]>> {
         crate::passes::probe::evaluate(&self.gpu, function, inputs)

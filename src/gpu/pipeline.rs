@@ -182,11 +182,27 @@ pub fn compute(
     layout: &Owned<vk::PipelineLayout>,
     shader: Spirv,
 ) -> Result<Owned<vk::Pipeline>> {
+    compute_specialized(gpu, name, layout, shader, &[])
+}
+
+/// A compute pipeline whose specialization constant i takes `constants[i]`.
+pub fn compute_specialized(
+    gpu: &Arc<Gpu>,
+    name: &str,
+    layout: &Owned<vk::PipelineLayout>,
+    shader: Spirv,
+    constants: &[u32],
+) -> Result<Owned<vk::Pipeline>> {
     let module = shaders::module(gpu, shader)?;
+    let entries: Vec<vk::SpecializationMapEntry> = (0..constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 })
+        .collect();
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(constants));
     let stage = vk::PipelineShaderStageCreateInfo::default()
         .stage(vk::ShaderStageFlags::COMPUTE)
         .module(module.raw())
-        .name(c"main");
+        .name(c"main")
+        .specialization_info(&specialization);
     let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw());
     let raw = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
         .map_err(|(_, e)| e)

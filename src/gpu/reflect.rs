@@ -67,6 +67,7 @@ const OP_TYPE_ARRAY: u32 = 28;
 const OP_TYPE_STRUCT: u32 = 30;
 const OP_TYPE_POINTER: u32 = 32;
 const OP_CONSTANT: u32 = 43;
+const OP_SPEC_CONSTANT: u32 = 50;
 const OP_VARIABLE: u32 = 59;
 const OP_DECORATE: u32 = 71;
 const OP_MEMBER_DECORATE: u32 = 72;
@@ -138,7 +139,8 @@ pub fn parse(file: &str, words: &[u32]) -> Result<ShaderInfo, String> {
             {
                 types.insert(w[0], std::iter::once(op).chain(w[1..].iter().copied()).collect());
             }
-            OP_CONSTANT if w.len() >= 3 => {
+            // A specialization constant counts with its default value.
+            OP_CONSTANT | OP_SPEC_CONSTANT if w.len() >= 3 => {
                 constants.insert(w[1], w[2]);
             }
             OP_VARIABLE if w.len() >= 3 => variables.push((w[1], w[0], w[2])),
