@@ -3,7 +3,7 @@
 // which yields n_s, and the normal enhancement of SPEC section 3 in the same loop:
 //   smooth:  n' = normalize(n_s)                    (eq. 5)
 //   sharpen: n' = normalize(n + lambda_n (n - n_s)) (eq. 6)
-// Output: (n', linear depth); background stays (0, 0, 0, 0). With FLAG_WRITE_BLURRED
+// Output: (n', linear depth); background stays (0, 0, 0, 0). With FLAG_STORE_FOR_READBACK
 // (set only when the buffers are read back, e.g. for --dump) also (n_s, linear depth), the
 // blurred normals of the paper's Fig. 5; otherwise that store is skipped, since on lavapipe
 // every full-image store costs.
@@ -23,7 +23,7 @@ float gauss(int offset) {
 
 void blur_column_and_enhance(ivec2 p) {
     vec4 c = imageLoad(normal_depth, p);
-    bool write_blurred = (frame.mode.y & FLAG_WRITE_BLURRED) != 0u;
+    bool write_blurred = (frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u;
     if (c.w <= 0.0) {
         imageStore(enhanced, p, vec4(0.0));
         if (write_blurred) imageStore(blurred, p, vec4(0.0));

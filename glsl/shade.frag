@@ -1,5 +1,5 @@
 #version 460
-// Last pass (shading): a fullscreen triangle that shades each covered pixel in the style
+// Last pass (shading, staged layout): a fullscreen triangle that shades each covered pixel in the style
 // STYLE from the normals n' and the signed curvature k, and writes linear colour to an
 // sRGB target (the hardware encodes).
 //
@@ -25,29 +25,9 @@ void main() {
         out_color = frame.background;
         return;
     }
-    const uint style = STYLE;
     const bool scaled = TECHNIQUE == TECHNIQUE_GBS || TECHNIQUE == TECHNIQUE_RS;
     vec3 n = imageLoad(shading_normals, pixel).xyz;
-    float k = (scaled || style == STYLE_CURVATURE) ? imageLoad(curvature, pixel).x : 0.0;
-    Scaling s = scaling_for(TECHNIQUE, k);
-    vec3 v = view_direction(gl_FragCoord.xy, g.w);
-
-    vec3 color;
-    if (style == STYLE_PHONG) {
-        color = shade_phong(n, v, s);
-    } else if (style == STYLE_TOON) {
-        color = shade_toon(n, v, s);
-    } else if (style == STYLE_GOOCH) {
-        color = shade_gooch(n, v, s);
-    } else if (style == STYLE_NORMALS) {
-        color = display(g.xyz * 0.5 + 0.5);
-    } else if (style == STYLE_ENHANCED_NORMALS) {
-        color = display(n * 0.5 + 0.5);
-    } else if (style == STYLE_CURVATURE) {
-        color = curvature_color(k);
-    } else {
-        float t = (g.w - frame.depth_range.x) / max(frame.depth_range.y - frame.depth_range.x, 1e-6);
-        color = display(vec3(1.0 - clamp(t, 0.0, 1.0)));
-    }
+    float k = (scaled || STYLE == STYLE_CURVATURE) ? imageLoad(curvature, pixel).x : 0.0;
+    vec3 color = shade_pixel(STYLE, TECHNIQUE, g, n, k, gl_FragCoord.xy);
     out_color = vec4(color, 1.0);
 }

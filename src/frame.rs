@@ -6,8 +6,10 @@
 //!  mesh ─► [gbuffer] render pass ─► normal_depth (RGBA32F: n.xyz, linear depth; 0 = background)
 //!  normal_depth ─► [blur_h] ─► partial (horizontal Gaussian sums)
 //!  normal_depth, partial ─► [blur_v+enhance] ─► enhanced (n'.xyz, depth) (+ blurred n_s for --dump)
-//!  enhanced (or normal_depth) ─► [curvature] ─► curvature (k, k_u, k_v, w), direction (u.xy)
-//!  normal_depth, enhanced (or normal_depth), curvature ─► [shade] fullscreen ─► color (RGBA8 sRGB)
+//!  enhanced (or normal_depth) ─► [curvature_h] ─► curvature_a, curvature_b (row sums of D's taps)
+//!  staged: enhanced, row sums ─► [curvature_v] ─► curvature (k, k_u, k_v, w), direction (u.xy)
+//!          normal_depth, enhanced, curvature ─► [shade] fullscreen ─► color (RGBA8 sRGB)
+//!  fused:  normal_depth, enhanced, row sums ─► [curvature_v+shade] fullscreen ─► color
 //!  color (+ the float buffers when asked) ─► copies to host-visible readback buffers
 //! ```
 //!
@@ -33,8 +35,11 @@ pub struct Passes {
     pub gbuffer: GBufferPass,
     pub blur_h: ComputePass,
     pub blur_v_enhance: ComputePass,
-    pub curvature: ComputePass,
+    pub curvature_h: ComputePass,
+    pub curvature_v: ComputePass,
     pub shade: ShadePass,
+    /// The fused layout's last pass: curvature_v inside the shading.
+    pub curvature_v_shade: ShadePass,
 }
 
 impl Passes {
@@ -44,8 +49,10 @@ impl Passes {
             gbuffer: GBufferPass::new(gpu, globals)?,
             blur_h: blur::horizontal(gpu, globals)?,
             blur_v_enhance: blur::vertical_and_enhance(gpu, globals)?,
-            curvature: curvature::new(gpu, globals)?,
-            shade: ShadePass::new(gpu, globals)?,
+            curvature_h: curvature::horizontal(gpu, globals)?,
+            curvature_v: curvature::vertical(gpu, globals)?,
+            shade: ShadePass::staged(gpu, globals)?,
+            curvature_v_shade: ShadePass::fused(gpu, globals)?,
         })
     }
 }
@@ -75,7 +82,7 @@ const FLOAT: vk::ImageUsageFlags =
     vk::ImageUsageFlags::from_raw(vk::ImageUsageFlags::STORAGE.as_raw() | vk::ImageUsageFlags::TRANSFER_SRC.as_raw());
 
 /// Every target, in the order of `Targets`' fields.
-const TARGETS: [Target; 8] = [
+const TARGETS: [Target; 10] = [
     Target {
         name: "normal_depth",
         format: NORMAL_DEPTH_FORMAT,
@@ -91,6 +98,8 @@ const TARGETS: [Target; 8] = [
     Target { name: "partial", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: false },
     Target { name: "enhanced", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
     Target { name: "blurred", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
+    Target { name: "curvature_a", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: false },
+    Target { name: "curvature_b", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: false },
     Target { name: "curvature", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
     Target { name: "direction", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
     Target {
@@ -120,8 +129,11 @@ pub struct Targets {
     /// Enhanced normal n' in xyz, linear depth in w.
     pub enhanced: Target2d,
     /// Blurred normal n_s in xyz, linear depth in w; written only when the float buffers
-    /// are read back (FLAG_WRITE_BLURRED).
+    /// are read back (FLAG_STORE_FOR_READBACK).
     pub blurred: Target2d,
+    /// curvature_h's row sums: (sum diff v dD, sum smooth v dD) and (sum diff v, sum smooth v, D).
+    pub curvature_a: Target2d,
+    pub curvature_b: Target2d,
     /// k, k_u, k_v (per pixel, before tanh), w.
     pub curvature: Target2d,
     /// Unit direction of k_u in view x, y.
@@ -153,7 +165,8 @@ impl Targets {
             };
             Ok(Target2d { image, readback })
         };
-        let [normal_depth, depth, partial, enhanced, blurred, curvature, direction, color] = &TARGETS;
+        let [normal_depth, depth, partial, enhanced, blurred, curvature_a, curvature_b, curvature, direction, color] =
+            &TARGETS;
         let (normal_depth, depth) = (make(normal_depth)?, make(depth)?);
         let color = make(color)?;
         let gbuffer_framebuffer = pipeline::framebuffer(
@@ -172,6 +185,8 @@ impl Targets {
             partial: make(partial)?,
             enhanced: make(enhanced)?,
             blurred: make(blurred)?,
+            curvature_a: make(curvature_a)?,
+            curvature_b: make(curvature_b)?,
             curvature: make(curvature)?,
             direction: make(direction)?,
             color,
@@ -189,7 +204,7 @@ pub struct FrameInputs<'a> {
     pub plan: FramePlan,
     /// Also copy the float buffers (G-buffer, n', n_s, curvature, direction) to the host.
     pub read_buffers: bool,
-    /// The shading pipeline for this frame's style and technique (ShadePass::prepare).
+    /// The shading pipeline for this frame's style, technique and layout (ShadePass::prepare).
     pub shading: vk::Pipeline,
 }
 
@@ -199,6 +214,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let (plan, globals, extent) = (inputs.plan, inputs.globals, t.extent);
     let (nd, depth, color) = (&t.normal_depth.image, &t.depth.image, &t.color.image);
     let (partial, enhanced, blurred) = (&t.partial.image, &t.enhanced.image, &t.blurred.image);
+    let (rows_a, rows_b) = (&t.curvature_a.image, &t.curvature_b.image);
     let (curvature, direction) = (&t.curvature.image, &t.direction.image);
 
     // Every target starts the frame discarded, once all earlier work on the queue is done
@@ -206,13 +222,8 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // shader use: a skipped pass leaves its output unwritten but in the layout the shading
     // pass's descriptors name.
     rec.discard(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT), (color, COLOR_ATTACHMENT)]);
-    rec.discard(&[
-        (partial, STORAGE),
-        (enhanced, STORAGE),
-        (blurred, STORAGE),
-        (curvature, STORAGE),
-        (direction, STORAGE),
-    ]);
+    let storage = [partial, enhanced, blurred, rows_a, rows_b, curvature, direction];
+    rec.discard(&storage.map(|image| (image, STORAGE)));
 
     // Pass 1: G-buffer.
     rec.to(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT)]);
@@ -230,15 +241,28 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // n' where it was computed, else n itself.
     let normals = if plan.enhance { enhanced } else { nd };
 
-    // Pass 4: curvature of those normals.
+    // Pass 4: curvature of those normals, separable: the rows' sums, then the columns'.
     if plan.curvature {
-        rec.to(&[(curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
-        passes.curvature.dispatch(rec, globals, &[normals, curvature, direction], extent)?;
+        rec.to(&[(rows_a, COMPUTE_WRITE), (rows_b, COMPUTE_WRITE)]);
+        passes.curvature_h.dispatch(rec, globals, &[normals, rows_a, rows_b], extent)?;
     }
-
-    // Pass 5: shading.
-    rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
-    passes.shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, [nd, normals, curvature], color)?;
+    if plan.fused {
+        // Pass 4b + 5, fused: the columns' sums inside the shading, where k is used (it is
+        // stored only for the read-back).
+        rec.to(&[(rows_a, FRAGMENT_READ), (rows_b, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
+        rec.to(&[(curvature, sync::FRAGMENT_WRITE), (direction, sync::FRAGMENT_WRITE)]);
+        let images = [nd, normals, rows_a, rows_b, curvature, direction];
+        passes.curvature_v_shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &images, color)?;
+    } else {
+        if plan.curvature {
+            rec.to(&[(rows_a, COMPUTE_READ), (rows_b, COMPUTE_READ), (curvature, COMPUTE_WRITE)]);
+            rec.to(&[(direction, COMPUTE_WRITE)]);
+            passes.curvature_v.dispatch(rec, globals, &[normals, rows_a, rows_b, curvature, direction], extent)?;
+        }
+        // Pass 5: shading.
+        rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
+        passes.shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &[nd, normals, curvature], color)?;
+    }
 
     // Readback (not a pass of the technique, so outside the timing scopes).
     let mut copies = vec![&t.color];

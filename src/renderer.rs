@@ -230,13 +230,14 @@ impl Renderer {
         let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
         let mut uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
         if run.read_buffers {
-            uniforms.mode.y |= crate::shader_constants::FLAG_WRITE_BLURRED;
+            uniforms.mode.y |= crate::shader_constants::FLAG_STORE_FOR_READBACK;
         }
         self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
         let plan = FramePlan::for_params(params);
-        let shading = self.passes.shade.prepare(&self.gpu, params.style.style, params.technique)?;
+        let shade = if plan.fused { &mut self.passes.curvature_v_shade } else { &mut self.passes.shade };
+        let shading = shade.prepare(&self.gpu, params.style.style, params.technique)?;
         let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: run.read_buffers, shading };
         let cmd = self.commands.begin()?;
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);

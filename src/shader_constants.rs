@@ -49,6 +49,7 @@ shared_constants! {
     uint FLAG_TOON_SCALE_FIRST = 2;
     uint FLAG_GOOCH_AS_PRINTED = 4;
     uint FLAG_TOON_SPECULAR = 8;
-    /// Set by the renderer when buffers are read back: blur_v+enhance also stores n_s.
-    uint FLAG_WRITE_BLURRED = 16;
+    /// Set by the renderer when buffers are read back: passes also store what only the
+    /// read-back uses (n_s in blur_v+enhance; k and its direction in the fused shading pass).
+    uint FLAG_STORE_FOR_READBACK = 16;
 }

@@ -41,7 +41,7 @@ fn render_writes_png_dump_and_timings() {
     ]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
     let stdout = String::from_utf8_lossy(&out.stdout);
-    for pass in ["gbuffer", "shade", "frame"] {
+    for pass in ["gbuffer", "curvature_h", "curvature_v+shade", "frame"] {
         assert!(stdout.lines().any(|l| l.starts_with(pass)), "no {pass} line in:\n{stdout}");
     }
     let image = image::open(&png).unwrap().to_rgba8();
@@ -98,7 +98,7 @@ fn gbs_dump_writes_enhanced_normals_and_curvature() {
     assert_eq!(json["passes_run"]["curvature"], true);
     let passes: Vec<&str> =
         json["timings_ms"]["passes"].as_array().unwrap().iter().map(|p| p[0].as_str().unwrap()).collect();
-    assert_eq!(passes, ["gbuffer", "blur_h", "blur_v+enhance", "curvature", "shade"]);
+    assert_eq!(passes, ["gbuffer", "blur_h", "blur_v+enhance", "curvature_h", "curvature_v+shade"]);
 }
 
 #[test]
@@ -191,7 +191,7 @@ fn compare_writes_a_montage_and_its_timings() {
     // curvature view and Gooch under GBS run all five).
     let stdout = String::from_utf8_lossy(&out.stdout);
     let lines: Vec<&str> = stdout.lines().collect();
-    let all = ["gbuffer", "blur_h", "blur_v+enhance", "curvature", "shade"];
+    let all = ["gbuffer", "blur_h", "blur_v+enhance", "curvature_h", "curvature_v+shade"];
     let expected: [(&str, &[&str]); 3] = [("a", &["gbuffer", "shade"]), ("b", &all), ("c", &all)];
     let mut at = 0;
     for (label, passes) in expected {

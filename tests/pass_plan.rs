@@ -6,7 +6,7 @@
 
 mod common;
 
-use gbshade::params::{NormalMode, RenderParams, Style, Technique};
+use gbshade::params::{NormalMode, PassLayout, RenderParams, Style, Technique};
 use gbshade::scene::builtin;
 
 #[test]
@@ -27,27 +27,47 @@ fn each_technique_and_normal_mode_times_exactly_its_passes() {
         (Technique::None, NormalMode::Smooth, Style::Curvature, &["gbuffer", "curvature", "shade"]),
         (Technique::None, NormalMode::Sharpen, Style::Toon, &["gbuffer", "shade"]),
     ];
-    for (technique, mode, style, expected) in cases {
-        let mut params = RenderParams { width: 48, height: 40, technique, ..Default::default() };
-        params.enhancement.normal_mode = mode;
-        params.style.style = style;
-        let out = common::render(&mut renderer, &mesh, &params);
-        let case = format!("{technique:?} / {mode:?} / {style:?}");
-        let names: Vec<&str> = out.timings.passes.iter().map(|(name, _)| name.as_str()).collect();
-        assert_eq!(names, expected, "{case}: timed passes");
-        assert_eq!(out.timings.frames, 1, "{case}");
-        let enhance = expected.contains(&"blur_h");
-        let curvature = expected.contains(&"curvature");
-        assert_eq!((out.plan.enhance, out.plan.curvature), (enhance, curvature), "{case}: plan {:?}", out.plan);
-        // Buffers of passes that did not run are not read back; n' is n without enhancement.
-        assert_eq!(out.curvature.is_some(), curvature, "{case}: curvature read back");
-        assert_eq!(out.direction.is_some(), curvature, "{case}: direction read back");
-        if !enhance {
-            assert_eq!(out.enhanced, out.normal_depth, "{case}: n' is the G-buffer normal");
-        } else {
-            assert_ne!(out.enhanced, out.normal_depth, "{case}: the enhancement changed n");
+    // The cases name the steps; each layout times them as these passes.
+    let timed = |layout: PassLayout, steps: &[&str]| -> Vec<&'static str> {
+        let curvature = steps.contains(&"curvature");
+        let mut out = Vec::new();
+        for &step in steps {
+            match (layout, step) {
+                (PassLayout::Staged, "curvature") => out.extend(["curvature_h", "curvature_v"]),
+                (PassLayout::Fused, "curvature") => out.push("curvature_h"),
+                (PassLayout::Fused, "shade") if curvature => out.push("curvature_v+shade"),
+                (_, "gbuffer") => out.push("gbuffer"),
+                (_, "blur_h") => out.push("blur_h"),
+                (_, "blur_v+enhance") => out.push("blur_v+enhance"),
+                (_, "shade") => out.push("shade"),
+                (_, other) => panic!("unknown step {other}"),
+            }
         }
-        eprintln!("{case}: {names:?}");
+        out
+    };
+    for layout in [PassLayout::Staged, PassLayout::Fused] {
+        for (technique, mode, style, expected) in cases {
+            let mut params = RenderParams { width: 48, height: 40, technique, passes: layout, ..Default::default() };
+            params.enhancement.normal_mode = mode;
+            params.style.style = style;
+            let out = common::render(&mut renderer, &mesh, &params);
+            let case = format!("{layout:?}: {technique:?} / {mode:?} / {style:?}");
+            let names: Vec<&str> = out.timings.passes.iter().map(|(name, _)| name.as_str()).collect();
+            assert_eq!(names, timed(layout, expected), "{case}: timed passes");
+            assert_eq!(out.timings.frames, 1, "{case}");
+            let enhance = expected.contains(&"blur_h");
+            let curvature = expected.contains(&"curvature");
+            assert_eq!((out.plan.enhance, out.plan.curvature), (enhance, curvature), "{case}: plan {:?}", out.plan);
+            // Buffers of passes that did not run are not read back; n' is n without enhancement.
+            assert_eq!(out.curvature.is_some(), curvature, "{case}: curvature read back");
+            assert_eq!(out.direction.is_some(), curvature, "{case}: direction read back");
+            if !enhance {
+                assert_eq!(out.enhanced, out.normal_depth, "{case}: n' is the G-buffer normal");
+            } else {
+                assert_ne!(out.enhanced, out.normal_depth, "{case}: the enhancement changed n");
+            }
+            eprintln!("{case}: {names:?}");
+        }
     }
     common::finish(renderer);
 }

@@ -175,4 +175,26 @@ vec3 display(vec3 value) {
     return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
 }
 
+// The shaded colour of a covered pixel in style `style` under `technique`: G-buffer texel
+// g, shading normal n, curvature k, fragment coordinate `frag` (both shading passes).
+vec3 shade_pixel(uint style, uint technique, vec4 g, vec3 n, float k, vec2 frag) {
+    Scaling s = scaling_for(technique, k);
+    vec3 v = view_direction(frag, g.w);
+    if (style == STYLE_PHONG) {
+        return shade_phong(n, v, s);
+    } else if (style == STYLE_TOON) {
+        return shade_toon(n, v, s);
+    } else if (style == STYLE_GOOCH) {
+        return shade_gooch(n, v, s);
+    } else if (style == STYLE_NORMALS) {
+        return display(g.xyz * 0.5 + 0.5);
+    } else if (style == STYLE_ENHANCED_NORMALS) {
+        return display(n * 0.5 + 0.5);
+    } else if (style == STYLE_CURVATURE) {
+        return curvature_color(k);
+    }
+    float t = (g.w - frame.depth_range.x) / max(frame.depth_range.y - frame.depth_range.x, 1e-6);
+    return display(vec3(1.0 - clamp(t, 0.0, 1.0)));
+}
+
 #endif

@@ -199,6 +199,7 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
         let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
         unsafe { instance.get_physical_device_features2(physical, &mut features2) };
+        let fragment_stores = features2.features.fragment_stores_and_atomics == vk::TRUE;
         let push_descriptors = unsafe { instance.enumerate_device_extension_properties(physical) }
             .map(|exts| exts.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::push_descriptor::NAME)))
             .unwrap_or(false);
@@ -210,6 +211,8 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
             Some("no timestamp queries on graphics and compute queues".into())
         } else if v13.synchronization2 == vk::FALSE || v13.maintenance4 == vk::FALSE {
             Some("lacks the synchronization2 or maintenance4 feature".into())
+        } else if !fragment_stores {
+            Some("lacks the fragmentStoresAndAtomics feature".into())
         } else if !push_descriptors {
             Some("lacks VK_KHR_push_descriptor".into())
         } else {
@@ -340,9 +343,12 @@ impl Gpu {
         // Push descriptors: each dispatch binds its images by slot (gpu/descriptors.rs), so no
         // descriptor set per combination of images is kept.
         let extensions = [ash::khr::push_descriptor::NAME.as_ptr()];
+        // Fragment stores: the fused shading pass stores k for the read-back.
+        let features = vk::PhysicalDeviceFeatures::default().fragment_stores_and_atomics(true);
         let info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_extension_names(&extensions)
+            .enabled_features(&features)
             .push_next(&mut v13);
         let device = unsafe { instance.create_device(physical_device, &info, None) }.vk("vkCreateDevice")?;
         partial.device = Some(device.clone());

@@ -70,6 +70,10 @@ pub const COMPUTE_WRITE: Use =
 pub const FRAGMENT_READ: Use =
     Use { stage: Stage::FRAGMENT_SHADER, access: Access::SHADER_STORAGE_READ, layout: Layout::GENERAL };
 
+/// Written as a storage image by a fragment shader.
+pub const FRAGMENT_WRITE: Use =
+    Use { stage: Stage::FRAGMENT_SHADER, access: Access::SHADER_STORAGE_WRITE, layout: Layout::GENERAL };
+
 /// Read as a storage image by compute and fragment shaders alike.
 pub const SHADER_READ: Use = Use {
     stage: Stage::from_raw(Stage::COMPUTE_SHADER.as_raw() | Stage::FRAGMENT_SHADER.as_raw()),

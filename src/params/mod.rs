@@ -131,6 +131,19 @@ pub enum GoochOrder {
     Eq14AsPrinted,
 }
 
+/// How the frame's passes are laid out (the same technique either way; tests hold the two
+/// equal within stated tolerances).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum PassLayout {
+    /// One pass per step of the technique, each timed on its own: blur_h, blur_v+enhance,
+    /// curvature_h, curvature_v, shade.
+    Staged,
+    /// The vertical half of the curvature fused into the shading pass: one full-image pass
+    /// fewer.
+    Fused,
+}
+
 /// Curvature mapping of one lobe: P = sign(k) (lambda |k|)^alpha (SPEC section 5).
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct Lobe {
@@ -236,6 +249,8 @@ pub struct FramePlan {
     pub enhance: bool,
     /// curvature: k is used by the shading or shown.
     pub curvature: bool,
+    /// The fused layout with curvature to compute: curvature_v runs inside the shading pass.
+    pub fused: bool,
 }
 
 impl FramePlan {
@@ -244,6 +259,7 @@ impl FramePlan {
         FramePlan {
             enhance: params.effective_normal_mode() != NormalMode::None,
             curvature: scales || params.style.style == Style::Curvature,
+            fused: params.passes == PassLayout::Fused && (scales || params.style.style == Style::Curvature),
         }
     }
 }
@@ -323,6 +339,8 @@ pub struct RenderParams {
     /// Colour of pixels no triangle covers, linear RGB, and their alpha (0: transparent).
     pub background: [f32; 4],
     pub technique: Technique,
+    /// The pass layout.
+    pub passes: PassLayout,
     pub enhancement: Enhancement,
     pub radiance_scaling: RadianceScaling,
     pub style: StyleParams,
@@ -340,6 +358,7 @@ impl Default for RenderParams {
             material: Material { ambient: [0.0; 3], diffuse: [0.0; 3], specular: [0.0; 3], shininess: 1.0 },
             background: [1.0; 4],
             technique: Technique::Gbs,
+            passes: PassLayout::Staged,
             enhancement: Enhancement {
                 normal_mode: NormalMode::None,
                 sigma: 0.0,

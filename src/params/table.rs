@@ -10,7 +10,8 @@
 
 use super::kind::{Choice, Color, Kind, Number, Odd, Switch, Whole};
 use super::{
-    GoochOrder, NormalMode, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL, MAX_SIGMA, MAX_TOON_LEVELS,
+    GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL, MAX_SIGMA,
+    MAX_TOON_LEVELS,
 };
 use crate::error::Result;
 use crate::scene::{CameraParams, Projection};
@@ -95,6 +96,9 @@ parameters! {
     /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance
     /// Scaling (Vergne et al.).
     "technique" => technique: Choice::<Technique>::new(), default Technique::Gbs, read by Reads::Always;
+    /// staged: one pass per step, each timed on its own; fused: the curvature's vertical
+    /// half inside the shading pass (one full-image pass fewer).
+    "passes" => passes: Choice::<PassLayout>::new(), default PassLayout::Fused, read by Reads::Curvature;
     /// A lighting style, or a view of a buffer (normals, enhanced-normals, curvature, depth).
     "style" => style.style: Choice::<Style>::new(), default Style::Phong, read by Reads::Always;
 

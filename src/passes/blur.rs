@@ -14,7 +14,7 @@ use std::sync::Arc;
 pub const HORIZONTAL: &[Slot] = &[Slot::read("normal_depth"), Slot::write("partial")];
 
 /// normal_depth, partial -> enhanced (n', depth): the vertical sums, n_s, then eq. 5 or 6;
-/// with FLAG_WRITE_BLURRED also blurred (n_s, depth).
+/// with FLAG_STORE_FOR_READBACK also blurred (n_s, depth).
 pub const VERTICAL_AND_ENHANCE: &[Slot] =
     &[Slot::read("normal_depth"), Slot::read("partial"), Slot::write("enhanced"), Slot::write("blurred")];
 

@@ -1,6 +1,9 @@
-//! Pass 4: multi-scale screen-space curvature (glsl/curvature.comp): the Hessian of the
-//! depth slope field D at filter size r, its eigenvalues k_u <= k_v and the direction of
-//! k_u, and the signed k = tanh(s_k (k_u + k_v)) attenuated near discontinuities.
+//! Pass 4: multi-scale screen-space curvature, separable (glsl/include/curvature.glsl):
+//! curvature_h sums each row's derivative and smoothing taps of the depth slope D,
+//! curvature_v the columns of those sums into the Hessian of D at filter size r, its
+//! eigenvalues k_u <= k_v, the direction of k_u and the signed k = tanh(s_k (k_u + k_v))
+//! attenuated near discontinuities: 2r taps a pixel instead of r^2. In the fused layout
+//! the vertical half runs inside the shading pass (passes/shade.rs).
 
 use super::compute::ComputePass;
 use crate::error::Result;
@@ -9,9 +12,22 @@ use crate::gpu::{shaders, Gpu, Owned};
 use ash::vk;
 use std::sync::Arc;
 
-/// normals (n' or n, with depth) -> curvature (k, k_u, k_v, w), direction (u.xy).
-pub const SLOTS: &[Slot] = &[Slot::read("normals"), Slot::write("curvature"), Slot::write("direction")];
+/// normals (n' or n, with depth) -> the row sums curvature_a, curvature_b.
+pub const HORIZONTAL: &[Slot] = &[Slot::read("normals"), Slot::write("curvature_a"), Slot::write("curvature_b")];
 
-pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "curvature", shaders::CURVATURE_COMP, SLOTS, globals)
+/// normals, row sums -> curvature (k, k_u, k_v, w), direction (u.xy).
+pub const VERTICAL: &[Slot] = &[
+    Slot::read("normals"),
+    Slot::read("curvature_a"),
+    Slot::read("curvature_b"),
+    Slot::write("curvature"),
+    Slot::write("direction"),
+];
+
+pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
+    ComputePass::new(gpu, "curvature_h", shaders::CURVATURE_H_COMP, HORIZONTAL, globals)
+}
+
+pub fn vertical(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
+    ComputePass::new(gpu, "curvature_v", shaders::CURVATURE_V_COMP, VERTICAL, globals)
 }

@@ -9,7 +9,7 @@
 use super::contract;
 use crate::error::Result;
 use crate::gpu::pipeline::{self, GraphicsDesc};
-use crate::gpu::recorder::{Recorder, Slot};
+use crate::gpu::recorder::{Access, Recorder, Slot};
 use crate::gpu::{descriptors, shaders, sync, Gpu, Image, Owned};
 use crate::params::{Style, Technique};
 use ash::vk;
@@ -19,13 +19,28 @@ use std::sync::Arc;
 /// 8-bit sRGB: the shader writes linear colour and the hardware encodes it.
 pub const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
-/// The G-buffer (for coverage and depth), the normals to shade with (n' or n), the curvature.
-pub const SLOTS: &[Slot] = &[Slot::read("normal_depth"), Slot::read("shading_normals"), Slot::read("curvature")];
+/// Staged: the G-buffer (for coverage and depth), the normals to shade with (n' or n), the
+/// curvature.
+pub const STAGED: &[Slot] = &[Slot::read("normal_depth"), Slot::read("shading_normals"), Slot::read("curvature")];
+
+/// Fused: the G-buffer, the normals (shaded and differentiated), curvature_h's row sums,
+/// and where k and its direction are stored for the read-back.
+pub const FUSED: &[Slot] = &[
+    Slot::read("normal_depth"),
+    Slot::read("normals"),
+    Slot::read("curvature_a"),
+    Slot::read("curvature_b"),
+    Slot::write("curvature"),
+    Slot::write("direction"),
+];
 
 /// The colour target, as the render pass's attachment.
 const COLOR: Slot = Slot::write("color");
 
 pub struct ShadePass {
+    pub name: &'static str,
+    pub slots: &'static [Slot],
+    shader: shaders::Spirv,
     pub render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
     pipelines: HashMap<(Style, Technique), Owned<vk::Pipeline>>,
@@ -33,14 +48,31 @@ pub struct ShadePass {
 }
 
 impl ShadePass {
-    pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ShadePass> {
-        contract::check("shade", shaders::SHADE_FRAG, SLOTS, false)?;
+    /// The staged layout's shading pass (glsl/shade.frag).
+    pub fn staged(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ShadePass> {
+        Self::new(gpu, "shade", shaders::SHADE_FRAG, STAGED, globals)
+    }
+
+    /// The fused layout's: curvature_v and shading (glsl/shade_fused.frag).
+    pub fn fused(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ShadePass> {
+        Self::new(gpu, "curvature_v+shade", shaders::SHADE_FUSED_FRAG, FUSED, globals)
+    }
+
+    fn new(
+        gpu: &Arc<Gpu>,
+        name: &'static str,
+        shader: shaders::Spirv,
+        slots: &'static [Slot],
+        globals: &Owned<vk::DescriptorSetLayout>,
+    ) -> Result<ShadePass> {
+        contract::check(name, shader, slots, false)?;
         // Every pixel is written, so the old contents need not be loaded.
         let render_pass =
             pipeline::render_pass(gpu, "shade.render_pass", COLOR_FORMAT, vk::AttachmentLoadOp::DONT_CARE, None)?;
-        let inputs = descriptors::push_layout(gpu, "shade.inputs", SLOTS.len(), vk::ShaderStageFlags::FRAGMENT)?;
-        let layout = descriptors::pipeline_layout(gpu, "shade.layout", &[globals.raw(), inputs.raw()], 0)?;
-        Ok(ShadePass { render_pass, layout, pipelines: HashMap::new(), _inputs: inputs })
+        let inputs =
+            descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::FRAGMENT)?;
+        let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), inputs.raw()], 0)?;
+        Ok(ShadePass { name, slots, shader, render_pass, layout, pipelines: HashMap::new(), _inputs: inputs })
     }
 
     /// The pipeline for `style` and `technique`, made on first use.
@@ -48,13 +80,13 @@ impl ShadePass {
         if let Some(p) = self.pipelines.get(&(style, technique)) {
             return Ok(p.raw());
         }
-        let name = format!("shade.pipeline({style:?}, {technique:?})");
+        let name = format!("{}.pipeline({style:?}, {technique:?})", self.name);
         let pipeline = pipeline::graphics(
             gpu,
             &GraphicsDesc {
                 name: &name,
                 vertex: shaders::FULLSCREEN_VERT,
-                fragment: shaders::SHADE_FRAG,
+                fragment: self.shader,
                 layout: &self.layout,
                 render_pass: &self.render_pass,
                 vertex_bindings: &[],
@@ -68,23 +100,29 @@ impl ShadePass {
         Ok(raw)
     }
 
-    /// Records the pass with `pipeline` (from `prepare`), `inputs[i]` bound to slot i, into
+    /// Records the pass with `pipeline` (from `prepare`), `images[i]` bound to slot i, into
     /// `color` through `framebuffer`.
-    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         rec: &mut Recorder,
         pipeline: vk::Pipeline,
         framebuffer: &Owned<vk::Framebuffer>,
         globals: vk::DescriptorSet,
-        inputs: [&Image; 3],
+        images: &[&Image],
         color: &Image,
     ) -> Result<()> {
-        let mut bound: Vec<_> =
-            SLOTS.iter().zip(inputs).map(|(&slot, image)| (slot, image, sync::FRAGMENT_READ)).collect();
+        assert_eq!(images.len(), self.slots.len(), "{}: one image per slot", self.name);
+        let mut bound: Vec<_> = self
+            .slots
+            .iter()
+            .zip(images)
+            .map(|(&slot, &image)| {
+                (slot, image, if slot.access == Access::Read { sync::FRAGMENT_READ } else { sync::FRAGMENT_WRITE })
+            })
+            .collect();
         bound.push((COLOR, color, sync::COLOR_ATTACHMENT));
         let gpu = rec.gpu;
-        rec.pass("shade", "render pass", &bound, |cmd| {
+        rec.pass(self.name, "render pass", &bound, |cmd| {
             pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, color.extent, &[]);
             let point = vk::PipelineBindPoint::GRAPHICS;
             unsafe {
@@ -92,7 +130,7 @@ impl ShadePass {
                 d.cmd_bind_pipeline(cmd, point, pipeline);
                 d.cmd_bind_descriptor_sets(cmd, point, self.layout.raw(), 0, &[globals], &[]);
             }
-            descriptors::push_images(gpu, cmd, point, &self.layout, 1, &inputs);
+            descriptors::push_images(gpu, cmd, point, &self.layout, 1, images);
             unsafe {
                 gpu.device.cmd_draw(cmd, 3, 1, 0, 0);
                 gpu.device.cmd_end_render_pass(cmd);

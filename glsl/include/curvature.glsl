@@ -1,0 +1,107 @@
+// The separable curvature estimator (SPEC section 4 / Algorithm 1), shared by the
+// curvature_v compute pass (staged layout) and the fused shading pass.
+//   D = (-n'_x / n'_z, -n'_y / n'_z). Grazing normals (n'_z below n_z_min =
+//       frame.curvature.z) are treated like a discontinuity: a tap there is left out and
+//       a centre there gets k = 0. Clamping n'_z instead makes |D| fall again past the
+//       clamp as n_xy shrinks, which paints a false concave ring just inside every
+//       silhouette; the clamp stays only as a guard against division by 0.
+//   H = dD / d(x, y) per pixel by the r x r derivative filter: a central difference times
+//       a binomial smoothing, separable. curvature_h.comp sums each row's taps relative to
+//       the row's centre m, A = (sum diff_a v (D_t - D_m), sum smooth_a v (D_t - D_m)) and
+//       B = (sum diff_a v, sum smooth_a v, D_m), v = 1 on taps of m's surface;
+//       `estimate` below sums the rows b relative to the pixel p:
+//         dD/dx   = sum_b smooth_b v_pm (A_diff(m) + (D_m - D_p) B_diff(m))
+//         dD/drow = sum_b diff_b v_pm (A_smooth(m) + (D_m - D_p) B_smooth(m))
+//       which on a surface without discontinuities is the r x r filter exactly (the
+//       derivative taps sum to 0) at 2r taps instead of r^2; across a discontinuity the
+//       tap t counts when it is on m's surface and m on p's. Rows grow downward, so
+//       d/dy = -d/drow.
+//   k_u <= k_v: eigenvalues of the symmetrized H; u: unit eigenvector of k_u (view x, y)
+//   w: share of the filter's weight on taps of the same surface
+//   k = tanh(s_k (k_u + k_v)) * w (theta.glsl: the tanh argument is clamped)
+// Entries of H below a float noise floor are zero (see below), so planes give k = 0.
+//
+// The including shader declares the images `normals` (n' or n, with depth),
+// `curvature_a` and `curvature_b` (curvature_h's sums) before including this file.
+
+#ifndef CURVATURE_GLSL
+#define CURVATURE_GLSL
+
+#include "frame.glsl"
+#include "theta.glsl"
+
+// D = -n_xy / n_z, or / n_z^0.4 for MeshLab's softened Radiance Scaling (curvature.w).
+vec2 depth_slope(vec3 n) {
+    float nz = max(n.z, frame.curvature.z);
+    return -n.xy / (frame.curvature.w == 1.0 ? nz : pow(nz, frame.curvature.w));
+}
+
+// A texel the estimator differentiates: covered and not grazing.
+bool differentiable(vec4 t) {
+    return t.w > 0.0 && t.z >= frame.curvature.z;
+}
+
+// curvature_h, which writes the row sums, defines CURVATURE_ROWS_ONLY: the column sums
+// below read them.
+#ifndef CURVATURE_ROWS_ONLY
+
+struct Curvature {
+    vec4 k;    // k, k_u, k_v, w
+    vec2 u;    // direction of k_u
+};
+
+Curvature no_curvature() {
+    return Curvature(vec4(0.0), vec2(0.0));
+}
+
+// The curvature at p from its column of curvature_h sums.
+Curvature estimate(ivec2 p, ivec2 size) {
+    vec4 c = imageLoad(normals, p);
+    if (!differentiable(c)) {
+        return no_curvature();
+    }
+    vec2 d_p = depth_slope(c.xyz);
+    int half_size = int(frame.curvature.x);
+    vec2 d_dx = vec2(0.0);    // dD/dx, x to the right
+    vec2 d_drow = vec2(0.0);  // dD/drow, rows downward
+    float valid = 0.0;
+    for (int b = -half_size; b <= half_size; ++b) {
+        ivec2 m = p + ivec2(0, b);
+        if (m.y < 0 || m.y >= size.y) continue;
+        vec4 t = imageLoad(normals, m);
+        if (!differentiable(t) || !same_surface(t, c.w)) continue;
+        vec4 a = imageLoad(curvature_a, m);
+        vec4 s = imageLoad(curvature_b, m);
+        vec2 shift = s.zw - d_p;
+        d_dx += smooth_tap(b + half_size) * (a.xy + shift * s.x);
+        d_drow += diff_tap(b + half_size) * (a.zw + shift * s.y);
+        valid += smooth_tap(b + half_size) * s.y;
+    }
+    vec2 d_dy = -d_drow;
+    // H = [[dDx/dx, dDx/dy], [dDy/dx, dDy/dy]], symmetrized.
+    float hxx = d_dx.x;
+    float hyy = d_dy.y;
+    float hxy = 0.5 * (d_dy.x + d_dx.y);
+    // Float noise floor: interpolating equal vertex normals is not bit-exact, so a plane's
+    // G-buffer normals vary in their last bits, and D = n_xy / n_z magnifies that by
+    // 1 + |D|^2. Entries below 1e-6 (1 + |D|^2) per pixel (a radius of curvature of a
+    // million pixels) are that noise, not shape: they are zero.
+    float noise_floor = 1e-6 * (1.0 + dot(d_p, d_p));
+    hxx = abs(hxx) < noise_floor ? 0.0 : hxx;
+    hyy = abs(hyy) < noise_floor ? 0.0 : hyy;
+    hxy = abs(hxy) < noise_floor ? 0.0 : hxy;
+    float mean = 0.5 * (hxx + hyy);
+    float radius = sqrt(0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy);
+    float k_u = mean - radius;
+    float k_v = mean + radius;
+    // The larger eigenvalue's eigenvector is at angle 0.5 atan2(2 hxy, hxx - hyy);
+    // k_u's is perpendicular to it.
+    float angle = radius > 0.0 ? 0.5 * atan(2.0 * hxy, hxx - hyy) : 0.0;
+    float w = clamp(valid, 0.0, 1.0);
+    float k = curvature_measure(k_u + k_v, frame.curvature.y) * w;
+    return Curvature(vec4(k, k_u, k_v, w), vec2(-sin(angle), cos(angle)));
+}
+
+#endif  // CURVATURE_ROWS_ONLY
+
+#endif
