@@ -3,10 +3,17 @@
 computes area-weighted normals). Standard library only.
 
 Reads: ASCII or binary little-endian PLY (vertex x, y, z; face vertex_indices lists,
-fan-triangulated), optionally gzipped; and the JavaScript modules of the npm mesh packages
-(`exports.positions = [...]; exports.cells = [...]`, e.g. the package `bunny`).
+fan-triangulated), optionally gzipped; ASCII OFF (OFF, COFF, NOFF..., `#` comments and blank
+lines anywhere, polygons fan-triangulated, per-face colours ignored); and the JavaScript
+modules of the npm mesh packages (`exports.positions = [...]; exports.cells = [...]`, e.g.
+the package `bunny`).
 
-Usage: tools/mesh2glb.py INPUT OUTPUT.glb
+--triangles N refines the mesh to exactly N triangles without changing its shape (for the
+stand-ins of the paper's Table 1 models, whose meshes are not public): midpoint 1->4
+subdivision of every triangle while 4x the count still fits, then longest-edge bisection
+(see `refine_to`) for the rest.
+
+Usage: tools/mesh2glb.py [--triangles N] INPUT OUTPUT.glb
 """
 import gzip
 import json
@@ -62,6 +69,149 @@ def read_ply(data):
     return positions, triangles
 
 
+def read_off(text):
+    # Comments run from '#' to the end of the line; blank lines carry no tokens. Tokens are
+    # consumed line by line because a face line may end with colour values to be skipped.
+    lines = []
+    for line in text.splitlines():
+        words = line.split("#", 1)[0].split()
+        if words:
+            lines.append(words)
+    if not lines or not lines[0][0].endswith("OFF"):
+        sys.exit("not an OFF file (no OFF header)")
+    header = lines[0]
+    if header[0] not in ("OFF", "COFF", "NOFF", "CNOFF", "STOFF"):
+        sys.exit("unsupported OFF variant: " + header[0])
+    rest = lines[1:]
+    counts = header[1:] if len(header) > 1 else (rest.pop(0) if rest else [])
+    if len(counts) < 2:
+        sys.exit("OFF header: expected vertex and face counts")
+    n_vertices, n_faces = int(counts[0]), int(counts[1])
+    if len(rest) < n_vertices + n_faces:
+        sys.exit("OFF file truncated: %d vertices and %d faces announced, %d lines found"
+                 % (n_vertices, n_faces, len(rest)))
+    positions = []
+    for words in rest[:n_vertices]:
+        if len(words) < 3:
+            sys.exit("OFF vertex line with fewer than 3 coordinates: " + " ".join(words))
+        positions.append((float(words[0]), float(words[1]), float(words[2])))
+    triangles = []
+    for words in rest[n_vertices:n_vertices + n_faces]:
+        n = int(words[0])
+        if len(words) < 1 + n or n < 3:
+            sys.exit("OFF face line malformed: " + " ".join(words))
+        f = [int(w) for w in words[1:1 + n]]
+        triangles.extend((f[0], f[i], f[i + 1]) for i in range(1, n - 1))
+    return positions, triangles
+
+
+def subdivide_1to4(positions, triangles):
+    """Midpoint subdivision of every triangle into four; the midpoint of an edge is shared
+    by both of its triangles, so the result has no T-junctions."""
+    positions = list(positions)
+    midpoint = {}
+
+    def mid(a, b):
+        key = (a, b) if a < b else (b, a)
+        if key not in midpoint:
+            pa, pb = positions[a], positions[b]
+            midpoint[key] = len(positions)
+            positions.append(tuple((pa[k] + pb[k]) / 2 for k in range(3)))
+        return midpoint[key]
+
+    out = []
+    for a, b, c in triangles:
+        ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
+        out.extend([(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)])
+    return positions, out
+
+
+def bisect_longest(positions, triangles, target):
+    """Splits edges at their midpoints, longest first, until there are exactly `target`
+    triangles. Every triangle on a split edge is split with it (so no T-junctions): +2
+    triangles for an interior edge, +1 on a boundary. The globally longest edge is the
+    longest edge of each of its triangles, so each step is a longest-edge bisection (Rivara),
+    which keeps the smallest angle above half of what it was."""
+    import heapq
+    positions = list(positions)
+    triangles = [tuple(t) for t in triangles]
+    edges = {}  # (min, max) -> set of triangle indices
+
+    def key(a, b):
+        return (a, b) if a < b else (b, a)
+
+    def length2(a, b):
+        pa, pb = positions[a], positions[b]
+        return sum((pa[k] - pb[k]) ** 2 for k in range(3))
+
+    def link(t):
+        a, b, c = triangles[t]
+        for e in (key(a, b), key(b, c), key(c, a)):
+            edges.setdefault(e, set()).add(t)
+
+    def unlink(t):
+        a, b, c = triangles[t]
+        for e in (key(a, b), key(b, c), key(c, a)):
+            users = edges[e]
+            users.discard(t)
+            if not users:
+                del edges[e]
+
+    for t in range(len(triangles)):
+        link(t)
+    heap = [(-length2(*e), e) for e in edges]
+    heapq.heapify(heap)
+    deferred = []  # edges too costly for the triangles still to add (checked again below)
+    count = len(triangles)
+    while count < target:
+        if not heap:
+            # Only edges with more triangles than remain to add: look for one that fits.
+            fitting = [(l, e) for l, e in deferred if e in edges and len(edges[e]) <= target - count]
+            if not fitting:
+                sys.exit("cannot reach exactly %d triangles by edge splits (at %d; a closed mesh "
+                         "only grows by 2)" % (target, count))
+            heap = fitting
+            heapq.heapify(heap)
+            deferred = []
+            continue
+        negative_length, e = heapq.heappop(heap)
+        users = edges.get(e)
+        if users is None:
+            continue  # split already
+        if len(users) > target - count:
+            deferred.append((negative_length, e))
+            continue
+        a, b = e
+        m = len(positions)
+        pa, pb = positions[a], positions[b]
+        positions.append(tuple((pa[k] + pb[k]) / 2 for k in range(3)))
+        opposite = []
+        for t in sorted(users):
+            x, y, z = triangles[t]
+            # Rotate so that the split edge is (x, y) in the triangle's own order, which
+            # keeps the winding of both halves.
+            while key(x, y) != e:
+                x, y, z = y, z, x
+            unlink(t)
+            triangles[t] = (x, m, z)
+            link(t)
+            triangles.append((m, y, z))
+            link(len(triangles) - 1)
+            opposite.append(z)
+            count += 1
+        for n in [key(a, m), key(m, b)] + [key(m, z) for z in opposite]:
+            heapq.heappush(heap, (-length2(*n), n))
+    return positions, triangles
+
+
+def refine_to(positions, triangles, target):
+    if target < len(triangles):
+        sys.exit("--triangles %d is below the mesh's %d triangles" % (target, len(triangles)))
+    while 4 * len(triangles) <= target:
+        positions, triangles = subdivide_1to4(positions, triangles)
+    return bisect_longest(positions, triangles, target)
+
+
 def read_js(text):
     def array(name):
         match = re.search(r"exports\." + name + r"\s*=\s*(\[.*?\]\])", text, re.S)
@@ -105,17 +255,41 @@ def write_glb(path, positions, triangles):
     print("%s: %d vertices, %d triangles" % (path, count, len(triangles)))
 
 
+def first_token(raw):
+    """The first word outside `#` comments (an OFF file may open with comments)."""
+    for line in raw[:4096].splitlines():
+        words = line.split(b"#", 1)[0].split()
+        if words:
+            return words[0]
+    return b""
+
+
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    wanted = None
+    if args[:1] == ["--triangles"] and len(args) >= 2:
+        try:
+            wanted = int(args[1])
+        except ValueError:
+            sys.exit("--triangles: %r is not a whole number" % args[1])
+        args = args[2:]
+    if len(args) != 2:
         sys.exit(__doc__)
-    source, target = sys.argv[1], sys.argv[2]
-    raw = open(source, "rb").read()
+    source, target = args
+    try:
+        raw = open(source, "rb").read()
+    except OSError as e:
+        sys.exit("cannot read %s: %s" % (source, e.strerror))
     if source.endswith(".gz"):
         raw = gzip.decompress(raw)
     if raw.startswith(b"ply"):
         positions, triangles = read_ply(raw)
+    elif first_token(raw).endswith(b"OFF"):
+        positions, triangles = read_off(raw.decode("utf-8", errors="replace"))
     else:
         positions, triangles = read_js(raw.decode("utf-8"))
+    if wanted is not None:
+        positions, triangles = refine_to(positions, triangles, wanted)
     write_glb(target, positions, triangles)
 
 
