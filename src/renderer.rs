@@ -53,6 +53,12 @@ pub struct RenderOutput {
     /// Which optional passes ran.
     pub plan: FramePlan,
     pub timings: TimingReport,
+    /// Each measured frame's GPU times, in order: the samples `timings` summarizes.
+    pub frame_times: Vec<FrameTimes>,
+    /// Each measured frame's CPU wall milliseconds from just before its queue submit to
+    /// the return of its fence wait (fence reset included, a few microseconds); its GPU
+    /// frame time cannot be longer.
+    pub wall_ms: Vec<f64>,
 }
 
 pub struct Renderer {
@@ -287,9 +293,13 @@ impl Renderer {
         self.commands.end()?;
 
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
+        let mut wall_ms = Vec::with_capacity(run.frames as usize);
         for i in 0..run.warmup + run.frames {
+            let submitted = std::time::Instant::now();
             self.commands.submit_and_wait("a frame")?;
+            let waited = submitted.elapsed();
             if i >= run.warmup {
+                wall_ms.push(waited.as_secs_f64() * 1e3);
                 measured.push(self.timer.read()?);
             }
         }
@@ -326,6 +336,8 @@ impl Renderer {
             camera,
             plan,
             timings: TimingReport::from_frames(&measured),
+            frame_times: measured,
+            wall_ms,
         })
     }
 }

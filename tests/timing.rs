@@ -1,0 +1,74 @@
+//! The per-pass GPU times tile the frame: in every measured frame the passes add up to the
+//! frame time (within 1 %), each pass takes a positive time, and the GPU frame is no longer
+//! than the CPU's submit-to-fence wall time of that frame. Behaviour only: no thresholds on
+//! speed.
+//!
+//! Mutations this catches:
+//! - a pass timed from its own begin timestamp (`ticks[2 i]` instead of the previous pass's
+//!   end in `GpuTimer::read`): the barriers between passes and lavapipe's late begin
+//!   timestamps then fall outside every pass, and the passes add up to less than the frame
+//!   (tried: at 320x240 on lavapipe the RS frame's passes came to 2.8 % under it, the
+//!   tiling check failed; at 96x72 only 1.1 %, hence the larger image);
+//! - a scope whose pass records nothing, or timestamps read in the wrong order (a zero or
+//!   wrapped-around time: the positivity and wall-time checks fail);
+//! - a wrong timestamp unit (period not applied as ns per tick, ms off by 1000x: the GPU
+//!   frame exceeds the wall time, or on a device whose period is not 1, any scaling error);
+//! - `RenderOutput` samples that do not match the measured frames (counts, order of passes).
+//!
+//! Not caught: a pass recorded before the first or after the last scope; its cost falls
+//! outside the frame time, which stays below the wall time either way (pass_plan.rs checks
+//! which scopes a frame has).
+
+mod common;
+
+use gbshade::params::{RenderParams, Style, Technique};
+use gbshade::scene::builtin;
+use gbshade::RunOptions;
+
+#[test]
+fn pass_times_tile_the_frame_and_fit_in_its_wall_time() {
+    let mut renderer = common::renderer();
+    let mesh = builtin::by_name("sphere").expect("the builtin sphere");
+    let gpu_mesh = renderer.upload(&mesh).expect("upload");
+    let run = RunOptions { warmup: 1, frames: 3, read_buffers: false };
+    let mut cases: Vec<(String, RenderParams)> = [Technique::None, Technique::Normal, Technique::Rs, Technique::Gbs]
+        .into_iter()
+        .map(|technique| {
+            (format!("{technique:?}"), RenderParams { width: 320, height: 240, technique, ..Default::default() })
+        })
+        .collect();
+    let mut curvature = RenderParams { width: 320, height: 240, ..Default::default() };
+    curvature.style.style = Style::Curvature;
+    cases.push(("curvature view".into(), curvature));
+
+    for (label, params) in &cases {
+        let out = renderer.render(&gpu_mesh, params, &run).expect("render");
+        assert_eq!(out.frame_times.len(), run.frames as usize, "{label}: one sample per measured frame");
+        assert_eq!(out.wall_ms.len(), run.frames as usize, "{label}: one wall time per measured frame");
+        assert_eq!(out.timings.frames, run.frames as usize, "{label}: the report covers the measured frames");
+        let names: Vec<&str> = out.timings.passes.iter().map(|(n, _)| n.as_str()).collect();
+        assert!(names.len() >= 2, "{label}: at least the G-buffer and shading passes are timed, got {names:?}");
+        for (i, (frame, &wall)) in out.frame_times.iter().zip(&out.wall_ms).enumerate() {
+            let frame_names: Vec<&str> = frame.passes.iter().map(|p| p.name).collect();
+            assert_eq!(frame_names, names, "{label}, frame {i}: the same passes in the same order");
+            for p in &frame.passes {
+                assert!(p.ms > 0.0 && p.ms.is_finite(), "{label}, frame {i}: pass {} took {} ms", p.name, p.ms);
+            }
+            let sum: f64 = frame.passes.iter().map(|p| p.ms).sum();
+            assert!(
+                (sum - frame.frame_ms).abs() <= 0.01 * frame.frame_ms,
+                "{label}, frame {i}: the passes add up to {sum:.4} ms, the frame is {:.4} ms ({:?})",
+                frame.frame_ms,
+                frame.passes
+            );
+            // 1 microsecond of slack for the timestamp tick, not for speed.
+            assert!(
+                frame.frame_ms <= wall + 1e-3,
+                "{label}, frame {i}: GPU frame {:.4} ms is longer than its submit-to-fence wall time {wall:.4} ms",
+                frame.frame_ms
+            );
+        }
+    }
+    drop(gpu_mesh);
+    common::finish(renderer);
+}
