@@ -3,6 +3,7 @@
 //! Load a scene (`scene::load_model`), open a `Renderer`, `upload` the mesh and `render`
 //! it with `RenderParams`. The frame itself, pass by pass, is in `frame.rs`.
 
+pub mod bench;
 pub mod error;
 pub mod frame;
 pub mod gpu;

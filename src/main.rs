@@ -3,7 +3,8 @@
 
 mod cli;
 
-use clap::{Args, Parser, Subcommand};
+use clap::parser::ValueSource;
+use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use cli::args::{SceneArgs, TechniqueArgs};
 use gbshade::params::{self, RenderParams};
 use gbshade::scene;
@@ -29,8 +30,11 @@ struct Cli {
 enum Command {
     /// Render a model to a PNG (and optionally dump the G-buffer and timings).
     Render(RenderArgs),
-    /// Render one scene with several techniques or parameter sets into a labelled montage.
+    /// Render one scene with several techniques or parameter sets into a labelled montage
+    /// (each variant timed over 5 frames after 2 warm-up frames unless --frames/--warmup say).
     Compare(cli::compare::CompareArgs),
+    /// Benchmark sweeps: the paper's Table 1 and cost-growth charts.
+    Bench(cli::bench::BenchArgs),
     /// List the Vulkan devices and whether gbshade can use them.
     Devices,
 }
@@ -47,22 +51,61 @@ struct RenderArgs {
     /// Also write normal.exr, enhanced_normal.exr, curvature.exr and frame.json here.
     #[arg(long, value_name = "DIR")]
     dump: Option<PathBuf>,
-    /// Print each pass's GPU milliseconds and the frame's.
+    /// Print each pass's GPU milliseconds and the frame's (over 5 frames after 2 warm-up
+    /// frames unless --frames/--warmup say).
     #[arg(long)]
     timings: bool,
+    /// Write every measured frame's pass, frame and CPU wall milliseconds and their
+    /// statistics here (as --timings, 5 frames after 2 warm-up frames by default).
+    #[arg(long, value_name = "FILE.json|FILE.csv")]
+    timings_out: Option<PathBuf>,
+}
+
+/// Frames when timings are shown and --frames/--warmup are not given: a single cold frame
+/// pays for first-use costs (pipeline and shader compilation on first dispatch, page
+/// faults in fresh targets), which made the first tile of `compare` look slower.
+const TIMED_WARMUP: u32 = 2;
+const TIMED_FRAMES: u32 = 5;
+
+/// Whether `id` was given on the command line (not just its default).
+fn given(matches: &ArgMatches, id: &str) -> bool {
+    matches.value_source(id) == Some(ValueSource::CommandLine)
+}
+
+/// Sets the timed defaults on a subcommand's scene arguments unless they were given.
+fn timed_defaults(scene: &mut SceneArgs, matches: &ArgMatches) {
+    if !given(matches, "frames") {
+        scene.frames = TIMED_FRAMES;
+    }
+    if !given(matches, "warmup") {
+        scene.warmup = TIMED_WARMUP;
+    }
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
+    // Parsed in two steps to see which flags were given: the timed defaults apply only
+    // where --frames and --warmup were not.
+    let parsed = Cli::command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let (cli, matches) = match parsed {
+        Ok(parsed) => parsed,
         Err(e) => {
             let _ = e.print();
             return ExitCode::from(e.exit_code() as u8);
         }
     };
+    let sub = matches.subcommand().map(|(_, m)| m.clone()).unwrap_or_default();
     let result = match cli.command {
-        Command::Render(args) => render(args),
-        Command::Compare(args) => cli::compare::run(args),
+        Command::Render(mut args) => {
+            if args.timings || args.timings_out.is_some() {
+                timed_defaults(&mut args.scene, &sub);
+            }
+            render(args)
+        }
+        Command::Compare(mut args) => {
+            timed_defaults(&mut args.scene, &sub);
+            cli::compare::run(args)
+        }
+        Command::Bench(args) => cli::bench::run(args),
         Command::Devices => devices(),
     };
     match result {
@@ -89,6 +132,10 @@ fn render(args: RenderArgs) -> Result<(), Error> {
     let limits = args.scene.limits()?;
     // Output locations are checked before any GPU work.
     output::prepare_png(&args.out)?;
+    if let Some(path) = &args.timings_out {
+        gbshade::bench::samples::Format::of(path)?;
+        output::prepare_dir(&output::parent_dir(path), false)?;
+    }
     if let Some(dir) = &args.dump {
         output::prepare_dir(dir, true)?;
     }
@@ -117,6 +164,18 @@ fn render(args: RenderArgs) -> Result<(), Error> {
         print!("{}", out.timings.table());
     }
     eprintln!("wrote {}", args.out.display());
+    if let Some(path) = &args.timings_out {
+        let driver = renderer.gpu().properties.driver.clone();
+        let context = gbshade::bench::samples::Context {
+            model,
+            triangles: mesh.triangle_count(),
+            device: renderer.device_name(),
+            driver: &driver,
+            warmup: run.warmup,
+        };
+        gbshade::bench::samples::write(path, &out, &context)?;
+        eprintln!("wrote {}", path.display());
+    }
     renderer.check_validation()
 }
 

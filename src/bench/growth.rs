@@ -1,0 +1,220 @@
+//! Cost-growth sweeps: how the frame and each pass grow with the triangle count (one model
+//! at several levels of detail, simplified with meshoptimizer), with the pixel count, and
+//! with the curvature kernel size; Geometry-based Shading, Blinn-Phong, one light.
+
+use super::table1::ModelSpec;
+use super::{charts, measure, progress, records_csv, write_text, LoadedModel, Record};
+use crate::error::{Error, Result};
+use crate::params::{Limits, RenderParams, Technique};
+use crate::scene::mesh::area_weighted_normals;
+use crate::scene::Mesh;
+use crate::{scene, Renderer, RunOptions};
+use glam::Vec3;
+use std::path::{Path, PathBuf};
+
+/// The image sizes of the pixel-count sweep.
+pub const SIZES: [(u32, u32); 5] = [(320, 240), (640, 480), (800, 600), (1024, 768), (1920, 1080)];
+
+/// What a growth sweep renders.
+#[derive(Clone, Debug)]
+pub struct GrowthSweep {
+    /// The model whose levels of detail make the triangle-count sweep.
+    pub lod_model: ModelSpec,
+    /// Each level's share of the model's triangles (1 = the model itself).
+    pub lod_fractions: Vec<f32>,
+    /// The model of the pixel-count and kernel sweeps.
+    pub model: ModelSpec,
+    /// The image size of the triangle-count and kernel sweeps.
+    pub size: (u32, u32),
+    pub sizes: Vec<(u32, u32)>,
+    pub kernels: Vec<u32>,
+    pub technique: Technique,
+    pub run: RunOptions,
+}
+
+impl GrowthSweep {
+    /// The full sweep: the Armadillo stand-in (345 944 triangles) down to 1/32 in six levels;
+    /// the real elephant at five sizes and at every kernel from 3 to 15.
+    pub fn full(models: Option<&[ModelSpec]>, frames: u32, warmup: u32) -> GrowthSweep {
+        let default = super::table1::default_models();
+        let (lod_model, model) = match models {
+            Some([only]) => (only.clone(), only.clone()),
+            Some([first, second, ..]) => (first.clone(), second.clone()),
+            _ => (default[1].clone(), default[0].clone()),
+        };
+        GrowthSweep {
+            lod_model,
+            lod_fractions: vec![1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125],
+            model,
+            size: (800, 600),
+            sizes: SIZES.to_vec(),
+            kernels: vec![3, 5, 7, 9, 11, 13, 15],
+            technique: Technique::Gbs,
+            run: RunOptions { warmup, frames, read_buffers: false },
+        }
+    }
+
+    /// The reduced sweep: the real elephant for all three, five levels of detail, kernels
+    /// 3, 7, 11, 15.
+    pub fn quick(models: Option<&[ModelSpec]>, frames: u32, warmup: u32) -> GrowthSweep {
+        let elephant = super::table1::default_models()[0].clone();
+        let (lod_model, model) = match models {
+            Some([only]) => (only.clone(), only.clone()),
+            Some([first, second, ..]) => (first.clone(), second.clone()),
+            _ => (elephant.clone(), elephant),
+        };
+        GrowthSweep {
+            lod_model,
+            model,
+            lod_fractions: vec![1.0, 0.5, 0.25, 0.125, 0.0625],
+            kernels: vec![3, 7, 11, 15],
+            ..GrowthSweep::full(None, frames, warmup)
+        }
+    }
+
+    fn params(&self, (width, height): (u32, u32), kernel: Option<u32>) -> RenderParams {
+        let mut params = RenderParams { width, height, technique: self.technique, ..Default::default() };
+        if let Some(k) = kernel {
+            params.enhancement.kernel = k;
+        }
+        params
+    }
+
+    pub fn cell_count(&self) -> usize {
+        self.lod_fractions.len() + self.sizes.len() + self.kernels.len()
+    }
+}
+
+/// The three sweeps' records.
+#[derive(Clone, Debug, Default)]
+pub struct GrowthResults {
+    pub triangles: Vec<Record>,
+    pub pixels: Vec<Record>,
+    pub kernels: Vec<Record>,
+}
+
+/// `mesh` simplified to about `fraction` of its triangles by meshoptimizer (its
+/// edge-collapse simplifier, any error allowed so the count is what decides), the unused
+/// vertices dropped and the normals recomputed as the loader does.
+pub fn simplify(mesh: &Mesh, fraction: f32) -> Mesh {
+    if fraction >= 1.0 {
+        return mesh.clone();
+    }
+    let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
+    let target = ((mesh.indices.len() as f32 * fraction) as usize / 3 * 3).max(3);
+    let indices =
+        meshopt::simplify_decoder(&mesh.indices, &positions, target, 1.0, meshopt::SimplifyOptions::None, None);
+    let mut remap = vec![u32::MAX; mesh.positions.len()];
+    let mut kept: Vec<Vec3> = Vec::new();
+    let indices: Vec<u32> = indices
+        .iter()
+        .map(|&i| {
+            if remap[i as usize] == u32::MAX {
+                remap[i as usize] = kept.len() as u32;
+                kept.push(mesh.positions[i as usize]);
+            }
+            remap[i as usize]
+        })
+        .collect();
+    let normals = area_weighted_normals(&kept, &indices);
+    Mesh { positions: kept, normals, indices, origin: mesh.origin }
+}
+
+/// Runs the three sweeps with one progress bar.
+pub fn run(renderer: &mut Renderer, sweep: &GrowthSweep) -> Result<GrowthResults> {
+    super::table1::check_models(&[sweep.lod_model.clone(), sweep.model.clone()])?;
+    let bar = progress(sweep.cell_count(), "growth");
+    let limits = Limits::default();
+    let mut results = GrowthResults::default();
+
+    bar.set_message(format!("loading {}", sweep.lod_model.path));
+    let full = scene::load_model_with_limits(&sweep.lod_model.path, &limits)?;
+    for &fraction in &sweep.lod_fractions {
+        let mesh = simplify(&full, fraction);
+        if mesh.validate().is_err() || mesh.triangle_count() == 0 {
+            return Err(Error::model(
+                &sweep.lod_model.path,
+                format!("simplifying to {fraction} of it left no usable mesh"),
+            ));
+        }
+        let label = format!("{} LOD {}", sweep.lod_model.label, mesh.triangle_count());
+        bar.set_message(format!("{label}: {} triangles", mesh.triangle_count()));
+        renderer.check_memory(&mesh, sweep.size.0, sweep.size.1, &limits)?;
+        let model = LoadedModel::upload(renderer, &sweep.lod_model.label, &sweep.lod_model.path, &mesh)?;
+        results.triangles.push(measure(renderer, &model, &sweep.params(sweep.size, None), &sweep.run)?);
+        bar.inc(1);
+    }
+    drop(full);
+
+    bar.set_message(format!("loading {}", sweep.model.path));
+    let mesh = scene::load_model_with_limits(&sweep.model.path, &limits)?;
+    let largest = sweep.sizes.iter().fold(sweep.size, |(w, h), &(sw, sh)| (w.max(sw), h.max(sh)));
+    renderer.check_memory(&mesh, largest.0, largest.1, &limits)?;
+    let model = LoadedModel::upload(renderer, &sweep.model.label, &sweep.model.path, &mesh)?;
+    for &size in &sweep.sizes {
+        bar.set_message(format!("{} {}x{}", sweep.model.label, size.0, size.1));
+        results.pixels.push(measure(renderer, &model, &sweep.params(size, None), &sweep.run)?);
+        bar.inc(1);
+    }
+    for &kernel in &sweep.kernels {
+        bar.set_message(format!("{} k={kernel}", sweep.model.label));
+        results.kernels.push(measure(renderer, &model, &sweep.params(sweep.size, Some(kernel)), &sweep.run)?);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(results)
+}
+
+/// Writes each sweep's CSV and its chart (PNG and SVG), and the stacked per-pass chart of
+/// the Table 1 cells when `table1` has records; returns the paths written.
+pub fn write(dir: &Path, results: &GrowthResults, table1: Option<&[Record]>) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let sweeps: [(&str, &[Record], charts::Axis); 3] = [
+        ("growth-triangles", &results.triangles, charts::Axis::Triangles),
+        ("growth-pixels", &results.pixels, charts::Axis::Pixels),
+        ("growth-kernel", &results.kernels, charts::Axis::Kernel),
+    ];
+    for (stem, records, axis) in sweeps {
+        if records.is_empty() {
+            continue;
+        }
+        let csv = dir.join(format!("{stem}.csv"));
+        write_text(&csv, &records_csv(records))?;
+        written.push(csv);
+        written.extend(charts::growth_chart(&dir.join(stem), records, axis)?);
+    }
+    if let Some(records) = table1.filter(|r| !r.is_empty()) {
+        let csv = dir.join("table1-passes.csv");
+        write_text(&csv, &records_csv(records))?;
+        written.push(csv);
+        written.extend(charts::stacked_passes(&dir.join("table1-passes"), records)?);
+    }
+    Ok(written)
+}
+
+/// Reads the records of a saved table1.json (for the stacked chart of an earlier run).
+pub fn read_table1(path: &Path) -> Result<Vec<Record>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    #[derive(serde::Deserialize)]
+    struct Saved {
+        records: Vec<Record>,
+    }
+    let saved: Saved = serde_json::from_str(&text)
+        .map_err(|e| Error::Output(format!("{}: not a table1.json of gbshade bench: {e}", path.display())))?;
+    Ok(saved.records)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simplification_keeps_a_valid_mesh_near_the_target() {
+        let mesh = scene::builtin::by_name("sphere").expect("builtin sphere");
+        let half = simplify(&mesh, 0.5);
+        half.validate().expect("a valid mesh");
+        let ratio = half.triangle_count() as f64 / mesh.triangle_count() as f64;
+        assert!((0.3..=0.55).contains(&ratio), "kept {ratio} of the triangles");
+        assert!(half.positions.len() < mesh.positions.len(), "unused vertices dropped");
+    }
+}

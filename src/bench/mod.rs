@@ -1,0 +1,305 @@
+//! Benchmark sweeps on top of the public renderer API: the paper's Table 1 (`table1`),
+//! cost-growth sweeps and their charts (`growth`, `charts`), and the measurements that the
+//! frame side will provide (`probes`, extension points that return nothing yet).
+//!
+//! Every sweep renders each cell for `warmup` + `frames` frames and keeps one `Record`:
+//! GPU milliseconds per pass and per frame (median, p5, p95 over the measured frames), the
+//! CPU's submit-to-fence wall time of the same frames, and the device.
+
+pub mod charts;
+pub mod growth;
+pub mod probes;
+pub mod samples;
+pub mod table1;
+
+use crate::error::{Error, Result};
+use crate::params::{RenderParams, Technique};
+use crate::passes::GpuMesh;
+use crate::scene::Mesh;
+use crate::{Renderer, RunOptions};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Median and spread over the measured frames, milliseconds (nearest-rank percentiles, as
+/// `gpu::Stats`; this copy also deserializes, so charts can be drawn from a saved run).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Spread {
+    pub median: f64,
+    pub p5: f64,
+    pub p95: f64,
+}
+
+impl Spread {
+    pub fn of(values: &[f64]) -> Spread {
+        let s = crate::gpu::Stats::of(values);
+        Spread { median: s.median, p5: s.p5, p95: s.p95 }
+    }
+}
+
+impl From<crate::gpu::Stats> for Spread {
+    fn from(s: crate::gpu::Stats) -> Spread {
+        Spread { median: s.median, p5: s.p5, p95: s.p95 }
+    }
+}
+
+/// One pass of one cell.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PassRecord {
+    pub name: String,
+    /// GPU time inside the full frame (from the previous pass's end to this pass's end).
+    pub ms: Spread,
+    /// The pass recorded and timed by itself (extension point: `probes::passes_alone`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alone_ms: Option<Spread>,
+    /// Median pass time as a multiple of the cell's floor (present with `floor_ms`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_floor: Option<f64>,
+}
+
+/// One cell of a sweep: one model, image size, kernel and technique.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Record {
+    /// The label tables and charts show (the paper's model name for the Table 1 cells).
+    pub model: String,
+    /// What was loaded: a file path or builtin:NAME.
+    pub model_path: String,
+    /// Vertices referenced by the index buffer.
+    pub vertices: usize,
+    pub triangles: usize,
+    pub width: u32,
+    pub height: u32,
+    /// The curvature derivative filter size; None for the original shading, which does
+    /// not run the curvature pass.
+    pub kernel: Option<u32>,
+    /// none, normal, rs or gbs.
+    pub technique: String,
+    pub frames: usize,
+    pub warmup: u32,
+    /// GPU ms from the first pass's start to the last pass's end.
+    pub frame_ms: Spread,
+    /// 1000 / median frame ms.
+    pub fps: f64,
+    pub passes: Vec<PassRecord>,
+    /// CPU wall ms per frame from just before the queue submit to the fence wait's return
+    /// (`RenderOutput::wall_ms`): what the frame costs the caller, submission and driver
+    /// included.
+    pub cpu_wall_ms: Spread,
+    /// A fullscreen compute pass that reads and writes one image of the G-buffer's size:
+    /// the cost below which no full-screen pass can go on this device (extension point:
+    /// `probes::floor`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor_ms: Option<Spread>,
+    pub device: String,
+    /// The driver's own description (for Mesa: its version and LLVM's).
+    pub driver: String,
+}
+
+impl Record {
+    pub fn pass(&self, name: &str) -> Option<&PassRecord> {
+        self.passes.iter().find(|p| p.name == name)
+    }
+}
+
+/// The name `--technique` takes.
+pub fn technique_name(t: Technique) -> &'static str {
+    match t {
+        Technique::None => "none",
+        Technique::Normal => "normal",
+        Technique::Rs => "rs",
+        Technique::Gbs => "gbs",
+    }
+}
+
+/// How many distinct vertices the index buffer uses (a simplified mesh keeps the unused
+/// ones in its vertex buffer).
+pub fn used_vertices(mesh: &Mesh) -> usize {
+    let mut seen = vec![false; mesh.positions.len()];
+    mesh.indices.iter().filter(|&&i| !std::mem::replace(&mut seen[i as usize], true)).count()
+}
+
+/// A model loaded and uploaded, with the label and counts the records carry.
+pub struct LoadedModel {
+    pub label: String,
+    pub path: String,
+    pub vertices: usize,
+    pub triangles: usize,
+    pub gpu: GpuMesh,
+}
+
+impl LoadedModel {
+    pub fn upload(renderer: &Renderer, label: &str, path: &str, mesh: &Mesh) -> Result<LoadedModel> {
+        Ok(LoadedModel {
+            label: label.to_string(),
+            path: path.to_string(),
+            vertices: used_vertices(mesh),
+            triangles: mesh.triangle_count(),
+            gpu: renderer.upload(mesh)?,
+        })
+    }
+}
+
+/// Renders one cell and gathers its record, with the frame side's extra measurements
+/// where `probes` provides them.
+pub fn measure(
+    renderer: &mut Renderer,
+    model: &LoadedModel,
+    params: &RenderParams,
+    run: &RunOptions,
+) -> Result<Record> {
+    let out = renderer.render(&model.gpu, params, run)?;
+    let floor_ms = probes::floor(renderer, params.width, params.height, run)?;
+    let alone = probes::passes_alone(renderer, &model.gpu, params, run)?;
+    let passes = out
+        .timings
+        .passes
+        .iter()
+        .map(|(name, stats)| PassRecord {
+            name: name.clone(),
+            ms: (*stats).into(),
+            alone_ms: alone.as_ref().and_then(|a| a.iter().find(|(n, _)| n == name).map(|(_, s)| *s)),
+            x_floor: floor_ms.filter(|f| f.median > 0.0).map(|f| stats.median / f.median),
+        })
+        .collect();
+    let uses_kernel = out.plan.curvature;
+    Ok(Record {
+        model: model.label.clone(),
+        model_path: model.path.clone(),
+        vertices: model.vertices,
+        triangles: model.triangles,
+        width: params.width,
+        height: params.height,
+        kernel: uses_kernel.then_some(params.enhancement.kernel),
+        technique: technique_name(params.technique).to_string(),
+        frames: out.timings.frames,
+        warmup: run.warmup,
+        frame_ms: out.timings.frame.into(),
+        fps: 1000.0 / out.timings.frame.median.max(1e-9),
+        passes,
+        cpu_wall_ms: Spread::of(&out.wall_ms),
+        floor_ms,
+        device: renderer.device_name().to_string(),
+        driver: renderer.gpu().properties.driver.clone(),
+    })
+}
+
+/// A progress bar on stderr; indicatif draws nothing when stderr is not a terminal.
+pub fn progress(total: usize, what: &str) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {elapsed_precise} (eta {eta}) {msg}")
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_prefix(what.to_string());
+    bar
+}
+
+/// Writes `text` to `path` through a temporary file, so a failed run never leaves half a file.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
+    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}
+
+/// Every pass name in the records, in frame order: those of the cell with the most passes
+/// (the frame records them in order), then any others as first seen.
+pub fn pass_order(records: &[Record]) -> Vec<&str> {
+    let mut names: Vec<&str> = Vec::new();
+    let longest = records.iter().max_by_key(|r| r.passes.len());
+    for p in longest.into_iter().flat_map(|r| &r.passes).chain(records.iter().flat_map(|r| &r.passes)) {
+        if !names.contains(&p.name.as_str()) {
+            names.push(&p.name);
+        }
+    }
+    names
+}
+
+/// The flat CSV of records: fixed columns, then each pass's median, p5, p95 (and alone
+/// and x-floor columns only when some record has them), passes in first-seen order; a
+/// cell that lacks a pass leaves its columns empty.
+pub fn records_csv(records: &[Record]) -> String {
+    let pass_names = pass_order(records);
+    let has_floor = records.iter().any(|r| r.floor_ms.is_some());
+    let has_alone = records.iter().any(|r| r.passes.iter().any(|p| p.alone_ms.is_some()));
+    let mut header: Vec<String> = [
+        "model",
+        "model_path",
+        "vertices",
+        "triangles",
+        "width",
+        "height",
+        "kernel",
+        "technique",
+        "frames",
+        "warmup",
+        "frame_ms_median",
+        "frame_ms_p5",
+        "frame_ms_p95",
+        "fps",
+        "cpu_wall_ms_median",
+        "cpu_wall_ms_p5",
+        "cpu_wall_ms_p95",
+    ]
+    .map(String::from)
+    .to_vec();
+    if has_floor {
+        header.extend(["floor_ms_median", "floor_ms_p5", "floor_ms_p95"].map(String::from));
+    }
+    for name in &pass_names {
+        for stat in ["median", "p5", "p95"] {
+            header.push(format!("{name}_ms_{stat}"));
+        }
+        if has_alone {
+            header.push(format!("{name}_alone_ms_median"));
+        }
+        if has_floor {
+            header.push(format!("{name}_x_floor"));
+        }
+    }
+    let mut out = header.iter().map(|h| csv_field(h)).collect::<Vec<_>>().join(",") + "\n";
+    let spread = |s: &Spread| vec![fmt(s.median), fmt(s.p5), fmt(s.p95)];
+    for r in records {
+        let mut row = vec![
+            csv_field(&r.model),
+            csv_field(&r.model_path),
+            r.vertices.to_string(),
+            r.triangles.to_string(),
+            r.width.to_string(),
+            r.height.to_string(),
+            r.kernel.map(|k| k.to_string()).unwrap_or_default(),
+            r.technique.clone(),
+            r.frames.to_string(),
+            r.warmup.to_string(),
+        ];
+        row.extend(spread(&r.frame_ms));
+        row.push(format!("{:.2}", r.fps));
+        row.extend(spread(&r.cpu_wall_ms));
+        if has_floor {
+            row.extend(r.floor_ms.as_ref().map(spread).unwrap_or_else(|| vec![String::new(); 3]));
+        }
+        for name in &pass_names {
+            let p = r.pass(name);
+            row.extend(p.map(|p| spread(&p.ms)).unwrap_or_else(|| vec![String::new(); 3]));
+            if has_alone {
+                row.push(p.and_then(|p| p.alone_ms).map(|s| fmt(s.median)).unwrap_or_default());
+            }
+            if has_floor {
+                row.push(p.and_then(|p| p.x_floor).map(|x| format!("{x:.3}")).unwrap_or_default());
+            }
+        }
+        out += &(row.join(",") + "\n");
+    }
+    out
+}
+
+fn fmt(ms: f64) -> String {
+    format!("{ms:.4}")
+}
+
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}

@@ -1,0 +1,399 @@
+//! The paper's Table 1 (section 8.1): model x image size x kernel x {RS, GBS}, plus the
+//! original shading per model and size, Blinn-Phong, one directional light, every other
+//! parameter at its default; written as table1.json, table1.csv and table1.md (ours and
+//! the paper's FPS side by side).
+
+use super::{measure, progress, records_csv, write_text, LoadedModel, Record};
+use crate::error::{Error, Result};
+use crate::params::{Limits, RenderParams, Technique};
+use crate::{scene, Renderer, RunOptions};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The paper's Table 1 (from docs/paper-table1.csv, built in so a run needs no checkout).
+const PAPER_CSV: &str = include_str!("../../docs/paper-table1.csv");
+
+/// One model of the sweep: the label the tables show and what to load.
+#[derive(Clone, Debug)]
+pub struct ModelSpec {
+    pub label: String,
+    pub path: String,
+}
+
+/// The four Table 1 cells and the files that stand for them (tools/fetch-models writes
+/// them): the paper's Elephant is CGAL's refined_elephant (88 928 triangles against 84 638);
+/// Armadillo, Bimba and Vase-lion are stand-ins refined to the paper's exact triangle counts.
+pub const TABLE1_MODELS: [(&str, &str); 4] = [
+    ("Elephant", "models/elephant.glb"),
+    ("Armadillo", "models/table1-armadillo.glb"),
+    ("Bimba", "models/table1-bimba.glb"),
+    ("Vase-lion", "models/table1-vase-lion.glb"),
+];
+
+/// The model of the quick sweep: the real elephant, the smallest Table 1 cell.
+pub const QUICK_MODEL: (&str, &str) = TABLE1_MODELS[0];
+
+pub fn default_models() -> Vec<ModelSpec> {
+    TABLE1_MODELS.iter().map(|&(label, path)| ModelSpec { label: label.into(), path: path.into() }).collect()
+}
+
+/// A `--model PATH`'s label: the paper's name when PATH is one of the Table 1 files (so
+/// the paper's numbers line up), else the file's stem.
+pub fn spec_for_path(path: &str) -> ModelSpec {
+    let file = |p: &str| Path::new(p).file_name().map(|f| f.to_os_string());
+    let label = TABLE1_MODELS
+        .iter()
+        .find(|(_, known)| file(known) == file(path))
+        .map(|(label, _)| label.to_string())
+        .unwrap_or_else(|| {
+            path.strip_prefix(scene::BUILTIN_PREFIX)
+                .map(str::to_string)
+                .or_else(|| Path::new(path).file_stem().map(|s| s.to_string_lossy().into_owned()))
+                .unwrap_or_else(|| path.to_string())
+        });
+    ModelSpec { label, path: path.to_string() }
+}
+
+/// Fails, before any GPU work, when a model file is missing, naming the script that fetches it.
+pub fn check_models(models: &[ModelSpec]) -> Result<()> {
+    let missing: Vec<&ModelSpec> =
+        models.iter().filter(|m| !m.path.starts_with(scene::BUILTIN_PREFIX) && !Path::new(&m.path).is_file()).collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let list: Vec<String> = missing.iter().map(|m| format!("{} ({})", m.path, m.label)).collect();
+    Err(Error::usage(format!(
+        "missing model file(s): {}; run tools/fetch-models (it downloads and converts them into models/), or pass --model PATH",
+        list.join(", ")
+    )))
+}
+
+/// What a Table 1 sweep renders.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    pub models: Vec<ModelSpec>,
+    pub sizes: Vec<(u32, u32)>,
+    pub kernels: Vec<u32>,
+    pub techniques: Vec<Technique>,
+    /// Also the original shading (no kernel) once per model and size.
+    pub original: bool,
+    pub run: RunOptions,
+}
+
+impl Sweep {
+    /// The paper's sweep.
+    pub fn full(models: Vec<ModelSpec>, frames: u32, warmup: u32) -> Sweep {
+        Sweep {
+            models,
+            sizes: vec![(800, 600), (1024, 768)],
+            kernels: vec![3, 5, 7],
+            techniques: vec![Technique::Rs, Technique::Gbs],
+            original: true,
+            run: RunOptions { warmup, frames, read_buffers: false },
+        }
+    }
+
+    /// The reduced sweep: both sizes, kernels 3 and 7 (the ends of the paper's range).
+    pub fn quick(models: Vec<ModelSpec>, frames: u32, warmup: u32) -> Sweep {
+        Sweep { kernels: vec![3, 7], ..Sweep::full(models, frames, warmup) }
+    }
+
+    /// Each cell's parameters, in the order they run (one model's cells together, so each
+    /// model is loaded once).
+    pub fn cells(&self) -> Vec<RenderParams> {
+        let mut cells = Vec::new();
+        for &(width, height) in &self.sizes {
+            if self.original {
+                cells.push(RenderParams { width, height, technique: Technique::None, ..Default::default() });
+            }
+            for &kernel in &self.kernels {
+                for &technique in &self.techniques {
+                    let mut params = RenderParams { width, height, technique, ..Default::default() };
+                    params.enhancement.kernel = kernel;
+                    cells.push(params);
+                }
+            }
+        }
+        cells
+    }
+
+    pub fn cell_count(&self) -> usize {
+        self.models.len() * self.cells().len()
+    }
+}
+
+/// Renders every cell of `sweep`, one model at a time, with a progress bar.
+pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<Vec<Record>> {
+    check_models(&sweep.models)?;
+    let cells = sweep.cells();
+    for params in &cells {
+        params.validate()?;
+    }
+    let bar = progress(sweep.cell_count(), "table1");
+    let mut records = Vec::new();
+    for spec in &sweep.models {
+        bar.set_message(format!("loading {}", spec.path));
+        let mesh = scene::load_model_with_limits(&spec.path, &Limits::default())?;
+        let (w, h) = sweep.sizes.iter().fold((1, 1), |(w, h), &(sw, sh)| (w.max(sw), h.max(sh)));
+        renderer.check_memory(&mesh, w, h, &Limits::default())?;
+        let model = LoadedModel::upload(renderer, &spec.label, &spec.path, &mesh)?;
+        drop(mesh);
+        for params in &cells {
+            let kernel = if params.technique == Technique::None {
+                String::new()
+            } else {
+                format!(" k={}", params.enhancement.kernel)
+            };
+            bar.set_message(format!(
+                "{} {}x{} {}{kernel}",
+                spec.label,
+                params.width,
+                params.height,
+                super::technique_name(params.technique)
+            ));
+            records.push(measure(renderer, &model, params, &sweep.run)?);
+            bar.inc(1);
+        }
+    }
+    bar.finish_and_clear();
+    Ok(records)
+}
+
+/// Writes table1.json, table1.csv and table1.md in `dir` and returns their paths.
+pub fn write(dir: &Path, records: &[Record], note: &str) -> Result<Vec<PathBuf>> {
+    let json = serde_json::json!({
+        "what": "gbshade bench --table1: the paper's Table 1 sweep (Blinn-Phong, one directional light, defaults otherwise)",
+        "note": note,
+        "timing": "GPU ms from timestamps after each pass (a pass runs from the previous pass's end to its own end); \
+                   median, p5, p95 over the measured frames; fps = 1000 / median frame ms; cpu_wall_ms: submit to fence",
+        "records": records,
+    });
+    let paths = [dir.join("table1.json"), dir.join("table1.csv"), dir.join("table1.md")];
+    let text = serde_json::to_string_pretty(&json).map_err(|e| Error::Output(format!("table1.json: {e}")))?;
+    write_text(&paths[0], &(text + "\n"))?;
+    write_text(&paths[1], &records_csv(records))?;
+    write_text(&paths[2], &markdown(records, note))?;
+    Ok(paths.to_vec())
+}
+
+/// One row of the paper's Table 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PaperRow {
+    pub model: String,
+    pub vertices: u64,
+    pub triangles: u64,
+    pub width: u32,
+    pub height: u32,
+    pub kernel: u32,
+    pub rs_fps: f64,
+    pub gbs_fps: f64,
+}
+
+/// The paper's rows, parsed from the built-in CSV (`#` lines are comments).
+pub fn paper_rows() -> Vec<PaperRow> {
+    PAPER_CSV
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("model,") && !l.trim().is_empty())
+        .filter_map(|line| {
+            let f: Vec<&str> = line.split(',').map(str::trim).collect();
+            if f.len() != 8 {
+                return None;
+            }
+            Some(PaperRow {
+                model: f[0].to_string(),
+                vertices: f[1].parse().ok()?,
+                triangles: f[2].parse().ok()?,
+                width: f[3].parse().ok()?,
+                height: f[4].parse().ok()?,
+                kernel: f[5].parse().ok()?,
+                rs_fps: f[6].parse().ok()?,
+                gbs_fps: f[7].parse().ok()?,
+            })
+        })
+        .collect()
+}
+
+/// Table 1 laid out as in the paper (rows model x size, columns kernel x technique), each
+/// cell "ours / paper", then each cell's per-pass GPU times.
+pub fn markdown(records: &[Record], note: &str) -> String {
+    let paper = paper_rows();
+    let mut models: Vec<&Record> = Vec::new(); // first record of each model, in order
+    let mut sizes: Vec<(u32, u32)> = Vec::new();
+    let mut kernels: Vec<u32> = Vec::new();
+    for r in records {
+        if !models.iter().any(|m| m.model == r.model) {
+            models.push(r);
+        }
+        if !sizes.contains(&(r.width, r.height)) {
+            sizes.push((r.width, r.height));
+        }
+        if let Some(k) = r.kernel {
+            if !kernels.contains(&k) {
+                kernels.push(k);
+            }
+        }
+    }
+    kernels.sort();
+    let find = |model: &str, (w, h): (u32, u32), technique: &str, kernel: Option<u32>| {
+        records.iter().find(|r| {
+            r.model == model && r.width == w && r.height == h && r.technique == technique && r.kernel == kernel
+        })
+    };
+    let paper_row = |model: &str, (w, h): (u32, u32), k: u32| {
+        paper.iter().find(|p| p.model == model && p.width == w && p.height == h && p.kernel == k)
+    };
+    let mut md = String::new();
+    let first = records.first();
+    let _ = writeln!(md, "# Table 1: frames per second, ours / the paper's\n");
+    if let Some(r) = first {
+        let _ = writeln!(
+            md,
+            "Ours: {} ({}), {} measured frames after {} warm-up frames per cell; FPS = 1000 / median GPU frame ms. \
+             The paper: AMD FirePro W2100, i7-4790. Each cell reads ours / the paper's; GBS/RS is the ratio of the \
+             two FPS (below 1: GBS slower). The paper has no column for the original shading.",
+            r.device, r.driver, r.frames, r.warmup
+        );
+    }
+    if !note.is_empty() {
+        let _ = writeln!(md, "\n{note}");
+    }
+    md.push('\n');
+    let mut header = vec!["Model".to_string(), "Vertices / triangles".into(), "Size".into(), "Original".into()];
+    for k in &kernels {
+        header.extend([format!("k={k} RS"), format!("k={k} GBS"), format!("k={k} GBS/RS")]);
+    }
+    let _ = writeln!(md, "| {} |", header.join(" | "));
+    let _ = writeln!(md, "|{}", header.iter().map(|_| "---|").collect::<String>());
+    let fps = |v: Option<f64>| v.map(format_fps).unwrap_or_else(|| "–".into());
+    let ratio = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "–".into());
+    for m in &models {
+        for &size in &sizes {
+            let paper_counts = paper
+                .iter()
+                .find(|p| p.model == m.model)
+                .map(|p| format!(" (paper {} / {})", thousands(p.vertices), thousands(p.triangles)))
+                .unwrap_or_default();
+            let mut row = vec![
+                m.model.clone(),
+                format!("{} / {}{paper_counts}", thousands(m.vertices as u64), thousands(m.triangles as u64)),
+                format!("{}x{}", size.0, size.1),
+                format!("{} / –", fps(find(&m.model, size, "none", None).map(|r| r.fps))),
+            ];
+            for &k in &kernels {
+                let rs = find(&m.model, size, "rs", Some(k)).map(|r| r.fps);
+                let gbs = find(&m.model, size, "gbs", Some(k)).map(|r| r.fps);
+                let p = paper_row(&m.model, size, k);
+                row.push(format!("{} / {}", fps(rs), fps(p.map(|p| p.rs_fps))));
+                row.push(format!("{} / {}", fps(gbs), fps(p.map(|p| p.gbs_fps))));
+                let ours = rs.zip(gbs).map(|(rs, gbs)| gbs / rs);
+                row.push(format!("{} / {}", ratio(ours), ratio(p.map(|p| p.gbs_fps / p.rs_fps))));
+            }
+            let _ = writeln!(md, "| {} |", row.join(" | "));
+        }
+    }
+
+    // The breakdown: every pass of every cell (with the floor and alone columns when the
+    // frame side measures them).
+    let pass_names = super::pass_order(records);
+    let has_floor = records.iter().any(|r| r.floor_ms.is_some());
+    let has_alone = records.iter().any(|r| r.passes.iter().any(|p| p.alone_ms.is_some()));
+    let _ = writeln!(md, "\n## GPU milliseconds per pass (median, p5 to p95 in brackets)\n");
+    let mut legend = vec!["Each pass runs from the previous pass's end timestamp to its own (the barrier before a pass counts toward it), so the passes add up to the frame.".to_string()];
+    legend.push("CPU wall: submit to fence, per frame.".into());
+    if has_floor {
+        legend.push("floor: a fullscreen compute pass reading and writing one G-buffer-sized image; xN: the pass's median as a multiple of it.".into());
+    }
+    if has_alone {
+        legend.push("alone: the pass recorded and timed by itself.".into());
+    }
+    let _ = writeln!(md, "{}\n", legend.join(" "));
+    let mut header: Vec<String> = ["Model", "Size", "Technique", "k"].map(String::from).to_vec();
+    header.extend(pass_names.iter().map(|n| n.to_string()));
+    header.extend(["frame".to_string(), "CPU wall".into()]);
+    if has_floor {
+        header.push("floor".into());
+    }
+    let _ = writeln!(md, "| {} |", header.join(" | "));
+    let _ = writeln!(md, "|{}", header.iter().map(|_| "---|").collect::<String>());
+    for r in records {
+        let mut row = vec![
+            r.model.clone(),
+            format!("{}x{}", r.width, r.height),
+            r.technique.clone(),
+            r.kernel.map(|k| k.to_string()).unwrap_or_else(|| "–".into()),
+        ];
+        for name in &pass_names {
+            row.push(match r.pass(name) {
+                None => "–".into(),
+                Some(p) => {
+                    let mut cell = format!("{:.2} [{:.2}–{:.2}]", p.ms.median, p.ms.p5, p.ms.p95);
+                    if let Some(x) = p.x_floor {
+                        let _ = write!(cell, " x{x:.1}");
+                    }
+                    if let Some(a) = p.alone_ms {
+                        let _ = write!(cell, " alone {:.2}", a.median);
+                    }
+                    cell
+                }
+            });
+        }
+        row.push(format!("{:.2} [{:.2}–{:.2}]", r.frame_ms.median, r.frame_ms.p5, r.frame_ms.p95));
+        row.push(format!("{:.2}", r.cpu_wall_ms.median));
+        if has_floor {
+            row.push(r.floor_ms.map(|f| format!("{:.3}", f.median)).unwrap_or_else(|| "–".into()));
+        }
+        let _ = writeln!(md, "| {} |", row.join(" | "));
+    }
+    md
+}
+
+/// FPS with the precision that matters at its size (lavapipe runs at a few FPS).
+fn format_fps(fps: f64) -> String {
+    if fps >= 100.0 {
+        format!("{fps:.0}")
+    } else if fps >= 10.0 {
+        format!("{fps:.1}")
+    } else {
+        format!("{fps:.2}")
+    }
+}
+
+fn thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_table_parses_whole() {
+        let rows = paper_rows();
+        assert_eq!(rows.len(), 24);
+        assert_eq!(rows[0].model, "Elephant");
+        assert_eq!((rows[0].rs_fps, rows[0].gbs_fps), (490.0, 486.0));
+    }
+
+    #[test]
+    fn table1_files_map_to_the_paper_names() {
+        assert_eq!(spec_for_path("models/table1-bimba.glb").label, "Bimba");
+        assert_eq!(spec_for_path("/elsewhere/elephant.glb").label, "Elephant");
+        assert_eq!(spec_for_path("models/hand.glb").label, "hand");
+        assert_eq!(spec_for_path("builtin:relief").label, "relief");
+    }
+
+    #[test]
+    fn thousands_groups_digits() {
+        assert_eq!(thousands(345944), "345,944");
+        assert_eq!(thousands(999), "999");
+        assert_eq!(thousands(1000), "1,000");
+    }
+}

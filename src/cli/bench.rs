@@ -1,0 +1,125 @@
+//! `gbshade bench`: the paper's Table 1 sweep (`--table1`) and the cost-growth sweeps with
+//! their charts (`--growth`), full or reduced (`--quick`), written into one folder.
+
+use clap::Args;
+use gbshade::bench::{growth, table1};
+use gbshade::{output, Error, GpuOptions, Renderer};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// The paper's Table 1: the models x 800x600, 1024x768 x kernel 3, 5, 7 x RS, GBS, and
+    /// the original shading per model and size; writes table1.json, table1.csv, table1.md.
+    #[arg(long)]
+    pub table1: bool,
+    /// Cost growth against triangle count, pixel count and kernel size, and the per-pass
+    /// breakdown of each Table 1 cell (from this run's --table1 or DIR/table1.json):
+    /// CSV, PNG and SVG.
+    #[arg(long)]
+    pub growth: bool,
+    /// A reduced sweep: the real elephant only, both sizes, kernels 3 and 7 (growth: the
+    /// elephant at five levels of detail, five sizes, kernels 3, 7, 11, 15).
+    #[arg(long)]
+    pub quick: bool,
+    /// Output folder (created if missing; its parent must exist).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Frames measured per cell.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100000))]
+    pub frames: u32,
+    /// Frames rendered before measuring, per cell.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=100000))]
+    pub warmup: u32,
+    /// A model to sweep instead of the Table 1 models (.glb, .gltf or builtin:NAME);
+    /// repeat for more. For --growth the first gives the levels of detail and the second
+    /// (or the first) the pixel and kernel sweeps.
+    #[arg(long, value_name = "PATH")]
+    pub model: Vec<String>,
+    /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
+    #[arg(long, value_name = "NAME")]
+    pub device: Option<String>,
+}
+
+pub fn run(args: BenchArgs) -> Result<(), Error> {
+    if !args.table1 && !args.growth {
+        return Err(Error::usage("bench: choose --table1, --growth or both"));
+    }
+    let (frames, warmup) = (args.frames, args.warmup);
+    let overrides: Option<Vec<table1::ModelSpec>> =
+        (!args.model.is_empty()).then(|| args.model.iter().map(|p| table1::spec_for_path(p)).collect());
+
+    let table1_sweep = args.table1.then(|| {
+        let models = overrides.clone().unwrap_or_else(|| {
+            if args.quick {
+                let (label, path) = table1::QUICK_MODEL;
+                vec![table1::ModelSpec { label: label.into(), path: path.into() }]
+            } else {
+                table1::default_models()
+            }
+        });
+        if args.quick {
+            table1::Sweep::quick(models, frames, warmup)
+        } else {
+            table1::Sweep::full(models, frames, warmup)
+        }
+    });
+    let growth_sweep = args.growth.then(|| {
+        if args.quick {
+            growth::GrowthSweep::quick(overrides.as_deref(), frames, warmup)
+        } else {
+            growth::GrowthSweep::full(overrides.as_deref(), frames, warmup)
+        }
+    });
+    // Everything that can fail without the GPU fails first.
+    if let Some(s) = &table1_sweep {
+        table1::check_models(&s.models)?;
+    }
+    if let Some(s) = &growth_sweep {
+        table1::check_models(&[s.lod_model.clone(), s.model.clone()])?;
+    }
+    output::prepare_dir(&args.out, true)?;
+
+    let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
+    eprintln!(
+        "gbshade bench on {} ({}): {frames} frames after {warmup} warm-up frames per cell",
+        renderer.device_name(),
+        renderer.gpu().properties.driver
+    );
+    let started = Instant::now();
+    let mut table1_records = None;
+    if let Some(sweep) = &table1_sweep {
+        eprintln!("table1: {} cells ({} model(s))", sweep.cell_count(), sweep.models.len());
+        let t = Instant::now();
+        let records = table1::run(&mut renderer, sweep)?;
+        let note = if args.quick { "Quick sweep (--quick): a reduced set of cells." } else { "" };
+        for path in table1::write(&args.out, &records, note)? {
+            eprintln!("wrote {}", path.display());
+        }
+        eprintln!("table1: {:.1} s", t.elapsed().as_secs_f64());
+        table1_records = Some(records);
+    }
+    if let Some(sweep) = &growth_sweep {
+        eprintln!("growth: {} cells", sweep.cell_count());
+        let t = Instant::now();
+        let results = growth::run(&mut renderer, sweep)?;
+        let saved = args.out.join("table1.json");
+        let earlier = match &table1_records {
+            Some(_) => None,
+            None if saved.is_file() => Some(growth::read_table1(&saved)?),
+            None => {
+                eprintln!(
+                    "no Table 1 records for the per-pass chart: run with --table1 too, or first `gbshade bench --table1 --out {}`",
+                    args.out.display()
+                );
+                None
+            }
+        };
+        for path in growth::write(&args.out, &results, table1_records.as_deref().or(earlier.as_deref()))? {
+            eprintln!("wrote {}", path.display());
+        }
+        eprintln!("growth: {:.1} s", t.elapsed().as_secs_f64());
+    }
+    eprintln!("bench: {:.1} s in all", started.elapsed().as_secs_f64());
+    renderer.check_validation()
+}

@@ -1,0 +1,110 @@
+//! `gbshade bench`, `render --timings-out` and the timed defaults of `render --timings`:
+//! what they write and how they fail (not how fast anything runs).
+
+mod common;
+
+use common::gbshade;
+use std::process::Output;
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn assert_exit(out: &Output, code: i32, message: &str) {
+    assert_eq!(out.status.code(), Some(code), "stderr: {}", stderr(out));
+    assert!(stderr(out).contains(message), "expected {message:?} in stderr: {}", stderr(out));
+}
+
+#[test]
+fn bench_refuses_bad_requests_before_any_gpu_work() {
+    let dir = common::output_dir("bench_refusals");
+    let out = dir.to_str().unwrap();
+    assert_exit(&gbshade(&["bench", "--out", out]), 2, "--table1, --growth or both");
+    assert_exit(
+        &gbshade(&["bench", "--table1", "--model", "models/no-such-model.glb", "--out", out]),
+        2,
+        "tools/fetch-models",
+    );
+    assert_exit(&gbshade(&["render", "--timings-out", "timings.txt"]), 2, ".json or .csv");
+}
+
+#[test]
+fn render_timings_default_to_warm_measured_frames_and_write_samples() {
+    let dir = common::output_dir("bench_timings_out");
+    let (png, csv, json) = (dir.join("r.png"), dir.join("t.csv"), dir.join("t.json"));
+    let device = common::test_device();
+    let args = ["render", "--size", "64x48", "--device", &device, "--out", png.to_str().unwrap()];
+    let run = |extra: &[&str]| {
+        let out = gbshade(&[&args[..], extra].concat());
+        assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    // --timings without --frames: 5 measured frames (after 2 warm-up frames).
+    assert!(run(&["--timings"]).contains("over 5 frame(s)"));
+    // Explicit flags win.
+    assert!(run(&["--timings", "--frames", "2"]).contains("over 2 frame(s)"));
+
+    run(&["--timings-out", csv.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("frame,frame_ms,cpu_wall_ms,gbuffer_ms"), "{}", lines[0]);
+    let firsts: Vec<&str> = lines[1..].iter().map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(firsts, ["0", "1", "2", "3", "4", "median", "p5", "p95"]);
+
+    run(&["--timings-out", json.to_str().unwrap(), "--frames", "3"]);
+    let value: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let samples = value["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 3);
+    assert_eq!(samples[0]["passes"][0]["name"], "gbuffer");
+    assert!(samples[0]["cpu_wall_ms"].as_f64().unwrap() >= samples[0]["frame_ms"].as_f64().unwrap());
+    assert!(value["stats"]["frame_ms"]["median"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn quick_bench_writes_table1_and_growth_charts() {
+    let dir = common::output_dir("bench_quick");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let _ = std::fs::remove_file(entry.unwrap().path());
+    }
+    let device = common::test_device();
+    let out = gbshade(&[
+        "bench",
+        "--table1",
+        "--growth",
+        "--quick",
+        "--model",
+        "builtin:sphere",
+        "--frames",
+        "1",
+        "--warmup",
+        "0",
+        "--device",
+        &device,
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("table1.json")).unwrap()).unwrap();
+    let records = json["records"].as_array().unwrap();
+    // Two sizes x (original + kernels 3, 7 x RS, GBS).
+    assert_eq!(records.len(), 10);
+    let gbs = records.iter().find(|r| r["technique"] == "gbs").unwrap();
+    assert!(gbs["kernel"].is_u64() && gbs["fps"].as_f64().unwrap() > 0.0);
+    assert!(gbs["passes"].as_array().unwrap().iter().any(|p| p["name"] == "curvature"));
+    // Not measured yet (the frame side's extension points): absent, not zero.
+    assert!(gbs.get("floor_ms").is_none() && gbs["passes"][0].get("alone_ms").is_none());
+    let original = records.iter().find(|r| r["technique"] == "none").unwrap();
+    assert!(original["kernel"].is_null());
+    let md = std::fs::read_to_string(dir.join("table1.md")).unwrap();
+    assert!(md.contains("| sphere |") && md.contains("k=7 GBS/RS"), "{md}");
+    let csv = std::fs::read_to_string(dir.join("table1.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 11);
+    for stem in ["growth-triangles", "growth-pixels", "growth-kernel", "table1-passes"] {
+        for ext in ["csv", "png", "svg"] {
+            let path = dir.join(format!("{stem}.{ext}"));
+            assert!(path.metadata().map(|m| m.len() > 0).unwrap_or(false), "{} missing", path.display());
+        }
+    }
+    let chart = image::open(dir.join("growth-kernel.png")).unwrap();
+    assert_eq!((chart.width(), chart.height()), (960, 600));
+}
