@@ -1,45 +1,56 @@
-//! `cargo bench`: the default scene at 800x600 and 1024x768, the original shading, then
-//! Radiance Scaling and Geometry-based Shading at kernels 3, 5 and 7 (Blinn-Phong, one
-//! light: the paper's Table 1 sweep on one model), each rendered for N frames after W
-//! warm-up frames, printing each pass's median, p5 and p95 GPU milliseconds.
+//! `cargo bench`: the quick Table 1 sweep (`gbshade bench --table1 --quick`: the real
+//! elephant at 800x600 and 1024x768, the original shading, Radiance Scaling and
+//! Geometry-based Shading at kernels 3 and 7, Blinn-Phong, one light), then prints its
+//! table1.md: our FPS beside the paper's. Without the fetched models (tools/fetch-models)
+//! it says so and sweeps the builtin relief model instead, so it runs on a fresh clone.
 //!
 //! Environment: GBSHADE_BENCH_FRAMES (default 30), GBSHADE_BENCH_WARMUP (default 5),
-//! GBSHADE_DEVICE (a device name substring; default: the preferred device).
+//! GBSHADE_DEVICE (a device name substring; default: the preferred device),
+//! GBSHADE_BENCH_OUT (a folder to keep table1.json, .csv and .md in; default: none kept).
 
-use gbshade::params::{RenderParams, Technique};
-use gbshade::scene::{self, builtin};
-use gbshade::{GpuOptions, Renderer, RunOptions};
+use gbshade::bench::table1::{self, ModelSpec, Sweep};
+use gbshade::scene::builtin;
+use gbshade::{GpuOptions, Renderer};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 fn env_u32(name: &str, default: u32) -> u32 {
     std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
 fn main() -> Result<(), gbshade::Error> {
+    // `cargo bench` runs from the package root; the models are relative to it.
     let frames = env_u32("GBSHADE_BENCH_FRAMES", 30).max(1);
     let warmup = env_u32("GBSHADE_BENCH_WARMUP", 5);
-    let model = format!("builtin:{}", builtin::DEFAULT);
-    let mesh = scene::load_model(&model)?;
+    let (label, path) = table1::QUICK_MODEL;
+    let (model, note) = if Path::new(path).is_file() {
+        (ModelSpec { label: label.into(), path: path.into() }, String::new())
+    } else {
+        let fallback = format!("builtin:{}", builtin::DEFAULT);
+        let note = format!(
+            "{path} is missing (run tools/fetch-models): this run sweeps {fallback} instead, which is not a Table 1 model."
+        );
+        eprintln!("{note}");
+        (table1::spec_for_path(&fallback), note)
+    };
     let options = GpuOptions { device: std::env::var("GBSHADE_DEVICE").ok(), validation: false };
     let mut renderer = Renderer::new(&options)?;
-    let gpu_mesh = renderer.upload(&mesh)?;
-    println!(
-        "{model}: {} triangles on {}; {frames} frames after {warmup} warm-up frames",
-        mesh.triangle_count(),
-        renderer.device_name()
+    let sweep = Sweep::quick(vec![model], frames, warmup);
+    eprintln!(
+        "quick Table 1 sweep on {}: {} cells, {frames} frames after {warmup} warm-up frames each",
+        renderer.device_name(),
+        sweep.cell_count()
     );
-    let mut configs = vec![("original".to_string(), Technique::None, 3)];
-    for kernel in [3, 5, 7] {
-        configs.push((format!("RS k={kernel}"), Technique::Rs, kernel));
-        configs.push((format!("GBS k={kernel}"), Technique::Gbs, kernel));
-    }
-    for (width, height) in [(800, 600), (1024, 768)] {
-        for (label, technique, kernel) in &configs {
-            let (technique, kernel) = (*technique, *kernel);
-            let mut params = RenderParams { width, height, technique, ..Default::default() };
-            params.enhancement.kernel = kernel;
-            let out = renderer.render(&gpu_mesh, &params, &RunOptions { warmup, frames, read_buffers: false })?;
-            println!("\n{width}x{height}, {label}:");
-            print!("{}", out.timings.table());
+    let started = Instant::now();
+    let records = table1::run(&mut renderer, &sweep)?;
+    let note = format!("`cargo bench` (the quick sweep). {note}");
+    println!("{}", table1::markdown(&records, note.trim()));
+    eprintln!("quick sweep: {:.1} s", started.elapsed().as_secs_f64());
+    if let Ok(dir) = std::env::var("GBSHADE_BENCH_OUT") {
+        let dir = PathBuf::from(dir);
+        gbshade::output::prepare_dir(&dir, true)?;
+        for written in table1::write(&dir, &records, note.trim())? {
+            eprintln!("wrote {}", written.display());
         }
     }
     Ok(())
