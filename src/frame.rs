@@ -55,6 +55,13 @@ impl Passes {
             curvature_v_shade: ShadePass::fused(gpu, globals)?,
         })
     }
+
+    /// The timing scope name of the pass called `name`, if there is one.
+    pub fn scope_name(&self, name: &str) -> Option<&'static str> {
+        let computes = [&self.blur_h, &self.blur_v_enhance, &self.curvature_h, &self.curvature_v].map(|p| p.name);
+        let shades = [&self.shade, &self.curvature_v_shade].map(|p| p.name);
+        std::iter::once(GBufferPass::NAME).chain(computes).chain(shades).find(|n| *n == name)
+    }
 }
 
 pub use crate::params::FramePlan;
@@ -224,6 +231,8 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     rec.discard(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT), (color, COLOR_ATTACHMENT)]);
     let storage = [partial, enhanced, blurred, rows_a, rows_b, curvature, direction];
     rec.discard(&storage.map(|image| (image, STORAGE)));
+    // Where a recording of one pass alone must leave every target (Recorder::isolating).
+    let starts: Vec<_> = [nd, depth, color].iter().chain(&storage).map(|&i| (i, i.state.get().layout)).collect();
 
     // Pass 1: G-buffer.
     rec.to(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT)]);
@@ -284,6 +293,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
         }
     });
     rec.buffers_to(&buffers.iter().map(|&b| (b, sync::HOST_READ)).collect::<Vec<_>>());
+    rec.restore(&starts);
     Ok(())
 }
 

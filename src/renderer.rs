@@ -57,6 +57,12 @@ pub struct RenderOutput {
     /// The frame as recorded: each pass, what it read and wrote, the barriers before it.
     pub listing: FrameListing,
     pub timings: TimingReport,
+    /// Each measured frame's GPU times, in order: the samples `timings` summarizes.
+    pub frame_times: Vec<FrameTimes>,
+    /// Each measured frame's CPU wall milliseconds from just before its queue submit to
+    /// the return of its fence wait (fence reset included, a few microseconds); its GPU
+    /// frame time cannot be longer.
+    pub wall_ms: Vec<f64>,
 }
 
 pub struct Renderer {
@@ -124,6 +130,43 @@ impl Renderer {
         warmup: u32,
     ) -> Result<crate::passes::floor::Floor> {
         crate::passes::floor::measure(&self.gpu, &mut self.timer, vk::Extent2D { width, height }, frames, warmup)
+    }
+
+    /// Each pass of the frame `params` gives, recorded and timed by itself on the inputs a
+    /// full frame left (Recorder::isolating): `run.warmup` unmeasured then `run.frames`
+    /// measured submissions per pass. Names as the frame's timing scopes.
+    pub fn render_passes_alone(
+        &mut self,
+        mesh: &GpuMesh,
+        params: &RenderParams,
+        run: &RunOptions,
+    ) -> Result<Vec<(String, crate::gpu::Stats)>> {
+        let full = self.render(mesh, params, &RunOptions { warmup: 0, frames: 1, read_buffers: false })?;
+        let names: Vec<&'static str> =
+            full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
+        let targets = self.targets.as_ref().expect("render made the targets");
+        let plan = FramePlan::for_params(params);
+        let shade = if plan.fused { &mut self.passes.curvature_v_shade } else { &mut self.passes.shade };
+        let shading = shade.prepare(&self.gpu, params.style.style, params.technique)?;
+        let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, shading };
+        let mut out = Vec::new();
+        for name in names {
+            let cmd = self.commands.begin()?;
+            let mut rec = Recorder::isolating(&self.gpu, cmd, &mut self.timer, name);
+            frame::record(&mut rec, &self.passes, targets, &inputs)?;
+            rec.finish();
+            self.commands.end()?;
+            let mut ms = Vec::new();
+            for i in 0..run.warmup + run.frames.max(1) {
+                self.commands.submit_and_wait("a pass alone")?;
+                if i >= run.warmup {
+                    let times = self.timer.read()?;
+                    ms.extend(times.passes.iter().filter(|p| p.name == name).map(|p| p.ms));
+                }
+            }
+            out.push((name.to_string(), crate::gpu::Stats::of(&ms)));
+        }
+        Ok(out)
     }
 
     /// Evaluates a shading function on the GPU (for tests of the GLSL itself).
@@ -246,9 +289,13 @@ impl Renderer {
         self.commands.end()?;
 
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
+        let mut wall_ms = Vec::with_capacity(run.frames as usize);
         for i in 0..run.warmup + run.frames {
+            let submitted = std::time::Instant::now();
             self.commands.submit_and_wait("a frame")?;
+            let waited = submitted.elapsed();
             if i >= run.warmup {
+                wall_ms.push(waited.as_secs_f64() * 1e3);
                 measured.push(self.timer.read()?);
             }
         }
@@ -288,6 +335,8 @@ impl Renderer {
             plan,
             listing,
             timings: TimingReport::from_frames(&measured),
+            frame_times: measured,
+            wall_ms,
         })
     }
 }

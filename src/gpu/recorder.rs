@@ -107,18 +107,50 @@ pub struct Recorder<'a> {
     timer: &'a mut GpuTimer,
     pending: Vec<Transition>,
     listing: FrameListing,
+    /// Isolating one pass (`Recorder::isolating`): only it is recorded and timed.
+    only: Option<&'static str>,
 }
 
 impl<'a> Recorder<'a> {
     pub fn new(gpu: &'a Gpu, cmd: vk::CommandBuffer, timer: &'a mut GpuTimer) -> Recorder<'a> {
         timer.reset(cmd);
-        Recorder { gpu, cmd, timer, pending: Vec::new(), listing: FrameListing::default() }
+        Recorder { gpu, cmd, timer, pending: Vec::new(), listing: FrameListing::default(), only: None }
     }
 
-    /// Discards the images' contents and puts each in the layout of its first use (sync::discard).
+    /// A recorder that records the frame's barriers but of its passes only `pass`, after an
+    /// empty marker scope (a pass is timed from the previous scope's end, gpu/timing.rs), and
+    /// no untimed steps: the pass alone, on the inputs an earlier full frame left. The
+    /// targets keep their contents (`discard` keeps them instead) and end in the layouts
+    /// they started in (`restore`), so the command buffer can be submitted repeatedly.
+    pub fn isolating(
+        gpu: &'a Gpu,
+        cmd: vk::CommandBuffer,
+        timer: &'a mut GpuTimer,
+        pass: &'static str,
+    ) -> Recorder<'a> {
+        let mut rec = Recorder::new(gpu, cmd, timer);
+        rec.only = Some(pass);
+        rec
+    }
+
+    /// Discards the images' contents and puts each in the layout of its first use
+    /// (sync::discard). Isolating a pass, keeps them instead (sync::keep).
     pub fn discard(&mut self, images: &[(&Image, Use)]) {
-        let log = sync::discard(self.gpu, self.cmd, images);
+        let log = match self.only {
+            None => sync::discard(self.gpu, self.cmd, images),
+            Some(_) => sync::keep(self.gpu, self.cmd, images),
+        };
         self.pending.extend(log);
+    }
+
+    /// Isolating a pass: puts every image back in the layout it started the recording in
+    /// (`starts` is what `discard` was given). Otherwise nothing.
+    pub fn restore(&mut self, images: &[(&Image, vk::ImageLayout)]) {
+        if self.only.is_some() {
+            let back: Vec<(&Image, Use)> =
+                images.iter().map(|&(image, layout)| (image, sync::anything(layout))).collect();
+            self.to(&back);
+        }
     }
 
     /// Moves images (and buffers) to their next use (sync::to).
@@ -135,14 +167,14 @@ impl<'a> Recorder<'a> {
     /// Records a timed, labelled pass. `bound` pairs each declared slot with its image and
     /// the use the pass makes of it; every image must already be in a state that covers
     /// that use, or the frame is missing a barrier, which is an error here rather than a
-    /// race on the GPU.
+    /// race on the GPU. None when an isolating recorder leaves the pass out.
     pub fn pass<R>(
         &mut self,
         name: &'static str,
         kind: &'static str,
         bound: &[(Slot, &Image, Use)],
         record: impl FnOnce(vk::CommandBuffer) -> R,
-    ) -> Result<R> {
+    ) -> Result<Option<R>> {
         for (slot, image, expected) in bound {
             if !sync::covers(&image.state.get(), expected) {
                 return Err(Error::Device(format!(
@@ -154,9 +186,14 @@ impl<'a> Recorder<'a> {
                 )));
             }
         }
-        self.list(name, kind, true, bound);
         let cmd = self.cmd;
-        Ok(self.timer.scope(cmd, name, || record(cmd)))
+        match self.only {
+            Some(only) if only != name => return Ok(None),
+            Some(_) => self.timer.scope(cmd, "start", || ()),
+            None => {}
+        }
+        self.list(name, kind, true, bound);
+        Ok(Some(self.timer.scope(cmd, name, || record(cmd))))
     }
 
     /// Records an untimed step (the readback copies) and lists it.
@@ -166,9 +203,12 @@ impl<'a> Recorder<'a> {
         kind: &'static str,
         bound: &[(Slot, &Image, Use)],
         record: impl FnOnce(vk::CommandBuffer) -> R,
-    ) -> R {
+    ) -> Option<R> {
+        if self.only.is_some() {
+            return None;
+        }
         self.list(name, kind, false, bound);
-        record(self.cmd)
+        Some(record(self.cmd))
     }
 
     fn list(&mut self, name: &str, kind: &'static str, timed: bool, bound: &[(Slot, &Image, Use)]) {

@@ -182,6 +182,33 @@ pub fn discard(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[(&Image, Use)]) -> V
         .collect()
 }
 
+/// Like `discard`, but keeps each image's contents and layout (an image never used yet is
+/// discarded all the same: it has none): for recording one pass on the inputs an earlier
+/// frame left. The source is every earlier command and all its writes.
+pub fn keep(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[(&Image, Use)]) -> Vec<Transition> {
+    let mut barriers = Vec::new();
+    let mut log = Vec::new();
+    for &(image, first) in images {
+        let layout = image.state.get().layout;
+        let before = Use { stage: Stage::ALL_COMMANDS, access: Access::MEMORY_WRITE, layout };
+        let after = if layout == Layout::UNDEFINED { first } else { anything(layout) };
+        barriers.push(image_barrier(image, before, after));
+        log.push(Transition { resource: image.name.clone(), from: before, to: after });
+        image.state.set(Use { layout: after.layout, ..Use::NOTHING });
+    }
+    record(gpu, cmd, &barriers, &[]);
+    log
+}
+
+/// Any access by any command, in `layout`.
+pub fn anything(layout: Layout) -> Use {
+    Use {
+        stage: Stage::ALL_COMMANDS,
+        access: Access::from_raw(Access::MEMORY_READ.as_raw() | Access::MEMORY_WRITE.as_raw()),
+        layout,
+    }
+}
+
 /// Forgets a buffer's last use: the host finished with it (after the fence of the
 /// submission that used it) before the next submission, which orders everything after it.
 pub fn forget(buffer: &Buffer) {

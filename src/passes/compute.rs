@@ -73,5 +73,6 @@ impl ComputePass {
             descriptors::push_images(gpu, cmd, point, &self.layout, 1, images);
             unsafe { gpu.device.cmd_dispatch(cmd, groups_x, groups_y, 1) };
         })
+        .map(drop)
     }
 }

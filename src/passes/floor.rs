@@ -107,4 +107,5 @@ fn dispatch(
         let groups_y = extent.height.div_ceil(shape.local.1);
         unsafe { gpu.device.cmd_dispatch(cmd, groups_x, groups_y, 1) };
     })
+    .map(drop)
 }

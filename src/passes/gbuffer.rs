@@ -34,6 +34,9 @@ pub struct GBufferPass {
 }
 
 impl GBufferPass {
+    /// The pass's timing scope.
+    pub const NAME: &'static str = "gbuffer";
+
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
         contract::check("gbuffer", shaders::GBUFFER_VERT, &[], false)?;
         contract::check("gbuffer", shaders::GBUFFER_FRAG, &[], false)?;
@@ -100,7 +103,7 @@ impl GBufferPass {
             (Slot::write("depth"), depth, sync::DEPTH_ATTACHMENT),
         ];
         let gpu = rec.gpu;
-        rec.pass("gbuffer", "render pass", &bound, |cmd| {
+        rec.pass(Self::NAME, "render pass", &bound, |cmd| {
             pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, normal_depth.extent, &clear);
             unsafe {
                 let d = &gpu.device;
@@ -112,5 +115,6 @@ impl GBufferPass {
                 d.cmd_end_render_pass(cmd);
             }
         })
+        .map(drop)
     }
 }

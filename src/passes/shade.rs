@@ -136,5 +136,6 @@ impl ShadePass {
                 gpu.device.cmd_end_render_pass(cmd);
             }
         })
+        .map(drop)
     }
 }
