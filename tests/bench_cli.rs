@@ -90,9 +90,14 @@ fn quick_bench_writes_table1_and_growth_charts() {
     assert_eq!(records.len(), 10);
     let gbs = records.iter().find(|r| r["technique"] == "gbs").unwrap();
     assert!(gbs["kernel"].is_u64() && gbs["fps"].as_f64().unwrap() > 0.0);
-    assert!(gbs["passes"].as_array().unwrap().iter().any(|p| p["name"] == "curvature"));
-    // Not measured yet (the frame side's extension points): absent, not zero.
-    assert!(gbs.get("floor_ms").is_none() && gbs["passes"][0].get("alone_ms").is_none());
+    assert!(gbs["passes"].as_array().unwrap().iter().any(|p| p["name"] == "curvature_h"));
+    // The floor and each pass alone, measured in the same run: positive, and every pass a
+    // positive multiple of the floor.
+    assert!(gbs["floor_ms"]["median"].as_f64().unwrap() > 0.0, "{gbs}");
+    for pass in gbs["passes"].as_array().unwrap() {
+        assert!(pass["alone_ms"]["median"].as_f64().unwrap() > 0.0, "{pass}");
+        assert!(pass["x_floor"].as_f64().unwrap() > 0.0, "{pass}");
+    }
     let original = records.iter().find(|r| r["technique"] == "none").unwrap();
     assert!(original["kernel"].is_null());
     let md = std::fs::read_to_string(dir.join("table1.md")).unwrap();

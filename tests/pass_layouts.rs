@@ -29,8 +29,8 @@ fn staged_and_fused_layouts_agree() {
         let staged = common::render(&mut renderer, &mesh, &RenderParams { passes: PassLayout::Staged, ..p.clone() });
         let fused = common::render(&mut renderer, &mesh, &RenderParams { passes: PassLayout::Fused, ..p.clone() });
         let case = format!("{model} {technique:?} {mode:?} {style:?}");
-        assert_eq!(staged.plan.fused, false);
-        assert_eq!(fused.plan.fused, true, "{case}: curvature runs, so the layout is fused");
+        assert!(!staged.plan.fused);
+        assert!(fused.plan.fused, "{case}: curvature runs, so the layout is fused");
         let names: Vec<&str> = fused.timings.passes.iter().map(|(n, _)| n.as_str()).collect();
         assert!(names.contains(&"curvature_v+shade") && !names.contains(&"curvature_v"), "{case}: {names:?}");
         let (ks, kf) = (staged.curvature.as_ref().unwrap(), fused.curvature.as_ref().unwrap());
