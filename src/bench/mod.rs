@@ -74,6 +74,9 @@ pub struct Record {
     pub kernel: Option<u32>,
     /// none, normal, rs or gbs.
     pub technique: String,
+    /// The pass layout: staged or fused.
+    #[serde(default)]
+    pub layout: String,
     pub frames: usize,
     pub warmup: u32,
     /// GPU ms from the first pass's start to the last pass's end.
@@ -171,6 +174,7 @@ pub fn measure(
         height: params.height,
         kernel: uses_kernel.then_some(params.enhancement.kernel),
         technique: technique_name(params.technique).to_string(),
+        layout: format!("{:?}", params.passes).to_lowercase(),
         frames: out.timings.frames,
         warmup: run.warmup,
         frame_ms: out.timings.frame.into(),

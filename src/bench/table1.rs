@@ -5,7 +5,7 @@
 
 use super::{measure, progress, records_csv, write_text, LoadedModel, Record};
 use crate::error::{Error, Result};
-use crate::params::{Limits, RenderParams, Technique};
+use crate::params::{Limits, PassLayout, RenderParams, Technique};
 use crate::{scene, Renderer, RunOptions};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -77,6 +77,8 @@ pub struct Sweep {
     pub techniques: Vec<Technique>,
     /// Also the original shading (no kernel) once per model and size.
     pub original: bool,
+    /// The pass layout of every cell.
+    pub passes: PassLayout,
     pub run: RunOptions,
 }
 
@@ -89,6 +91,7 @@ impl Sweep {
             kernels: vec![3, 5, 7],
             techniques: vec![Technique::Rs, Technique::Gbs],
             original: true,
+            passes: RenderParams::default().passes,
             run: RunOptions { warmup, frames, read_buffers: false },
         }
     }
@@ -104,11 +107,12 @@ impl Sweep {
         let mut cells = Vec::new();
         for &(width, height) in &self.sizes {
             if self.original {
-                cells.push(RenderParams { width, height, technique: Technique::None, ..Default::default() });
+                let passes = self.passes;
+                cells.push(RenderParams { width, height, technique: Technique::None, passes, ..Default::default() });
             }
             for &kernel in &self.kernels {
                 for &technique in &self.techniques {
-                    let mut params = RenderParams { width, height, technique, ..Default::default() };
+                    let mut params = RenderParams { width, height, technique, passes: self.passes, ..Default::default() };
                     params.enhancement.kernel = kernel;
                     cells.push(params);
                 }

@@ -39,6 +39,9 @@ pub struct BenchArgs {
     /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
     #[arg(long, value_name = "NAME")]
     pub device: Option<String>,
+    /// The pass layout of every Table 1 cell (see `render --help`). [default: the render default]
+    #[arg(long, value_enum)]
+    pub passes: Option<gbshade::params::PassLayout>,
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Error> {
@@ -58,11 +61,12 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
                 table1::default_models()
             }
         });
-        if args.quick {
-            table1::Sweep::quick(models, frames, warmup)
-        } else {
-            table1::Sweep::full(models, frames, warmup)
+        let mut sweep =
+            if args.quick { table1::Sweep::quick(models, frames, warmup) } else { table1::Sweep::full(models, frames, warmup) };
+        if let Some(passes) = args.passes {
+            sweep.passes = passes;
         }
+        sweep
     });
     let growth_sweep = args.growth.then(|| {
         if args.quick {
