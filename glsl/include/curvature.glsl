@@ -54,30 +54,31 @@ Curvature no_curvature() {
     return Curvature(vec4(0.0), vec2(0.0));
 }
 
-// The curvature at p from its column of curvature_h sums.
-Curvature estimate(ivec2 p, ivec2 size) {
-    vec4 c = imageLoad(normals, p);
-    if (!differentiable(c)) {
-        return no_curvature();
-    }
-    vec2 d_p = depth_slope(c.xyz);
+// The column sums of the rows' sums at a pixel whose slope is d_p.
+struct Sums {
+    vec2 d_dx;    // dD/dx, x to the right
+    vec2 d_drow;  // dD/drow, rows downward
+    float valid;  // the share of the filter's weight on valid taps
+};
+
+Sums no_sums() {
+    return Sums(vec2(0.0), vec2(0.0), 0.0);
+}
+
+// Adds row b (offset from the pixel) with its sums a (curvature_a) and s (curvature_b).
+Sums add_row(Sums sums, int b, vec4 a, vec4 s, vec2 d_p) {
     int half_size = int(frame.curvature.x);
-    vec2 d_dx = vec2(0.0);    // dD/dx, x to the right
-    vec2 d_drow = vec2(0.0);  // dD/drow, rows downward
-    float valid = 0.0;
-    for (int b = -half_size; b <= half_size; ++b) {
-        ivec2 m = p + ivec2(0, b);
-        if (m.y < 0 || m.y >= size.y) continue;
-        vec4 t = imageLoad(normals, m);
-        if (!differentiable(t) || !same_surface(t, c.w)) continue;
-        vec4 a = imageLoad(curvature_a, m);
-        vec4 s = imageLoad(curvature_b, m);
-        vec2 shift = s.zw - d_p;
-        d_dx += smooth_tap(b + half_size) * (a.xy + shift * s.x);
-        d_drow += diff_tap(b + half_size) * (a.zw + shift * s.y);
-        valid += smooth_tap(b + half_size) * s.y;
-    }
-    vec2 d_dy = -d_drow;
+    vec2 shift = s.zw - d_p;
+    sums.d_dx += smooth_tap(b + half_size) * (a.xy + shift * s.x);
+    sums.d_drow += diff_tap(b + half_size) * (a.zw + shift * s.y);
+    sums.valid += smooth_tap(b + half_size) * s.y;
+    return sums;
+}
+
+// The symmetrized Hessian of D from the sums, its eigenvalues, k and k_u's direction.
+Curvature from_sums(Sums sums, vec2 d_p) {
+    vec2 d_dx = sums.d_dx;
+    vec2 d_dy = -sums.d_drow;
     // H = [[dDx/dx, dDx/dy], [dDy/dx, dDy/dy]], symmetrized.
     float hxx = d_dx.x;
     float hyy = d_dy.y;
@@ -97,9 +98,29 @@ Curvature estimate(ivec2 p, ivec2 size) {
     // The larger eigenvalue's eigenvector is at angle 0.5 atan2(2 hxy, hxx - hyy);
     // k_u's is perpendicular to it.
     float angle = radius > 0.0 ? 0.5 * atan(2.0 * hxy, hxx - hyy) : 0.0;
-    float w = clamp(valid, 0.0, 1.0);
+    float w = clamp(sums.valid, 0.0, 1.0);
     float k = curvature_measure(k_u + k_v, frame.curvature.y) * w;
     return Curvature(vec4(k, k_u, k_v, w), vec2(-sin(angle), cos(angle)));
+}
+
+// The curvature at p from its column of curvature_h sums, loaded here (the fused shading
+// pass: one pixel per invocation).
+Curvature estimate(ivec2 p, ivec2 size) {
+    vec4 c = imageLoad(normals, p);
+    if (!differentiable(c)) {
+        return no_curvature();
+    }
+    vec2 d_p = depth_slope(c.xyz);
+    int half_size = int(frame.curvature.x);
+    Sums sums = no_sums();
+    for (int b = -half_size; b <= half_size; ++b) {
+        ivec2 m = p + ivec2(0, b);
+        if (m.y < 0 || m.y >= size.y) continue;
+        vec4 t = imageLoad(normals, m);
+        if (!differentiable(t) || !same_surface(t, c.w)) continue;
+        sums = add_row(sums, b, imageLoad(curvature_a, m), imageLoad(curvature_b, m), d_p);
+    }
+    return from_sums(sums, d_p);
 }
 
 #endif  // CURVATURE_ROWS_ONLY
