@@ -49,7 +49,7 @@ fn main() -> Result<(), gbshade::Error> {
     if let Ok(dir) = std::env::var("GBSHADE_BENCH_OUT") {
         let dir = PathBuf::from(dir);
         gbshade::output::prepare_dir(&dir, true)?;
-        for written in table1::write(&dir, &records, note.trim())? {
+        for written in table1::write(&dir, &records, note.trim(), &[])? {
             eprintln!("wrote {}", written.display());
         }
     }

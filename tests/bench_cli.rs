@@ -67,11 +67,27 @@ fn quick_bench_writes_table1_and_growth_charts() {
         let _ = std::fs::remove_file(entry.unwrap().path());
     }
     let device = common::test_device();
+    // A fake peer: the bench's handling of the peer's report, not the peer itself
+    // (tests/peer_opencv.rs runs the real one). It prints noise, then its JSON line.
+    let fake_peer = dir.join("fake-peer");
+    let script = r#"#!/bin/sh
+echo 'installing nothing' >&2
+echo 'a line before the report'
+case "$1" in *800x600*) w=800 h=600 ms=40;; *) w=1024 h=768 ms=64;; esac
+echo "{\"width\": $w, \"height\": $h, \"median_ms\": $ms, \"p5_ms\": 1, \"p95_ms\": 99, \"runs\": 1, \"numpy\": \"fake\", \"opencv\": \"fake\"}"
+"#;
+    std::fs::write(&fake_peer, script).unwrap();
+    let mut permissions = std::fs::metadata(&fake_peer).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut permissions, 0o755);
+    std::fs::set_permissions(&fake_peer, permissions).unwrap();
     let out = gbshade(&[
         "bench",
         "--table1",
         "--growth",
         "--quick",
+        "--peer",
+        "--peer-command",
+        fake_peer.to_str().unwrap(),
         "--model",
         "builtin:sphere",
         "--frames",
@@ -86,8 +102,9 @@ fn quick_bench_writes_table1_and_growth_charts() {
     assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("table1.json")).unwrap()).unwrap();
     let records = json["records"].as_array().unwrap();
-    // Two sizes x (original + kernels 3, 7 x RS, GBS).
-    assert_eq!(records.len(), 10);
+    // Two sizes x (original + kernels 3, 7 and the peer's 5 x RS, GBS).
+    assert_eq!(records.len(), 14);
+    assert!(stderr(&out).contains("adding k=5"), "{}", stderr(&out));
     let gbs = records.iter().find(|r| r["technique"] == "gbs").unwrap();
     assert!(gbs["kernel"].is_u64() && gbs["fps"].as_f64().unwrap() > 0.0);
     assert!(gbs["passes"].as_array().unwrap().iter().any(|p| p["name"] == "curvature_h"));
@@ -98,12 +115,31 @@ fn quick_bench_writes_table1_and_growth_charts() {
         assert!(pass["alone_ms"]["median"].as_f64().unwrap() > 0.0, "{pass}");
         assert!(pass["x_floor"].as_f64().unwrap() > 0.0, "{pass}");
     }
+    // Every pass after the G-buffer, per frame, and the G-buffer's triangle rate.
+    let after = gbs["after_gbuffer_ms"]["median"].as_f64().unwrap();
+    let gbuffer = gbs["passes"][0]["ms"]["median"].as_f64().unwrap();
+    assert!(after > 0.0 && after <= gbs["frame_ms"]["median"].as_f64().unwrap(), "{gbs}");
+    let rate = gbs["gbuffer_triangles_per_s"].as_f64().unwrap();
+    assert!((rate - gbs["triangles"].as_f64().unwrap() / (gbuffer * 1e-3)).abs() <= 1e-6 * rate, "{gbs}");
     let original = records.iter().find(|r| r["technique"] == "none").unwrap();
     assert!(original["kernel"].is_null());
+    // The peer's reports, one per size, each beside the G-buffer it was given.
+    let peers = json["peer"].as_array().unwrap();
+    assert_eq!(peers.len(), 2, "{peers:?}");
+    assert_eq!((peers[1]["width"].as_u64(), peers[1]["median_ms"].as_f64()), (Some(1024), Some(64.0)));
+    assert!(dir.join(peers[0]["gbuffer"].as_str().unwrap()).is_file());
     let md = std::fs::read_to_string(dir.join("table1.md")).unwrap();
-    assert!(md.contains("| sphere |") && md.contains("k=7 GBS/RS"), "{md}");
+    assert!(md.contains("| sphere |") && md.contains("k=7 GBS/RS") && md.contains("G-buffer Mtri/s"), "{md}");
+    let section =
+        md.split("## gbshade after the G-buffer vs the numpy + OpenCV peer").nth(1).expect("the peer section");
+    let row = section.lines().find(|l| l.starts_with("| sphere | 800x600 | fused |")).expect("the 800x600 row");
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    let gbs800 = records.iter().find(|r| r["technique"] == "gbs" && r["kernel"] == 5 && r["width"] == 800).unwrap();
+    let ratio = 40.0 / gbs800["after_gbuffer_ms"]["median"].as_f64().unwrap();
+    assert_eq!(cells[5], "40.00 [1.00–99.00]", "{row}");
+    assert_eq!(cells[6], format!("{ratio:.2}"), "{row}");
     let csv = std::fs::read_to_string(dir.join("table1.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 11);
+    assert_eq!(csv.lines().count(), 15);
     for stem in ["growth-triangles", "growth-pixels", "growth-kernel", "table1-passes"] {
         for ext in ["csv", "png", "svg"] {
             let path = dir.join(format!("{stem}.{ext}"));

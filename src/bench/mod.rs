@@ -8,6 +8,7 @@
 
 pub mod charts;
 pub mod growth;
+pub mod peer;
 pub mod probes;
 pub mod samples;
 pub mod table1;
@@ -84,6 +85,14 @@ pub struct Record {
     /// 1000 / median frame ms.
     pub fps: f64,
     pub passes: Vec<PassRecord>,
+    /// GPU ms per frame from the G-buffer pass's end to the frame's end (every pass after
+    /// the G-buffer), median and spread over the same frames: the work a CPU post-process
+    /// on a read-back G-buffer would replace (see `peer`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub after_gbuffer_ms: Option<Spread>,
+    /// Triangles drawn per second of G-buffer pass: triangles / median gbuffer seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gbuffer_triangles_per_s: Option<f64>,
     /// CPU wall ms per frame from just before the queue submit to the fence wait's return
     /// (`RenderOutput::wall_ms`): what the frame costs the caller, submission and driver
     /// included.
@@ -103,6 +112,9 @@ impl Record {
         self.passes.iter().find(|p| p.name == name)
     }
 }
+
+/// The G-buffer pass's timing scope.
+pub const GBUFFER_PASS: &str = "gbuffer";
 
 /// The name `--technique` takes.
 pub fn technique_name(t: Technique) -> &'static str {
@@ -165,6 +177,14 @@ pub fn measure(
         })
         .collect();
     let uses_kernel = out.plan.curvature;
+    // Per frame, not the difference of two medians (medians do not subtract): the passes
+    // tile the frame, so the frame minus its G-buffer pass is everything after it.
+    let after: Vec<f64> = out
+        .frame_times
+        .iter()
+        .filter_map(|f| f.passes.iter().find(|p| p.name == GBUFFER_PASS).map(|g| f.frame_ms - g.ms))
+        .collect();
+    let gbuffer = out.timings.passes.iter().find(|(n, _)| n == GBUFFER_PASS).map(|(_, s)| s.median);
     Ok(Record {
         model: model.label.clone(),
         model_path: model.path.clone(),
@@ -180,6 +200,8 @@ pub fn measure(
         frame_ms: out.timings.frame.into(),
         fps: 1000.0 / out.timings.frame.median.max(1e-9),
         passes,
+        after_gbuffer_ms: (!after.is_empty()).then(|| Spread::of(&after)),
+        gbuffer_triangles_per_s: gbuffer.filter(|&ms| ms > 0.0).map(|ms| model.triangles as f64 / (ms * 1e-3)),
         cpu_wall_ms: Spread::of(&out.wall_ms),
         floor_ms,
         device: renderer.device_name().to_string(),
@@ -243,6 +265,8 @@ pub fn records_csv(records: &[Record]) -> String {
         "cpu_wall_ms_median",
         "cpu_wall_ms_p5",
         "cpu_wall_ms_p95",
+        "after_gbuffer_ms_median",
+        "gbuffer_triangles_per_s",
     ]
     .map(String::from)
     .to_vec();
@@ -278,6 +302,8 @@ pub fn records_csv(records: &[Record]) -> String {
         row.extend(spread(&r.frame_ms));
         row.push(format!("{:.2}", r.fps));
         row.extend(spread(&r.cpu_wall_ms));
+        row.push(r.after_gbuffer_ms.map(|s| fmt(s.median)).unwrap_or_default());
+        row.push(r.gbuffer_triangles_per_s.map(|t| format!("{t:.0}")).unwrap_or_default());
         if has_floor {
             row.extend(r.floor_ms.as_ref().map(spread).unwrap_or_else(|| vec![String::new(); 3]));
         }

@@ -3,6 +3,7 @@
 //! parameter at its default; written as table1.json, table1.csv and table1.md (ours and
 //! the paper's FPS side by side).
 
+use super::peer::PeerRecord;
 use super::{measure, progress, records_csv, write_text, LoadedModel, Record};
 use crate::error::{Error, Result};
 use crate::params::{Limits, PassLayout, RenderParams, Technique};
@@ -112,7 +113,8 @@ impl Sweep {
             }
             for &kernel in &self.kernels {
                 for &technique in &self.techniques {
-                    let mut params = RenderParams { width, height, technique, passes: self.passes, ..Default::default() };
+                    let mut params =
+                        RenderParams { width, height, technique, passes: self.passes, ..Default::default() };
                     params.enhancement.kernel = kernel;
                     cells.push(params);
                 }
@@ -163,20 +165,25 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<Vec<Record>> {
     Ok(records)
 }
 
-/// Writes table1.json, table1.csv and table1.md in `dir` and returns their paths.
-pub fn write(dir: &Path, records: &[Record], note: &str) -> Result<Vec<PathBuf>> {
-    let json = serde_json::json!({
+/// Writes table1.json, table1.csv and table1.md in `dir` and returns their paths; with
+/// peer records, table1.json lists them and table1.md compares them (super::peer).
+pub fn write(dir: &Path, records: &[Record], note: &str, peers: &[PeerRecord]) -> Result<Vec<PathBuf>> {
+    let mut json = serde_json::json!({
         "what": "gbshade bench --table1: the paper's Table 1 sweep (Blinn-Phong, one directional light, defaults otherwise)",
         "note": note,
         "timing": "GPU ms from timestamps after each pass (a pass runs from the previous pass's end to its own end); \
                    median, p5, p95 over the measured frames; fps = 1000 / median frame ms; cpu_wall_ms: submit to fence",
         "records": records,
     });
+    if !peers.is_empty() {
+        json["peer_note"] = super::peer::PEER_NOTE.into();
+        json["peer"] = serde_json::to_value(peers).map_err(|e| Error::Output(format!("table1.json: {e}")))?;
+    }
     let paths = [dir.join("table1.json"), dir.join("table1.csv"), dir.join("table1.md")];
     let text = serde_json::to_string_pretty(&json).map_err(|e| Error::Output(format!("table1.json: {e}")))?;
     write_text(&paths[0], &(text + "\n"))?;
     write_text(&paths[1], &records_csv(records))?;
-    write_text(&paths[2], &markdown(records, note))?;
+    write_text(&paths[2], &(markdown(records, note) + &super::peer::markdown(records, peers)))?;
     Ok(paths.to_vec())
 }
 
@@ -304,6 +311,7 @@ pub fn markdown(records: &[Record], note: &str) -> String {
     let _ = writeln!(md, "\n## GPU milliseconds per pass (median, p5 to p95 in brackets)\n");
     let mut legend = vec!["Each pass runs from the previous pass's end timestamp to its own (the barrier before a pass counts toward it), so the passes add up to the frame.".to_string()];
     legend.push("CPU wall: submit to fence, per frame.".into());
+    legend.push("G-buffer Mtri/s: triangles / median gbuffer seconds, in millions.".into());
     if has_floor {
         legend.push("floor: a fullscreen compute pass reading and writing one G-buffer-sized image; xN: the pass's median as a multiple of it.".into());
     }
@@ -313,7 +321,7 @@ pub fn markdown(records: &[Record], note: &str) -> String {
     let _ = writeln!(md, "{}\n", legend.join(" "));
     let mut header: Vec<String> = ["Model", "Size", "Technique", "k"].map(String::from).to_vec();
     header.extend(pass_names.iter().map(|n| n.to_string()));
-    header.extend(["frame".to_string(), "CPU wall".into()]);
+    header.extend(["frame".to_string(), "CPU wall".into(), "G-buffer Mtri/s".into()]);
     if has_floor {
         header.push("floor".into());
     }
@@ -343,6 +351,7 @@ pub fn markdown(records: &[Record], note: &str) -> String {
         }
         row.push(format!("{:.2} [{:.2}–{:.2}]", r.frame_ms.median, r.frame_ms.p5, r.frame_ms.p95));
         row.push(format!("{:.2}", r.cpu_wall_ms.median));
+        row.push(r.gbuffer_triangles_per_s.map(|t| format!("{:.2}", t * 1e-6)).unwrap_or_else(|| "–".into()));
         if has_floor {
             row.push(r.floor_ms.map(|f| format!("{:.3}", f.median)).unwrap_or_else(|| "–".into()));
         }

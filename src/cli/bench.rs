@@ -2,7 +2,7 @@
 //! their charts (`--growth`), full or reduced (`--quick`), written into one folder.
 
 use clap::Args;
-use gbshade::bench::{growth, table1};
+use gbshade::bench::{growth, peer, table1};
 use gbshade::{output, Error, GpuOptions, Renderer};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -42,11 +42,23 @@ pub struct BenchArgs {
     /// The pass layout of every Table 1 cell (see `render --help`). [default: the render default]
     #[arg(long, value_enum)]
     pub passes: Option<gbshade::params::PassLayout>,
+    /// With --table1: also run the numpy + OpenCV peer (tools/peer-opencv) on the G-buffer
+    /// of each model's GBS k=5 cell at each size, and compare it with gbshade's passes after
+    /// the G-buffer (table1.md's last section). Needs python3; its first run installs numpy
+    /// and OpenCV from PyPI into target/peer-venv. Adds k=5 to the sweep if missing.
+    #[arg(long)]
+    pub peer: bool,
+    /// The peer's command (run as COMMAND GBUFFER.exr --runs N --warmup W --out PNG).
+    #[arg(long, value_name = "COMMAND", requires = "peer")]
+    pub peer_command: Option<PathBuf>,
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Error> {
     if !args.table1 && !args.growth {
         return Err(Error::usage("bench: choose --table1, --growth or both"));
+    }
+    if args.peer && !args.table1 {
+        return Err(Error::usage("bench: --peer compares with the Table 1 cells: add --table1"));
     }
     let (frames, warmup) = (args.frames, args.warmup);
     let overrides: Option<Vec<table1::ModelSpec>> =
@@ -61,10 +73,18 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
                 table1::default_models()
             }
         });
-        let mut sweep =
-            if args.quick { table1::Sweep::quick(models, frames, warmup) } else { table1::Sweep::full(models, frames, warmup) };
+        let mut sweep = if args.quick {
+            table1::Sweep::quick(models, frames, warmup)
+        } else {
+            table1::Sweep::full(models, frames, warmup)
+        };
         if let Some(passes) = args.passes {
             sweep.passes = passes;
+        }
+        if args.peer && !sweep.kernels.contains(&peer::PEER_KERNEL) {
+            eprintln!("--peer: adding k={} (the peer's kernel) to the sweep", peer::PEER_KERNEL);
+            sweep.kernels.push(peer::PEER_KERNEL);
+            sweep.kernels.sort();
         }
         sweep
     });
@@ -96,8 +116,22 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         eprintln!("table1: {} cells ({} model(s))", sweep.cell_count(), sweep.models.len());
         let t = Instant::now();
         let records = table1::run(&mut renderer, sweep)?;
-        let note = if args.quick { "Quick sweep (--quick): a reduced set of cells." } else { "" };
-        for path in table1::write(&args.out, &records, note)? {
+        let mut peers = Vec::new();
+        if args.peer {
+            let command = args.peer_command.clone().unwrap_or_else(peer::default_command);
+            match peer::run(&mut renderer, sweep, &command, &args.out)? {
+                peer::PeerOutcome::Ran(records) => peers = records,
+                peer::PeerOutcome::Unavailable(why) => eprintln!(
+                    "gbshade: warning: the peer could not run, so table1.md has no peer section and table1.json no \
+                     peer records: {why}"
+                ),
+            }
+        }
+        let mut note = String::from(if args.quick { "Quick sweep (--quick): a reduced set of cells." } else { "" });
+        if args.peer && peers.is_empty() {
+            note += " --peer was given but the peer could not run (see the bench's stderr).";
+        }
+        for path in table1::write(&args.out, &records, note.trim(), &peers)? {
             eprintln!("wrote {}", path.display());
         }
         eprintln!("table1: {:.1} s", t.elapsed().as_secs_f64());
