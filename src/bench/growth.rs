@@ -117,7 +117,9 @@ pub fn simplify(mesh: &Mesh, fraction: f32) -> Mesh {
         })
         .collect();
     let normals = area_weighted_normals(&kept, &indices);
-    Mesh { positions: kept, normals, indices, origin: mesh.origin }
+    // In the loader's vertex-cache order, so the levels differ from the model in their
+    // triangle count only.
+    crate::scene::mesh::vertex_cache_order(&Mesh { positions: kept, normals, indices, origin: mesh.origin }, false)
 }
 
 /// Runs the three sweeps with one progress bar.

@@ -106,6 +106,35 @@ pub fn unit_or_z(v: Vec3) -> Vec3 {
     }
 }
 
+/// The same triangles in meshoptimizer's vertex-cache order (Forsyth-style: triangles that
+/// share vertices drawn close together, so a post-transform cache shades each vertex fewer
+/// times); with `overdraw_and_fetch` also reordered front-to-back-ish within cache-friendly
+/// clusters (threshold 1.05) and the vertices renumbered in first-use order (sequential
+/// fetches). Each triangle keeps its winding (meshoptimizer rotates, never flips, a triangle).
+pub fn vertex_cache_order(mesh: &Mesh, overdraw_and_fetch: bool) -> Mesh {
+    let vertex_count = mesh.positions.len();
+    let mut indices = meshopt::optimize_vertex_cache(&mesh.indices, vertex_count);
+    if !overdraw_and_fetch {
+        return Mesh { indices, ..mesh.clone() };
+    }
+    let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
+    meshopt::optimize_overdraw_in_place_decoder(&mut indices, &positions, 1.05);
+    // remap[old] = new, or u32::MAX for a vertex no triangle uses (dropped).
+    let remap = meshopt::optimize_vertex_fetch_remap(&indices, vertex_count);
+    let kept = remap.iter().filter(|&&r| r != u32::MAX).count();
+    let (mut new_positions, mut new_normals) = (vec![Vec3::ZERO; kept], vec![Vec3::ZERO; kept]);
+    for (old, &new) in remap.iter().enumerate() {
+        if new != u32::MAX {
+            new_positions[new as usize] = mesh.positions[old];
+            new_normals[new as usize] = mesh.normals[old];
+        }
+    }
+    for i in &mut indices {
+        *i = remap[*i as usize];
+    }
+    Mesh { positions: new_positions, normals: new_normals, indices, origin: mesh.origin }
+}
+
 /// Area-weighted vertex normals: each triangle adds its unnormalized cross product (twice
 /// its area times its normal) to its three vertices. Zero-area triangles add nothing.
 pub fn area_weighted_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {

@@ -26,8 +26,19 @@ pub fn load_model(spec: &str) -> Result<Mesh> {
 }
 
 /// Loads `builtin:NAME` or a `.gltf` / `.glb` file, refusing models over `limits`, and
-/// validates the result: nothing this returns can make the GPU read out of bounds.
+/// validates the result: nothing this returns can make the GPU read out of bounds. The
+/// triangles come in meshoptimizer's vertex-cache order (`mesh::vertex_cache_order`): on
+/// lavapipe that made the G-buffer pass 9 % (elephant) to 25 % (345 944-triangle
+/// Armadillo stand-in) faster at 800x600, since the stored orders shaded each vertex 1.8
+/// to 2 times (ACMR) and the optimized one 0.7 (examples/gbuffer_bound.rs).
 pub fn load_model_with_limits(spec: &str, limits: &Limits) -> Result<Mesh> {
+    let mesh = load_model_in_stored_order(spec, limits)?;
+    Ok(mesh::vertex_cache_order(&mesh, false))
+}
+
+/// `load_model_with_limits` with the triangles in the order the file (or the builtin
+/// generator) stores them: for comparing orders.
+pub fn load_model_in_stored_order(spec: &str, limits: &Limits) -> Result<Mesh> {
     let mesh = if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
         builtin::by_name(name).ok_or_else(|| {
             let names: Vec<_> = builtin::NAMES.iter().map(|(n, _)| format!("{BUILTIN_PREFIX}{n}")).collect();
