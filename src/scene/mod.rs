@@ -3,10 +3,14 @@
 mod accessor;
 pub mod builtin;
 pub mod camera;
+pub mod gather;
 pub mod gltf_loader;
 pub mod light;
 pub mod limits;
 pub mod mesh;
+pub mod obj;
+pub mod ply;
+pub mod stl;
 
 pub use camera::{Camera, CameraParams, Projection};
 pub use light::{DirectionalLight, MAX_LIGHTS};
@@ -20,12 +24,16 @@ use std::path::Path;
 /// The prefix that names a procedural mesh instead of a file.
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
-/// Loads `builtin:NAME` or a `.gltf` / `.glb` file within the default limits.
+/// The model file extensions gbshade reads, as the messages list them.
+pub const EXTENSIONS: &[&str] = &["gltf", "glb", "obj", "ply", "stl"];
+
+/// Loads `builtin:NAME` or a model file within the default limits.
 pub fn load_model(spec: &str) -> Result<Mesh> {
     load_model_with_limits(spec, &Limits::default())
 }
 
-/// Loads `builtin:NAME` or a `.gltf` / `.glb` file, refusing models over `limits`, and
+/// Loads `builtin:NAME` or a `.gltf`, `.glb`, `.obj`, `.ply` or `.stl` file (by its
+/// extension, in any case), refusing models over `limits`, and
 /// validates the result: nothing this returns can make the GPU read out of bounds.
 pub fn load_model_with_limits(spec: &str, limits: &Limits) -> Result<Mesh> {
     let mesh = if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
@@ -36,11 +44,18 @@ pub fn load_model_with_limits(spec: &str, limits: &Limits) -> Result<Mesh> {
     } else {
         let path = Path::new(spec);
         let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        match extension.as_deref() {
-            Some("gltf" | "glb") => {}
-            _ => return Err(Error::usage(format!("model {spec:?}: expected a .gltf or .glb file or builtin:NAME"))),
-        }
-        gltf_loader::load(path, limits).map_err(|message| Error::model(spec, message))?
+        let loaded = match extension.as_deref() {
+            Some("gltf" | "glb") => gltf_loader::load(path, limits),
+            Some("obj") => obj::load(path, limits),
+            Some("ply") => ply::load(path, limits),
+            Some("stl") => stl::load(path, limits),
+            _ => {
+                return Err(Error::usage(format!(
+                    "model {spec:?}: expected a .gltf, .glb, .obj, .ply or .stl file or builtin:NAME"
+                )))
+            }
+        };
+        loaded.map_err(|message| Error::model(spec, message))?
     };
     if mesh.triangle_count() as u64 > limits.max_triangles {
         return Err(Error::model(
