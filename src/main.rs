@@ -3,12 +3,8 @@
 
 mod cli;
 
-use clap::{Args, Parser, Subcommand};
-use cli::args::{ParamArgs, SceneArgs};
-use gbshade::params::{self, RenderParams};
-use gbshade::scene;
-use gbshade::{output, Error, GpuOptions, Renderer, RunOptions};
-use std::path::{Path, PathBuf};
+use clap::{CommandFactory, Parser, Subcommand};
+use gbshade::Error;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -21,39 +17,37 @@ use std::process::ExitCode;
     after_help = "Set GBSHADE_VALIDATION=1 to run with the Vulkan validation layer (synchronization validation on)."
 )]
 struct Cli {
+    /// No progress bar and no "wrote" lines, for scripts (warnings and errors still print).
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render a model to a PNG (and optionally dump the G-buffer and timings).
-    Render(RenderArgs),
+    /// Render models to images: PNG (8 or 16 bits), EXR, or a turntable as APNG or GIF.
+    Render(cli::render::RenderArgs),
     /// Render one scene with several techniques or parameter sets into a labelled montage.
     Compare(cli::compare::CompareArgs),
+    /// Render the jobs of a TOML or JSON file in one process, with a summary at the end.
+    Batch(cli::batch::BatchArgs),
     /// List the Vulkan devices and whether gbshade can use them.
-    Devices,
-}
-
-#[derive(Args)]
-struct RenderArgs {
-    #[command(flatten)]
-    scene: SceneArgs,
-    #[command(flatten)]
-    technique: ParamArgs,
-    /// Output PNG.
-    #[arg(long, value_name = "FILE.png", default_value = "gbshade.png")]
-    out: PathBuf,
-    /// Also write normal.exr, enhanced_normal.exr, curvature.exr and frame.json here.
-    #[arg(long, value_name = "DIR")]
-    dump: Option<PathBuf>,
-    /// Print each pass's GPU milliseconds and the frame's.
-    #[arg(long)]
-    timings: bool,
-    /// Print the frame as recorded: each pass with the images it read and wrote and the
-    /// barriers before it (stage / access / layout, from -> to).
-    #[arg(long)]
-    print_frame: bool,
+    Devices {
+        /// Print them as a JSON list (name, kind, api_version, driver, unusable).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a shell completion script (for example: gbshade completions bash > gbshade.bash).
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff): gbshade man > gbshade.1, or one command's: gbshade man render.
+    Man {
+        /// A subcommand, for its own page (gbshade-render.1).
+        command: Option<String>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -65,9 +59,15 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Render(args) => render(args),
-        Command::Compare(args) => cli::compare::run(args),
-        Command::Devices => devices(),
+        Command::Render(args) => cli::render::command(args, cli.quiet),
+        Command::Compare(args) => cli::compare::run(args, cli.quiet),
+        Command::Batch(args) => cli::batch::command(args, cli.quiet),
+        Command::Devices { json } => devices(json),
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "gbshade", &mut std::io::stdout());
+            Ok(())
+        }
+        Command::Man { command } => man(command.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -78,87 +78,32 @@ fn main() -> ExitCode {
     }
 }
 
-fn devices() -> Result<(), Error> {
-    for d in gbshade::gpu::list_devices()? {
+fn devices(json: bool) -> Result<(), Error> {
+    let devices = gbshade::gpu::list_devices()?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&devices).map_err(|e| Error::Output(e.to_string()))?);
+        return Ok(());
+    }
+    for d in devices {
         let status = d.unusable.map(|u| format!("unusable: {u}")).unwrap_or_else(|| "usable".into());
         println!("{}  [{}, Vulkan {}, {}]  {}", d.name, d.kind, d.api_version, d.driver, status);
     }
     Ok(())
 }
 
-fn render(args: RenderArgs) -> Result<(), Error> {
-    let mut params = args.scene.params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
-    args.technique.apply(&mut params);
-    params.validate()?;
-    for (flag, why) in args.technique.ignored(&params) {
-        cli::args::warn(&format!("{flag} has no effect: {why}"));
-    }
-    let limits = args.scene.limits()?;
-    // Output locations are checked before any GPU work.
-    output::prepare_png(&args.out)?;
-    if let Some(dir) = &args.dump {
-        output::prepare_dir(dir, true)?;
-    }
-
-    let model = &args.scene.model;
-    let mesh = scene::load_model_with_limits(model, &limits)?;
-    let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
-    renderer.check_memory(&mesh, params.width, params.height, &limits)?;
-    let gpu_mesh = renderer.upload(&mesh)?;
-    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: args.dump.is_some() };
-    let out = renderer.render(&gpu_mesh, &params, &run)?;
-
-    output::write_png(&args.out, out.width, out.height, &out.color)?;
-    if let Some(dir) = &args.dump {
-        write_dump(dir, model, &params, &out, renderer.device_name())?;
-    }
-    if args.print_frame {
-        print!("{}", out.listing);
-    }
-    if args.timings {
-        println!(
-            "{} on {}: {} triangles, {}x{}",
-            model,
-            renderer.device_name(),
-            mesh.triangle_count(),
-            out.width,
-            out.height
-        );
-        print!("{}", out.timings.table());
-    }
-    eprintln!("wrote {}", args.out.display());
-    renderer.check_validation()
-}
-
-fn write_dump(
-    dir: &Path,
-    model: &str,
-    params: &RenderParams,
-    out: &gbshade::RenderOutput,
-    device: &str,
-) -> Result<(), Error> {
-    let (w, h) = (out.width, out.height);
-    let mut written = vec!["normal.exr", "enhanced_normal.exr"];
-    output::write_exr(&dir.join("normal.exr"), w, h, out.normal_depth.as_ref().expect("requested with --dump"))?;
-    output::write_exr(&dir.join("enhanced_normal.exr"), w, h, out.enhanced.as_ref().expect("requested with --dump"))?;
-    if let Some(blurred) = &out.blurred {
-        output::write_exr(&dir.join("blurred_normal.exr"), w, h, blurred)?;
-        let lambda = params.enhancement.sharpen;
-        let normals = out.normal_depth.as_ref().expect("requested with --dump");
-        output::write_exr(
-            &dir.join("sharpen_difference.exr"),
-            w,
-            h,
-            &output::sharpen_difference(normals, blurred, lambda),
-        )?;
-        written.extend(["blurred_normal.exr", "sharpen_difference.exr"]);
-    }
-    if let Some(curvature) = &out.curvature {
-        output::write_exr(&dir.join("curvature.exr"), w, h, curvature)?;
-        written.push("curvature.exr");
-    }
-    output::write_json(&dir.join("frame.json"), &output::frame_report(model, params, out, device))?;
-    written.push("frame.json");
-    eprintln!("wrote {} in {}", written.join(", "), dir.display());
-    Ok(())
+/// The man page of gbshade, or of one subcommand, generated from the clap definitions.
+fn man(command: Option<&str>) -> Result<(), Error> {
+    let cli = Cli::command();
+    let page = match command {
+        None => cli,
+        Some(name) => {
+            let names: Vec<String> = cli.get_subcommands().map(|c| c.get_name().to_string()).collect();
+            let sub = cli
+                .find_subcommand(name)
+                .ok_or_else(|| Error::usage(format!("no command {name:?}; the commands are {}", names.join(", "))))?;
+            let title = format!("gbshade-{name}");
+            sub.clone().name(title.clone()).display_name(title).version(env!("CARGO_PKG_VERSION"))
+        }
+    };
+    clap_mangen::Man::new(page).render(&mut std::io::stdout()).map_err(|e| Error::io("standard output", e))
 }

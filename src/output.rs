@@ -1,5 +1,6 @@
-//! Files gbshade writes: PNG, OpenEXR and JSON. Each is written to a temporary name in
-//! the same folder and renamed into place, so a failure never leaves a half-written file.
+//! Files gbshade writes: PNG (8 or 16 bits per channel), OpenEXR, animated PNG, GIF and
+//! JSON. Each is written to a temporary name in the same folder and renamed into place,
+//! so a failure never leaves a half-written file.
 
 use crate::error::{Error, Result};
 use image::{ExtendedColorType, ImageEncoder};
@@ -41,6 +42,58 @@ pub fn prepare_png(path: &Path) -> Result<()> {
     prepare_dir(&parent_dir(path), false)
 }
 
+/// The image file an output name asks for, by its extension (in any case).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageKind {
+    /// `.png` at 8 bits per channel: the sRGB-encoded colour target as it is.
+    Png8,
+    /// `.png` with `--png-depth 16`: the linear colour, sRGB-encoded to 16 bits.
+    Png16,
+    /// `.exr`: linear float RGBA, or a study view's raw values.
+    Exr,
+    /// `.apng`: an animated PNG of every view (`--turntable`), 8 bits.
+    Apng,
+    /// `.gif`: an animated GIF of every view (`--turntable`), 256 colours per frame.
+    Gif,
+}
+
+impl ImageKind {
+    /// The kind `path` names; `png_depth` (8 or 16) applies to `.png` only.
+    pub fn from_path(path: &Path, png_depth: u8) -> Result<ImageKind> {
+        let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let kind = match (extension.as_deref(), png_depth) {
+            (Some("png"), 8) => ImageKind::Png8,
+            (Some("png"), 16) => ImageKind::Png16,
+            (Some("png"), d) => return Err(Error::usage(format!("--png-depth is {d}; allowed: 8 or 16"))),
+            (Some("exr"), _) => ImageKind::Exr,
+            (Some("apng"), _) => ImageKind::Apng,
+            (Some("gif"), _) => ImageKind::Gif,
+            _ => {
+                return Err(Error::usage(format!(
+                    "--out {path:?}: the output must be a .png, .exr, .apng or .gif file (or a folder ending in /)"
+                )))
+            }
+        };
+        if png_depth != 8 && !matches!(kind, ImageKind::Png16) {
+            return Err(Error::usage(format!("--png-depth {png_depth} applies to .png outputs, not {path:?}")));
+        }
+        Ok(kind)
+    }
+
+    /// True for the kinds that hold every view of a turntable in one file.
+    pub fn is_animation(self) -> bool {
+        matches!(self, ImageKind::Apng | ImageKind::Gif)
+    }
+}
+
+/// Checks an output image path before any GPU work: a name `ImageKind::from_path`
+/// accepts, in an existing, writable folder.
+pub fn prepare_image(path: &Path, png_depth: u8) -> Result<ImageKind> {
+    let kind = ImageKind::from_path(path, png_depth)?;
+    prepare_dir(&parent_dir(path), false)?;
+    Ok(kind)
+}
+
 /// The folder a file will be written into ("." for a bare file name).
 pub fn parent_dir(path: &Path) -> PathBuf {
     match path.parent() {
@@ -73,6 +126,113 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()
             .write_image(rgba, width, height, ExtendedColorType::Rgba8)
             .map_err(|e| Error::Output(format!("{}: PNG encoding failed: {e}", path.display())))
     })
+}
+
+/// RGBA16 pixels, rows top to bottom.
+pub fn write_png16(path: &Path, width: u32, height: u32, rgba: &[u16]) -> Result<()> {
+    atomically(path, |file| {
+        let encoder = image::codecs::png::PngEncoder::new(BufWriter::new(file));
+        encoder
+            .write_image(bytemuck::cast_slice(rgba), width, height, ExtendedColorType::Rgba16)
+            .map_err(|e| Error::Output(format!("{}: PNG encoding failed: {e}", path.display())))
+    })
+}
+
+/// RGBA8 frames (each rows top to bottom, all `width` x `height`) as an animated PNG that
+/// loops forever, `delay_ms` per frame. (The image crate decodes APNG but does not encode
+/// it; the png crate it uses does.)
+pub fn write_apng(path: &Path, width: u32, height: u32, frames: &[Vec<u8>], delay_ms: u16) -> Result<()> {
+    let failed = |e: png::EncodingError| Error::Output(format!("{}: APNG encoding failed: {e}", path.display()));
+    atomically(path, |file| {
+        let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_animated(frames.len() as u32, 0).map_err(failed)?;
+        encoder.set_frame_delay(delay_ms, 1000).map_err(failed)?;
+        let mut writer = encoder.write_header().map_err(failed)?;
+        for frame in frames {
+            writer.write_image_data(frame).map_err(failed)?;
+        }
+        writer.finish().map_err(failed)
+    })
+}
+
+/// RGBA8 frames as an animated GIF that loops forever, `delay_ms` per frame (GIF counts in
+/// hundredths of a second). Each frame is quantized to its own 256 colours.
+pub fn write_gif(path: &Path, width: u32, height: u32, frames: &[Vec<u8>], delay_ms: u16) -> Result<()> {
+    let failed = |e: image::ImageError| Error::Output(format!("{}: GIF encoding failed: {e}", path.display()));
+    atomically(path, |file| {
+        let mut encoder = image::codecs::gif::GifEncoder::new_with_speed(BufWriter::new(file), 10);
+        encoder.set_repeat(image::codecs::gif::Repeat::Infinite).map_err(failed)?;
+        for frame in frames {
+            let buffer = image::RgbaImage::from_raw(width, height, frame.clone())
+                .ok_or_else(|| Error::Output(format!("{}: a frame has the wrong size", path.display())))?;
+            let delay = image::Delay::from_numer_denom_ms(delay_ms as u32, 1);
+            encoder.encode_frame(image::Frame::from_parts(buffer, 0, 0, delay)).map_err(failed)?;
+        }
+        Ok(())
+    })
+}
+
+/// The sRGB transfer function (IEC 61966-2-1), linear [0, 1] to encoded [0, 1]; the
+/// colour target applies the same one when it stores 8 bits.
+pub fn srgb_encode(linear: f32) -> f32 {
+    let c = linear.clamp(0.0, 1.0);
+    if c <= 0.0031308 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The linear value an 8-bit sRGB code stands for (the inverse transfer function).
+pub fn srgb8_to_linear(code: u8) -> f32 {
+    let c = code as f64 / 255.0;
+    (if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }) as f32
+}
+
+/// Linear RGBA from the 8-bit sRGB colour target (alpha is stored linearly, as the
+/// target stores it). Exact for each code, but no finer than the 8-bit image: the stop-gap
+/// until the frame reads back its colour before the 8-bit encode.
+pub fn linear_from_srgb8(rgba: &[u8]) -> Vec<f32> {
+    let table: Vec<f32> = (0..=255).map(srgb8_to_linear).collect();
+    rgba.chunks_exact(4)
+        .flat_map(|p| [table[p[0] as usize], table[p[1] as usize], table[p[2] as usize], p[3] as f32 / 255.0])
+        .collect()
+}
+
+/// 16-bit RGBA from linear RGBA: colour clamped to [0, 1] and sRGB-encoded as the 8-bit
+/// target encodes it, alpha stored linearly; each rounded to the nearest of 65535 steps.
+pub fn srgb16_from_linear(rgba: &[f32]) -> Vec<u16> {
+    let q = |v: f32| (v.clamp(0.0, 1.0) * 65535.0).round() as u16;
+    rgba.chunks_exact(4)
+        .flat_map(|p| [q(srgb_encode(p[0])), q(srgb_encode(p[1])), q(srgb_encode(p[2])), q(p[3])])
+        .collect()
+}
+
+/// What each channel of a study view's EXR holds (`raw_view`), for the README and frame.json.
+pub const RAW_VIEWS: &[(&str, &str)] = &[
+    ("normals", "RGB: view-space unit normal n (x right, y up, z toward the eye); A: linear depth, 0 where no surface"),
+    ("enhanced-normals", "RGB: enhanced normal n' (n when no enhancement ran); A: linear depth"),
+    ("curvature", "R: k = tanh(s_k (k_u + k_v)) * w, k < 0 convex; G: k_u; B: k_v (per pixel, before tanh); A: w"),
+    ("depth", "RGB: linear depth (-z_view, view units), 0 where no surface; A: 1 on a surface, 0 elsewhere"),
+];
+
+/// The raw values a study view shows, as RGBA32F, from a frame rendered with
+/// `read_buffers`: None for the lighting styles (whose EXR is the linear colour) or when
+/// the buffer was not read back.
+pub fn raw_view(style: crate::params::Style, output: &crate::RenderOutput) -> Option<Vec<f32>> {
+    use crate::params::Style;
+    match style {
+        Style::Normals => output.normal_depth.clone(),
+        Style::EnhancedNormals => output.enhanced.clone(),
+        Style::Curvature => output.curvature.clone(),
+        Style::Depth => output
+            .normal_depth
+            .as_ref()
+            .map(|g| g.chunks_exact(4).flat_map(|t| [t[3], t[3], t[3], if t[3] > 0.0 { 1.0 } else { 0.0 }]).collect()),
+        Style::Phong | Style::Toon | Style::Gooch => None,
+    }
 }
 
 /// RGBA32F pixels (channels R, G, B, A), rows top to bottom.

@@ -248,7 +248,7 @@ fn usage_errors_exit_2_and_say_what_is_allowed() {
     assert_exit(&gbshade(&["render", "--camera", "fisheye"]), 2, "perspective");
     assert_exit(&gbshade(&["render", "--light", "0,0,0"]), 2, "no direction");
     assert_exit(&gbshade(&["render", "--model", "builtin:nope"]), 2, "builtin:sphere");
-    assert_exit(&gbshade(&["render", "--model", "mesh.obj"]), 2, ".gltf or .glb");
+    assert_exit(&gbshade(&["render", "--model", "mesh.3ds"]), 2, ".gltf, .glb, .obj, .ply or .stl");
     assert_exit(&gbshade(&["render", "--out", "picture.jpg"]), 2, ".png");
     let lights: Vec<&str> = std::iter::repeat_n(["--light", "0,0,1"], 9).flatten().collect();
     assert_exit(&gbshade(&[&["render"], lights.as_slice()].concat()), 2, "allowed: 1 to 8");

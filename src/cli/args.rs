@@ -11,9 +11,11 @@ use gbshade::scene::{builtin, DirectionalLight};
 /// What is rendered and from where: the model, image, camera, lights, frames, device.
 #[derive(Args)]
 pub struct SceneArgs {
-    /// A .gltf or .glb file, or builtin:NAME (relief, sphere, torus, cylinder, plane).
-    #[arg(long, value_name = "PATH|builtin:NAME", default_value_t = format!("builtin:{}", builtin::DEFAULT))]
-    pub model: String,
+    /// A .gltf, .glb, .obj, .ply or .stl file, or builtin:NAME (relief, sphere, torus,
+    /// cylinder, plane); `render` takes several (repeat it, or list them after the options).
+    /// [default: builtin:relief]
+    #[arg(long, value_name = "PATH|builtin:NAME")]
+    pub model: Vec<String>,
     /// Image size in pixels. [default: 800x600; for `compare`, 400x300 per tile]
     #[arg(long, value_name = "WxH", value_parser = params::parse_size)]
     pub size: Option<(u32, u32)>,
@@ -75,6 +77,15 @@ pub struct SceneArgs {
 }
 
 impl SceneArgs {
+    /// The one model of a command that renders one (`compare`): the default when none is given.
+    pub fn single_model(&self) -> Result<String, gbshade::Error> {
+        match self.model.as_slice() {
+            [] => Ok(format!("{}{}", gbshade::scene::BUILTIN_PREFIX, builtin::DEFAULT)),
+            [one] => Ok(one.clone()),
+            many => Err(gbshade::Error::usage(format!("{} models given; this command renders one", many.len()))),
+        }
+    }
+
     /// The load and memory ceilings, validated.
     pub fn limits(&self) -> Result<Limits, gbshade::Error> {
         let limits = Limits {

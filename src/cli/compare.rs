@@ -60,7 +60,8 @@ fn warn_base_flags(base: &ParamArgs, variants: &[(String, gbshade::RenderParams)
 /// The size of each tile when --size is absent.
 const DEFAULT_TILE: (u32, u32) = (400, 300);
 
-pub fn run(args: CompareArgs) -> Result<(), Error> {
+/// Renders the montage; with `quiet`, no progress and no "wrote" line (errors still print).
+pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     let limits = args.scene.limits()?;
     let mut base = args.scene.params(DEFAULT_TILE);
     args.technique.apply(&mut base);
@@ -97,17 +98,20 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
     warn_base_flags(&args.technique, &variants);
     output::prepare_png(&args.out)?;
 
-    let mesh = scene::load_model_with_limits(&args.scene.model, &limits)?;
+    let model = args.scene.single_model()?;
+    let mesh = scene::load_model_with_limits(&model, &limits)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| (p.width.max(w), p.height.max(h)));
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
-    println!("{} on {}: {} triangles", args.scene.model, renderer.device_name(), mesh.triangle_count());
+    println!("{} on {}: {} triangles", model, renderer.device_name(), mesh.triangle_count());
     let mut tiles = Vec::new();
     let mut report = Vec::new();
     for (n, (label, params)) in variants.iter().enumerate() {
-        eprintln!("[{}/{}] {label}", n + 1, variants.len());
+        if !quiet {
+            eprintln!("[{}/{}] {label}", n + 1, variants.len());
+        }
         let out = renderer.render(&gpu_mesh, params, &run)?;
         println!("\n{label}: {}x{}", out.width, out.height);
         print!("{}", out.timings.table());
@@ -120,8 +124,10 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
     let (w, h, page) = montage::compose(&tiles, columns);
     output::write_png(&args.out, w, h, &page)?;
     let json_path = args.out.with_extension("json");
-    let json = serde_json::json!({ "model": args.scene.model, "device": renderer.device_name(), "variants": report });
+    let json = serde_json::json!({ "model": model, "device": renderer.device_name(), "variants": report });
     output::write_json(&json_path, &json)?;
-    eprintln!("wrote {} and {}", args.out.display(), json_path.display());
+    if !quiet {
+        eprintln!("wrote {} and {}", args.out.display(), json_path.display());
+    }
     renderer.check_validation()
 }

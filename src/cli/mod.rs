@@ -1,4 +1,7 @@
-//! The binary's argument parsing and its subcommands beyond `render`.
+//! The binary's argument parsing and its subcommands.
 
 pub mod args;
+pub mod batch;
 pub mod compare;
+pub mod progress;
+pub mod render;

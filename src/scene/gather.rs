@@ -103,6 +103,7 @@ impl Gathered {
 /// Merges vertices with bit-identical positions (-0 and +0 alike), for formats that store
 /// every triangle's corners apart (STL): without it, each triangle would get its own flat
 /// normal and the surface would shade faceted. Returns the index of `p`.
+#[derive(Default)]
 pub struct Welder {
     seen: std::collections::HashMap<[u64; 3], u32>,
 }
@@ -110,7 +111,7 @@ pub struct Welder {
 impl Welder {
     /// An empty welder.
     pub fn new() -> Self {
-        Welder { seen: std::collections::HashMap::new() }
+        Self::default()
     }
 
     /// The index of `p` in `positions`, appending it when it is new.
