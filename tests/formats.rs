@@ -184,6 +184,15 @@ fn huge_declared_counts_are_refused_before_allocating() {
 }
 
 #[test]
+fn an_element_of_no_properties_is_read_past_whatever_its_count() {
+    // Found by fuzzing: such an element takes no bytes, so its count, 11111111111111 here,
+    // passed the size check and the reader looped over it for hours.
+    let text = QUAD_PLY.replace("element face 1", "element empty 11111111111111\nelement face 1");
+    let mesh = ply::from_bytes(text.as_bytes(), &limits()).unwrap();
+    assert_eq!(mesh.triangle_count(), 2);
+}
+
+#[test]
 fn malformed_headers_and_statements_are_refused() {
     refused(
         ply::from_bytes(QUAD_PLY.replace("float x", "float128 x").as_bytes(), &limits()),

@@ -129,6 +129,11 @@ pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
             }
             _ => Role::Skip,
         };
+        // Items of no properties take no bytes, so no byte count bounds how many there are:
+        // there is nothing to read, and counting to a declared 10^13 would hang (fuzzing).
+        if element.properties.is_empty() {
+            continue;
+        }
         let mut values = vec![0.0f64; element.properties.len()];
         for i in 0..element.count {
             let context = |e: String| format!("{} {i} of {}: {e}", element.name, element.count);
