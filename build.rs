@@ -97,14 +97,16 @@ fn main() {
     for file in read_files.borrow().iter() {
         println!("cargo:rerun-if-changed={}", file.display());
     }
-    std::fs::write(out.join("reflection.rs"), reflect::to_rust(&reflected)).expect("write reflection.rs");
+    // The doc line: the library warns of public items without one.
+    let reflection = format!("/// Every compiled shader's reflection.\n{}", reflect::to_rust(&reflected));
+    std::fs::write(out.join("reflection.rs"), reflection).expect("write reflection.rs");
     // One constant per shader for src/gpu/shaders.rs: curvature.comp -> CURVATURE_COMP.
     let embedded: String = sources
         .iter()
         .map(|p| {
             let file = p.file_name().unwrap().to_string_lossy();
             let name = file.replace('.', "_").to_uppercase();
-            format!("pub const {name}: Spirv = spirv!({file:?});\n")
+            format!("/// The SPIR-V of glsl/{file}.\npub const {name}: Spirv = spirv!({file:?});\n")
         })
         .collect();
     std::fs::write(out.join("embedded.rs"), embedded).expect("write embedded.rs");

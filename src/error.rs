@@ -4,9 +4,11 @@
 use ash::vk;
 use std::path::PathBuf;
 
+/// The library's result.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 #[derive(Debug, thiserror::Error)]
+/// Every error gbshade reports.
 pub enum Error {
     /// A parameter or argument outside what is allowed; the message names what is allowed.
     #[error("{0}")]
@@ -19,21 +21,38 @@ pub enum Error {
     Device(String),
     /// A Vulkan call failed.
     #[error("Vulkan: {call} failed: {result}")]
-    Vulkan { call: &'static str, result: vk::Result },
+    Vulkan {
+        /// The Vulkan function.
+        call: &'static str,
+        /// What it returned.
+        result: vk::Result,
+    },
     /// GPU memory could not be allocated.
     #[error("GPU memory: {0}")]
     Memory(String),
     /// The GPU did not signal a fence in time: a hang or a lost device.
     #[error("the GPU did not finish {what} within {seconds} s (hung or lost device)")]
-    Timeout { what: &'static str, seconds: u64 },
+    Timeout {
+        /// What was being waited for.
+        what: &'static str,
+        /// The timeout.
+        seconds: u64,
+    },
     /// A model file could not be read or is not valid.
     #[error("model {path}: {message}")]
-    Model { path: String, message: String },
+    Model {
+        /// The model as given (path or builtin:NAME).
+        path: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
         #[source]
+        /// What went wrong.
         source: std::io::Error,
     },
     /// An output could not be encoded.
@@ -42,14 +61,17 @@ pub enum Error {
 }
 
 impl Error {
+    /// A usage error.
     pub fn usage(message: impl Into<String>) -> Self {
         Error::Usage(message.into())
     }
 
+    /// A model error.
     pub fn model(path: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Model { path: path.into(), message: message.into() }
     }
 
+    /// An I/O error on `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io { path: path.into(), source }
     }
@@ -62,6 +84,7 @@ impl Error {
 
 /// Attaches the name of the Vulkan call to a `vk::Result`.
 pub trait VkResultExt<T> {
+    /// Names the failed call.
     fn vk(self, call: &'static str) -> Result<T>;
 }
 

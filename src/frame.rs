@@ -30,10 +30,15 @@ use std::sync::Arc;
 
 /// The passes' pipelines: created once, independent of image size.
 pub struct Passes {
+    /// The G-buffer pass: normals and depth.
     pub gbuffer: GBufferPass,
+    /// The horizontal blur of the normals.
     pub blur_h: ComputePass,
+    /// The vertical blur, fused with the enhancement.
     pub blur_v_enhance: ComputePass,
+    /// The curvature estimate.
     pub curvature: ComputePass,
+    /// The fullscreen shading pass.
     pub shade: ShadePass,
 }
 
@@ -105,15 +110,19 @@ const TARGETS: [Target; 8] = [
 
 /// An image and, for those read back, its host-visible copy.
 pub struct Target2d {
+    /// The image the passes use.
     pub image: Image,
+    /// Its host-visible copy, for targets read back.
     pub readback: Option<Buffer>,
 }
 
 /// Everything a frame renders into, for one image size.
 pub struct Targets {
+    /// The image size.
     pub extent: vk::Extent2D,
     /// G-buffer: view-space normal in xyz, linear depth in w; (0, 0, 0, 0) is background.
     pub normal_depth: Target2d,
+    /// Depth attachment of the G-buffer pass (D32).
     pub depth: Target2d,
     /// Horizontal blur sums (sum w m (n - n_c), sum w m).
     pub partial: Target2d,
@@ -126,6 +135,7 @@ pub struct Targets {
     pub curvature: Target2d,
     /// Unit direction of k_u in view x, y.
     pub direction: Target2d,
+    /// The shaded image (RGBA8 sRGB), always read back.
     pub color: Target2d,
     gbuffer_framebuffer: Owned<vk::Framebuffer>,
     shade_framebuffer: Owned<vk::Framebuffer>,
@@ -138,6 +148,7 @@ impl Targets {
         TARGETS.iter().map(|t| t.bytes_per_pixel() * if t.read_back { 2 } else { 1 }).sum::<u64>() * pixels
     }
 
+    /// Allocates every target for `extent`.
     pub fn new(gpu: &Arc<Gpu>, passes: &Passes, extent: vk::Extent2D) -> Result<Targets> {
         let pixels = extent.width as u64 * extent.height as u64;
         let make = |t: &Target| -> Result<Target2d> {
@@ -183,9 +194,11 @@ impl Targets {
 
 /// What varies from frame to frame besides the targets.
 pub struct FrameInputs<'a> {
+    /// The uploaded mesh.
     pub mesh: &'a GpuMesh,
     /// Set 0 of every pass: the frame uniforms.
     pub globals: vk::DescriptorSet,
+    /// Which optional passes run.
     pub plan: FramePlan,
     /// Also copy the float buffers (G-buffer, n', n_s, curvature, direction) to the host.
     pub read_buffers: bool,

@@ -2,6 +2,8 @@
 //!
 //! Load a scene (`scene::load_model`), open a `Renderer`, `upload` the mesh and `render`
 //! it with `RenderParams`. The frame itself, pass by pass, is in `frame.rs`.
+//! `examples/embed.rs` does all of it, and reads back the float buffers and timings.
+#![warn(missing_docs)]
 
 pub mod checks;
 pub mod error;

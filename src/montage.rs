@@ -5,9 +5,13 @@ use font8x8::UnicodeFonts;
 
 /// One labelled image, RGBA8 rows top to bottom.
 pub struct Tile {
+    /// The label drawn over the tile.
     pub label: String,
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// RGBA8 pixels, rows top to bottom.
     pub rgba: Vec<u8>,
 }
 

@@ -245,6 +245,7 @@ pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<(
     })
 }
 
+/// Pretty-printed JSON with a final newline.
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     atomically(path, |file| {
         let mut text = serde_json::to_string_pretty(value).map_err(|e| Error::Output(e.to_string()))?;

@@ -36,7 +36,9 @@ impl Default for RunOptions {
 
 /// What one `render` call produced.
 pub struct RenderOutput {
+    /// Image width.
     pub width: u32,
+    /// Image height.
     pub height: u32,
     /// RGBA8, sRGB-encoded, rows top to bottom.
     pub color: Vec<u8>,
@@ -51,14 +53,17 @@ pub struct RenderOutput {
     pub curvature: Option<Vec<f32>>,
     /// RGBA32F (u.x, u.y, 0, 0): the direction of k_u, when `curvature` is there.
     pub direction: Option<Vec<f32>>,
+    /// The camera the frame used.
     pub camera: Camera,
     /// Which optional passes ran.
     pub plan: FramePlan,
     /// The frame as recorded: each pass, what it read and wrote, the barriers before it.
     pub listing: FrameListing,
+    /// Per-pass GPU times.
     pub timings: TimingReport,
 }
 
+/// A device with the passes ready: upload meshes, render frames.
 pub struct Renderer {
     // Field order is drop order: everything before `gpu`.
     targets: Option<Targets>,
@@ -73,6 +78,7 @@ pub struct Renderer {
 }
 
 impl Renderer {
+    /// Opens the device and creates the passes.
     pub fn new(options: &GpuOptions) -> Result<Renderer> {
         let gpu = Gpu::new(options)?;
         check_formats(&gpu)?;
@@ -106,10 +112,12 @@ impl Renderer {
         })
     }
 
+    /// The device's name.
     pub fn device_name(&self) -> &str {
         &self.gpu.properties.name
     }
 
+    /// The device, for tests and tools.
     pub fn gpu(&self) -> &Arc<Gpu> {
         &self.gpu
     }

@@ -25,29 +25,47 @@ shared_constants! {
     int PIXELS_PER_INVOCATION = 4;
 
     /// Style indices: the shading pass's specialization constant STYLE.
+    /// Blinn-Phong.
     uint STYLE_PHONG = 0;
+    /// Cartoon.
     uint STYLE_TOON = 1;
+    /// Gooch.
     uint STYLE_GOOCH = 2;
+    /// The G-buffer normals.
     uint STYLE_NORMALS = 3;
+    /// The enhanced normals.
     uint STYLE_ENHANCED_NORMALS = 4;
+    /// The curvature colour scale.
     uint STYLE_CURVATURE = 5;
+    /// Linear depth.
     uint STYLE_DEPTH = 6;
 
     /// Technique indices: the shading pass's specialization constant TECHNIQUE.
+    /// The original shading.
     uint TECHNIQUE_NONE = 0;
+    /// Normal enhancement only.
     uint TECHNIQUE_NORMAL = 1;
+    /// Radiance Scaling.
     uint TECHNIQUE_RS = 2;
+    /// Geometry-based Shading.
     uint TECHNIQUE_GBS = 3;
 
     /// Normal modes (the uniform block's mode.x).
+    /// n' = n.
     uint NORMAL_NONE = 0;
+    /// n' = normalize(n_s).
     uint NORMAL_SMOOTH = 1;
+    /// Unsharp masking, eq. 6.
     uint NORMAL_SHARPEN = 2;
 
     /// Bits of the uniform block's mode.y.
+    /// --depth-aware-blur.
     uint FLAG_DEPTH_AWARE_BLUR = 1;
+    /// --toon-order scale-first.
     uint FLAG_TOON_SCALE_FIRST = 2;
+    /// --gooch-order eq14-as-printed.
     uint FLAG_GOOCH_AS_PRINTED = 4;
+    /// --toon-specular.
     uint FLAG_TOON_SPECULAR = 8;
     /// Set by the renderer when buffers are read back: blur_v+enhance also stores n_s.
     uint FLAG_WRITE_BLURRED = 16;

@@ -198,3 +198,22 @@ fn completions_and_man_pages_come_from_the_clap_definitions() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("the commands are render, compare, batch"));
 }
+
+#[test]
+fn the_embedding_example_renders_and_reports() {
+    // cargo test builds the examples; this runs the one the README shows.
+    let exe = std::env::current_exe().unwrap();
+    let example = exe.parent().unwrap().parent().unwrap().join("examples").join("embed");
+    let dir = common::output_dir("cli_tools/example");
+    let png = dir.join("embed.png");
+    let out = std::process::Command::new(&example)
+        .args(["builtin:sphere", png.to_str().unwrap()])
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", example.display()));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("320x240") && text.contains("curvature") && text.contains("frame"), "{text}");
+    assert_eq!(image::open(&png).unwrap().to_rgba8().dimensions(), (320, 240));
+}

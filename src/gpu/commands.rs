@@ -8,14 +8,17 @@ use std::sync::Arc;
 /// How long any fence wait may take before the run ends with an error instead of hanging.
 pub const FENCE_TIMEOUT_S: u64 = 120;
 
+/// One command buffer, its pool and fence.
 pub struct Commands {
     gpu: Arc<Gpu>,
     _pool: Owned<vk::CommandPool>,
+    /// The command buffer.
     pub cmd: vk::CommandBuffer,
     fence: Owned<vk::Fence>,
 }
 
 impl Commands {
+    /// A resettable command buffer named `name`.
     pub fn new(gpu: &Arc<Gpu>, name: &str) -> Result<Commands> {
         // RESET_COMMAND_BUFFER: the same buffer is re-recorded for every render call.
         let info = vk::CommandPoolCreateInfo::default()
@@ -49,6 +52,7 @@ impl Commands {
         Ok(self.cmd)
     }
 
+    /// Ends recording.
     pub fn end(&self) -> Result<()> {
         unsafe { self.gpu.device.end_command_buffer(self.cmd) }.vk("vkEndCommandBuffer")
     }

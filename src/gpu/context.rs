@@ -33,9 +33,13 @@ impl GpuOptions {
 /// A physical device as `gbshade devices` lists it.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct DeviceInfo {
+    /// The device's name.
     pub name: String,
+    /// Discrete, integrated, virtual, CPU or other.
     pub kind: String,
+    /// The Vulkan version it supports.
     pub api_version: String,
+    /// The driver's name and version.
     pub driver: String,
     /// Why gbshade cannot use it, if it cannot.
     pub unusable: Option<String>,
@@ -48,6 +52,7 @@ pub struct ValidationLog {
 }
 
 impl ValidationLog {
+    /// Every message so far.
     pub fn messages(&self) -> Vec<String> {
         self.messages.lock().unwrap().clone()
     }
@@ -56,28 +61,41 @@ impl ValidationLog {
 /// What the rest of the code needs to know about the chosen device.
 #[derive(Clone, Debug)]
 pub struct DeviceProperties {
+    /// The device's name.
     pub name: String,
+    /// The driver's name and version.
     pub driver: String,
     /// Nanoseconds per timestamp tick.
     pub timestamp_period: f32,
+    /// Bits of a timestamp that are valid.
     pub timestamp_valid_bits: u32,
+    /// The largest image side the device allows.
     pub max_image_dimension_2d: u32,
+    /// The most invocations in one workgroup.
     pub max_compute_work_group_invocations: u32,
 }
 
+/// The instance, device, queue and allocator, shared by everything.
 pub struct Gpu {
     _entry: ash::Entry,
+    /// The Vulkan instance.
     pub instance: ash::Instance,
     messenger: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
     /// Present when VK_EXT_debug_utils is: object names and command-buffer labels.
     pub debug: Option<ash::ext::debug_utils::Device>,
     /// VK_KHR_push_descriptor: images bound per dispatch.
     pub push_descriptor: ash::khr::push_descriptor::Device,
+    /// The physical device chosen.
     pub physical_device: vk::PhysicalDevice,
+    /// The logical device.
     pub device: ash::Device,
+    /// The one queue: graphics, compute and transfer.
     pub queue: vk::Queue,
+    /// The queue's family index.
     pub queue_family: u32,
+    /// What the code needs to know of the device.
     pub properties: DeviceProperties,
+    /// The memory allocator (dropped before the device).
     pub allocator: ManuallyDrop<Mutex<Allocator>>,
     /// Also the messenger's user data: the Arc keeps the log where the pointer says until
     /// the messenger is destroyed in `drop`.
@@ -289,6 +307,7 @@ fn choose(candidates: Vec<Candidate>, wanted: Option<&str>) -> Result<Candidate>
 }
 
 impl Gpu {
+    /// Opens the device `options` names (see GpuOptions).
     pub fn new(options: &GpuOptions) -> Result<Arc<Gpu>> {
         let entry = load_entry()?;
         if options.validation && !has_layer(&entry, VALIDATION_LAYER) {

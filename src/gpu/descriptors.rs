@@ -94,6 +94,7 @@ pub fn pool(gpu: &Arc<Gpu>, name: &str, sets: u32, per_set: u32) -> Result<Owned
     Ok(Owned::new(gpu, raw, name))
 }
 
+/// Allocates one set of `layout` from `pool`.
 pub fn allocate(
     gpu: &Gpu,
     pool: &Owned<vk::DescriptorPool>,
@@ -109,7 +110,9 @@ pub fn allocate(
 
 /// What one binding of a set points at.
 pub enum Resource<'a> {
+    /// A uniform buffer.
     Uniform(&'a Buffer),
+    /// A storage buffer.
     StorageBuffer(&'a Buffer),
 }
 

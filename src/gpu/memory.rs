@@ -37,10 +37,14 @@ fn named(error: Error, name: &str) -> Error {
     }
 }
 
+/// A buffer and its memory, freed on drop.
 pub struct Buffer {
     gpu: Arc<Gpu>,
+    /// The Vulkan handle.
     pub raw: vk::Buffer,
+    /// Its size in bytes.
     pub size: vk::DeviceSize,
+    /// Its debug name.
     pub name: String,
     /// How the buffer was last used in recorded commands (gpu/sync.rs).
     pub state: Cell<Use>,
@@ -48,6 +52,7 @@ pub struct Buffer {
 }
 
 impl Buffer {
+    /// A buffer of `size` bytes for `usage`, in `location`.
     pub fn new(
         gpu: &Arc<Gpu>,
         name: &str,
@@ -76,6 +81,7 @@ impl Buffer {
         &slice[..self.size as usize]
     }
 
+    /// The mapped bytes, for writing (host-visible buffers).
     pub fn mapped_mut(&mut self) -> &mut [u8] {
         let size = self.size as usize;
         let slice = self.allocation.as_mut().and_then(|a| a.mapped_slice_mut()).expect("buffer is not host visible");
@@ -125,12 +131,18 @@ impl Drop for Buffer {
 /// A 2D image with one mip level and one view of the whole of it.
 pub struct Image {
     gpu: Arc<Gpu>,
+    /// The Vulkan handle.
     pub raw: vk::Image,
+    /// The view of the whole image.
     pub view: vk::ImageView,
     _view: Option<Owned<vk::ImageView>>,
+    /// Its format.
     pub format: vk::Format,
+    /// Its size.
     pub extent: vk::Extent2D,
+    /// Colour or depth.
     pub aspect: vk::ImageAspectFlags,
+    /// Its debug name.
     pub name: String,
     /// How the image was last used in recorded commands, layout included (gpu/sync.rs).
     pub state: Cell<Use>,
@@ -138,6 +150,7 @@ pub struct Image {
 }
 
 impl Image {
+    /// A device-local 2D image with a view.
     pub fn new_2d(
         gpu: &Arc<Gpu>,
         name: &str,
@@ -187,6 +200,7 @@ impl Image {
         Ok(image)
     }
 
+    /// The whole of one mip level and layer.
     pub fn range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
         vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1)
     }

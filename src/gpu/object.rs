@@ -38,6 +38,7 @@ device_object! {
     vk::ImageView => destroy_image_view,
 }
 
+/// A Vulkan object destroyed on drop, named for debugging.
 pub struct Owned<T: DeviceObject> {
     gpu: Arc<Gpu>,
     raw: T,
@@ -50,6 +51,7 @@ impl<T: DeviceObject> Owned<T> {
         Owned { gpu: gpu.clone(), raw }
     }
 
+    /// The handle.
     pub fn raw(&self) -> T {
         self.raw
     }

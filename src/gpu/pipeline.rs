@@ -53,6 +53,7 @@ pub fn render_pass(
     Ok(Owned::new(gpu, raw, name))
 }
 
+/// A framebuffer of `views` for `render_pass`.
 pub fn framebuffer(
     gpu: &Arc<Gpu>,
     name: &str,
@@ -72,13 +73,21 @@ pub fn framebuffer(
 
 /// What differs between the graphics pipelines of the passes.
 pub struct GraphicsDesc<'a> {
+    /// The pipeline's debug name.
     pub name: &'a str,
+    /// The vertex shader.
     pub vertex: Spirv,
+    /// The fragment shader.
     pub fragment: Spirv,
+    /// The pipeline layout.
     pub layout: &'a Owned<vk::PipelineLayout>,
+    /// The render pass it runs in.
     pub render_pass: &'a Owned<vk::RenderPass>,
+    /// Vertex buffer bindings.
     pub vertex_bindings: &'a [vk::VertexInputBindingDescription],
+    /// Vertex attributes.
     pub vertex_attributes: &'a [vk::VertexInputAttributeDescription],
+    /// Whether depth is tested and written.
     pub depth_test: bool,
     /// Specialization constants of the fragment shader: constant_id i takes value i.
     pub fragment_constants: &'a [u32],

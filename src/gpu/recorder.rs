@@ -12,7 +12,9 @@ use std::fmt;
 /// Whether a pass reads or writes an image it binds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Access {
+    /// The pass reads it.
     Read,
+    /// The pass writes it.
     Write,
 }
 
@@ -21,14 +23,18 @@ pub enum Access {
 /// them at start-up and the images bound to them at every dispatch.
 #[derive(Clone, Copy, Debug)]
 pub struct Slot {
+    /// The GLSL variable.
     pub name: &'static str,
+    /// Read or write.
     pub access: Access,
 }
 
 impl Slot {
+    /// A slot the pass reads.
     pub const fn read(name: &'static str) -> Slot {
         Slot { name, access: Access::Read }
     }
+    /// A slot the pass writes.
     pub const fn write(name: &'static str) -> Slot {
         Slot { name, access: Access::Write }
     }
@@ -37,6 +43,7 @@ impl Slot {
 /// One step of a recorded frame.
 #[derive(Clone, Debug)]
 pub struct ListedPass {
+    /// The step's name (the timing scope's).
     pub name: String,
     /// "render pass", "compute", "copy", "barrier".
     pub kind: &'static str,
@@ -44,6 +51,7 @@ pub struct ListedPass {
     pub timed: bool,
     /// (slot, image) pairs.
     pub reads: Vec<(String, String)>,
+    /// (slot, image) pairs written.
     pub writes: Vec<(String, String)>,
     /// The barriers recorded since the previous step.
     pub barriers: Vec<Transition>,
@@ -52,6 +60,7 @@ pub struct ListedPass {
 /// The frame as it was recorded.
 #[derive(Clone, Debug, Default)]
 pub struct FrameListing {
+    /// The steps in order.
     pub steps: Vec<ListedPass>,
 }
 
@@ -102,7 +111,9 @@ impl fmt::Display for FrameListing {
 
 /// A frame being recorded into one command buffer.
 pub struct Recorder<'a> {
+    /// The device.
     pub gpu: &'a Gpu,
+    /// The command buffer being recorded.
     pub cmd: vk::CommandBuffer,
     timer: &'a mut GpuTimer,
     pending: Vec<Transition>,
@@ -110,6 +121,7 @@ pub struct Recorder<'a> {
 }
 
 impl<'a> Recorder<'a> {
+    /// Starts recording into `cmd`, timed by `timer`.
     pub fn new(gpu: &'a Gpu, cmd: vk::CommandBuffer, timer: &'a mut GpuTimer) -> Recorder<'a> {
         timer.reset(cmd);
         Recorder { gpu, cmd, timer, pending: Vec::new(), listing: FrameListing::default() }
@@ -127,6 +139,7 @@ impl<'a> Recorder<'a> {
         self.pending.extend(log);
     }
 
+    /// Records the barriers that bring `buffers` to their uses.
     pub fn buffers_to(&mut self, buffers: &[(&Buffer, Use)]) {
         let log = sync::to(self.gpu, self.cmd, &[], buffers);
         self.pending.extend(log);

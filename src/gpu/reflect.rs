@@ -13,12 +13,17 @@ use std::fmt::Write;
 /// What a descriptor binding holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BindingKind {
+    /// A uniform block.
     UniformBuffer,
+    /// A storage buffer block.
     StorageBuffer,
     /// A storage image; the SPIR-V image format (e.g. 1 = Rgba32f) and access.
     StorageImage {
+        /// The SPIR-V image format.
         format: u32,
+        /// Not declared writeonly.
         readable: bool,
+        /// Not declared readonly.
         writable: bool,
     },
     /// Anything else (sampled images, samplers): named, not checked further.
@@ -26,15 +31,20 @@ pub enum BindingKind {
 }
 
 #[derive(Clone, Debug, PartialEq)]
+/// One descriptor binding of a shader.
 pub struct Binding {
+    /// The descriptor set.
     pub set: u32,
+    /// The binding number.
     pub binding: u32,
     /// The GLSL variable name (the block's instance name for buffers).
     pub name: Cow<'static, str>,
+    /// What it holds.
     pub kind: BindingKind,
 }
 
 #[derive(Clone, Debug, PartialEq)]
+/// A uniform block's layout.
 pub struct Block {
     /// The GLSL block (type) name, e.g. FrameUniforms.
     pub name: Cow<'static, str>,
@@ -45,12 +55,15 @@ pub struct Block {
 }
 
 #[derive(Clone, Debug, PartialEq)]
+/// What the SPIR-V of one shader declares.
 pub struct ShaderInfo {
     /// The file under glsl/, e.g. curvature.comp.
     pub file: Cow<'static, str>,
     /// Compute shaders: the workgroup size.
     pub local_size: Option<[u32; 3]>,
+    /// Its descriptor bindings.
     pub bindings: Cow<'static, [Binding]>,
+    /// Its uniform blocks.
     pub uniform_blocks: Cow<'static, [Block]>,
 }
 

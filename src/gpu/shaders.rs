@@ -12,6 +12,7 @@ macro_rules! spirv {
     };
 }
 
+/// A shader's file name and SPIR-V bytes.
 pub type Spirv = (&'static str, &'static [u8]);
 
 // Every shader under glsl/, named after its file (curvature.comp -> CURVATURE_COMP).

@@ -14,8 +14,11 @@ type Layout = vk::ImageLayout;
 /// One way a pass uses a resource: the stage, the access and (images) the layout it needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Use {
+    /// The pipeline stages.
     pub stage: Stage,
+    /// The memory accesses.
     pub access: Access,
+    /// The image layout (images only).
     pub layout: Layout,
 }
 
@@ -33,6 +36,7 @@ impl Use {
     /// No access since creation or since a discard: the next use needs no barrier for it.
     pub const NOTHING: Use = Use { stage: Stage::NONE, access: Access::NONE, layout: Layout::UNDEFINED };
 
+    /// True when the use writes.
     pub fn writes(&self) -> bool {
         self.access.intersects(WRITES)
     }
@@ -44,12 +48,14 @@ pub fn covers(current: &Use, next: &Use) -> bool {
     next.layout == current.layout && current.stage.contains(next.stage) && current.access.contains(next.access)
 }
 
+/// A colour attachment, read and written.
 pub const COLOR_ATTACHMENT: Use = Use {
     stage: Stage::COLOR_ATTACHMENT_OUTPUT,
     access: Access::from_raw(Access::COLOR_ATTACHMENT_WRITE.as_raw() | Access::COLOR_ATTACHMENT_READ.as_raw()),
     layout: Layout::COLOR_ATTACHMENT_OPTIMAL,
 };
 
+/// A depth attachment, tested and written.
 pub const DEPTH_ATTACHMENT: Use = Use {
     stage: Stage::from_raw(Stage::EARLY_FRAGMENT_TESTS.as_raw() | Stage::LATE_FRAGMENT_TESTS.as_raw()),
     access: Access::from_raw(
@@ -105,8 +111,11 @@ pub const INDEX_READ: Use = Use { stage: Stage::INDEX_INPUT, access: Access::IND
 /// One barrier that was recorded: the resource's name and its uses before and after.
 #[derive(Clone, Debug)]
 pub struct Transition {
+    /// The resource's name.
     pub resource: String,
+    /// Its use before the barrier.
     pub from: Use,
+    /// Its use after.
     pub to: Use,
 }
 

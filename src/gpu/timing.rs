@@ -7,6 +7,7 @@ use ash::vk;
 use std::ffi::CString;
 use std::sync::Arc;
 
+/// Timestamp queries around each pass.
 pub struct GpuTimer {
     gpu: Arc<Gpu>,
     pool: Owned<vk::QueryPool>,
@@ -20,18 +21,23 @@ pub struct GpuTimer {
 /// last pass's end (barriers between passes included).
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct FrameTimes {
+    /// Each pass, in order.
     pub passes: Vec<PassTime>,
+    /// The whole frame, milliseconds.
     pub frame_ms: f64,
 }
 
 /// One pass's GPU time in one frame.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct PassTime {
+    /// The pass's timing name.
     pub name: &'static str,
+    /// Milliseconds.
     pub ms: f64,
 }
 
 impl GpuTimer {
+    /// A timer of at most `max_scopes` passes.
     pub fn new(gpu: &Arc<Gpu>, max_scopes: u32) -> Result<GpuTimer> {
         let valid_bits = gpu.properties.timestamp_valid_bits;
         if valid_bits == 0 || gpu.properties.timestamp_period <= 0.0 {
@@ -121,12 +127,16 @@ impl GpuTimer {
 /// Median and spread of one quantity over frames, in milliseconds.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct Stats {
+    /// The median.
     pub median: f64,
+    /// The 5th percentile.
     pub p5: f64,
+    /// The 95th percentile.
     pub p95: f64,
 }
 
 impl Stats {
+    /// The statistics of `values`.
     pub fn of(values: &[f64]) -> Stats {
         let mut sorted = values.to_vec();
         sorted.sort_by(|a, b| a.total_cmp(b));
@@ -145,7 +155,9 @@ impl Stats {
 /// Per-pass and whole-frame statistics over the measured frames.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct TimingReport {
+    /// The frames measured.
     pub frames: usize,
+    /// Each pass's statistics, in order.
     pub passes: Vec<(String, Stats)>,
     /// From the first pass's start to the last pass's end.
     pub frame: Stats,

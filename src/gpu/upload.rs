@@ -10,9 +10,13 @@ use std::sync::Arc;
 
 /// One buffer to make: its name, contents, usage and the use it is read with afterwards.
 pub struct Upload<'a> {
+    /// The buffer's debug name.
     pub name: &'a str,
+    /// The bytes to upload.
     pub bytes: &'a [u8],
+    /// How the buffer is used.
     pub usage: vk::BufferUsageFlags,
+    /// Its first use, for the barrier after the copy.
     pub first_use: Use,
 }
 

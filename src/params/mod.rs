@@ -15,7 +15,9 @@ use glam::Vec3;
 
 /// The largest image side gbshade accepts before asking the device (which may allow less).
 pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// The image width without --size.
 pub const DEFAULT_WIDTH: u32 = 800;
+/// The image height without --size.
 pub const DEFAULT_HEIGHT: u32 = 600;
 
 /// Surface colours and the Blinn-Phong exponent (SPEC section 6).
@@ -143,6 +145,7 @@ pub struct Lobe {
 /// The enhancement passes' parameters: normal blur and enhancement, curvature, scaling.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct Enhancement {
+    /// How n' is made from n.
     pub normal_mode: NormalMode,
     /// Gaussian blur scale in pixels (radius ceil(3 sigma)).
     pub sigma: f32,
@@ -160,7 +163,9 @@ pub struct Enhancement {
     pub nz_min: f32,
     /// A tap whose |z_tap - z| / z exceeds this is across a discontinuity.
     pub depth_threshold: f32,
+    /// The diffuse lobe's mapping.
     pub diffuse: Lobe,
+    /// The specular lobe's mapping.
     pub specular: Lobe,
 }
 
@@ -195,11 +200,13 @@ pub const RS_SOFTENED_NZ_EXPONENT: f32 = 0.4;
 /// Style parameters (SPEC section 6).
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct StyleParams {
+    /// The lighting style or buffer view.
     pub style: Style,
     /// Q_L: number of cartoon bands.
     pub toon_levels: u32,
     /// r in (0, 1]: the cartoon's power on rho_d.
     pub toon_power: f32,
+    /// Quantize before or after the scaling.
     pub toon_order: ToonOrder,
     /// The cartoon's specular term: a hard highlight, scaled as in Blinn-Phong.
     pub toon_specular: bool,
@@ -239,6 +246,7 @@ pub struct FramePlan {
 }
 
 impl FramePlan {
+    /// The passes a frame with `params` runs.
     pub fn for_params(params: &RenderParams) -> FramePlan {
         let scales = matches!(params.technique, Technique::Gbs | Technique::Rs);
         FramePlan {
@@ -315,16 +323,25 @@ impl Reads {
 /// Everything one frame is rendered with.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct RenderParams {
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
+    /// The camera.
     pub camera: CameraParams,
+    /// One to eight directional lights.
     pub lights: Vec<DirectionalLight>,
+    /// The surface colours.
     pub material: Material,
     /// Colour of pixels no triangle covers, linear RGB, and their alpha (0: transparent).
     pub background: [f32; 4],
+    /// The shading technique.
     pub technique: Technique,
+    /// The enhancement passes' parameters.
     pub enhancement: Enhancement,
+    /// Radiance Scaling's parameters.
     pub radiance_scaling: RadianceScaling,
+    /// The style's parameters.
     pub style: StyleParams,
 }
 
@@ -382,6 +399,7 @@ impl RenderParams {
         }
     }
 
+    /// Checks every value against its range (usage errors).
     pub fn validate(&self) -> Result<()> {
         for (name, side) in [("image width", self.width), ("image height", self.height)] {
             if side == 0 || side > MAX_IMAGE_SIDE {
@@ -476,7 +494,7 @@ pub fn parse_direction(text: &str) -> Result<[f32; 3], String> {
     Ok(v.normalize().to_array())
 }
 
-/// Parses a light "X,Y,Z[:R,G,B]": the direction toward it (made unit) and its linear RGB
+/// Parses a light `X,Y,Z[:R,G,B]`: the direction toward it (made unit) and its linear RGB
 /// colour, white when absent (the colour's range is checked by validation).
 pub fn parse_light(text: &str) -> Result<DirectionalLight, String> {
     let (direction, color) = match text.split_once(':') {
@@ -489,7 +507,7 @@ pub fn parse_light(text: &str) -> Result<DirectionalLight, String> {
     Ok(DirectionalLight { direction: parse_direction(direction)?, color })
 }
 
-/// Parses a background "R,G,B[,A]"; the alpha is 1 (opaque) when absent.
+/// Parses a background `R,G,B[,A]`; the alpha is 1 (opaque) when absent.
 pub fn parse_background(text: &str) -> Result<[f32; 4], String> {
     match text.split(',').count() {
         3 => {

@@ -17,7 +17,9 @@ use crate::scene::{CameraParams, Projection};
 
 /// One parameter's row, type-erased, for listings and the warnings.
 pub struct Row {
+    /// The flag, with its dashes.
     pub flag: &'static str,
+    /// What must hold for a run to read it.
     pub reads: Reads,
 }
 

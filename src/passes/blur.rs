@@ -18,10 +18,12 @@ pub const HORIZONTAL: &[Slot] = &[Slot::read("normal_depth"), Slot::write("parti
 pub const VERTICAL_AND_ENHANCE: &[Slot] =
     &[Slot::read("normal_depth"), Slot::read("partial"), Slot::write("enhanced"), Slot::write("blurred")];
 
+/// The horizontal blur pass.
 pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
     ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, HORIZONTAL, globals)
 }
 
+/// The vertical blur fused with the enhancement.
 pub fn vertical_and_enhance(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
     ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, VERTICAL_AND_ENHANCE, globals)
 }

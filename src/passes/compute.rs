@@ -17,8 +17,11 @@ use std::sync::Arc;
 
 pub use crate::shader_constants::{LOCAL_SIZE, PIXELS_PER_INVOCATION};
 
+/// A compute pipeline and its declared slots.
 pub struct ComputePass {
+    /// The timing name.
     pub name: &'static str,
+    /// The images it binds, in binding order.
     pub slots: &'static [Slot],
     layout: Owned<vk::PipelineLayout>,
     pipeline: Owned<vk::Pipeline>,

@@ -12,6 +12,7 @@ use std::sync::Arc;
 /// normals (n' or n, with depth) -> curvature (k, k_u, k_v, w), direction (u.xy).
 pub const SLOTS: &[Slot] = &[Slot::read("normals"), Slot::write("curvature"), Slot::write("direction")];
 
+/// The curvature pass.
 pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
     ComputePass::new(gpu, "curvature", shaders::CURVATURE_COMP, SLOTS, globals)
 }

@@ -13,6 +13,7 @@ use std::sync::Arc;
 /// 32-bit floats: curvature differentiates the normals, and half floats' 11-bit
 /// mantissa would be a visible share of the neighbour-to-neighbour differences.
 pub const NORMAL_DEPTH_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+/// The depth attachment's format.
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 /// Interleaved vertex: position then normal, both vec3.
@@ -20,20 +21,28 @@ pub const VERTEX_STRIDE: u32 = 24;
 
 /// A mesh uploaded for drawing.
 pub struct GpuMesh {
+    /// Interleaved positions and normals.
     pub vertices: Buffer,
+    /// u32 indices.
     pub indices: Buffer,
+    /// Indices to draw.
     pub index_count: u32,
+    /// For framing the camera.
     pub bounds: crate::scene::BoundingSphere,
+    /// Triangles in the mesh.
     pub triangle_count: usize,
 }
 
+/// The G-buffer pass's render pass and pipeline.
 pub struct GBufferPass {
+    /// Its render pass.
     pub render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
     pipeline: Owned<vk::Pipeline>,
 }
 
 impl GBufferPass {
+    /// Creates the pass.
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
         contract::check("gbuffer", shaders::GBUFFER_VERT, &[], false)?;
         contract::check("gbuffer", shaders::GBUFFER_FRAG, &[], false)?;

@@ -13,28 +13,51 @@ use crate::shader_constants::{
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct FrameUniforms {
+    /// World to view.
     pub view: Mat4,
+    /// View to clip.
     pub proj: Mat4,
+    /// Inverse transpose of the view's rotation.
     pub normal_matrix: Mat4,
+    /// (w, h, 1/w, 1/h).
     pub viewport: Vec4,
+    /// (ortho?, 1/proj.x, 1/proj.y, 0).
     pub projection: Vec4,
+    /// Ambient RGB.
     pub ambient: Vec4,
+    /// Diffuse RGB.
     pub diffuse: Vec4,
+    /// Specular RGB, shininess.
     pub specular: Vec4,
+    /// Background RGBA.
     pub background: Vec4,
+    /// (lights, 0, 0, 0).
     pub counts: UVec4,
+    /// (normal mode, FLAG_* bits, 0, 0).
     pub mode: UVec4,
+    /// (sigma, radius, lambda_n, depth threshold).
     pub blur: Vec4,
+    /// (kernel half size, s_k, nz_min, n_z exponent).
     pub curvature: Vec4,
+    /// Diffuse and specular (lambda, alpha).
     pub lobes: Vec4,
+    /// (a, gamma, 0, 0).
     pub radiance_scaling: Vec4,
+    /// (levels, power, 0, 0).
     pub toon: Vec4,
+    /// Cool RGB, alpha_g.
     pub gooch_cool: Vec4,
+    /// Warm RGB, beta_g.
     pub gooch_warm: Vec4,
+    /// (near, far) depth of the model.
     pub depth_range: Vec4,
+    /// Derivative filter smoothing taps.
     pub derivative_smooth: [Vec4; 4],
+    /// Derivative filter difference taps.
     pub derivative_diff: [Vec4; 4],
+    /// Directions toward the lights.
     pub light_direction: [Vec4; MAX_LIGHTS],
+    /// Light colours.
     pub light_color: [Vec4; MAX_LIGHTS],
 }
 
@@ -45,6 +68,7 @@ fn taps(values: &[f32]) -> [Vec4; 4] {
 }
 
 impl FrameUniforms {
+    /// The uniforms of one frame.
     pub fn new(params: &RenderParams, camera: &Camera, bounds: &BoundingSphere) -> FrameUniforms {
         let (w, h) = (params.width as f32, params.height as f32);
         let m = &params.material;

@@ -12,13 +12,13 @@ use std::sync::Arc;
 /// The functions probe.comp evaluates (its `probe.function`).
 #[derive(Clone, Copy, Debug)]
 pub enum ProbeFunction {
-    /// x = theta(delta = in[0], P = in[1]).
+    /// x = theta(`delta = in[0]`, `P = in[1]`).
     Theta = 0,
-    /// x = curvature_mapping(k = in[0], lambda_k = in[1], alpha = in[2]).
+    /// x = curvature_mapping(`k = in[0]`, `lambda_k = in[1]`, `alpha = in[2]`).
     CurvatureMapping = 1,
-    /// x = rs_sigma(g = in[0], delta = in[1], a = in[2]); y = the clamped delta * sigma.
+    /// x = rs_sigma(`g = in[0]`, `delta = in[1]`, `a = in[2]`); y = the clamped delta * sigma.
     RadianceScaling = 2,
-    /// x = curvature_measure(k_sum = in[0], s_k = in[1]); y = the argument it hands to
+    /// x = curvature_measure(`k_sum = in[0]`, `s_k = in[1]`); y = the argument it hands to
     /// tanh, s_k k_sum clamped to +-10.
     CurvatureMeasure = 3,
     /// Inputs in pairs: element 2i = (n, mode), element 2i + 1 = (n_s, lambda_n); output

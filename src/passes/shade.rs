@@ -25,7 +25,9 @@ pub const SLOTS: &[Slot] = &[Slot::read("normal_depth"), Slot::read("shading_nor
 /// The colour target, as the render pass's attachment.
 const COLOR: Slot = Slot::write("color");
 
+/// The shading pass: one pipeline per style and technique.
 pub struct ShadePass {
+    /// Its render pass.
     pub render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
     pipelines: HashMap<(Style, Technique), Owned<vk::Pipeline>>,
@@ -33,6 +35,7 @@ pub struct ShadePass {
 }
 
 impl ShadePass {
+    /// Creates the pass (pipelines are made on first use).
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ShadePass> {
         contract::check("shade", shaders::SHADE_FRAG, SLOTS, false)?;
         // Every pixel is written, so the old contents need not be loaded.

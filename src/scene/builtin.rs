@@ -19,6 +19,7 @@ pub const NAMES: &[(&str, &str)] = &[
     ("plane", "2 x 2 square in the xy plane facing +z"),
 ];
 
+/// The builtin mesh called `name`.
 pub fn by_name(name: &str) -> Option<Mesh> {
     match name {
         "relief" => Some(relief(160)),

@@ -8,15 +8,19 @@ use glam::{Mat4, Vec3};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
+/// Perspective or orthographic.
 pub enum Projection {
+    /// A perspective camera (field of view: --fov).
     Perspective,
     #[value(alias = "orthographic")]
+    /// An orthographic camera: parallel rays, sizes kept at every depth.
     Ortho,
 }
 
 /// How the user placed the camera (validated in params.rs).
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct CameraParams {
+    /// Perspective or orthographic.
     pub projection: Projection,
     /// Degrees around the world y axis; 0 looks down -z.
     pub yaw: f32,
@@ -37,6 +41,7 @@ impl Default for CameraParams {
 /// A placed camera for one image size.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct Camera {
+    /// Perspective or orthographic.
     pub projection: Projection,
     /// World to view.
     #[serde(serialize_with = "mat4_columns")]
@@ -44,7 +49,9 @@ pub struct Camera {
     /// View to clip (depth 0 at `near`, 1 at `far`).
     #[serde(rename = "projection_matrix", serialize_with = "mat4_columns")]
     pub proj: Mat4,
+    /// Near plane distance.
     pub near: f32,
+    /// Far plane distance.
     pub far: f32,
     /// Orthographic only: the width (and height) of one pixel in view units.
     pub view_units_per_pixel: Option<f32>,
@@ -62,6 +69,7 @@ const MARGIN: f32 = 1.1;
 pub const ORTHO_DISTANCE: f32 = 4.0;
 
 impl Camera {
+    /// A camera framing `bounds` as `params` say.
     pub fn framing(bounds: &BoundingSphere, params: &CameraParams, width: u32, height: u32) -> Camera {
         let center = Vec3::from(bounds.center);
         let r = bounds.radius;

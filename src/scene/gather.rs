@@ -22,6 +22,7 @@ pub fn read_file(path: &Path, limits: &Limits) -> LoadResult<Vec<u8>> {
 
 /// Positions (f64), optional per-vertex normals and triangles, as a reader finds them.
 pub struct Gathered {
+    /// Positions, f64, in the file's frame.
     pub positions: Vec<DVec3>,
     /// One per position when the file has them; area-weighted normals otherwise.
     pub normals: Option<Vec<Vec3>>,

@@ -16,6 +16,7 @@ use std::path::{Component, Path, PathBuf};
 
 type LoadResult<T> = Result<T, String>;
 
+/// Loads a .gltf or .glb file within `limits`.
 pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
     let size = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
     if size > limits.max_file_bytes() {

@@ -6,6 +6,7 @@ use glam::Vec3;
 pub const MAX_LIGHTS: usize = crate::shader_constants::MAX_LIGHTS as usize;
 
 #[derive(Clone, Copy, Debug, serde::Serialize)]
+/// A light at infinity.
 pub struct DirectionalLight {
     /// Unit direction toward the light, in view space (x right, y up, +z toward the eye).
     pub direction: [f32; 3],
@@ -14,6 +15,7 @@ pub struct DirectionalLight {
 }
 
 impl DirectionalLight {
+    /// A white light toward `direction`.
     pub fn white(direction: Vec3) -> Self {
         DirectionalLight { direction: direction.normalize().to_array(), color: [1.0; 3] }
     }

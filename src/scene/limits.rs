@@ -27,10 +27,12 @@ impl Limits {
     /// The most --max-model-size and --max-gpu-memory allow, MiB (1 TiB).
     pub const MAX_MIB: u64 = 1 << 20;
 
+    /// --max-model-size in bytes.
     pub fn max_file_bytes(&self) -> u64 {
         self.max_file_mib << 20
     }
 
+    /// Checks each limit's range.
     pub fn validate(&self) -> Result<()> {
         check_whole("--max-triangles", self.max_triangles.into(), 1, Self::MAX_TRIANGLES.into())?;
         check_whole("--max-model-size", self.max_file_mib.into(), 1, Self::MAX_MIB.into())?;

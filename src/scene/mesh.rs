@@ -4,10 +4,13 @@
 use glam::{DVec3, Mat3, Mat4, Vec3};
 
 #[derive(Clone, Debug, Default)]
+/// A validated triangle mesh.
 pub struct Mesh {
     /// Relative to `origin`.
     pub positions: Vec<Vec3>,
+    /// Unit normals, one per position.
     pub normals: Vec<Vec3>,
+    /// Three per triangle.
     pub indices: Vec<u32>,
     /// Where the positions' zero lies in the model's own coordinates. The glTF loader
     /// recentres each scene on its bounding box (in f64) so that a model far from the
@@ -23,11 +26,14 @@ pub const MAX_COORDINATE: f32 = 1e18;
 /// The smallest-effort bounding sphere: the box centre and the farthest vertex from it.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct BoundingSphere {
+    /// The centre.
     pub center: [f32; 3],
+    /// The radius.
     pub radius: f32,
 }
 
 impl Mesh {
+    /// Triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
@@ -66,6 +72,7 @@ impl Mesh {
         Ok(())
     }
 
+    /// The bounding sphere.
     pub fn bounds(&self) -> BoundingSphere {
         let (lo, hi) = self
             .positions
