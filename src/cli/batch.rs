@@ -278,7 +278,9 @@ mod tests {
             [[job]]\nmodel = \"m.obj\"\nlight = [\"1,0,0\", \"0,1,0\"]\nsize = \"8x8\"\n";
         let jobs = jobs_from("jobs.toml", text).unwrap();
         let args = |k: usize| jobs[k].args.join(" ");
-        assert!(args(0).contains("--light 0,0,1 --model builtin:torus"), "{}", args(0));
+        // The defaults first, then the job's own keys (each table's in key order).
+        assert!(args(0).starts_with("--light 0,0,1 --size 32x24 --ambient"), "{}", args(0));
+        assert!(args(0).contains("--model builtin:torus"), "{}", args(0));
         assert!(args(0).contains("--kernel 7") && args(0).contains("--technique rs"), "{}", args(0));
         assert!(args(0).contains("--timings") && args(0).contains("--ambient 0.1,0.2,0.3"), "{}", args(0));
         // The job's lights replace the defaults'; its size comes after (clap keeps the last).
