@@ -1,5 +1,8 @@
-//! The binary's argument parsing and its subcommands beyond `render`.
+//! The binary's argument parsing and its subcommands.
 
 pub mod args;
+pub mod batch;
 pub mod bench;
 pub mod compare;
+pub mod progress;
+pub mod render;

@@ -37,6 +37,7 @@ pub const FUSED: &[Slot] = &[
 /// The colour target, as the render pass's attachment.
 const COLOR: Slot = Slot::write("color");
 
+/// The shading pass: one pipeline per style and technique.
 pub struct ShadePass {
     pub name: &'static str,
     pub slots: &'static [Slot],
