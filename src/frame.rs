@@ -38,8 +38,11 @@ pub struct Passes {
     pub blur_h: ComputePass,
     /// The vertical blur, fused with the enhancement.
     pub blur_v_enhance: ComputePass,
+    /// curvature_h: the row sums of the depth slope's derivative and smoothing taps.
     pub curvature_h: ComputePass,
+    /// curvature_v: the column sums, the Hessian, k and its direction (staged layout).
     pub curvature_v: ComputePass,
+    /// The staged layout's shading pass.
     pub shade: ShadePass,
     /// The fused layout's last pass: curvature_v inside the shading.
     pub curvature_v_shade: ShadePass,
@@ -147,6 +150,7 @@ pub struct Targets {
     pub blurred: Target2d,
     /// curvature_h's row sums: (sum diff v dD, sum smooth v dD) and (sum diff v, sum smooth v, D).
     pub curvature_a: Target2d,
+    /// The second row sums: (sum diff v, sum smooth v, D).
     pub curvature_b: Target2d,
     /// k, k_u, k_v (per pixel, before tanh), w.
     pub curvature: Target2d,

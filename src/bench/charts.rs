@@ -14,8 +14,11 @@ use std::sync::Once;
 /// What a growth chart's x axis counts.
 #[derive(Clone, Copy, Debug)]
 pub enum Axis {
+    /// Triangles drawn (the level-of-detail sweep).
     Triangles,
+    /// Pixels in the image, width x height (the image-size sweep).
     Pixels,
+    /// The curvature kernel size R (the kernel sweep).
     Kernel,
 }
 

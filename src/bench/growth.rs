@@ -26,9 +26,13 @@ pub struct GrowthSweep {
     pub model: ModelSpec,
     /// The image size of the triangle-count and kernel sweeps.
     pub size: (u32, u32),
+    /// The image sizes of the pixel-count sweep, width x height in pixels.
     pub sizes: Vec<(u32, u32)>,
+    /// The curvature kernel sizes of the kernel sweep.
     pub kernels: Vec<u32>,
+    /// The shading technique of every cell.
     pub technique: Technique,
+    /// Warm-up and measured frames per cell.
     pub run: RunOptions,
 }
 
@@ -80,6 +84,7 @@ impl GrowthSweep {
         params
     }
 
+    /// How many cells the three sweeps render together (one record each).
     pub fn cell_count(&self) -> usize {
         self.lod_fractions.len() + self.sizes.len() + self.kernels.len()
     }
@@ -88,8 +93,11 @@ impl GrowthSweep {
 /// The three sweeps' records.
 #[derive(Clone, Debug, Default)]
 pub struct GrowthResults {
+    /// The triangle-count sweep's records, one per level of detail.
     pub triangles: Vec<Record>,
+    /// The pixel-count sweep's records, one per image size.
     pub pixels: Vec<Record>,
+    /// The kernel sweep's records, one per kernel size.
     pub kernels: Vec<Record>,
 }
 

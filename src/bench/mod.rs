@@ -26,12 +26,16 @@ use std::path::Path;
 /// `gpu::Stats`; this copy also deserializes, so charts can be drawn from a saved run).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Spread {
+    /// The median, milliseconds.
     pub median: f64,
+    /// The 5th percentile, milliseconds.
     pub p5: f64,
+    /// The 95th percentile, milliseconds.
     pub p95: f64,
 }
 
 impl Spread {
+    /// The median and percentiles of `values` (milliseconds).
     pub fn of(values: &[f64]) -> Spread {
         let s = crate::gpu::Stats::of(values);
         Spread { median: s.median, p5: s.p5, p95: s.p95 }
@@ -47,6 +51,7 @@ impl From<crate::gpu::Stats> for Spread {
 /// One pass of one cell.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PassRecord {
+    /// The pass's timing scope name (e.g. `gbuffer`).
     pub name: String,
     /// GPU time inside the full frame (from the previous pass's end to this pass's end).
     pub ms: Spread,
@@ -67,8 +72,11 @@ pub struct Record {
     pub model_path: String,
     /// Vertices referenced by the index buffer.
     pub vertices: usize,
+    /// Triangles drawn.
     pub triangles: usize,
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
     /// The curvature derivative filter size; None for the original shading, which does
     /// not run the curvature pass.
@@ -78,12 +86,15 @@ pub struct Record {
     /// The pass layout: staged or fused.
     #[serde(default)]
     pub layout: String,
+    /// Frames measured.
     pub frames: usize,
+    /// Frames rendered before the measured ones and not measured.
     pub warmup: u32,
     /// GPU ms from the first pass's start to the last pass's end.
     pub frame_ms: Spread,
     /// 1000 / median frame ms.
     pub fps: f64,
+    /// Each pass's GPU times, in frame order.
     pub passes: Vec<PassRecord>,
     /// GPU ms per frame from the G-buffer pass's end to the frame's end (every pass after
     /// the G-buffer), median and spread over the same frames: the work a CPU post-process
@@ -102,12 +113,14 @@ pub struct Record {
     /// `probes::floor`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floor_ms: Option<Spread>,
+    /// The GPU's name, as the driver reports it.
     pub device: String,
     /// The driver's own description (for Mesa: its version and LLVM's).
     pub driver: String,
 }
 
 impl Record {
+    /// The pass whose timing scope is `name`, if this cell ran it.
     pub fn pass(&self, name: &str) -> Option<&PassRecord> {
         self.passes.iter().find(|p| p.name == name)
     }
@@ -135,14 +148,20 @@ pub fn used_vertices(mesh: &Mesh) -> usize {
 
 /// A model loaded and uploaded, with the label and counts the records carry.
 pub struct LoadedModel {
+    /// The label tables and charts show.
     pub label: String,
+    /// What was loaded: a file path or builtin:NAME.
     pub path: String,
+    /// Vertices referenced by the index buffer.
     pub vertices: usize,
+    /// Triangles in the mesh.
     pub triangles: usize,
+    /// The mesh uploaded for drawing.
     pub gpu: GpuMesh,
 }
 
 impl LoadedModel {
+    /// Uploads `mesh` and counts its used vertices and triangles; `label` and `path` as above.
     pub fn upload(renderer: &Renderer, label: &str, path: &str, mesh: &Mesh) -> Result<LoadedModel> {
         Ok(LoadedModel {
             label: label.to_string(),

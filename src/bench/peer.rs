@@ -25,17 +25,26 @@ pub const PEER_KERNEL: u32 = 5;
 /// What the peer prints on stdout (its last line).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct PeerReport {
+    /// Width of the G-buffer the peer read, pixels.
     pub width: u32,
+    /// Height of the G-buffer the peer read, pixels.
     pub height: u32,
+    /// Median CPU time of the peer's post-process, milliseconds.
     pub median_ms: f64,
+    /// 5th percentile of the peer's post-process time, milliseconds.
     pub p5_ms: f64,
+    /// 95th percentile of the peer's post-process time, milliseconds.
     pub p95_ms: f64,
+    /// Timed runs the statistics are over.
     pub runs: u32,
+    /// numpy's version.
     pub numpy: String,
+    /// OpenCV's version.
     pub opencv: String,
     /// OpenCV's worker threads.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub threads: Option<u32>,
+    /// The Python interpreter's version.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub python: Option<String>,
 }
@@ -43,12 +52,17 @@ pub struct PeerReport {
 /// One peer run: the cell it stands beside and what the peer reported.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PeerRecord {
+    /// The label of the cell's model.
     pub model: String,
+    /// What was loaded: a file path or builtin:NAME.
     pub model_path: String,
+    /// The curvature kernel size of the cell (PEER_KERNEL).
     pub kernel: u32,
     /// The G-buffer it read (normal.exr) and the image it wrote, relative to the bench folder.
     pub gbuffer: String,
+    /// The image the peer wrote (peer.png), relative to the bench folder.
     pub image: String,
+    /// What the peer printed, its fields flattened into the record.
     #[serde(flatten)]
     pub report: PeerReport,
 }
@@ -116,7 +130,9 @@ pub fn run_peer(
 
 /// The peer runs of a sweep, or why there are none.
 pub enum PeerOutcome {
+    /// The peer ran on every cell: one record each.
     Ran(Vec<PeerRecord>),
+    /// The peer could not run, and why.
     Unavailable(String),
 }
 

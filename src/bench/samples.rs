@@ -9,7 +9,9 @@ use std::path::Path;
 /// The output format, from the file's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// A .json file.
     Json,
+    /// A .csv file.
     Csv,
 }
 
@@ -26,10 +28,15 @@ impl Format {
 
 /// What the file says about the run besides the samples.
 pub struct Context<'a> {
+    /// The label of the model rendered.
     pub model: &'a str,
+    /// Triangles drawn.
     pub triangles: usize,
+    /// The GPU's name.
     pub device: &'a str,
+    /// The driver's own description.
     pub driver: &'a str,
+    /// Frames rendered before the measured ones and not measured.
     pub warmup: u32,
 }
 

@@ -17,7 +17,9 @@ const PAPER_CSV: &str = include_str!("../../docs/paper-table1.csv");
 /// One model of the sweep: the label the tables show and what to load.
 #[derive(Clone, Debug)]
 pub struct ModelSpec {
+    /// The label the tables show (the paper's model name for the Table 1 files).
     pub label: String,
+    /// What to load: a file path or builtin:NAME.
     pub path: String,
 }
 
@@ -34,6 +36,7 @@ pub const TABLE1_MODELS: [(&str, &str); 4] = [
 /// The model of the quick sweep: the real elephant, the smallest Table 1 cell.
 pub const QUICK_MODEL: (&str, &str) = TABLE1_MODELS[0];
 
+/// The four Table 1 models (`TABLE1_MODELS`) as specs.
 pub fn default_models() -> Vec<ModelSpec> {
     TABLE1_MODELS.iter().map(|&(label, path)| ModelSpec { label: label.into(), path: path.into() }).collect()
 }
@@ -72,14 +75,19 @@ pub fn check_models(models: &[ModelSpec]) -> Result<()> {
 /// What a Table 1 sweep renders.
 #[derive(Clone, Debug)]
 pub struct Sweep {
+    /// The models, each rendered at every cell.
     pub models: Vec<ModelSpec>,
+    /// The image sizes, width x height in pixels.
     pub sizes: Vec<(u32, u32)>,
+    /// The curvature kernel sizes.
     pub kernels: Vec<u32>,
+    /// The techniques rendered at each kernel (RS and GBS for the paper's sweep).
     pub techniques: Vec<Technique>,
     /// Also the original shading (no kernel) once per model and size.
     pub original: bool,
     /// The pass layout of every cell.
     pub passes: PassLayout,
+    /// Warm-up and measured frames per cell.
     pub run: RunOptions,
 }
 
@@ -123,6 +131,7 @@ impl Sweep {
         cells
     }
 
+    /// How many cells the sweep renders: every model times every cell's parameters.
     pub fn cell_count(&self) -> usize {
         self.models.len() * self.cells().len()
     }
@@ -190,13 +199,21 @@ pub fn write(dir: &Path, records: &[Record], note: &str, peers: &[PeerRecord]) -
 /// One row of the paper's Table 1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PaperRow {
+    /// The paper's model name.
     pub model: String,
+    /// The model's vertex count, as the paper gives it.
     pub vertices: u64,
+    /// The model's triangle count, as the paper gives it.
     pub triangles: u64,
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
+    /// The curvature kernel size.
     pub kernel: u32,
+    /// Radiance Scaling's frames per second in the paper.
     pub rs_fps: f64,
+    /// Geometry-based Shading's frames per second in the paper.
     pub gbs_fps: f64,
 }
 

@@ -355,6 +355,7 @@ pub struct RenderParams {
     pub technique: Technique,
     /// The pass layout.
     pub passes: PassLayout,
+    /// The enhancement passes' parameters: normal blur and enhancement, curvature, scaling.
     pub enhancement: Enhancement,
     /// Radiance Scaling's parameters.
     pub radiance_scaling: RadianceScaling,

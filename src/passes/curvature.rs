@@ -24,10 +24,12 @@ pub const VERTICAL: &[Slot] = &[
     Slot::write("direction"),
 ];
 
+/// The horizontal curvature pass, curvature_h (glsl/curvature_h.comp).
 pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
     ComputePass::new(gpu, "curvature_h", shaders::CURVATURE_H_COMP, HORIZONTAL, globals)
 }
 
+/// The vertical curvature pass, curvature_v (glsl/curvature_v.comp).
 pub fn vertical(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
     ComputePass::new(gpu, "curvature_v", shaders::CURVATURE_V_COMP, VERTICAL, globals)
 }

@@ -15,7 +15,9 @@ use std::sync::Arc;
 /// A workgroup of `local.0 x local.1` invocations, each handling `pixels` along a row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct Shape {
+    /// The workgroup size in invocations, x and y.
     pub local: (u32, u32),
+    /// Pixels each invocation handles along a row.
     pub pixels: u32,
 }
 
@@ -34,8 +36,11 @@ pub const SHAPES: &[Shape] = &[
 /// The floor at one size: the fastest shape's GPU time, and every shape's median.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Floor {
+    /// The fastest shape.
     pub shape: Shape,
+    /// The fastest shape's GPU time, milliseconds.
     pub ms: Stats,
+    /// Every shape tried, with its median GPU milliseconds.
     pub tried: Vec<(Shape, f64)>,
 }
 

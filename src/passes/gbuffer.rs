@@ -45,6 +45,7 @@ impl GBufferPass {
     /// The pass's timing scope.
     pub const NAME: &'static str = "gbuffer";
 
+    /// Builds the render pass and pipeline after checking the shaders (passes/contract.rs).
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
         contract::check("gbuffer", shaders::GBUFFER_VERT, &[], false)?;
         contract::check("gbuffer", shaders::GBUFFER_FRAG, &[], false)?;

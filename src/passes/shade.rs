@@ -39,9 +39,12 @@ const COLOR: Slot = Slot::write("color");
 
 /// The shading pass: one pipeline per style and technique.
 pub struct ShadePass {
+    /// The timing name.
     pub name: &'static str,
+    /// The images it binds, in binding order.
     pub slots: &'static [Slot],
     shader: shaders::Spirv,
+    /// Its render pass (the colour target).
     pub render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
     pipelines: HashMap<(Style, Technique), Owned<vk::Pipeline>>,
