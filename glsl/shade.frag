@@ -15,14 +15,24 @@ layout(constant_id = 1) const uint TECHNIQUE = TECHNIQUE_GBS;
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;     // G-buffer n
 layout(set = 1, binding = 1, rgba32f) uniform readonly image2D shading_normals;  // n' (or n)
 layout(set = 1, binding = 2, rgba32f) uniform readonly image2D curvature;        // k, k_u, k_v, w
+layout(set = 1, binding = 3, rgba32f) uniform writeonly image2D color_linear;    // read-back only
 
 layout(location = 0) out vec4 out_color;
+
+// With FLAG_STORE_FOR_READBACK, the linear colour before the target's 8-bit sRGB encoding
+// (and unclamped): what 16-bit PNG and EXR outputs are made from.
+void store_linear(ivec2 pixel, vec4 color) {
+    if ((frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u) {
+        imageStore(color_linear, pixel, color);
+    }
+}
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     vec4 g = imageLoad(normal_depth, pixel);
     if (g.w <= 0.0) {
         out_color = frame.background;
+        store_linear(pixel, out_color);
         return;
     }
     const bool scaled = TECHNIQUE == TECHNIQUE_GBS || TECHNIQUE == TECHNIQUE_RS;
@@ -30,4 +40,5 @@ void main() {
     float k = (scaled || STYLE == STYLE_CURVATURE) ? imageLoad(curvature, pixel).x : 0.0;
     vec3 color = shade_pixel(STYLE, TECHNIQUE, g, n, k, gl_FragCoord.xy);
     out_color = vec4(color, 1.0);
+    store_linear(pixel, out_color);
 }

@@ -17,10 +17,19 @@ layout(set = 1, binding = 2, rgba32f) uniform readonly image2D curvature_a;   //
 layout(set = 1, binding = 3, rgba32f) uniform readonly image2D curvature_b;
 layout(set = 1, binding = 4, rgba32f) uniform writeonly image2D curvature;    // read-back only
 layout(set = 1, binding = 5, rgba32f) uniform writeonly image2D direction;
+layout(set = 1, binding = 6, rgba32f) uniform writeonly image2D color_linear;  // read-back only
 
 #include "curvature.glsl"
 
 layout(location = 0) out vec4 out_color;
+
+// With FLAG_STORE_FOR_READBACK, the linear colour before the target's 8-bit sRGB encoding
+// (and unclamped): what 16-bit PNG and EXR outputs are made from.
+void store_linear(ivec2 pixel, vec4 color) {
+    if ((frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u) {
+        imageStore(color_linear, pixel, color);
+    }
+}
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
@@ -34,8 +43,10 @@ void main() {
     }
     if (g.w <= 0.0) {
         out_color = frame.background;
+        store_linear(pixel, out_color);
         return;
     }
     vec3 n = imageLoad(normals, pixel).xyz;
     out_color = vec4(shade_pixel(STYLE, TECHNIQUE, g, n, c.k.x, gl_FragCoord.xy), 1.0);
+    store_linear(pixel, out_color);
 }

@@ -95,7 +95,7 @@ const FLOAT: vk::ImageUsageFlags =
     vk::ImageUsageFlags::from_raw(vk::ImageUsageFlags::STORAGE.as_raw() | vk::ImageUsageFlags::TRANSFER_SRC.as_raw());
 
 /// Every target, in the order of `Targets`' fields.
-const TARGETS: [Target; 10] = [
+const TARGETS: [Target; 11] = [
     Target {
         name: "normal_depth",
         format: NORMAL_DEPTH_FORMAT,
@@ -115,6 +115,7 @@ const TARGETS: [Target; 10] = [
     Target { name: "curvature_b", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: false },
     Target { name: "curvature", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
     Target { name: "direction", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
+    Target { name: "color_linear", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
     Target {
         name: "color",
         format: COLOR_FORMAT,
@@ -157,6 +158,9 @@ pub struct Targets {
     /// Unit direction of k_u in view x, y.
     pub direction: Target2d,
     /// The shaded image (RGBA8 sRGB), always read back.
+    /// The shading's linear colour before the 8-bit sRGB encoding (stored only when read back).
+    pub color_linear: Target2d,
+    /// The colour target (RGBA8 sRGB).
     pub color: Target2d,
     gbuffer_framebuffer: Owned<vk::Framebuffer>,
     shade_framebuffer: Owned<vk::Framebuffer>,
@@ -185,7 +189,7 @@ impl Targets {
             };
             Ok(Target2d { image, readback })
         };
-        let [normal_depth, depth, partial, enhanced, blurred, curvature_a, curvature_b, curvature, direction, color] =
+        let [normal_depth, depth, partial, enhanced, blurred, curvature_a, curvature_b, curvature, direction, color_linear, color] =
             &TARGETS;
         let (normal_depth, depth) = (make(normal_depth)?, make(depth)?);
         let color = make(color)?;
@@ -209,6 +213,7 @@ impl Targets {
             curvature_b: make(curvature_b)?,
             curvature: make(curvature)?,
             direction: make(direction)?,
+            color_linear: make(color_linear)?,
             color,
             gbuffer_framebuffer,
             shade_framebuffer,
@@ -237,14 +242,14 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let (nd, depth, color) = (&t.normal_depth.image, &t.depth.image, &t.color.image);
     let (partial, enhanced, blurred) = (&t.partial.image, &t.enhanced.image, &t.blurred.image);
     let (rows_a, rows_b) = (&t.curvature_a.image, &t.curvature_b.image);
-    let (curvature, direction) = (&t.curvature.image, &t.direction.image);
+    let (curvature, direction, linear) = (&t.curvature.image, &t.direction.image, &t.color_linear.image);
 
     // Every target starts the frame discarded, once all earlier work on the queue is done
     // with it, in the layout of its first use. The storage images go to GENERAL for any
     // shader use: a skipped pass leaves its output unwritten but in the layout the shading
     // pass's descriptors name.
     rec.discard(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT), (color, COLOR_ATTACHMENT)]);
-    let storage = [partial, enhanced, blurred, rows_a, rows_b, curvature, direction];
+    let storage = [partial, enhanced, blurred, rows_a, rows_b, curvature, direction, linear];
     rec.discard(&storage.map(|image| (image, STORAGE)));
     // Where a recording of one pass alone must leave every target (Recorder::isolating).
     let starts: Vec<_> = [nd, depth, color].iter().chain(&storage).map(|&i| (i, i.state.get().layout)).collect();
@@ -274,8 +279,8 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
         // Pass 4b + 5, fused: the columns' sums inside the shading, where k is used (it is
         // stored only for the read-back).
         rec.to(&[(rows_a, FRAGMENT_READ), (rows_b, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
-        rec.to(&[(curvature, sync::FRAGMENT_WRITE), (direction, sync::FRAGMENT_WRITE)]);
-        let images = [nd, normals, rows_a, rows_b, curvature, direction];
+        rec.to(&[(curvature, sync::FRAGMENT_WRITE), (direction, sync::FRAGMENT_WRITE), (linear, sync::FRAGMENT_WRITE)]);
+        let images = [nd, normals, rows_a, rows_b, curvature, direction, linear];
         passes.curvature_v_shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &images, color)?;
     } else {
         if plan.curvature {
@@ -284,14 +289,15 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
             passes.curvature_v.dispatch(rec, globals, &[normals, rows_a, rows_b, curvature, direction], extent)?;
         }
         // Pass 5: shading.
-        rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
-        passes.shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &[nd, normals, curvature], color)?;
+        rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT), (linear, sync::FRAGMENT_WRITE)]);
+        let images = [nd, normals, curvature, linear];
+        passes.shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &images, color)?;
     }
 
     // Readback (not a pass of the technique, so outside the timing scopes).
     let mut copies = vec![&t.color];
     if inputs.read_buffers {
-        copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction]);
+        copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction, &t.color_linear]);
     }
     let to_copy: Vec<(&Image, Use)> = copies.iter().map(|c| (&c.image, sync::TRANSFER_READ)).collect();
     rec.to(&to_copy);

@@ -47,6 +47,9 @@ pub struct RenderOutput {
     /// RGBA32F enhanced normals n' and depth (equal to the G-buffer when no enhancement
     /// ran), if requested.
     pub enhanced: Option<Vec<f32>>,
+    /// RGBA32F linear colour before the target's 8-bit sRGB encoding, unclamped, rows top to
+    /// bottom (alpha as written), if the float buffers were requested.
+    pub color_linear: Option<Vec<f32>>,
     /// RGBA32F blurred normals n_s and depth, if requested and the enhancement passes ran.
     pub blurred: Option<Vec<f32>>,
     /// RGBA32F (k, k_u, k_v, w) per pixel, if requested and the curvature pass ran.
@@ -319,6 +322,7 @@ impl Renderer {
         let color = readback(&targets.color)?.mapped().to_vec();
         let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) =
             (None, None, None, None, None);
+        let mut color_linear = None;
         if run.read_buffers {
             normal_depth = Some(floats(&targets.normal_depth)?);
             enhanced = if plan.enhance { Some(floats(&targets.enhanced)?) } else { normal_depth.clone() };
@@ -329,6 +333,7 @@ impl Renderer {
                 curvature = Some(floats(&targets.curvature)?);
                 direction = Some(floats(&targets.direction)?);
             }
+            color_linear = Some(floats(&targets.color_linear)?);
         }
         Ok(RenderOutput {
             width: params.width,
@@ -339,6 +344,7 @@ impl Renderer {
             blurred,
             curvature,
             direction,
+            color_linear,
             camera,
             plan,
             listing,

@@ -45,21 +45,34 @@ fn sixteen_bit_png_and_exr_agree_with_the_8_bit_image() {
     assert_eq!(sixteen.color(), image::ColorType::Rgba16, "a 16-bit file, not 8 bits widened on reading");
     let sixteen = sixteen.to_rgba16();
     let float = image::open(&exr).unwrap().to_rgba32f();
-    let mut covered = 0;
+    let (mut covered, mut worst) = (0, 0f32);
     for ((p8, p16), pf) in eight.pixels().zip(sixteen.pixels()).zip(float.pixels()) {
         for c in 0..4 {
-            // Half an 8-bit step, the rounding of the 8-bit image, plus float slack.
+            // The 16-bit and float colours are the shading's linear colour, exactly encoded;
+            // the 8-bit target is the device's sRGB encoding of the same value, whose
+            // rounding is not exact (Vulkan allows the sRGB encode an error of up to one
+            // step; lavapipe's measured worst is printed): one step.
             let from16 = p16.0[c] as f32 / 257.0;
-            assert!((from16 - p8.0[c] as f32).abs() <= 0.51, "16-bit {p16:?} vs 8-bit {p8:?}");
+            worst = worst.max((from16 - p8.0[c] as f32).abs());
+            assert!((from16 - p8.0[c] as f32).abs() <= 1.0, "16-bit {p16:?} vs 8-bit {p8:?}");
             let encoded = if c == 3 { pf.0[c] } else { output::srgb_encode(pf.0[c]) };
-            assert!((encoded * 255.0 - p8.0[c] as f32).abs() <= 0.51, "EXR {pf:?} vs 8-bit {p8:?}");
+            assert!((encoded * 255.0 - p8.0[c] as f32).abs() <= 1.0, "EXR {pf:?} vs 8-bit {p8:?}");
         }
         covered += (p8.0[3] == 255) as u32;
     }
     assert!(covered > 100, "the torus covers part of the frame ({covered} pixels)");
-    // Background: linear 0.2 stored in the EXR as linear (within the 8-bit rounding), alpha 0.
+    eprintln!("16-bit against the 8-bit target: worst {worst} of a step");
+    // The float colour is the shading's own, finer than the 8-bit image: most covered
+    // pixels fall between 8-bit codes (a colour decoded from the 8-bit image would sit on
+    // them), and the background is the given 0.2 itself, not its 8-bit rounding.
+    let between = float
+        .pixels()
+        .filter(|p| p.0[3] == 1.0)
+        .filter(|p| (0..3).any(|c| ((output::srgb_encode(p.0[c]) * 255.0).fract() - 0.5).abs() < 0.45))
+        .count();
+    assert!(between * 2 > covered as usize, "{between} of {covered} covered pixels between 8-bit codes");
     let corner = float.get_pixel(0, 0).0;
-    assert!((corner[0] - 0.2).abs() < 0.005 && corner[3] == 0.0, "{corner:?}");
+    assert!((corner[0] - 0.2).abs() < 1e-6 && corner[3] == 0.0, "{corner:?}");
 }
 
 #[test]

@@ -6,7 +6,7 @@ use super::args::{warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
 use clap::Args;
 use gbshade::output::{self, ImageKind};
-use gbshade::params::{self, RenderParams, Style};
+use gbshade::params::{self, RenderParams};
 use gbshade::{scene, Error, GpuOptions, RenderOutput, Renderer, RunOptions};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -253,12 +253,10 @@ pub fn view_yaw(start: f32, k: u32, views: u32) -> f32 {
 /// for every code, but no finer than the 8-bit image and clipped to [0, 1]. When the frame
 /// fills `RenderOutput::color_linear` (requested), this returns it instead.
 fn linear_color(out: &RenderOutput) -> Vec<f32> {
-    output::linear_from_srgb8(&out.color)
-}
-
-/// True for the styles whose EXR holds raw values rather than colour.
-fn is_study_view(style: Style) -> bool {
-    !matches!(style, Style::Phong | Style::Toon | Style::Gooch)
+    match &out.color_linear {
+        Some(linear) => linear.clone(),
+        None => output::linear_from_srgb8(&out.color),
+    }
 }
 
 /// Renders everything `args` asks for on `device` and returns the files written. With
@@ -303,11 +301,12 @@ pub fn run(
     if count_views {
         progress.set_total(images as u64);
     }
-    let study = is_study_view(params.style.style);
     let run = RunOptions {
         warmup: args.scene.warmup,
         frames: args.scene.frames,
-        read_buffers: args.dump.is_some() || (kind == ImageKind::Exr && study),
+        // Float and 16-bit outputs need the float buffers: the linear colour, or a study
+        // view's raw values.
+        read_buffers: args.dump.is_some() || kind == ImageKind::Exr || args.png_depth == 16,
     };
 
     let mut written = Vec::new();

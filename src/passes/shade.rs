@@ -20,8 +20,9 @@ use std::sync::Arc;
 pub const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
 /// Staged: the G-buffer (for coverage and depth), the normals to shade with (n' or n), the
-/// curvature.
-pub const STAGED: &[Slot] = &[Slot::read("normal_depth"), Slot::read("shading_normals"), Slot::read("curvature")];
+/// curvature; and where the linear colour is stored for the read-back.
+pub const STAGED: &[Slot] =
+    &[Slot::read("normal_depth"), Slot::read("shading_normals"), Slot::read("curvature"), Slot::write("color_linear")];
 
 /// Fused: the G-buffer, the normals (shaded and differentiated), curvature_h's row sums,
 /// and where k and its direction are stored for the read-back.
@@ -32,6 +33,7 @@ pub const FUSED: &[Slot] = &[
     Slot::read("curvature_b"),
     Slot::write("curvature"),
     Slot::write("direction"),
+    Slot::write("color_linear"),
 ];
 
 /// The colour target, as the render pass's attachment.
