@@ -24,6 +24,7 @@ use crate::error::Result;
 use crate::gpu::recorder::{Recorder, Slot};
 use crate::gpu::sync::{self, Use};
 use crate::gpu::{pipeline, Buffer, Gpu, Image, MemoryLocation, Owned};
+use crate::params::RenderParams;
 use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
 use crate::passes::{blur, curvature, ComputePass, GBufferPass, GpuMesh, ShadePass};
@@ -60,6 +61,18 @@ impl Passes {
             shade: ShadePass::staged(gpu, globals)?,
             curvature_v_shade: ShadePass::fused(gpu, globals)?,
         })
+    }
+
+    /// The shading pipeline a frame with `params` and `plan` records: the fused layout's
+    /// pass or the staged one's, for the style and technique (made on first use).
+    pub fn shading_pipeline(
+        &mut self,
+        gpu: &Arc<Gpu>,
+        params: &RenderParams,
+        plan: &FramePlan,
+    ) -> Result<vk::Pipeline> {
+        let shade = if plan.fused { &mut self.curvature_v_shade } else { &mut self.shade };
+        shade.prepare(gpu, params.style.style, params.technique)
     }
 
     /// The timing scope name of the pass called `name`, if there is one.

@@ -157,8 +157,7 @@ impl Renderer {
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
-        let shade = if plan.fused { &mut self.passes.curvature_v_shade } else { &mut self.passes.shade };
-        let shading = shade.prepare(&self.gpu, params.style.style, params.technique)?;
+        let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
         let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, shading };
         let mut out = Vec::new();
         for name in names {
@@ -290,8 +289,7 @@ impl Renderer {
         self.uniforms.flush()?;
 
         let plan = FramePlan::for_params(params);
-        let shade = if plan.fused { &mut self.passes.curvature_v_shade } else { &mut self.passes.shade };
-        let shading = shade.prepare(&self.gpu, params.style.style, params.technique)?;
+        let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
         let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: run.read_buffers, shading };
         let cmd = self.commands.begin()?;
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);

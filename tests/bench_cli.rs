@@ -3,17 +3,9 @@
 
 mod common;
 
+use common::{assert_exit, stderr};
+
 use common::gbshade;
-use std::process::Output;
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn assert_exit(out: &Output, code: i32, message: &str) {
-    assert_eq!(out.status.code(), Some(code), "stderr: {}", stderr(out));
-    assert!(stderr(out).contains(message), "expected {message:?} in stderr: {}", stderr(out));
-}
 
 #[test]
 fn bench_refuses_bad_requests_before_any_gpu_work() {

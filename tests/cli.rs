@@ -3,18 +3,11 @@
 
 mod common;
 
+use common::{assert_exit, stderr};
+
 use common::gbshade;
 
-use std::process::{Command, Output};
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn assert_exit(out: &Output, code: i32, message: &str) {
-    assert_eq!(out.status.code(), Some(code), "stderr: {}", stderr(out));
-    assert!(stderr(out).contains(message), "expected {message:?} in stderr: {}", stderr(out));
-}
+use std::process::Command;
 
 #[test]
 fn render_writes_png_dump_and_timings() {

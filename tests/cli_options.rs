@@ -4,18 +4,11 @@
 
 mod common;
 
+use common::{assert_exit, stderr};
+
 use common::{gbshade, srgb_encode};
 use std::collections::BTreeSet;
 use std::process::Output;
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn assert_exit(out: &Output, code: i32, message: &str) {
-    assert_eq!(out.status.code(), Some(code), "stderr: {}", stderr(out));
-    assert!(stderr(out).contains(message), "expected {message:?} in stderr: {}", stderr(out));
-}
 
 /// The flags named by the warnings on stderr, each as "FLAG" or "VARIANT: FLAG", and
 /// checks that every warning is one line of the form "gbshade: warning: ... has no effect: WHY".

@@ -3,13 +3,11 @@
 
 mod common;
 
+use common::stderr;
+
 use common::gbshade;
 use std::path::Path;
 use std::process::Output;
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 fn stdout(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()

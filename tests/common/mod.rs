@@ -73,12 +73,18 @@ pub fn color_at(out: &RenderOutput, i: u32, j: u32) -> [u8; 4] {
 
 /// The sRGB transfer function, as the RGBA8_SRGB target encodes linear values.
 pub fn srgb_encode(linear: f32) -> f32 {
-    let c = linear.clamp(0.0, 1.0);
-    if c <= 0.0031308 {
-        12.92 * c
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
+    gbshade::output::srgb_encode(linear)
+}
+
+/// A finished command's standard error, as text.
+pub fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Asserts the exit code and that standard error contains `message`.
+pub fn assert_exit(out: &std::process::Output, code: i32, message: &str) {
+    assert_eq!(out.status.code(), Some(code), "stderr: {}", stderr(out));
+    assert!(stderr(out).contains(message), "expected {message:?} in stderr: {}", stderr(out));
 }
 
 /// Where failing tests leave their images: target/test-output/NAME.
