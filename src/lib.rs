@@ -5,6 +5,7 @@
 //! `examples/embed.rs` does all of it, and reads back the float buffers and timings.
 #![warn(missing_docs)]
 
+pub mod accuracy;
 pub mod bench;
 pub mod checks;
 pub mod error;

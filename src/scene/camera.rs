@@ -4,7 +4,7 @@
 //! (frame.rs) puts +y up on screen.
 
 use super::mesh::BoundingSphere;
-use glam::{Mat4, Vec3};
+use glam::{DVec3, Mat4, Vec3};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
@@ -122,6 +122,40 @@ impl Camera {
     }
 }
 
+impl Camera {
+    /// The size of one pixel in view units at linear depth `depth` (view units in front
+    /// of the eye) in an image `height` pixels high: the pixel size of an orthographic
+    /// camera everywhere, 2 z / (proj[1][1] height) for a perspective one. Curvature per
+    /// view unit is curvature per pixel divided by this.
+    pub fn pixel_size(&self, depth: f32, height: u32) -> f32 {
+        match self.view_units_per_pixel {
+            Some(s) => s,
+            None => 2.0 * depth / (self.proj.y_axis.y * height as f32),
+        }
+    }
+
+    /// The view-space ray through the point (`x`, `y`) of a `width` x `height` image, in
+    /// pixels from its top-left corner (rows grow downward; a pixel's centre is at
+    /// (i + 0.5, j + 0.5), where the rasterizer samples it): its origin and unit direction.
+    /// Orthographic rays start on the plane z = 0 and run along -z; perspective rays
+    /// start at the eye.
+    pub fn pixel_ray(&self, x: f64, y: f64, width: u32, height: u32) -> (DVec3, DVec3) {
+        let ndc_x = 2.0 * x / width as f64 - 1.0;
+        // The viewport's negative height (frame.rs): NDC +1 is the top row.
+        let ndc_y = 1.0 - 2.0 * y / height as f64;
+        let p = self.proj.as_dmat4();
+        match self.projection {
+            Projection::Ortho => (
+                DVec3::new((ndc_x - p.w_axis.x) / p.x_axis.x, (ndc_y - p.w_axis.y) / p.y_axis.y, 0.0),
+                DVec3::NEG_Z,
+            ),
+            Projection::Perspective => {
+                (DVec3::ZERO, DVec3::new(ndc_x / p.x_axis.x, ndc_y / p.y_axis.y, -1.0).normalize())
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -146,5 +180,31 @@ mod tests {
         // One view unit to the right moves 1/s pixels: NDC x changes by 2/(width) per pixel.
         let ndc = (cam.proj * Vec3::new(1.0, 0.0, -2.0).extend(1.0)).x;
         assert!((ndc * 200.0 - 1.0 / s).abs() < 1e-3);
+    }
+
+    #[test]
+    fn pixel_rays_land_on_their_pixels_and_pixel_size_matches_the_rays_spacing() {
+        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        for projection in [Projection::Ortho, Projection::Perspective] {
+            let params = CameraParams { projection, ..Default::default() };
+            let (w, h) = (320, 240);
+            let cam = Camera::framing(&bounds, &params, w, h);
+            let (i, j) = (40.5, 200.5); // lower left quadrant: view x < 0, y < 0
+            let (o, d) = cam.pixel_ray(i, j, w, h);
+            let p = (o + d * 3.0).as_vec3();
+            let clip = cam.proj * p.extend(1.0);
+            let (nx, ny) = (clip.x / clip.w, clip.y / clip.w);
+            assert!(p.x < 0.0 && p.y < 0.0, "{p}");
+            assert!(((nx + 1.0) * 0.5 * w as f32 - i as f32).abs() < 1e-3);
+            assert!(((1.0 - ny) * 0.5 * h as f32 - j as f32).abs() < 1e-3);
+            // Two rays one row apart, at depth z, are pixel_size(z) apart.
+            let z = 3.5;
+            let at = |y: f64| {
+                let (o, d) = cam.pixel_ray(160.5, y, w, h);
+                o + d * ((z - -o.z) / -d.z)
+            };
+            let spacing = (at(100.5) - at(101.5)).length() as f32;
+            assert!((spacing / cam.pixel_size(z as f32, h) - 1.0).abs() < 1e-3, "{projection:?}");
+        }
     }
 }
