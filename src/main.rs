@@ -35,6 +35,9 @@ enum Command {
     Compare(cli::compare::CompareArgs),
     /// Benchmark sweeps: the paper's Table 1 and cost-growth charts.
     Bench(cli::bench::BenchArgs),
+    /// Curvature estimators against analytic ground truth: errors, sign, GPU time; CSV,
+    /// JSON, markdown and charts (full sweep about 5 minutes on lavapipe, --quick about 1).
+    Accuracy(cli::accuracy::AccuracyArgs),
     /// Render the jobs of a TOML or JSON file in one process, with a summary at the end.
     Batch(cli::batch::BatchArgs),
     /// List the Vulkan devices and whether gbshade can use them.
@@ -101,6 +104,7 @@ fn main() -> ExitCode {
         }
         Command::Bench(args) => cli::bench::run(args),
         Command::Batch(args) => cli::batch::command(args, cli.quiet),
+        Command::Accuracy(args) => cli::accuracy::run(args, cli.quiet),
         Command::Devices { json } => devices(json),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "gbshade", &mut std::io::stdout());

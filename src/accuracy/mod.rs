@@ -7,6 +7,9 @@
 //! `report` the CSV, JSON and markdown; `charts` the speed-versus-accuracy chart and the
 //! error charts.
 
+pub mod charts;
+pub mod report;
 pub mod scenes;
-pub mod truth;
 pub mod stats;
+pub mod sweep;
+pub mod truth;

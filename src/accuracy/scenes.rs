@@ -35,9 +35,7 @@ impl Height {
     /// f, its gradient (f_x, f_y) and Hessian (f_xx, f_xy, f_yy) at (x, y).
     fn eval(&self, x: f64, y: f64) -> (f64, [f64; 2], [f64; 3]) {
         match *self {
-            Height::Saddle { a, b } => {
-                ((x * x / a - y * y / b) * 0.5, [x / a, -y / b], [1.0 / a, 0.0, -1.0 / b])
-            }
+            Height::Saddle { a, b } => ((x * x / a - y * y / b) * 0.5, [x / a, -y / b], [1.0 / a, 0.0, -1.0 / b]),
             Height::Sine { amp, freq: w } => {
                 let (sx, cx) = (w * x).sin_cos();
                 let (sy, cy) = (w * y).sin_cos();
@@ -118,7 +116,11 @@ impl Surface {
             }
             Surface::Ellipsoid { axes } => {
                 let inv2 = DVec3::from(axes).powf(-2.0);
-                Implicit { value: (p * p * inv2).element_sum() - 1.0, gradient: 2.0 * p * inv2, hessian: diag(2.0 * inv2) }
+                Implicit {
+                    value: (p * p * inv2).element_sum() - 1.0,
+                    gradient: 2.0 * p * inv2,
+                    hessian: diag(2.0 * inv2),
+                }
             }
             Surface::Cylinder { r, .. } => Implicit {
                 value: p.x * p.x + p.z * p.z - r * r,
@@ -141,11 +143,7 @@ impl Surface {
                 Implicit {
                     value: p.z - f,
                     gradient: DVec3::new(-fx, -fy, 1.0),
-                    hessian: DMat3::from_cols(
-                        DVec3::new(-fxx, -fxy, 0.0),
-                        DVec3::new(-fxy, -fyy, 0.0),
-                        DVec3::ZERO,
-                    ),
+                    hessian: DMat3::from_cols(DVec3::new(-fxx, -fxy, 0.0), DVec3::new(-fxy, -fyy, 0.0), DVec3::ZERO),
                 }
             }
         }
@@ -267,7 +265,8 @@ pub struct Scene {
     pub name: &'static str,
     /// The surface.
     pub surface: Surface,
-    /// Cells of the fine tessellation (sub-pixel triangles at the sweep's sizes).
+    /// Cells of the fine tessellation at an image 600 pixels high (triangles about a
+    /// pixel wide; `cells` scales it with the image).
     pub fine: u32,
     /// Cells of the coarse tessellation (triangles several pixels wide: faceting).
     pub coarse: u32,
@@ -277,12 +276,19 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The mesh at a density, displaced by `noise` (a fraction of the feature size).
-    pub fn mesh(&self, density: Density, noise: f64) -> Mesh {
-        let mesh = self.surface.mesh(match density {
-            Density::Fine => self.fine,
+    /// The cells of a tessellation for an image `height` pixels high: the fine one in
+    /// proportion to the image (no more triangles than it resolves), the coarse one fixed.
+    pub fn cells(&self, density: Density, height: u32) -> u32 {
+        match density {
+            Density::Fine => ((self.fine as f64 * height as f64 / 600.0 / 8.0).round() as u32).max(4) * 8,
             Density::Coarse => self.coarse,
-        });
+        }
+    }
+
+    /// The mesh with `cells` (`Scene::cells`), displaced by `noise` (a fraction of the
+    /// feature size).
+    pub fn mesh(&self, cells: u32, noise: f64) -> Mesh {
+        let mesh = self.surface.mesh(cells);
         if noise > 0.0 {
             displaced(&mesh, noise * self.surface.feature_size())
         } else {
@@ -304,39 +310,39 @@ pub enum Density {
 /// Every analytic scene.
 pub fn all() -> Vec<Scene> {
     vec![
-        Scene { name: "sphere", surface: Surface::Sphere { r: 1.0 }, fine: 1024, coarse: 48, threshold: 0.2 },
+        Scene { name: "sphere", surface: Surface::Sphere { r: 1.0 }, fine: 512, coarse: 48, threshold: 0.2 },
         Scene {
             name: "ellipsoid",
             surface: Surface::Ellipsoid { axes: [1.3, 0.9, 0.6] },
-            fine: 1024,
+            fine: 512,
             coarse: 48,
             threshold: 0.25,
         },
         Scene {
             name: "cylinder",
             surface: Surface::Cylinder { r: 1.0, height: 3.0 },
-            fine: 2048,
+            fine: 1024,
             coarse: 48,
             threshold: 0.1,
         },
         Scene {
             name: "torus",
             surface: Surface::Torus { major: 1.0, minor: 0.4 },
-            fine: 2048,
+            fine: 1024,
             coarse: 64,
             threshold: 0.3,
         },
         Scene {
             name: "saddle",
             surface: Surface::HeightField { height: Height::Saddle { a: 1.0, b: 2.5 }, half: 1.0 },
-            fine: 512,
+            fine: 256,
             coarse: 24,
             threshold: 0.05,
         },
         Scene {
             name: "sine",
             surface: Surface::HeightField { height: Height::Sine { amp: 0.08, freq: TAU }, half: 1.0 },
-            fine: 768,
+            fine: 384,
             coarse: 48,
             threshold: 0.5,
         },
@@ -380,7 +386,7 @@ mod tests {
     #[test]
     fn meshes_lie_on_their_surfaces_with_outward_normals() {
         for scene in all() {
-            let mesh = scene.mesh(Density::Coarse, 0.0);
+            let mesh = scene.mesh(scene.coarse, 0.0);
             mesh.validate().unwrap();
             for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
                 let p = p.as_dvec3();
@@ -399,8 +405,8 @@ mod tests {
     #[test]
     fn displacement_moves_by_at_most_the_amplitude_and_keeps_seams_closed() {
         let scene = by_name("sphere").unwrap();
-        let mesh = scene.mesh(Density::Coarse, 0.0);
-        let noisy = scene.mesh(Density::Coarse, 0.01);
+        let mesh = scene.mesh(scene.coarse, 0.0);
+        let noisy = scene.mesh(scene.coarse, 0.01);
         let mut moved = 0.0f32;
         for (a, b) in mesh.positions.iter().zip(&noisy.positions) {
             moved = moved.max(a.distance(*b));

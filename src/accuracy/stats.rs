@@ -178,10 +178,11 @@ pub fn evaluate(truth: &Truth, estimate: &Estimate, margin: f64, threshold: f64)
         if rendered != truth.covered[i] {
             // Within 1.5 px of the silhouette a pixel centre can fall either side of the
             // tessellated rim; farther in, a mismatch means a misplaced camera.
-            let near_rim = truth.distance[i] <= 1.5 || !truth.covered[i] && {
-                let (x, y) = (i as u32 % truth.width, i as u32 / truth.width);
-                neighbour_covered(truth, x, y)
-            };
+            let near_rim = truth.distance[i] <= 1.5
+                || !truth.covered[i] && {
+                    let (x, y) = (i as u32 % truth.width, i as u32 / truth.width);
+                    neighbour_covered(truth, x, y)
+                };
             if !near_rim {
                 coverage_mismatch += 1;
             }
@@ -333,7 +334,12 @@ mod tests {
             }
         }
         let size = |_: f32| pixel;
-        let est = Estimate { curvature: &curvature, normal_depth: &normal_depth, pixel_size: &size, measures: Measures::Principal };
+        let est = Estimate {
+            curvature: &curvature,
+            normal_depth: &normal_depth,
+            pixel_size: &size,
+            measures: Measures::Principal,
+        };
         let e = evaluate(&truth, &est, 2.0, 0.1);
         // Interior: distance >= 2: columns 2..=18, rows 1..=8 -> 17 x 8.
         assert_eq!(e.interior, 136);
@@ -362,12 +368,12 @@ mod tests {
             *v *= 0.01; // |k1 + k2| <= 0.02, under the threshold 0.1
         }
         // The render covers column 0 too, and misses the pixel (10, 5) deep inside.
-        let normal_depth: Vec<f32> = (0..n)
-            .flat_map(|i| [0.0, 0.0, 1.0, if i == 5 * truth.width as usize + 10 { 0.0 } else { 5.0 }])
-            .collect();
+        let normal_depth: Vec<f32> =
+            (0..n).flat_map(|i| [0.0, 0.0, 1.0, if i == 5 * truth.width as usize + 10 { 0.0 } else { 5.0 }]).collect();
         let curvature = vec![0.0f32; 4 * n];
         let size = |_: f32| 1.0;
-        let est = Estimate { curvature: &curvature, normal_depth: &normal_depth, pixel_size: &size, measures: Measures::Sum };
+        let est =
+            Estimate { curvature: &curvature, normal_depth: &normal_depth, pixel_size: &size, measures: Measures::Sum };
         let e = evaluate(&truth, &est, 2.0, 0.1);
         assert_eq!(e.sum.count, 0);
         assert!(e.sign_right.is_nan());
@@ -383,8 +389,12 @@ mod tests {
         // Exactly the depth Hessian (-1, -0.5), per pixel of size 1.
         let curvature: Vec<f32> = (0..n).flat_map(|_| [0.0, -1.0, -0.5, 1.0]).collect();
         let size = |_: f32| 1.0;
-        let est =
-            Estimate { curvature: &curvature, normal_depth: &normal_depth, pixel_size: &size, measures: Measures::DepthHessian };
+        let est = Estimate {
+            curvature: &curvature,
+            normal_depth: &normal_depth,
+            pixel_size: &size,
+            measures: Measures::DepthHessian,
+        };
         let e = evaluate(&truth, &est, 2.0, 0.1);
         let own = e.own_sum.unwrap();
         assert!(own.median < 1e-9 && own.p95 < 1e-9);

@@ -101,7 +101,7 @@ pub fn intersect(surface: &Surface, origin: DVec3, dir: DVec3) -> Option<DVec3> 
         return None;
     }
     let (mut t, t_end) = ((-b - disc.sqrt()).max(0.0), -b + disc.sqrt());
-    let max_step = surface.feature_size() * 0.05;
+    let max_step = surface.feature_size() * 0.25;
     let min_step = surface.feature_size() * 1e-4;
     let value = |t: f64| surface.implicit(origin + dir * t);
     let mut here = value(t);
@@ -113,7 +113,8 @@ pub fn intersect(surface: &Surface, origin: DVec3, dir: DVec3) -> Option<DVec3> 
         if next.value.signum() != here.value.signum() || next.value == 0.0 {
             let (mut lo, mut hi) = (t, t_next);
             let sign_lo = here.value.signum();
-            for _ in 0..60 {
+            // From a bracket of at most max_step to below 1e-12 of it.
+            for _ in 0..42 {
                 let mid = 0.5 * (lo + hi);
                 if value(mid).value.signum() == sign_lo {
                     lo = mid;
@@ -149,22 +150,39 @@ pub fn image(surface: &Surface, camera: &Camera, width: u32, height: u32) -> Tru
     let to_model = view.inverse();
     let rotation = DMat3::from_mat4(view);
     let ortho = camera.projection == Projection::Ortho;
-    for j in 0..height {
-        for i in 0..width {
-            let (o, d) = camera.pixel_ray(i as f64 + 0.5, j as f64 + 0.5, width, height);
-            let origin = to_model.transform_point3(o);
-            let dir = to_model.transform_vector3(d).normalize();
-            let Some(p) = intersect(surface, origin, dir) else { continue };
-            let at = at_point(surface, p, rotation);
-            let k = (j * width + i) as usize;
+    // One pixel: (covered, n_z, depth, k1, k2, depth Hessian).
+    let pixel = |i: u32, j: u32| -> Option<(f32, f32, f32, f32, [f32; 2])> {
+        let (o, d) = camera.pixel_ray(i as f64 + 0.5, j as f64 + 0.5, width, height);
+        let origin = to_model.transform_point3(o);
+        let dir = to_model.transform_vector3(d).normalize();
+        let p = intersect(surface, origin, dir)?;
+        let at = at_point(surface, p, rotation);
+        let dh = if ortho { at.depth_hessian.map(|v| v as f32) } else { [f32::NAN; 2] };
+        Some((at.normal.z as f32, -view.transform_point3(p).z as f32, at.k[0] as f32, at.k[1] as f32, dh))
+    };
+    // Rows split between (at most) two threads: the machines this runs on are shared.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(2) as u32;
+    let rows_per = height.div_ceil(threads);
+    let results: Vec<Vec<Option<(f32, f32, f32, f32, [f32; 2])>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let pixel = &pixel;
+                scope.spawn(move || {
+                    let rows = t * rows_per..((t + 1) * rows_per).min(height);
+                    rows.flat_map(|j| (0..width).map(move |i| pixel(i, j))).collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().expect("the truth threads do not panic")).collect()
+    });
+    for (k, result) in results.into_iter().flatten().enumerate() {
+        if let Some((nz, depth, k1, k2, dh)) = result {
             truth.covered[k] = true;
-            truth.nz[k] = at.normal.z as f32;
-            truth.depth[k] = -view.transform_point3(p).z as f32;
-            truth.k1[k] = at.k[0] as f32;
-            truth.k2[k] = at.k[1] as f32;
-            if ortho {
-                truth.depth_hessian[k] = at.depth_hessian.map(|v| v as f32);
-            }
+            truth.nz[k] = nz;
+            truth.depth[k] = depth;
+            truth.k1[k] = k1;
+            truth.k2[k] = k2;
+            truth.depth_hessian[k] = dh;
         }
     }
     truth.distance = distance_to_uncovered(&truth.covered, width, height);
@@ -290,10 +308,17 @@ mod tests {
                 let Some(p) = intersect(&s, dir.normalize() * r * 3.0, -dir.normalize()) else { continue };
                 let f = s.implicit(p);
                 let g = f.gradient;
-                let goldman = (g.dot(f.hessian * g) - g.length_squared() * (f.hessian.col(0).x + f.hessian.col(1).y + f.hessian.col(2).z))
+                let goldman = (g.dot(f.hessian * g)
+                    - g.length_squared() * (f.hessian.col(0).x + f.hessian.col(1).y + f.hessian.col(2).z))
                     / (2.0 * g.length().powi(3));
                 let t = at_point(&s, p, DMat3::IDENTITY);
-                assert!(close(t.k[0] + t.k[1], 2.0 * goldman, 1e-9), "{}: {} vs {}", scene.name, t.k[0] + t.k[1], 2.0 * goldman);
+                assert!(
+                    close(t.k[0] + t.k[1], 2.0 * goldman, 1e-9),
+                    "{}: {} vs {}",
+                    scene.name,
+                    t.k[0] + t.k[1],
+                    2.0 * goldman
+                );
             }
         }
     }
@@ -333,7 +358,9 @@ mod tests {
                 for (a, dx) in [-e, 0.0, e].into_iter().enumerate() {
                     for (b, dy) in [-e, 0.0, e].into_iter().enumerate() {
                         match cast(o.x + dx, o.y + dy) {
-                            Some((zz, nn)) if s.in_domain(to_model.transform_point3(DVec3::new(o.x + dx, o.y + dy, zz))) => {
+                            Some((zz, nn))
+                                if s.in_domain(to_model.transform_point3(DVec3::new(o.x + dx, o.y + dy, zz))) =>
+                            {
                                 z[a][b] = zz;
                                 n[a][b] = nn;
                             }
@@ -352,12 +379,22 @@ mod tests {
                 let t = at_point(&s, p, rotation);
                 let scale = t.depth_hessian[0].abs().max(t.depth_hessian[1].abs());
                 for k in 0..2 {
-                    assert!((fd[k] - t.depth_hessian[k]).abs() < 1e-3 * scale, "{}: depth Hessian {fd:?} vs {:?}", scene.name, t.depth_hessian);
+                    assert!(
+                        (fd[k] - t.depth_hessian[k]).abs() < 1e-3 * scale,
+                        "{}: depth Hessian {fd:?} vs {:?}",
+                        scene.name,
+                        t.depth_hessian
+                    );
                 }
                 // Orthographic: k1 + k2 = -div(n_xy) over view (x, y).
                 let div = (n[2][1].x - n[0][1].x) / (2.0 * e) + (n[1][2].y - n[1][0].y) / (2.0 * e);
                 let sum = t.k[0] + t.k[1];
-                assert!((-div - sum).abs() < 1e-4 * t.k[0].abs().max(t.k[1].abs()), "{}: -div n = {} vs {sum}", scene.name, -div);
+                assert!(
+                    (-div - sum).abs() < 1e-4 * t.k[0].abs().max(t.k[1].abs()),
+                    "{}: -div n = {} vs {sum}",
+                    scene.name,
+                    -div
+                );
                 checked += 1;
             }
             assert!(checked >= 2, "{}: only {checked} points", scene.name);
@@ -397,8 +434,7 @@ mod tests {
     fn distance_transform_is_exact_on_a_small_mask() {
         // A 7 x 5 block of coverage inside a 9 x 7 image.
         let (w, h) = (9u32, 7u32);
-        let covered: Vec<bool> =
-            (0..w * h).map(|k| (1..8).contains(&(k % w)) && (1..6).contains(&(k / w))).collect();
+        let covered: Vec<bool> = (0..w * h).map(|k| (1..8).contains(&(k % w)) && (1..6).contains(&(k / w))).collect();
         let d = distance_to_uncovered(&covered, w, h);
         for k in 0..(w * h) as usize {
             let (x, y) = ((k as u32 % w) as f32, (k as u32 / w) as f32);
@@ -406,7 +442,11 @@ mod tests {
                 (-1..=w as i32)
                     .flat_map(|xx| (-1..=h as i32).map(move |yy| (xx, yy)))
                     .filter(|&(xx, yy)| {
-                        xx < 0 || yy < 0 || xx >= w as i32 || yy >= h as i32 || !covered[(yy as u32 * w + xx as u32) as usize]
+                        xx < 0
+                            || yy < 0
+                            || xx >= w as i32
+                            || yy >= h as i32
+                            || !covered[(yy as u32 * w + xx as u32) as usize]
                     })
                     .map(|(xx, yy)| ((xx as f32 - x).powi(2) + (yy as f32 - y).powi(2)).sqrt())
                     .fold(f32::INFINITY, f32::min)

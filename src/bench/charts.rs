@@ -41,7 +41,7 @@ impl Axis {
 }
 
 /// Each series' colour: the frame in black, the passes in a fixed order.
-const COLORS: [RGBColor; 8] = [
+pub(crate) const COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -52,7 +52,7 @@ const COLORS: [RGBColor; 8] = [
     RGBColor(127, 127, 127),
 ];
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // DejaVu Sans is a valid font; should the crate ever ship something else, text would
@@ -61,7 +61,7 @@ fn register_font() {
     });
 }
 
-fn chart_error(what: &Path, e: impl std::fmt::Debug) -> Error {
+pub(crate) fn chart_error(what: &Path, e: impl std::fmt::Debug) -> Error {
     Error::Output(format!("{}: drawing the chart failed: {e:?}", what.display()))
 }
 
@@ -111,7 +111,7 @@ pub fn stacked_passes(stem: &Path, records: &[Record]) -> Result<Vec<PathBuf>> {
     Ok(vec![png_path, svg_path])
 }
 
-fn write_rgb_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<()> {
+pub(crate) fn write_rgb_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<()> {
     let rgba: Vec<u8> = rgb.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
     crate::output::write_png(path, w, h, &rgba)
 }

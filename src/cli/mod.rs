@@ -1,5 +1,6 @@
 //! The binary's argument parsing and its subcommands.
 
+pub mod accuracy;
 pub mod args;
 pub mod batch;
 pub mod bench;

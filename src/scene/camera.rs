@@ -145,10 +145,9 @@ impl Camera {
         let ndc_y = 1.0 - 2.0 * y / height as f64;
         let p = self.proj.as_dmat4();
         match self.projection {
-            Projection::Ortho => (
-                DVec3::new((ndc_x - p.w_axis.x) / p.x_axis.x, (ndc_y - p.w_axis.y) / p.y_axis.y, 0.0),
-                DVec3::NEG_Z,
-            ),
+            Projection::Ortho => {
+                (DVec3::new((ndc_x - p.w_axis.x) / p.x_axis.x, (ndc_y - p.w_axis.y) / p.y_axis.y, 0.0), DVec3::NEG_Z)
+            }
             Projection::Perspective => {
                 (DVec3::ZERO, DVec3::new(ndc_x / p.x_axis.x, ndc_y / p.y_axis.y, -1.0).normalize())
             }
