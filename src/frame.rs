@@ -10,6 +10,8 @@
 //!  staged: enhanced, row sums ─► [curvature_v] ─► curvature (k, k_u, k_v, w), direction (u.xy)
 //!          normal_depth, enhanced, curvature ─► [shade] fullscreen ─► color (RGBA8 sRGB)
 //!  fused:  normal_depth, enhanced, row sums ─► [curvature_v+shade] fullscreen ─► color
+//!  --estimator shape-operator (not separable; either layout):
+//!          enhanced ─► [shape_operator] ─► curvature, direction ─► [shade] as staged
 //!  color (+ the float buffers when asked) ─► copies to host-visible readback buffers
 //! ```
 //!
@@ -43,6 +45,8 @@ pub struct Passes {
     pub curvature_h: ComputePass,
     /// curvature_v: the column sums, the Hessian, k and its direction (staged layout).
     pub curvature_v: ComputePass,
+    /// The shape-operator estimator's one pass (--estimator shape-operator).
+    pub shape_operator: ComputePass,
     /// The staged layout's shading pass.
     pub shade: ShadePass,
     /// The fused layout's last pass: curvature_v inside the shading.
@@ -58,6 +62,7 @@ impl Passes {
             blur_v_enhance: blur::vertical_and_enhance(gpu, globals)?,
             curvature_h: curvature::horizontal(gpu, globals)?,
             curvature_v: curvature::vertical(gpu, globals)?,
+            shape_operator: curvature::shape_operator(gpu, globals)?,
             shade: ShadePass::staged(gpu, globals)?,
             curvature_v_shade: ShadePass::fused(gpu, globals)?,
         })
@@ -77,7 +82,8 @@ impl Passes {
 
     /// The timing scope name of the pass called `name`, if there is one.
     pub fn scope_name(&self, name: &str) -> Option<&'static str> {
-        let computes = [&self.blur_h, &self.blur_v_enhance, &self.curvature_h, &self.curvature_v].map(|p| p.name);
+        let computes = [&self.blur_h, &self.blur_v_enhance, &self.curvature_h, &self.curvature_v, &self.shape_operator]
+            .map(|p| p.name);
         let shades = [&self.shade, &self.curvature_v_shade].map(|p| p.name);
         std::iter::once(GBufferPass::NAME).chain(computes).chain(shades).find(|n| *n == name)
     }
@@ -283,8 +289,10 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // n' where it was computed, else n itself.
     let normals = if plan.enhance { enhanced } else { nd };
 
-    // Pass 4: curvature of those normals, separable: the rows' sums, then the columns'.
-    if plan.curvature {
+    // Pass 4: curvature of those normals. The separable estimators: the rows' sums, then
+    // the columns'.
+    let separable = plan.curvature && plan.estimator.separable();
+    if separable {
         rec.to(&[(rows_a, COMPUTE_WRITE), (rows_b, COMPUTE_WRITE)]);
         passes.curvature_h.dispatch(rec, globals, &[normals, rows_a, rows_b], extent)?;
     }
@@ -296,10 +304,15 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
         let images = [nd, normals, rows_a, rows_b, curvature, direction, linear];
         passes.curvature_v_shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &images, color)?;
     } else {
-        if plan.curvature {
+        if separable {
             rec.to(&[(rows_a, COMPUTE_READ), (rows_b, COMPUTE_READ), (curvature, COMPUTE_WRITE)]);
             rec.to(&[(direction, COMPUTE_WRITE)]);
             passes.curvature_v.dispatch(rec, globals, &[normals, rows_a, rows_b, curvature, direction], extent)?;
+        } else if plan.curvature {
+            // The shape operator, one r x r pass (not separable: its least squares sums
+            // products of two taps' differences).
+            rec.to(&[(curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
+            passes.shape_operator.dispatch(rec, globals, &[normals, curvature, direction], extent)?;
         }
         // Pass 5: shading.
         rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT), (linear, sync::FRAGMENT_WRITE)]);

@@ -58,6 +58,16 @@ shared_constants! {
     /// Unsharp masking, eq. 6.
     uint NORMAL_SHARPEN = 2;
 
+    /// Curvature estimators (the uniform block's mode.z).
+    /// The depth slope's Hessian (the paper's).
+    uint ESTIMATOR_HESSIAN = 0;
+    /// MeshLab's softened slope.
+    uint ESTIMATOR_RS = 1;
+    /// Minus the divergence of n'_xy.
+    uint ESTIMATOR_DIVERGENCE = 2;
+    /// The least-squares shape operator.
+    uint ESTIMATOR_SHAPE_OPERATOR = 3;
+
     /// Bits of the uniform block's mode.y.
     /// --depth-aware-blur.
     uint FLAG_DEPTH_AWARE_BLUR = 1;

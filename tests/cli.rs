@@ -122,8 +122,8 @@ fn every_style_and_technique_renders_under_validation() {
         "48x36",
         "--technique",
         "rs",
-        "--rs-soften",
-        "true",
+        "--estimator",
+        "rs",
         "--rs-gamma",
         "4",
         "--rs-alpha",
@@ -256,7 +256,8 @@ fn usage_errors_exit_2_and_say_what_is_allowed() {
     assert_exit(&gbshade(&["render", "--technique", "magic"]), 2, "gbs");
     assert_exit(&gbshade(&["render", "--normal-mode", "blur"]), 2, "sharpen");
     assert_exit(&gbshade(&["render", "--rs-alpha", "1"]), 2, "from 0.01 to 0.99");
-    assert_exit(&gbshade(&["render", "--rs-soften", "maybe"]), 2, "true");
+    assert_exit(&gbshade(&["render", "--depth-aware-blur", "maybe"]), 2, "true");
+    assert_exit(&gbshade(&["render", "--estimator", "guess"]), 2, "shape-operator");
     assert_exit(&gbshade(&["compare", "--variant", "no colon"]), 2, "LABEL: FLAGS");
     assert_exit(&gbshade(&["compare", "--variant", "x: --kernel 8"]), 2, "odd size");
     assert_exit(&gbshade(&["compare", "--variant", "x: --bogus"]), 2, "--bogus");

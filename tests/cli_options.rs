@@ -139,12 +139,10 @@ fn flags_without_effect_warn_once_each() {
         "0.1",
         "--rs-alpha",
         "0.3",
-        "--rs-soften",
-        "true",
     ];
     assert_eq!(
         warned(&render_tiny("none", &none)),
-        set(&["--kernel", "--curvature-scale", "--nz-min", "--depth-threshold", "--rs-alpha", "--rs-soften"])
+        set(&["--kernel", "--curvature-scale", "--nz-min", "--depth-threshold", "--rs-alpha"])
     );
     // --style curvature runs the curvature pass under any technique.
     assert_eq!(

@@ -1,6 +1,6 @@
 // The separable curvature estimator (SPEC section 4 / Algorithm 1), shared by the
 // curvature_v compute pass (staged layout) and the fused shading pass.
-//   D = (-n'_x / n'_z, -n'_y / n'_z). Grazing normals (n'_z below n_z_min =
+//   D = (-n'_x / n'_z, -n'_y / n'_z) (or another field: depth_slope below). Grazing normals (n'_z below n_z_min =
 //       frame.curvature.z) are treated like a discontinuity: a tap there is left out and
 //       a centre there gets k = 0. Clamping n'_z instead makes |D| fall again past the
 //       clamp as n_xy shrinks, which paints a false concave ring just inside every
@@ -30,15 +30,22 @@
 #include "frame.glsl"
 #include "theta.glsl"
 
-// D = -n_xy / n_z, or / n_z^0.4 for MeshLab's softened Radiance Scaling (curvature.w).
+// The field the separable estimators differentiate (--estimator, frame.mode.z):
+//   hessian:    D = -n_xy / n_z, the depth slope (the paper's);
+//   rs:         D = -n_xy / n_z^0.4, MeshLab's softened slope (exponent in curvature.w);
+//   divergence: D = -n_xy, whose Jacobian's trace is -div(n_xy) = k1 + k2 exactly under an
+//               orthographic camera; it needs no division, so grazing taps count.
 vec2 depth_slope(vec3 n) {
+    if (frame.mode.z == ESTIMATOR_DIVERGENCE) {
+        return -n.xy;
+    }
     float nz = max(n.z, frame.curvature.z);
     return -n.xy / (frame.curvature.w == 1.0 ? nz : pow(nz, frame.curvature.w));
 }
 
-// A texel the estimator differentiates: covered and not grazing.
+// A texel the estimator differentiates: covered, and not grazing where D divides by n_z.
 bool differentiable(vec4 t) {
-    return t.w > 0.0 && t.z >= frame.curvature.z;
+    return t.w > 0.0 && (frame.mode.z == ESTIMATOR_DIVERGENCE || t.z >= frame.curvature.z);
 }
 
 // curvature_h, which writes the row sums, defines CURVATURE_ROWS_ONLY: the column sums

@@ -22,7 +22,7 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     vec4 specular;       // rgb: k_s; a: Blinn-Phong exponent f
     vec4 background;     // rgb: colour where no surface is; a: its alpha (0 transparent)
     uvec4 counts;        // x: number of lights
-    uvec4 mode;          // x: normal mode, y: FLAG_* bits
+    uvec4 mode;          // x: normal mode, y: FLAG_* bits, z: curvature estimator (ESTIMATOR_*)
     vec4 blur;           // x: sigma, y: radius (pixels), z: lambda_n (sharpen), w: depth threshold
     vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum, w: exponent of n_z in D
     vec4 lobes;          // x: lambda_d, y: alpha_d, z: lambda_s, w: alpha_s
@@ -40,15 +40,28 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
 float smooth_tap(int i) { return frame.derivative_smooth[i / 4][i % 4]; }
 float diff_tap(int i) { return frame.derivative_diff[i / 4][i % 4]; }
 
-// Unit direction from the surface at pixel `pixel` (framebuffer coordinates, y down)
-// and linear depth `depth` toward the eye, in view space.
+// The view-space position seen at `pixel` (framebuffer coordinates, y down; a pixel's
+// centre is its index + 0.5) at linear depth `depth` (both cameras are symmetric).
+vec3 view_position(vec2 pixel, float depth) {
+    vec2 ndc = vec2(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
+    float scale = frame.projection.x > 0.5 ? 1.0 : depth;
+    return vec3(ndc * scale * frame.projection.yz, -depth);
+}
+
+// The height of one pixel in view units at linear depth `depth` (scene::Camera has the
+// same): curvature per pixel = curvature per view unit * pixel_size.
+float pixel_size(float depth) {
+    float scale = frame.projection.x > 0.5 ? 1.0 : depth;
+    return 2.0 * scale * frame.projection.z * frame.viewport.w;
+}
+
+// Unit direction from the surface at pixel `pixel` and linear depth `depth` toward the
+// eye, in view space.
 vec3 view_direction(vec2 pixel, float depth) {
     if (frame.projection.x > 0.5) {
         return vec3(0.0, 0.0, 1.0);
     }
-    vec2 ndc = vec2(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
-    vec3 position = vec3(ndc * depth * frame.projection.yz, -depth);
-    return normalize(-position);
+    return normalize(-view_position(pixel, depth));
 }
 
 // True when texel `t` (normal, depth) lies on the same surface as the centre depth `z`:

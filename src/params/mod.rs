@@ -113,6 +113,48 @@ impl NormalMode {
     }
 }
 
+/// The curvature estimator: what the curvature pass measures (SPEC sections 4 and 9). Each
+/// writes the same outputs, (k, k_u, k_v, w) with k_u + k_v per pixel (negative convex),
+/// so each feeds the same shading.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+#[repr(u32)]
+pub enum Estimator {
+    /// The paper's (Algorithm 1): the Hessian of the depth slope D = -n'_xy / n'_z, by the
+    /// separable derivative filter. Under an orthographic camera this is the Hessian of the
+    /// view-space height field, not the surface's curvature (sphere: -R^2/h^3, -1/h).
+    Hessian = sc::ESTIMATOR_HESSIAN,
+    /// Radiance Scaling's descriptor as MeshLab computes it: the same filter on the softened
+    /// slope -n'_xy / n'_z^0.4, with the depth-jump weight.
+    Rs = sc::ESTIMATOR_RS,
+    /// Minus the screen-space divergence of the view-space normal's n'_xy, by the same
+    /// separable filter: exactly k1 + k2 (twice the mean curvature) per pixel under an
+    /// orthographic camera, and defined at grazing angles (no division by n'_z).
+    Divergence = sc::ESTIMATOR_DIVERGENCE,
+    /// The shape operator fitted by least squares to dN against dP over the r x r
+    /// neighbourhood (view-space positions from the depth): principal curvatures in view
+    /// units, exact under perspective too, then per pixel like the others.
+    ShapeOperator = sc::ESTIMATOR_SHAPE_OPERATOR,
+}
+
+impl Estimator {
+    /// The uniform block's mode.z (ESTIMATOR_* in src/shader_constants.rs).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+
+    /// Computed by the separable pair curvature_h, curvature_v (which the fused layout
+    /// can fold into the shading pass).
+    pub fn separable(self) -> bool {
+        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Divergence)
+    }
+
+    /// Differentiates n'_xy / n'_z, so grazing normals are left out (--nz-min).
+    pub fn divides_by_nz(self) -> bool {
+        matches!(self, Estimator::Hessian | Estimator::Rs)
+    }
+}
+
 /// When the cartoon quantization happens relative to the reflectance scaling.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
@@ -167,6 +209,8 @@ pub struct Enhancement {
     pub sharpen: f32,
     /// Blur only across taps on the same surface (relative depth jump below `depth_threshold`).
     pub depth_aware_blur: bool,
+    /// What the curvature pass measures, and from which buffers.
+    pub estimator: Estimator,
     /// Derivative filter size r (odd, r x r neighbourhood; 3 is Sobel).
     pub kernel: u32,
     /// s_k in k = tanh(s_k (k_u + k_v)); k_u and k_v are per pixel.
@@ -197,8 +241,6 @@ pub struct RadianceScaling {
     pub alpha: f32,
     /// gamma >= 0: the enhancement; the scaling uses gamma * kappa, kappa = -k.
     pub gamma: f32,
-    /// MeshLab's softening: D = -n_xy / n_z^0.4 instead of / n_z for RS's curvature.
-    pub soften: bool,
 }
 
 impl Default for RadianceScaling {
@@ -208,7 +250,7 @@ impl Default for RadianceScaling {
     }
 }
 
-/// The exponent MeshLab's Radiance Scaling applies to n_z in the depth slope.
+/// The exponent MeshLab's Radiance Scaling applies to n_z in the depth slope (`--estimator rs`).
 pub const RS_SOFTENED_NZ_EXPONENT: f32 = 0.4;
 
 /// Style parameters (SPEC section 6).
@@ -257,8 +299,11 @@ pub struct FramePlan {
     pub enhance: bool,
     /// curvature: k is used by the shading or shown.
     pub curvature: bool,
-    /// The fused layout with curvature to compute: curvature_v runs inside the shading pass.
+    /// The fused layout with curvature to compute by a separable estimator: curvature_v
+    /// runs inside the shading pass.
     pub fused: bool,
+    /// Which curvature estimator's passes run (when `curvature`).
+    pub estimator: Estimator,
 }
 
 impl FramePlan {
@@ -268,7 +313,10 @@ impl FramePlan {
         FramePlan {
             enhance: params.effective_normal_mode() != NormalMode::None,
             curvature: scales || params.style.style == Style::Curvature,
-            fused: params.passes == PassLayout::Fused && (scales || params.style.style == Style::Curvature),
+            fused: params.passes == PassLayout::Fused
+                && (scales || params.style.style == Style::Curvature)
+                && params.enhancement.estimator.separable(),
+            estimator: params.enhancement.estimator,
         }
     }
 }
@@ -320,6 +368,7 @@ impl Default for RenderParams {
                 sigma: 0.0,
                 sharpen: 0.0,
                 depth_aware_blur: false,
+                estimator: Estimator::Hessian,
                 kernel: 0,
                 curvature_scale: 0.0,
                 nz_min: 0.0,
@@ -327,7 +376,7 @@ impl Default for RenderParams {
                 diffuse: Lobe { lambda: 0.0, alpha: 0.0 },
                 specular: Lobe { lambda: 0.0, alpha: 0.0 },
             },
-            radiance_scaling: RadianceScaling { alpha: 0.0, gamma: 0.0, soften: false },
+            radiance_scaling: RadianceScaling { alpha: 0.0, gamma: 0.0 },
             style: StyleParams {
                 style: Style::Phong,
                 toon_levels: 0,

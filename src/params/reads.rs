@@ -19,6 +19,8 @@ pub enum Reads {
     Technique(Technique),
     /// The curvature pass runs.
     Curvature,
+    /// The curvature pass runs an estimator that divides by n'_z (hessian, rs).
+    SlopeEstimator,
     /// The curvature pass or the depth-aware blur runs (both compare depths).
     CurvatureOrDepthAwareBlur,
     /// The style is this one.
@@ -56,6 +58,13 @@ impl Reads {
             Reads::Technique(t) => (p.technique != t)
                 .then(|| format!("only --technique {} reads it, and the technique is {technique}", name(t))),
             Reads::Curvature => (!plan.curvature).then(no_curvature),
+            Reads::SlopeEstimator => match plan.curvature {
+                false => Some(no_curvature()),
+                true => (!p.enhancement.estimator.divides_by_nz()).then(|| {
+                    let estimator = name(p.enhancement.estimator);
+                    format!("--estimator {estimator} does not divide by n'_z (only hessian and rs do)")
+                }),
+            },
             Reads::CurvatureOrDepthAwareBlur => {
                 let aware_blur = plan.enhance && p.enhancement.depth_aware_blur;
                 (!plan.curvature && !aware_blur).then(|| format!("{}, and no depth-aware blur runs", no_curvature()))

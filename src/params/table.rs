@@ -10,8 +10,8 @@
 
 use super::kind::{Choice, Color, Kind, Number, Odd, Switch, Whole};
 use super::{
-    GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL, MAX_SIGMA,
-    MAX_TOON_LEVELS,
+    Estimator, GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL,
+    MAX_SIGMA, MAX_TOON_LEVELS,
 };
 use crate::error::Result;
 use crate::scene::{CameraParams, Projection};
@@ -113,13 +113,18 @@ parameters! {
     "sharpen" <"LAMBDA_N"> => enhancement.sharpen: Number(0.0, 20.0), default 1.0, read by Reads::Sharpening;
     /// Blur only within one surface (no mixing across depth jumps).
     "depth-aware-blur" <"BOOL"> => enhancement.depth_aware_blur: Switch, default true, read by Reads::Blur;
+    /// hessian: the paper's depth-slope Hessian; rs: MeshLab's softened slope; divergence:
+    /// -div(n'_xy), the mean curvature under ortho; shape-operator: dN against dP, exact
+    /// under perspective.
+    "estimator" => enhancement.estimator: Choice::<Estimator>::new(), default Estimator::Hessian,
+        read by Reads::Curvature;
     /// Derivative filter size R for the curvature (3 is Sobel).
     "kernel" <"R"> => enhancement.kernel: Odd(3, MAX_KERNEL), default 5, read by Reads::Curvature;
     /// s_k in k = tanh(s_k (k_u + k_v)), curvature per pixel.
     "curvature-scale" => enhancement.curvature_scale: Number(0.01, 1000.0), default 8.0, read by Reads::Curvature;
     /// Grazing-normal threshold: pixels and taps with n'_z below this are not
     /// differentiated across (D = -n'_xy / n'_z explodes there).
-    "nz-min" => enhancement.nz_min: Number(0.001, 0.5), default 0.05, read by Reads::Curvature;
+    "nz-min" => enhancement.nz_min: Number(0.001, 0.5), default 0.05, read by Reads::SlopeEstimator;
     /// Relative depth jump |z_tap - z| / z treated as a discontinuity, by the curvature
     /// pass and the depth-aware blur.
     "depth-threshold" => enhancement.depth_threshold: Number(0.001, 1.0), default 0.04,
@@ -141,8 +146,6 @@ parameters! {
     "rs-alpha" => radiance_scaling.alpha: Number(0.01, 0.99), default 0.5, read by Reads::Technique(Technique::Rs);
     /// Radiance Scaling's enhancement gamma.
     "rs-gamma" => radiance_scaling.gamma: Number(0.0, 100.0), default 2.0, read by Reads::Technique(Technique::Rs);
-    /// Radiance Scaling with MeshLab's softened slope -n_xy / n_z^0.4.
-    "rs-soften" <"BOOL"> => radiance_scaling.soften: Switch, default false, read by Reads::Technique(Technique::Rs);
 
     /// Ambient term k_a L_a.
     "ambient" <"R,G,B"> => material.ambient: Color, default [0.08; 3], read by Reads::Always;

@@ -4,6 +4,11 @@
 //! eigenvalues k_u <= k_v, the direction of k_u and the signed k = tanh(s_k (k_u + k_v))
 //! attenuated near discontinuities: 2r taps a pixel instead of r^2. In the fused layout
 //! the vertical half runs inside the shading pass (passes/shade.rs).
+//!
+//! `--estimator` picks what is differentiated: hessian, rs and divergence run the
+//! separable pair on their own fields (curvature.glsl's depth_slope); shape-operator is one
+//! r x r pass fitting dN against dP (glsl/shape_operator.comp), not separable, so it always
+//! writes the curvature target for the staged shading pass.
 
 use super::compute::ComputePass;
 use crate::error::Result;
@@ -32,4 +37,12 @@ pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> R
 /// The vertical curvature pass, curvature_v (glsl/curvature_v.comp).
 pub fn vertical(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
     ComputePass::new(gpu, "curvature_v", shaders::CURVATURE_V_COMP, VERTICAL, globals)
+}
+
+/// normals (n' or n, with depth) -> curvature (k, k_u, k_v, w), direction (u.xy).
+pub const SHAPE_OPERATOR: &[Slot] = &[Slot::read("normals"), Slot::write("curvature"), Slot::write("direction")];
+
+/// The least-squares shape operator pass (glsl/shape_operator.comp).
+pub fn shape_operator(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
+    ComputePass::new(gpu, "shape_operator", shaders::SHAPE_OPERATOR_COMP, SHAPE_OPERATOR, globals)
 }

@@ -1,6 +1,6 @@
 //! The per-frame uniform block every pass reads at set 0 (glsl/include/frame.glsl).
 
-use crate::params::{self, GoochOrder, RenderParams, Technique, ToonOrder};
+use crate::params::{self, Estimator, GoochOrder, RenderParams, ToonOrder};
 use crate::scene::{BoundingSphere, Camera, Projection, MAX_LIGHTS};
 use glam::{Mat3, Mat4, UVec4, Vec3, Vec4};
 
@@ -97,8 +97,7 @@ impl FrameUniforms {
         }
         let (smooth, diff) = params::derivative_filter(e.kernel);
         let rs = &params.radiance_scaling;
-        let nz_exponent =
-            if params.technique == Technique::Rs && rs.soften { params::RS_SOFTENED_NZ_EXPONENT } else { 1.0 };
+        let nz_exponent = if e.estimator == Estimator::Rs { params::RS_SOFTENED_NZ_EXPONENT } else { 1.0 };
         // The model's depth range: its bounding sphere seen from the camera.
         let centre_depth = -camera.view.transform_point3(Vec3::from(bounds.center)).z;
         FrameUniforms {
@@ -117,7 +116,7 @@ impl FrameUniforms {
             specular: Vec3::from(m.specular).extend(m.shininess),
             background: Vec4::from(params.background),
             counts: UVec4::new(params.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0),
-            mode: UVec4::new(normal_mode, flags, 0, 0),
+            mode: UVec4::new(normal_mode, flags, e.estimator.index(), 0),
             blur: Vec4::new(e.sigma, (3.0 * e.sigma).ceil(), e.sharpen, e.depth_threshold),
             curvature: Vec4::new((e.kernel / 2) as f32, e.curvature_scale, e.nz_min, nz_exponent),
             lobes: Vec4::new(e.diffuse.lambda, e.diffuse.alpha, e.specular.lambda, e.specular.alpha),

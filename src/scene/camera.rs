@@ -57,6 +57,32 @@ pub struct Camera {
     pub view_units_per_pixel: Option<f32>,
 }
 
+impl Camera {
+    /// The height of one pixel in view units at linear depth `depth`, for an image
+    /// `height` pixels tall (glsl/include/frame.glsl's pixel_size is the same): curvature
+    /// per pixel = curvature per view unit * pixel_size.
+    pub fn pixel_size(&self, depth: f32, height: u32) -> f32 {
+        let scale = match self.projection {
+            Projection::Ortho => 1.0,
+            Projection::Perspective => depth,
+        };
+        2.0 * scale / (self.proj.y_axis.y * height as f32)
+    }
+
+    /// The view-space position seen at the centre of pixel (`i`, `j`) (rows downward) of
+    /// a `width` x `height` image at linear depth `depth` (the inverse of the G-buffer's
+    /// projection; frame.glsl's view_position).
+    pub fn view_position(&self, i: u32, j: u32, width: u32, height: u32, depth: f32) -> Vec3 {
+        let ndc_x = (i as f32 + 0.5) / width as f32 * 2.0 - 1.0;
+        let ndc_y = 1.0 - (j as f32 + 0.5) / height as f32 * 2.0;
+        let scale = match self.projection {
+            Projection::Ortho => 1.0,
+            Projection::Perspective => depth,
+        };
+        Vec3::new(ndc_x * scale / self.proj.x_axis.x, ndc_y * scale / self.proj.y_axis.y, -depth)
+    }
+}
+
 /// Matrices as four columns of four numbers (column-major, as GLSL stores them).
 fn mat4_columns<S: serde::Serializer>(m: &Mat4, s: S) -> Result<S::Ok, S::Error> {
     serde::Serialize::serialize(&m.to_cols_array_2d(), s)
@@ -135,6 +161,24 @@ mod tests {
         let clip = cam.proj * c.extend(1.0);
         let depth = clip.z / clip.w;
         assert!((0.0..1.0).contains(&depth));
+    }
+
+    #[test]
+    fn pixel_size_and_view_position_invert_the_projection() {
+        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        for projection in [Projection::Ortho, Projection::Perspective] {
+            let params = CameraParams { projection, ..Default::default() };
+            let cam = Camera::framing(&bounds, &params, 400, 300);
+            let depth = 3.5;
+            // The centre of pixel (300, 40) projects back onto that pixel centre.
+            let p = cam.view_position(300, 40, 400, 300, depth);
+            let clip = cam.proj * p.extend(1.0);
+            let (x, y) = ((clip.x / clip.w + 1.0) * 200.0, (1.0 - clip.y / clip.w) * 150.0);
+            assert!((x - 300.5).abs() < 1e-3 && (y - 40.5).abs() < 1e-3, "{projection:?}: ({x}, {y})");
+            // One row down moves pixel_size in view y.
+            let below = cam.view_position(300, 41, 400, 300, depth);
+            assert!(((p.y - below.y) - cam.pixel_size(depth, 300)).abs() < 1e-5, "{projection:?}");
+        }
     }
 
     #[test]
