@@ -11,7 +11,7 @@ use super::scenes::{self, Density, Scene};
 use super::stats::{self, Estimate, Evaluation, Measures};
 use super::truth::{self, Truth};
 use crate::error::Result;
-use crate::params::{NormalMode, PassLayout, RenderParams, Style, Technique};
+use crate::params::{Estimator, NormalMode, PassLayout, RenderParams, Style, Technique};
 use crate::scene::{Camera, CameraParams, Projection};
 use crate::{Renderer, RunOptions};
 use serde::Serialize;
@@ -27,9 +27,27 @@ pub struct EstimatorSpec {
     pub select: fn(&mut RenderParams),
 }
 
-/// Every estimator the sweep measures: one line each.
-pub const ESTIMATORS: &[EstimatorSpec] =
-    &[EstimatorSpec { name: "hessian", measures: Measures::DepthHessian, select: |p| p.technique = Technique::Gbs }];
+/// Every estimator the sweep measures: one line each. `rs` differentiates the softened
+/// slope -n_xy / n_z^0.4, which only approximates the depth slope: its "own" comparison
+/// against the depth Hessian shows how far.
+pub const ESTIMATORS: &[EstimatorSpec] = &[
+    EstimatorSpec {
+        name: "hessian",
+        measures: Measures::DepthHessian,
+        select: |p| p.enhancement.estimator = Estimator::Hessian,
+    },
+    EstimatorSpec { name: "rs", measures: Measures::DepthHessian, select: |p| p.enhancement.estimator = Estimator::Rs },
+    EstimatorSpec {
+        name: "divergence",
+        measures: Measures::Sum,
+        select: |p| p.enhancement.estimator = Estimator::Divergence,
+    },
+    EstimatorSpec {
+        name: "shape-operator",
+        measures: Measures::Principal,
+        select: |p| p.enhancement.estimator = Estimator::ShapeOperator,
+    },
+];
 
 /// How n' is made: the normal mode and its blur and sharpening.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -273,6 +291,7 @@ pub fn params(job: &Job) -> RenderParams {
         passes: PassLayout::Staged,
         ..Default::default()
     };
+    p.technique = Technique::Gbs;
     p.style.style = Style::Curvature;
     p.enhancement.kernel = job.kernel;
     p.enhancement.normal_mode = job.normals.mode;
