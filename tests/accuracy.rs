@@ -136,7 +136,7 @@ fn every_estimator_has_the_right_sign_inside_every_scene() {
                 scene.name, est.name, e.sign_right, e.sum.count, e.sum.median
             );
             assert!(e.sum.count > 1000, "{} {}: {} pixels", scene.name, est.name, e.sum.count);
-            if !(e.sign_right >= 0.99) {
+            if e.sign_right.is_nan() || e.sign_right < 0.99 {
                 failures.push(format!("{} {}: {:.4}", scene.name, est.name, e.sign_right));
             }
         }
@@ -205,4 +205,11 @@ fn rims_and_grazing_angles_give_no_nan_no_halo_and_attenuated_weights() {
         }
     }
     common::finish(renderer);
+}
+
+/// The command refuses an output folder it cannot make, before rendering anything.
+#[test]
+fn the_command_says_why_it_cannot_write() {
+    let out = common::gbshade(&["accuracy", "--quick", "--out", "/nonexistent-parent/accuracy"]);
+    common::assert_exit(&out, 1, "/nonexistent-parent/accuracy");
 }

@@ -7,7 +7,6 @@ use super::report::{self, median, Config};
 use super::sweep::{Part, Row};
 use crate::bench::charts::{chart_error, register_font, write_rgb_png, COLORS};
 use crate::error::Result;
-use crate::params::NormalMode;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -56,7 +55,7 @@ pub fn all(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>> {
         )));
     }
     if rows.iter().any(|r| r.part == Part::Noise) {
-        out.extend(both!(dir.join("error-vs-noise"), (1100, 480), |root| draw_noise(&root, rows)));
+        out.extend(both!(dir.join("error-vs-noise"), (1100, 860), |root| draw_noise(&root, rows)));
     }
     Ok(out)
 }
@@ -161,7 +160,7 @@ where
         chart
             .draw_series(front.iter().map(|c| {
                 Text::new(
-                    format!("k{} {}", c.kernel, c.normals),
+                    format!("{} k{} {}", c.estimator, c.kernel, c.normals),
                     (c.descriptor_ms, floor(c.error)),
                     ("sans-serif", 11).into_font().color(&BLACK),
                 )
@@ -179,24 +178,19 @@ where
     Ok(())
 }
 
+/// A bin's centre, median error and right-sign fraction.
+type BinPoint = (f64, f64, f64);
+
 #[derive(Clone, Copy)]
 enum Binned {
     Nz,
     Distance,
 }
 
-/// The main sweep's rows the binned charts use: the largest size, kernel 5, n' = n.
+/// The main sweep's rows the binned charts use: the largest size, the reference kernel,
+/// n' = n.
 fn binned_rows<'a>(rows: &'a [Row], estimator: &str) -> Vec<&'a Row> {
-    let largest = rows.iter().filter(|r| r.part == Part::Main).map(|r| (r.width, r.height)).max();
-    rows.iter()
-        .filter(|r| {
-            r.part == Part::Main
-                && Some((r.width, r.height)) == largest
-                && r.estimator == estimator
-                && r.kernel == 5
-                && r.normals.mode == NormalMode::None
-        })
-        .collect()
+    report::reference_rows(rows).into_iter().filter(|r| r.estimator == estimator).collect()
 }
 
 fn draw_binned<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[Row], what: Binned) -> DrawResult
@@ -207,7 +201,7 @@ where
     root.fill(&WHITE).map_err(e)?;
     let names = estimator_names(rows);
     // (name, [(x, error, sign)]) with x the bin's centre (the last distance bin drawn at 40).
-    let series: Vec<(&str, Vec<(f64, f64, f64)>)> = names
+    let series: Vec<(&str, Vec<BinPoint>)> = names
         .iter()
         .map(|name| {
             let picked = binned_rows(rows, name);
@@ -306,7 +300,8 @@ where
     let noise: Vec<&Row> = rows.iter().filter(|r| r.part == Part::Noise).collect();
     let names = estimator_names(rows);
     let names: Vec<&str> = names.into_iter().filter(|n| noise.iter().any(|r| r.estimator == *n)).collect();
-    let panels = root.split_evenly((1, names.len().max(1)));
+    let columns = names.len().clamp(1, 2);
+    let panels = root.split_evenly((names.len().div_ceil(columns).max(1), columns));
     let mut amplitudes: Vec<f64> = noise.iter().map(|r| r.noise).collect();
     amplitudes.sort_by(f64::total_cmp);
     amplitudes.dedup();
@@ -321,7 +316,7 @@ where
     let y = error_range(noise.iter().map(|r| r.evaluation.sum.median));
     for (panel, name) in panels.iter().zip(&names) {
         let mut chart = ChartBuilder::on(panel)
-            .caption(format!("{name}: error against noise (sphere, torus; kernel 5)"), ("sans-serif", 16))
+            .caption(format!("{name}: error against noise (sphere, torus; kernel 5)"), ("sans-serif", 15))
             .margin(12)
             .x_label_area_size(44)
             .y_label_area_size(64)

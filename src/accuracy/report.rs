@@ -233,6 +233,32 @@ fn edge(v: f64) -> String {
     }
 }
 
+/// The kernel the per-scene and binned tables use: 5 where the main sweep has it (the
+/// default), else its smallest.
+pub fn reference_kernel(rows: &[Row]) -> u32 {
+    let main = rows.iter().filter(|r| r.part == Part::Main);
+    if main.clone().any(|r| r.kernel == 5) {
+        5
+    } else {
+        main.map(|r| r.kernel).min().unwrap_or(5)
+    }
+}
+
+/// The main sweep's rows at its largest size, the reference kernel and n' = n: one per
+/// scene and estimator.
+pub fn reference_rows(rows: &[Row]) -> Vec<&Row> {
+    let largest = rows.iter().filter(|r| r.part == Part::Main).map(|r| (r.width, r.height)).max();
+    let kernel = reference_kernel(rows);
+    rows.iter()
+        .filter(|r| {
+            r.part == Part::Main
+                && Some((r.width, r.height)) == largest
+                && r.kernel == kernel
+                && r.normals.mode == crate::params::NormalMode::None
+        })
+        .collect()
+}
+
 /// The markdown summary.
 pub fn markdown(rows: &[Row], info: &RunInfo) -> String {
     let mut s = String::new();
@@ -283,7 +309,8 @@ pub fn markdown(rows: &[Row], info: &RunInfo) -> String {
             if c.pareto { "yes" } else { "" }
         );
     }
-    let _ = writeln!(s, "\n## Per scene ({}x{}, kernel 5, n' = n, front)\n", largest.0, largest.1);
+    let kernel = reference_kernel(rows);
+    let _ = writeln!(s, "\n## Per scene ({}x{}, kernel {kernel}, n' = n, front)\n", largest.0, largest.1);
     let _ = writeln!(s, "| scene | estimator | median | p95 | sign right | own median | own p95 | own sign | principal median | non-finite |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     for r in rows.iter().filter(|r| {
@@ -311,22 +338,13 @@ pub fn markdown(rows: &[Row], info: &RunInfo) -> String {
     for (title, axis) in [("n_z", 0), ("distance to the silhouette (px)", 1)] {
         let _ = writeln!(
             s,
-            "\n## Against {title} ({}x{}, kernel 5, n' = n, front; error: count-weighted mean of the scenes' bin medians)\n",
+            "\n## Against {title} ({}x{}, kernel {kernel}, n' = n, front; error: count-weighted mean of the scenes' bin medians)\n",
             largest.0, largest.1
         );
         let _ = writeln!(s, "| estimator | bin | pixels | median error | sign right | non-finite |");
         let _ = writeln!(s, "|---|---|---|---|---|---|");
         for est in &estimators {
-            let picked: Vec<&Row> = rows
-                .iter()
-                .filter(|r| {
-                    r.part == Part::Main
-                        && r.estimator == *est
-                        && (r.width, r.height) == largest
-                        && r.kernel == 5
-                        && r.normals.mode == crate::params::NormalMode::None
-                })
-                .collect();
+            let picked: Vec<&Row> = reference_rows(rows).into_iter().filter(|r| r.estimator == *est).collect();
             let pooled =
                 pooled_bins(&picked, |r| if axis == 0 { &r.evaluation.by_nz } else { &r.evaluation.by_distance });
             for (lo, hi, err, sign, n, non_finite) in pooled {

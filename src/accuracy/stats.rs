@@ -143,22 +143,28 @@ struct Pixel {
 }
 
 fn bins(pixels: &[Pixel], edges: &[f64], key: impl Fn(&Pixel) -> f64) -> Vec<Bin> {
-    edges
-        .windows(2)
-        .map(|e| {
-            let inside: Vec<&Pixel> = pixels.iter().filter(|p| (e[0]..e[1]).contains(&key(p))).collect();
-            let mut errors: Vec<f64> = inside.iter().filter_map(|p| p.sum.map(|s| s.0)).collect();
-            let right = inside.iter().filter(|p| matches!(p.sum, Some((_, true)))).count();
-            let mut w: Vec<f64> = inside.iter().map(|p| p.w).collect();
-            let w_median = error_stats(&mut w).median;
-            Bin {
-                lo: e[0],
-                hi: e[1],
-                sign_right: fraction(right, errors.len()),
-                error: error_stats(&mut errors),
-                non_finite: inside.iter().filter(|p| !p.finite).count(),
-                w_median,
-            }
+    let n = edges.len() - 1;
+    let (mut errors, mut w) = (vec![Vec::new(); n], vec![Vec::new(); n]);
+    let (mut right, mut non_finite) = (vec![0usize; n], vec![0usize; n]);
+    for p in pixels {
+        let v = key(p);
+        // Edges ascend: the bin is the last edge at or below the value.
+        let Some(b) = edges.partition_point(|&e| e <= v).checked_sub(1).filter(|&b| b < n) else { continue };
+        if let Some((err, ok)) = p.sum {
+            errors[b].push(err);
+            right[b] += ok as usize;
+        }
+        w[b].push(p.w);
+        non_finite[b] += !p.finite as usize;
+    }
+    (0..n)
+        .map(|b| Bin {
+            lo: edges[b],
+            hi: edges[b + 1],
+            sign_right: fraction(right[b], errors[b].len()),
+            error: error_stats(&mut errors[b]),
+            non_finite: non_finite[b],
+            w_median: error_stats(&mut w[b]).median,
         })
         .collect()
 }

@@ -160,15 +160,21 @@ pub struct Plan {
 pub const INTERIOR_MARGIN: f64 = 8.0;
 
 impl Plan {
-    /// The full sweep (`quick` false) or the reduced one.
+    /// The full sweep (`quick` false) or the reduced one. The side sweeps (views, noise,
+    /// perspective) run at the small size: lavapipe's time grows with the pixels, and
+    /// the meshes are tessellated in proportion, so what they measure does not change.
     pub fn new(quick: bool) -> Plan {
         let all = scenes::all();
         let index = |name: &str| all.iter().position(|s| s.name == name).expect("scene exists");
         let estimators = 0..ESTIMATORS.len();
-        let sizes: &[(u32, u32)] = if quick { &[(320, 240)] } else { &[(320, 240), (800, 600)] };
-        let large = *sizes.last().unwrap();
-        let kernels: &[u32] = &[3, 5, 7];
-        let settings = [NormalSetting::NONE, NormalSetting::smooth(1.0), NormalSetting::sharpen(1.0)];
+        let small = (320, 240);
+        let sizes: &[(u32, u32)] = if quick { &[small] } else { &[small, (640, 480)] };
+        let kernels: &[u32] = if quick { &[3, 7] } else { &[3, 5, 7] };
+        let settings: &[NormalSetting] = if quick {
+            &[NormalSetting::NONE, NormalSetting::smooth(1.0)]
+        } else {
+            &[NormalSetting::NONE, NormalSetting::smooth(1.0), NormalSetting::sharpen(1.0)]
+        };
         let mut jobs = Vec::new();
         let job =
             |part, scene: usize, density, noise, view, size: (u32, u32), estimator, kernel, normals, frames: u32| Job {
@@ -184,14 +190,14 @@ impl Plan {
                 normals,
                 frames,
                 // Timed renders get a warm-up frame first (caches, first-use costs).
-                warmup: (frames > 1 || part == Part::Main) as u32,
+                warmup: (part == Part::Main) as u32,
             };
+        let frames = if quick { 1 } else { 2 };
         for scene in 0..all.len() {
             for &size in sizes {
                 for e in estimators.clone() {
                     for &kernel in kernels {
-                        for normals in settings {
-                            let frames = if quick { 1 } else { 3 };
+                        for &normals in settings {
                             jobs.push(job(
                                 Part::Main,
                                 scene,
@@ -213,29 +219,31 @@ impl Plan {
         let view_scenes: Vec<usize> =
             if quick { vec![index("torus"), index("sine")] } else { (0..all.len()).collect() };
         for &scene in &view_scenes {
-            for density in [Density::Fine, Density::Coarse] {
-                let views: Vec<View> = if density == Density::Fine {
-                    OTHER_VIEWS.to_vec()
-                } else {
-                    std::iter::once(FRONT).chain(OTHER_VIEWS).collect()
-                };
-                for view in views {
-                    for e in estimators.clone() {
-                        jobs.push(job(Part::Views, scene, density, 0.0, view, large, e, 5, NormalSetting::NONE, 1));
-                    }
+            let views: Vec<(Density, View)> = if quick {
+                vec![(Density::Fine, OTHER_VIEWS[0]), (Density::Coarse, FRONT)]
+            } else {
+                vec![
+                    (Density::Fine, OTHER_VIEWS[0]),
+                    (Density::Fine, OTHER_VIEWS[1]),
+                    (Density::Coarse, FRONT),
+                    (Density::Coarse, OTHER_VIEWS[0]),
+                ]
+            };
+            for (density, view) in views {
+                for e in estimators.clone() {
+                    jobs.push(job(Part::Views, scene, density, 0.0, view, small, e, 5, NormalSetting::NONE, 1));
                 }
             }
         }
         // Noise: amplitudes (fractions of the feature size) against the normal settings.
-        let amplitudes: &[f64] = if quick { &[0.0, 0.003] } else { &[0.0, 0.001, 0.003, 0.01] };
+        let amplitudes: &[f64] = if quick { &[0.0, 0.004] } else { &[0.0, 0.001, 0.004] };
         let noise_settings: Vec<NormalSetting> = if quick {
             vec![NormalSetting::NONE, NormalSetting::smooth(2.0), NormalSetting::sharpen(2.0)]
         } else {
             vec![
                 NormalSetting::NONE,
                 NormalSetting::smooth(1.0),
-                NormalSetting::smooth(2.0),
-                NormalSetting::smooth(4.0),
+                NormalSetting::smooth(3.0),
                 NormalSetting::sharpen(1.0),
                 NormalSetting::sharpen(4.0),
             ]
@@ -244,15 +252,15 @@ impl Plan {
             for &noise in amplitudes {
                 for e in estimators.clone() {
                     for &normals in &noise_settings {
-                        jobs.push(job(Part::Noise, scene, Density::Fine, noise, FRONT, large, e, 5, normals, 1));
+                        jobs.push(job(Part::Noise, scene, Density::Fine, noise, FRONT, small, e, 5, normals, 1));
                     }
                 }
             }
         }
         // Perspective: field of view and distance (zoom 1 frames the model at any fov;
         // zoom 0.5 stands twice as far).
-        let fovs: &[f32] = if quick { &[20.0, 70.0] } else { &[15.0, 35.0, 60.0, 90.0] };
-        let zooms: &[f32] = if quick { &[1.0] } else { &[0.5, 1.0, 1.6] };
+        let fovs: &[f32] = if quick { &[20.0, 80.0] } else { &[15.0, 45.0, 90.0] };
+        let zooms: &[f32] = if quick { &[1.0] } else { &[0.5, 1.5] };
         for scene in [index("sphere"), index("torus")] {
             for &fov_y in fovs {
                 for &zoom in zooms {
@@ -266,7 +274,7 @@ impl Plan {
                             Density::Fine,
                             0.0,
                             view,
-                            large,
+                            small,
                             e,
                             5,
                             NormalSetting::NONE,
@@ -277,7 +285,7 @@ impl Plan {
             }
         }
         // Adjacent by mesh, then by camera and size (stable: the order above within).
-        jobs.sort_by(|a, b| (a.scene, a.cells, a.noise.to_bits()).cmp(&(b.scene, b.cells, b.noise.to_bits())));
+        jobs.sort_by_key(|j| (j.scene, j.cells, j.noise.to_bits()));
         Plan { jobs, margin: INTERIOR_MARGIN }
     }
 }

@@ -150,8 +150,9 @@ pub fn image(surface: &Surface, camera: &Camera, width: u32, height: u32) -> Tru
     let to_model = view.inverse();
     let rotation = DMat3::from_mat4(view);
     let ortho = camera.projection == Projection::Ortho;
-    // One pixel: (covered, n_z, depth, k1, k2, depth Hessian).
-    let pixel = |i: u32, j: u32| -> Option<(f32, f32, f32, f32, [f32; 2])> {
+    // One pixel, where covered: (n_z, depth, k1, k2, depth Hessian).
+    type Hit = (f32, f32, f32, f32, [f32; 2]);
+    let pixel = |i: u32, j: u32| -> Option<Hit> {
         let (o, d) = camera.pixel_ray(i as f64 + 0.5, j as f64 + 0.5, width, height);
         let origin = to_model.transform_point3(o);
         let dir = to_model.transform_vector3(d).normalize();
@@ -163,7 +164,7 @@ pub fn image(surface: &Surface, camera: &Camera, width: u32, height: u32) -> Tru
     // Rows split between (at most) two threads: the machines this runs on are shared.
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(2) as u32;
     let rows_per = height.div_ceil(threads);
-    let results: Vec<Vec<Option<(f32, f32, f32, f32, [f32; 2])>>> = std::thread::scope(|scope| {
+    let results: Vec<Vec<Option<Hit>>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
             .map(|t| {
                 let pixel = &pixel;
