@@ -12,6 +12,8 @@
 //!  fused:  normal_depth, enhanced, row sums ─► [curvature_v+shade] fullscreen ─► color
 //!  --estimator shape-operator (not separable; either layout):
 //!          enhanced ─► [shape_operator] ─► curvature, direction ─► [shade] as staged
+//!  --estimator mesh: [gbuffer] also ─► mesh_curvature (R32F: the mesh's k1 + k2, interpolated)
+//!          enhanced, mesh_curvature ─► [mesh_curvature] ─► curvature ─► [shade] as staged
 //!  color (+ the float buffers when asked) ─► copies to host-visible readback buffers
 //! ```
 //!
@@ -26,8 +28,9 @@ use crate::error::Result;
 use crate::gpu::recorder::{Recorder, Slot};
 use crate::gpu::sync::{self, Use};
 use crate::gpu::{pipeline, Buffer, Gpu, Image, MemoryLocation, Owned};
+use crate::params::Estimator;
 use crate::params::RenderParams;
-use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
+use crate::passes::gbuffer::{DEPTH_FORMAT, MESH_CURVATURE_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
 use crate::passes::{blur, curvature, ComputePass, GBufferPass, GpuMesh, ShadePass};
 use ash::vk;
@@ -47,6 +50,8 @@ pub struct Passes {
     pub curvature_v: ComputePass,
     /// The shape-operator estimator's one pass (--estimator shape-operator).
     pub shape_operator: ComputePass,
+    /// The mesh estimator's pass (--estimator mesh).
+    pub mesh_curvature: ComputePass,
     /// The staged layout's shading pass.
     pub shade: ShadePass,
     /// The fused layout's last pass: curvature_v inside the shading.
@@ -63,6 +68,7 @@ impl Passes {
             curvature_h: curvature::horizontal(gpu, globals)?,
             curvature_v: curvature::vertical(gpu, globals)?,
             shape_operator: curvature::shape_operator(gpu, globals)?,
+            mesh_curvature: curvature::mesh(gpu, globals)?,
             shade: ShadePass::staged(gpu, globals)?,
             curvature_v_shade: ShadePass::fused(gpu, globals)?,
         })
@@ -83,6 +89,8 @@ impl Passes {
     /// The timing scope name of the pass called `name`, if there is one.
     pub fn scope_name(&self, name: &str) -> Option<&'static str> {
         let computes = [&self.blur_h, &self.blur_v_enhance, &self.curvature_h, &self.curvature_v, &self.shape_operator]
+            .into_iter()
+            .chain([&self.mesh_curvature])
             .map(|p| p.name);
         let shades = [&self.shade, &self.curvature_v_shade].map(|p| p.name);
         std::iter::once(GBufferPass::NAME).chain(computes).chain(shades).find(|n| *n == name)
@@ -104,7 +112,7 @@ impl Target {
     fn bytes_per_pixel(&self) -> u64 {
         match self.format {
             NORMAL_DEPTH_FORMAT => 16,
-            DEPTH_FORMAT | COLOR_FORMAT => 4,
+            DEPTH_FORMAT | COLOR_FORMAT | MESH_CURVATURE_FORMAT => 4,
             other => unreachable!("no target has format {other:?}"),
         }
     }
@@ -114,7 +122,7 @@ const FLOAT: vk::ImageUsageFlags =
     vk::ImageUsageFlags::from_raw(vk::ImageUsageFlags::STORAGE.as_raw() | vk::ImageUsageFlags::TRANSFER_SRC.as_raw());
 
 /// Every target, in the order of `Targets`' fields.
-const TARGETS: [Target; 11] = [
+const TARGETS: [Target; 12] = [
     Target {
         name: "normal_depth",
         format: NORMAL_DEPTH_FORMAT,
@@ -126,6 +134,12 @@ const TARGETS: [Target; 11] = [
         format: DEPTH_FORMAT,
         usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
         read_back: false,
+    },
+    Target {
+        name: "mesh_curvature",
+        format: MESH_CURVATURE_FORMAT,
+        usage: vk::ImageUsageFlags::from_raw(FLOAT.as_raw() | vk::ImageUsageFlags::COLOR_ATTACHMENT.as_raw()),
+        read_back: true,
     },
     Target { name: "partial", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: false },
     Target { name: "enhanced", format: NORMAL_DEPTH_FORMAT, usage: FLOAT, read_back: true },
@@ -161,6 +175,8 @@ pub struct Targets {
     pub normal_depth: Target2d,
     /// Depth attachment of the G-buffer pass (D32).
     pub depth: Target2d,
+    /// The mesh's own k1 + k2 per view unit, interpolated (R32F; `--estimator mesh` only).
+    pub mesh_curvature: Target2d,
     /// Horizontal blur sums (sum w m (n - n_c), sum w m).
     pub partial: Target2d,
     /// Enhanced normal n' in xyz, linear depth in w.
@@ -182,6 +198,7 @@ pub struct Targets {
     /// The colour target (RGBA8 sRGB).
     pub color: Target2d,
     gbuffer_framebuffer: Owned<vk::Framebuffer>,
+    gbuffer_mesh_framebuffer: Owned<vk::Framebuffer>,
     shade_framebuffer: Owned<vk::Framebuffer>,
 }
 
@@ -208,9 +225,9 @@ impl Targets {
             };
             Ok(Target2d { image, readback })
         };
-        let [normal_depth, depth, partial, enhanced, blurred, curvature_a, curvature_b, curvature, direction, color_linear, color] =
+        let [normal_depth, depth, mesh_curvature, partial, enhanced, blurred, curvature_a, curvature_b, curvature, direction, color_linear, color] =
             &TARGETS;
-        let (normal_depth, depth) = (make(normal_depth)?, make(depth)?);
+        let (normal_depth, depth, mesh_curvature) = (make(normal_depth)?, make(depth)?, make(mesh_curvature)?);
         let color = make(color)?;
         let gbuffer_framebuffer = pipeline::framebuffer(
             gpu,
@@ -219,12 +236,20 @@ impl Targets {
             &[normal_depth.image.view, depth.image.view],
             extent,
         )?;
+        let gbuffer_mesh_framebuffer = pipeline::framebuffer(
+            gpu,
+            "gbuffer_mesh.framebuffer",
+            &passes.gbuffer.mesh_render_pass,
+            &[normal_depth.image.view, mesh_curvature.image.view, depth.image.view],
+            extent,
+        )?;
         let shade_framebuffer =
             pipeline::framebuffer(gpu, "shade.framebuffer", &passes.shade.render_pass, &[color.image.view], extent)?;
         Ok(Targets {
             extent,
             normal_depth,
             depth,
+            mesh_curvature,
             partial: make(partial)?,
             enhanced: make(enhanced)?,
             blurred: make(blurred)?,
@@ -235,6 +260,7 @@ impl Targets {
             color_linear: make(color_linear)?,
             color,
             gbuffer_framebuffer,
+            gbuffer_mesh_framebuffer,
             shade_framebuffer,
         })
     }
@@ -259,6 +285,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     use sync::{COLOR_ATTACHMENT, COMPUTE_READ, COMPUTE_WRITE, DEPTH_ATTACHMENT, FRAGMENT_READ, SHADER_READ, STORAGE};
     let (plan, globals, extent) = (inputs.plan, inputs.globals, t.extent);
     let (nd, depth, color) = (&t.normal_depth.image, &t.depth.image, &t.color.image);
+    let mesh_k = &t.mesh_curvature.image;
     let (partial, enhanced, blurred) = (&t.partial.image, &t.enhanced.image, &t.blurred.image);
     let (rows_a, rows_b) = (&t.curvature_a.image, &t.curvature_b.image);
     let (curvature, direction, linear) = (&t.curvature.image, &t.direction.image, &t.color_linear.image);
@@ -268,14 +295,26 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // shader use: a skipped pass leaves its output unwritten but in the layout the shading
     // pass's descriptors name.
     rec.discard(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT), (color, COLOR_ATTACHMENT)]);
+    // The mesh's curvature only where the mesh estimator draws it.
+    let mesh_estimator = plan.curvature && plan.estimator == Estimator::Mesh;
+    if mesh_estimator {
+        rec.discard(&[(mesh_k, COLOR_ATTACHMENT)]);
+    }
     let storage = [partial, enhanced, blurred, rows_a, rows_b, curvature, direction, linear];
     rec.discard(&storage.map(|image| (image, STORAGE)));
     // Where a recording of one pass alone must leave every target (Recorder::isolating).
-    let starts: Vec<_> = [nd, depth, color].iter().chain(&storage).map(|&i| (i, i.state.get().layout)).collect();
+    let starts: Vec<_> =
+        [nd, depth, mesh_k, color].iter().chain(&storage).map(|&i| (i, i.state.get().layout)).collect();
 
-    // Pass 1: G-buffer.
+    // Pass 1: G-buffer (with the mesh's curvature as a second attachment for the mesh
+    // estimator only: the others do not pay for its bandwidth).
     rec.to(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT)]);
-    passes.gbuffer.record(rec, &t.gbuffer_framebuffer, globals, inputs.mesh, (nd, depth))?;
+    if mesh_estimator {
+        rec.to(&[(mesh_k, COLOR_ATTACHMENT)]);
+        passes.gbuffer.record(rec, &t.gbuffer_mesh_framebuffer, globals, inputs.mesh, (nd, depth, Some(mesh_k)))?;
+    } else {
+        passes.gbuffer.record(rec, &t.gbuffer_framebuffer, globals, inputs.mesh, (nd, depth, None))?;
+    }
     rec.to(&[(nd, SHADER_READ)]);
 
     // Passes 2 and 3: normal blur, then its vertical half fused with the enhancement.
@@ -308,6 +347,10 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
             rec.to(&[(rows_a, COMPUTE_READ), (rows_b, COMPUTE_READ), (curvature, COMPUTE_WRITE)]);
             rec.to(&[(direction, COMPUTE_WRITE)]);
             passes.curvature_v.dispatch(rec, globals, &[normals, rows_a, rows_b, curvature, direction], extent)?;
+        } else if mesh_estimator {
+            // The mesh's own curvature, averaged over the kernel's footprint.
+            rec.to(&[(mesh_k, COMPUTE_READ), (curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
+            passes.mesh_curvature.dispatch(rec, globals, &[normals, mesh_k, curvature, direction], extent)?;
         } else if plan.curvature {
             // The shape operator, one r x r pass (not separable: its least squares sums
             // products of two taps' differences).
@@ -324,6 +367,9 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let mut copies = vec![&t.color];
     if inputs.read_buffers {
         copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction, &t.color_linear]);
+        if mesh_estimator {
+            copies.push(&t.mesh_curvature);
+        }
     }
     let to_copy: Vec<(&Image, Use)> = copies.iter().map(|c| (&c.image, sync::TRANSFER_READ)).collect();
     rec.to(&to_copy);

@@ -10,7 +10,7 @@ use crate::gpu::timing::FrameTimes;
 use crate::gpu::upload::{self, Upload};
 use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport};
 use crate::params::RenderParams;
-use crate::passes::gbuffer::{DEPTH_FORMAT, NORMAL_DEPTH_FORMAT};
+use crate::passes::gbuffer::{DEPTH_FORMAT, MESH_CURVATURE_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
 use crate::passes::{gbuffer, FrameUniforms, GpuMesh};
 use crate::scene::{Camera, Mesh};
@@ -56,6 +56,9 @@ pub struct RenderOutput {
     pub curvature: Option<Vec<f32>>,
     /// RGBA32F (u.x, u.y, 0, 0): the direction of k_u, when `curvature` is there.
     pub direction: Option<Vec<f32>>,
+    /// R32F: the mesh's own k1 + k2 per view unit as the G-buffer interpolated it (no
+    /// footprint average), if requested and the estimator is mesh.
+    pub mesh_curvature: Option<Vec<f32>>,
     /// The camera the frame used.
     pub camera: Camera,
     /// Which optional passes ran.
@@ -157,6 +160,11 @@ impl Renderer {
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
+        if plan.curvature && plan.estimator == crate::params::Estimator::Mesh && mesh.curvature.is_none() {
+            return Err(Error::usage(
+                "--estimator mesh needs the mesh's curvature: upload it with Renderer::add_mesh_curvature",
+            ));
+        }
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
         let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, shading };
         let mut out = Vec::new();
@@ -253,10 +261,28 @@ impl Renderer {
         Ok(GpuMesh {
             vertices: vertex_buffer,
             indices: index_buffer,
+            curvature: None,
             index_count: mesh.indices.len() as u32,
             bounds: mesh.bounds(),
             triangle_count: mesh.triangle_count(),
         })
+    }
+
+    /// Computes the mesh's own curvature per vertex (scene::mesh_curvature) and uploads it
+    /// beside `gpu_mesh`, for `--estimator mesh`; `mesh` is what `gpu_mesh` was uploaded from.
+    pub fn add_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, mesh: &Mesh) -> Result<()> {
+        if gpu_mesh.curvature.is_some() {
+            return Ok(());
+        }
+        let curvature = crate::scene::mesh_curvature::mean_curvature_sum(mesh);
+        let upload = Upload {
+            name: "mesh.curvature",
+            bytes: bytemuck::cast_slice(&curvature),
+            usage: vk::BufferUsageFlags::VERTEX_BUFFER,
+            first_use: sync::VERTEX_READ,
+        };
+        gpu_mesh.curvature = upload::device_local(&self.gpu, &[upload])?.pop();
+        Ok(())
     }
 
     /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
@@ -320,7 +346,7 @@ impl Renderer {
         let color = readback(&targets.color)?.mapped().to_vec();
         let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) =
             (None, None, None, None, None);
-        let mut color_linear = None;
+        let (mut color_linear, mut mesh_curvature) = (None, None);
         if run.read_buffers {
             normal_depth = Some(floats(&targets.normal_depth)?);
             enhanced = if plan.enhance { Some(floats(&targets.enhanced)?) } else { normal_depth.clone() };
@@ -332,6 +358,9 @@ impl Renderer {
                 direction = Some(floats(&targets.direction)?);
             }
             color_linear = Some(floats(&targets.color_linear)?);
+            if plan.curvature && plan.estimator == crate::params::Estimator::Mesh {
+                mesh_curvature = Some(floats(&targets.mesh_curvature)?);
+            }
         }
         Ok(RenderOutput {
             width: params.width,
@@ -343,6 +372,7 @@ impl Renderer {
             curvature,
             direction,
             color_linear,
+            mesh_curvature,
             camera,
             plan,
             listing,
@@ -358,6 +388,7 @@ fn check_formats(gpu: &Gpu) -> Result<()> {
     let needs = [
         (NORMAL_DEPTH_FORMAT, F::COLOR_ATTACHMENT | F::STORAGE_IMAGE | F::TRANSFER_SRC, "the G-buffer"),
         (DEPTH_FORMAT, F::DEPTH_STENCIL_ATTACHMENT, "the depth buffer"),
+        (MESH_CURVATURE_FORMAT, F::COLOR_ATTACHMENT | F::STORAGE_IMAGE | F::TRANSFER_SRC, "the mesh's curvature"),
         (COLOR_FORMAT, F::COLOR_ATTACHMENT | F::TRANSFER_SRC, "the colour target"),
     ];
     for (format, features, what) in needs {

@@ -67,6 +67,8 @@ shared_constants! {
     uint ESTIMATOR_DIVERGENCE = 2;
     /// The least-squares shape operator.
     uint ESTIMATOR_SHAPE_OPERATOR = 3;
+    /// The mesh's own curvature, averaged over the kernel's footprint.
+    uint ESTIMATOR_MESH = 4;
 
     /// Bits of the uniform block's mode.y.
     /// --depth-aware-blur.

@@ -5,6 +5,9 @@
 //! view unit; each estimator's per-pixel k_u + k_v is divided by the pixel size at the
 //! pixel's depth. Medians over interior pixels (the whole r + 1 neighbourhood covered).
 //!
+//! The mesh estimator (the mesh's own curvature through the G-buffer) is held to the same
+//! closed forms, and up to the silhouette, where the depth slope's Hessian loses the sign.
+//!
 //! Mutations these catch: a dropped pixel-size factor or the perspective depth in it, a
 //! flipped sign of the divergence or of the shape operator's eigenvalues, positions without
 //! the perspective depth scale. (S = A^-1 B instead of B A^-1 is not caught, and need not
@@ -60,6 +63,26 @@ fn median_error(out: &RenderOutput, kernel: u32, truth: impl Fn(Vec3) -> f32) ->
     (errors[errors.len() / 2], errors.len())
 }
 
+/// Sign agreement with `truth` on covered pixels within `band` pixels of a silhouette
+/// (some pixel of the (2 band + 1)^2 neighbourhood uncovered), and how many.
+fn rim_sign_agreement(out: &RenderOutput, band: i64, truth: impl Fn(Vec3) -> f32) -> (f32, usize) {
+    let camera = out.camera;
+    let (mut right, mut count) = (0usize, 0usize);
+    for j in 0..out.height {
+        for i in 0..out.width {
+            let (_, depth) = common::gbuffer_at(out, i, j);
+            if depth <= 0.0 || interior(out, i, j, band - 1) {
+                continue;
+            }
+            let [_, k_u, k_v, _] = common::curvature_at(out, i, j);
+            let t = truth(world_position(out, &camera, i, j));
+            count += 1;
+            right += usize::from((k_u + k_v) * t > 0.0);
+        }
+    }
+    (right as f32 / count.max(1) as f32, count)
+}
+
 fn params(estimator: Estimator, projection: Projection, kernel: u32) -> RenderParams {
     let mut params = common::estimator_params(800, 600, kernel);
     params.enhancement.estimator = estimator;
@@ -112,5 +135,57 @@ fn shape_operator_is_the_mean_curvature_under_perspective() {
             assert!(median < 0.02, "{name}, kernel {kernel}: median relative error {median}");
         }
     }
+    common::finish(renderer);
+}
+
+#[test]
+fn the_mesh_estimator_is_the_mean_curvature_up_to_the_silhouette() {
+    let mut renderer = common::renderer();
+    let cases = [
+        ("sphere", builtin::sphere(1.0, 512, 256), Box::new(|_: Vec3| -2.0f32) as Box<dyn Fn(Vec3) -> f32>),
+        ("torus", builtin::torus(1.0, 0.4, 512, 256), Box::new(torus_sum)),
+    ];
+    for (name, mesh, truth) in cases {
+        for projection in [Projection::Ortho, Projection::Perspective] {
+            let out = common::render(&mut renderer, &mesh, &params(Estimator::Mesh, projection, 5));
+            let (median, pixels) = median_error(&out, 5, &truth);
+            let (rim, rim_pixels) = rim_sign_agreement(&out, 2, &truth);
+            eprintln!(
+                "mesh, {projection:?} {name}, kernel 5: median relative error {:.3} % over {pixels} px; sign right on {:.2} % of {rim_pixels} px within 2 px of a silhouette",
+                median * 100.0,
+                rim * 100.0
+            );
+            assert!(median < 0.01, "{name}, {projection:?}: median relative error {median}");
+            assert!(rim > 0.999, "{name}, {projection:?}: sign right on {rim} of the rim");
+            // The G-buffer's channel is read back: the interpolated per-vertex value.
+            let raw = out.mesh_curvature.as_ref().expect("the mesh's curvature read back");
+            let (i, j) = (out.width / 2, out.height / 2);
+            let centre = raw[(j * out.width + i) as usize];
+            if name == "sphere" {
+                assert!((centre + 2.0).abs() < 0.02, "{name}: {centre}");
+            }
+        }
+    }
+    common::finish(renderer);
+}
+
+#[test]
+fn near_the_silhouette_the_position_and_mesh_estimators_keep_the_sign_the_depth_slope_loses() {
+    // A torus seen from 60 degrees above its plane (orthographic, kernel 5), pixels within
+    // 2 px of a silhouette, against the sign of k1 + k2. Measured: hessian 93.3 %,
+    // divergence 99.1 %, shape-operator and mesh 100 %.
+    let mut renderer = common::renderer();
+    let mesh = builtin::torus(1.0, 0.4, 512, 256);
+    let mut shares = Vec::new();
+    for estimator in [Estimator::Hessian, Estimator::ShapeOperator, Estimator::Mesh] {
+        let mut p = params(estimator, Projection::Ortho, 5);
+        p.camera.pitch = 60.0;
+        let out = common::render(&mut renderer, &mesh, &p);
+        let (rim, pixels) = rim_sign_agreement(&out, 2, torus_sum);
+        eprintln!("{estimator:?}: sign right on {:.2} % of {pixels} px within 2 px of a silhouette", rim * 100.0);
+        assert!(pixels > 3000, "{estimator:?}: {pixels} rim pixels");
+        shares.push(rim);
+    }
+    assert!(shares[0] < 0.97 && shares[1] > 0.999 && shares[2] > 0.999, "{shares:?}");
     common::finish(renderer);
 }

@@ -73,8 +73,8 @@ fn each_technique_and_normal_mode_times_exactly_its_passes() {
 }
 
 /// Each estimator's passes, in both layouts: the separable ones share curvature_h and
-/// curvature_v (which the fused layout folds into the shading); shape-operator is one pass
-/// before the staged shading in either layout.
+/// curvature_v (which the fused layout folds into the shading); shape-operator and mesh
+/// are one pass each before the staged shading in either layout.
 #[test]
 fn each_estimator_times_exactly_its_passes() {
     use gbshade::params::Estimator;
@@ -82,7 +82,9 @@ fn each_estimator_times_exactly_its_passes() {
     let mesh = builtin::by_name("sphere").unwrap();
     let enhance = ["gbuffer", "blur_h", "blur_v+enhance"];
     for layout in [PassLayout::Staged, PassLayout::Fused] {
-        for estimator in [Estimator::Hessian, Estimator::Rs, Estimator::Divergence, Estimator::ShapeOperator] {
+        for estimator in
+            [Estimator::Hessian, Estimator::Rs, Estimator::Divergence, Estimator::ShapeOperator, Estimator::Mesh]
+        {
             let mut params = RenderParams { width: 48, height: 40, passes: layout, ..Default::default() };
             params.enhancement.estimator = estimator;
             let out = common::render(&mut renderer, &mesh, &params);
@@ -90,12 +92,14 @@ fn each_estimator_times_exactly_its_passes() {
             let tail: &[&str] = match (estimator.separable(), layout) {
                 (true, PassLayout::Staged) => &["curvature_h", "curvature_v", "shade"],
                 (true, PassLayout::Fused) => &["curvature_h", "curvature_v+shade"],
+                (false, _) if estimator == Estimator::Mesh => &["mesh_curvature", "shade"],
                 (false, _) => &["shape_operator", "shade"],
             };
             let expected: Vec<&str> = enhance.iter().chain(tail).copied().collect();
             assert_eq!(names, expected, "{layout:?} / {estimator:?}");
             assert_eq!(out.plan.fused, layout == PassLayout::Fused && estimator.separable());
             assert!(out.curvature.is_some(), "{layout:?} / {estimator:?}: curvature read back");
+            assert_eq!(out.mesh_curvature.is_some(), estimator == Estimator::Mesh, "{layout:?} / {estimator:?}");
         }
     }
     common::finish(renderer);

@@ -4,6 +4,7 @@
 use super::args::{warn, ParamArgs, SceneArgs};
 use clap::{Args, Parser};
 use gbshade::montage::{self, Tile};
+use gbshade::params::Estimator;
 use gbshade::{output, scene, Error, GpuOptions, Renderer, RunOptions};
 use std::path::PathBuf;
 
@@ -103,7 +104,10 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| (p.width.max(w), p.height.max(h)));
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
-    let gpu_mesh = renderer.upload(&mesh)?;
+    let mut gpu_mesh = renderer.upload(&mesh)?;
+    if variants.iter().any(|(_, p)| p.enhancement.estimator == Estimator::Mesh) {
+        renderer.add_mesh_curvature(&mut gpu_mesh, &mesh)?;
+    }
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
     println!("{} on {}: {} triangles", model, renderer.device_name(), mesh.triangle_count());
     let mut tiles = Vec::new();

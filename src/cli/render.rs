@@ -6,7 +6,7 @@ use super::args::{warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
 use clap::Args;
 use gbshade::output::{self, ImageKind};
-use gbshade::params::{self, RenderParams};
+use gbshade::params::{self, Estimator, RenderParams};
 use gbshade::{scene, Error, GpuOptions, RenderOutput, Renderer, RunOptions};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -315,7 +315,10 @@ pub fn run(
         let mesh = scene::load_model_with_limits(model, &limits)?;
         let renderer = device.get()?;
         renderer.check_memory(&mesh, params.width, params.height, &limits)?;
-        let gpu_mesh = renderer.upload(&mesh)?;
+        let mut gpu_mesh = renderer.upload(&mesh)?;
+        if params.enhancement.estimator == Estimator::Mesh {
+            renderer.add_mesh_curvature(&mut gpu_mesh, &mesh)?;
+        }
         let mut frames = Vec::new();
         for k in 0..views {
             let mut view = params.clone();

@@ -6,25 +6,30 @@ use crate::error::{Result, VkResultExt};
 use ash::vk;
 use std::sync::Arc;
 
-/// One colour attachment (and optionally a depth attachment) in one subpass. The
+/// Colour attachments (and optionally a depth attachment after them) in one subpass. The
 /// attachments stay in their attachment layouts across the pass (initial = subpass =
 /// final layout), so every layout transition is an explicit barrier in frame.rs.
 pub fn render_pass(
     gpu: &Arc<Gpu>,
     name: &str,
-    color: vk::Format,
+    colors: &[vk::Format],
     color_load: vk::AttachmentLoadOp,
     depth: Option<vk::Format>,
 ) -> Result<Owned<vk::RenderPass>> {
-    let mut attachments = vec![vk::AttachmentDescription::default()
-        .format(color)
-        .samples(vk::SampleCountFlags::TYPE_1)
-        .load_op(color_load)
-        .store_op(vk::AttachmentStoreOp::STORE)
-        .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
-        .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
-        .initial_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .final_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+    let mut attachments: Vec<_> = colors
+        .iter()
+        .map(|&color| {
+            vk::AttachmentDescription::default()
+                .format(color)
+                .samples(vk::SampleCountFlags::TYPE_1)
+                .load_op(color_load)
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
+                .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .initial_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                .final_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        })
+        .collect();
     if let Some(depth) = depth {
         attachments.push(
             vk::AttachmentDescription::default()
@@ -38,9 +43,13 @@ pub fn render_pass(
                 .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
         );
     }
-    let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
-    let depth_ref =
-        vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
+    let color_ref: Vec<_> = (0..colors.len() as u32)
+        .map(|attachment| vk::AttachmentReference { attachment, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL })
+        .collect();
+    let depth_ref = vk::AttachmentReference {
+        attachment: colors.len() as u32,
+        layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+    };
     let mut subpass = vk::SubpassDescription::default()
         .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
         .color_attachments(&color_ref);
@@ -91,6 +100,8 @@ pub struct GraphicsDesc<'a> {
     pub depth_test: bool,
     /// Specialization constants of the fragment shader: constant_id i takes value i.
     pub fragment_constants: &'a [u32],
+    /// How many colour attachments the subpass has (each written whole, unblended).
+    pub color_attachments: usize,
 }
 
 /// A graphics pipeline with dynamic viewport and scissor, no culling, no blending.
@@ -129,8 +140,11 @@ pub fn graphics(gpu: &Arc<Gpu>, desc: &GraphicsDesc) -> Result<Owned<vk::Pipelin
         .depth_test_enable(desc.depth_test)
         .depth_write_enable(desc.depth_test)
         .depth_compare_op(vk::CompareOp::LESS);
-    let blend_attachments =
-        [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend_attachments = vec![
+        vk::PipelineColorBlendAttachmentState::default()
+            .color_write_mask(vk::ColorComponentFlags::RGBA);
+        desc.color_attachments
+    ];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);

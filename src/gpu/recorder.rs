@@ -27,16 +27,22 @@ pub struct Slot {
     pub name: &'static str,
     /// Read or write.
     pub access: Access,
+    /// One float channel (r32f) instead of four (rgba32f).
+    pub scalar: bool,
 }
 
 impl Slot {
-    /// A slot the pass reads.
+    /// An RGBA32F image the pass reads.
     pub const fn read(name: &'static str) -> Slot {
-        Slot { name, access: Access::Read }
+        Slot { name, access: Access::Read, scalar: false }
     }
-    /// A slot the pass writes.
+    /// An RGBA32F image the pass writes.
     pub const fn write(name: &'static str) -> Slot {
-        Slot { name, access: Access::Write }
+        Slot { name, access: Access::Write, scalar: false }
+    }
+    /// An R32F image the pass reads.
+    pub const fn read_scalar(name: &'static str) -> Slot {
+        Slot { name, access: Access::Read, scalar: true }
     }
 }
 

@@ -135,6 +135,11 @@ pub enum Estimator {
     /// neighbourhood (view-space positions from the depth): principal curvatures in view
     /// units, exact under perspective too, then per pixel like the others.
     ShapeOperator = sc::ESTIMATOR_SHAPE_OPERATOR,
+    /// The mesh's own k1 + k2 per vertex (cotangent Laplacian, src/scene/mesh_curvature.rs),
+    /// carried through the G-buffer and averaged over the kernel's footprint on screen: the
+    /// paper's "conventional" curvature (Fig. 12), which does not degrade at grazing angles
+    /// or near silhouettes; the normal enhancement does not change it.
+    Mesh = sc::ESTIMATOR_MESH,
 }
 
 impl Estimator {

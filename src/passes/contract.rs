@@ -1,6 +1,6 @@
 //! Checks, at start-up, that a shader declares what its pass binds: the frame uniforms at
-//! set 0 binding 0 (with the Rust block's size), and at set 1 one RGBA32F storage image per
-//! declared slot, in order, with the slot's name and access (readonly for reads, writeonly
+//! set 0 binding 0 (with the Rust block's size), and at set 1 one RGBA32F (or, for a
+//! scalar slot, R32F) storage image per declared slot, in order, with the slot's name and access (readonly for reads, writeonly
 //! for writes), and for compute shaders the dispatch shape's local size. The facts come
 //! from build.rs's reflection of the compiled SPIR-V (gpu/reflect.rs).
 
@@ -11,8 +11,10 @@ use crate::gpu::shaders::{self, Spirv};
 use crate::passes::FrameUniforms;
 use crate::shader_constants::LOCAL_SIZE;
 
-/// SPIR-V's ImageFormat Rgba32f: every target the passes bind is RGBA32F.
+/// SPIR-V's ImageFormat Rgba32f: the targets the passes bind are RGBA32F...
 const RGBA32F: u32 = 1;
+/// ...but for the scalar slots' R32F (SPIR-V ImageFormat R32f).
+const R32F: u32 = 3;
 
 /// Checks `shader` (of pass `pass`) against `slots`; `compute` also checks the local size.
 pub fn check(pass: &str, shader: Spirv, slots: &[Slot], compute: bool) -> Result<()> {
@@ -47,18 +49,19 @@ pub fn check(pass: &str, shader: Spirv, slots: &[Slot], compute: bool) -> Result
     }
     for (i, (b, slot)) in images.iter().zip(slots).enumerate() {
         let expected = BindingKind::StorageImage {
-            format: RGBA32F,
+            format: if slot.scalar { R32F } else { RGBA32F },
             readable: slot.access == Access::Read,
             writable: slot.access == Access::Write,
         };
         if b.binding != i as u32 || b.name != slot.name || b.kind != expected {
             return wrong(format!(
-                "set 1 binding {} is {:?} {:?}; slot {i} is {:?} ({:?}, an rgba32f {} image)",
+                "set 1 binding {} is {:?} {:?}; slot {i} is {:?} ({:?}, an {} {} image)",
                 b.binding,
                 b.name,
                 b.kind,
                 slot.name,
                 slot.access,
+                if slot.scalar { "r32f" } else { "rgba32f" },
                 if slot.access == Access::Read { "readonly" } else { "writeonly" }
             ));
         }

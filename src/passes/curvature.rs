@@ -42,6 +42,16 @@ pub fn vertical(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Res
 /// normals (n' or n, with depth) -> curvature (k, k_u, k_v, w), direction (u.xy).
 pub const SHAPE_OPERATOR: &[Slot] = &[Slot::read("normals"), Slot::write("curvature"), Slot::write("direction")];
 
+/// normals (for depth and coverage), the G-buffer's mesh curvature -> curvature, direction.
+pub const MESH: &[Slot] =
+    &[Slot::read("normals"), Slot::read_scalar("mesh_curvature"), Slot::write("curvature"), Slot::write("direction")];
+
+/// The mesh estimator's pass: the mesh's curvature averaged over the kernel's footprint
+/// (glsl/mesh_curvature.comp).
+pub fn mesh(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
+    ComputePass::new(gpu, "mesh_curvature", shaders::MESH_CURVATURE_COMP, MESH, globals)
+}
+
 /// The least-squares shape operator pass (glsl/shape_operator.comp).
 pub fn shape_operator(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
     ComputePass::new(gpu, "shape_operator", shaders::SHAPE_OPERATOR_COMP, SHAPE_OPERATOR, globals)

@@ -1,6 +1,8 @@
 //! Pass 1, the G-buffer: a render pass whose one subpass rasterizes the mesh into a
 //! view-space normal + linear depth target (RGBA32F, see `NORMAL_DEPTH_FORMAT`) with a
-//! depth attachment for visibility.
+//! depth attachment for visibility. With `--estimator mesh` a second render pass and
+//! pipeline also interpolate the mesh's own curvature (one float per vertex, its own
+//! vertex buffer) into `MESH_CURVATURE_FORMAT`; the other estimators do not pay for it.
 
 use super::contract;
 use crate::error::Result;
@@ -15,6 +17,8 @@ use std::sync::Arc;
 pub const NORMAL_DEPTH_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 /// The depth attachment's format.
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// The mesh's curvature, one float a pixel (`--estimator mesh`).
+pub const MESH_CURVATURE_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 
 /// Interleaved vertex: position then normal, both vec3.
 pub const VERTEX_STRIDE: u32 = 24;
@@ -25,6 +29,10 @@ pub struct GpuMesh {
     pub vertices: Buffer,
     /// u32 indices.
     pub indices: Buffer,
+    /// The mesh's own k1 + k2 per vertex (scene::mesh_curvature), for `--estimator mesh`:
+    /// computed only when asked for (Renderer::add_mesh_curvature), as it costs about as
+    /// much as loading the mesh.
+    pub curvature: Option<Buffer>,
     /// Indices to draw.
     pub index_count: u32,
     /// For framing the camera.
@@ -37,8 +45,11 @@ pub struct GpuMesh {
 pub struct GBufferPass {
     /// Its render pass.
     pub render_pass: Owned<vk::RenderPass>,
+    /// The render pass with the mesh's curvature as a second colour attachment.
+    pub mesh_render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
     pipeline: Owned<vk::Pipeline>,
+    mesh_pipeline: Owned<vk::Pipeline>,
 }
 
 impl GBufferPass {
@@ -49,19 +60,27 @@ impl GBufferPass {
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
         contract::check("gbuffer", shaders::GBUFFER_VERT, &[], false)?;
         contract::check("gbuffer", shaders::GBUFFER_FRAG, &[], false)?;
-        let render_pass = pipeline::render_pass(
+        contract::check("gbuffer", shaders::GBUFFER_MESH_VERT, &[], false)?;
+        contract::check("gbuffer", shaders::GBUFFER_MESH_FRAG, &[], false)?;
+        let clear = vk::AttachmentLoadOp::CLEAR;
+        let render_pass =
+            pipeline::render_pass(gpu, "gbuffer.render_pass", &[NORMAL_DEPTH_FORMAT], clear, Some(DEPTH_FORMAT))?;
+        let mesh_render_pass = pipeline::render_pass(
             gpu,
-            "gbuffer.render_pass",
-            NORMAL_DEPTH_FORMAT,
-            vk::AttachmentLoadOp::CLEAR,
+            "gbuffer_mesh.render_pass",
+            &[NORMAL_DEPTH_FORMAT, MESH_CURVATURE_FORMAT],
+            clear,
             Some(DEPTH_FORMAT),
         )?;
         let layout = descriptors::pipeline_layout(gpu, "gbuffer.layout", &[globals.raw()], 0)?;
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: VERTEX_STRIDE,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
+        let bindings = [
+            vk::VertexInputBindingDescription {
+                binding: 0,
+                stride: VERTEX_STRIDE,
+                input_rate: vk::VertexInputRate::VERTEX,
+            },
+            vk::VertexInputBindingDescription { binding: 1, stride: 4, input_rate: vk::VertexInputRate::VERTEX },
+        ];
         let attributes = [
             vk::VertexInputAttributeDescription {
                 location: 0,
@@ -75,6 +94,7 @@ impl GBufferPass {
                 format: vk::Format::R32G32B32_SFLOAT,
                 offset: 12,
             },
+            vk::VertexInputAttributeDescription { location: 2, binding: 1, format: vk::Format::R32_SFLOAT, offset: 0 },
         ];
         let pipeline = pipeline::graphics(
             gpu,
@@ -84,41 +104,66 @@ impl GBufferPass {
                 fragment: shaders::GBUFFER_FRAG,
                 layout: &layout,
                 render_pass: &render_pass,
+                vertex_bindings: &bindings[..1],
+                vertex_attributes: &attributes[..2],
+                depth_test: true,
+                fragment_constants: &[],
+                color_attachments: 1,
+            },
+        )?;
+        let mesh_pipeline = pipeline::graphics(
+            gpu,
+            &GraphicsDesc {
+                name: "gbuffer_mesh.pipeline",
+                vertex: shaders::GBUFFER_MESH_VERT,
+                fragment: shaders::GBUFFER_MESH_FRAG,
+                layout: &layout,
+                render_pass: &mesh_render_pass,
                 vertex_bindings: &bindings,
                 vertex_attributes: &attributes,
                 depth_test: true,
                 fragment_constants: &[],
+                color_attachments: 2,
             },
         )?;
-        Ok(GBufferPass { render_pass, layout, pipeline })
+        Ok(GBufferPass { render_pass, mesh_render_pass, layout, pipeline, mesh_pipeline })
     }
 
-    /// Clears the targets to background (normal 0, depth 0; depth buffer 1) and draws
-    /// `mesh` into `normal_depth` and `depth` (the attachments of `framebuffer`).
+    /// Clears the targets to background (normal 0, depth 0, curvature 0; depth buffer 1)
+    /// and draws `mesh` into `normal_depth`, `depth` and, when given, `mesh_curvature` (the
+    /// attachments of `framebuffer`, made for the matching render pass).
     pub fn record(
         &self,
         rec: &mut Recorder,
         framebuffer: &Owned<vk::Framebuffer>,
         globals: vk::DescriptorSet,
         mesh: &GpuMesh,
-        (normal_depth, depth): (&Image, &Image),
+        (normal_depth, depth, mesh_curvature): (&Image, &Image, Option<&Image>),
     ) -> Result<()> {
-        let clear = [
-            vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } },
-            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } },
-        ];
-        let bound = [
+        let black = vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } };
+        let far = vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } };
+        let mut bound = vec![
             (Slot::write("normal_depth"), normal_depth, sync::COLOR_ATTACHMENT),
             (Slot::write("depth"), depth, sync::DEPTH_ATTACHMENT),
         ];
+        let (render_pass, pipeline, clear) = match mesh_curvature {
+            Some(image) => {
+                bound.push((Slot::write("mesh_curvature"), image, sync::COLOR_ATTACHMENT));
+                (&self.mesh_render_pass, &self.mesh_pipeline, vec![black, black, far])
+            }
+            None => (&self.render_pass, &self.pipeline, vec![black, far]),
+        };
         let gpu = rec.gpu;
         rec.pass(Self::NAME, "render pass", &bound, |cmd| {
-            pipeline::begin_render_pass(gpu, cmd, &self.render_pass, framebuffer, normal_depth.extent, &clear);
+            pipeline::begin_render_pass(gpu, cmd, render_pass, framebuffer, normal_depth.extent, &clear);
             unsafe {
                 let d = &gpu.device;
-                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw());
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw());
                 d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
                 d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                if let (Some(_), Some(curvature)) = (mesh_curvature, &mesh.curvature) {
+                    d.cmd_bind_vertex_buffers(cmd, 1, &[curvature.raw], &[0]);
+                }
                 d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
                 d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
                 d.cmd_end_render_pass(cmd);

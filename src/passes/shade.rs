@@ -74,7 +74,7 @@ impl ShadePass {
         contract::check(name, shader, slots, false)?;
         // Every pixel is written, so the old contents need not be loaded.
         let render_pass =
-            pipeline::render_pass(gpu, "shade.render_pass", COLOR_FORMAT, vk::AttachmentLoadOp::DONT_CARE, None)?;
+            pipeline::render_pass(gpu, "shade.render_pass", &[COLOR_FORMAT], vk::AttachmentLoadOp::DONT_CARE, None)?;
         let inputs =
             descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::FRAGMENT)?;
         let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), inputs.raw()], 0)?;
@@ -99,6 +99,7 @@ impl ShadePass {
                 vertex_attributes: &[],
                 depth_test: false,
                 fragment_constants: &[style.index(), technique.index()],
+                color_attachments: 1,
             },
         )?;
         let raw = pipeline.raw();

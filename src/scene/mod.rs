@@ -8,6 +8,7 @@ pub mod gltf_loader;
 pub mod light;
 pub mod limits;
 pub mod mesh;
+pub mod mesh_curvature;
 pub mod obj;
 pub mod ply;
 pub mod stl;

@@ -1,0 +1,190 @@
+//! The mesh's own curvature (`--estimator mesh`): k1 + k2 at every vertex from the
+//! cotangent Laplacian of the positions (Meyer et al. 2003, with their mixed Voronoi area), in
+//! the paper's sign (negative convex), per world unit. The G-buffer interpolates it over
+//! each triangle; the mesh_curvature pass averages it over the kernel's footprint on
+//! screen and converts it to per pixel like the screen-space estimators.
+//!
+//! Vertices that share a position (seams where normals or attributes split) are welded for
+//! the computation, so a seam is not a boundary. Vertices on a boundary edge (open meshes)
+//! get no curvature of their own: the Laplacian there is not the mean curvature. They, and
+//! vertices whose triangles have no area, take the mean of their neighbours' values.
+
+use super::mesh::Mesh;
+use glam::{DVec3, Vec3};
+use std::collections::HashMap;
+
+/// k1 + k2 per vertex of `mesh` (one value per position), negative where convex.
+pub fn mean_curvature_sum(mesh: &Mesh) -> Vec<f32> {
+    let (weld, welded) = weld(&mesh.positions);
+    let positions: Vec<DVec3> = {
+        let mut p = vec![DVec3::ZERO; welded];
+        for (i, &w) in weld.iter().enumerate() {
+            p[w] = mesh.positions[i].as_dvec3();
+        }
+        p
+    };
+    // Sum of (cot alpha + cot beta)(x_j - x_i) per welded vertex, its barycentric area,
+    // its area-weighted normal, and each edge's triangle count (boundary edges have one).
+    let mut laplacian = vec![DVec3::ZERO; welded];
+    let mut area = vec![0.0f64; welded];
+    let mut edges: Vec<u64> = Vec::with_capacity(mesh.indices.len());
+    let mut triangles: Vec<[usize; 3]> = Vec::with_capacity(mesh.indices.len() / 3);
+    for tri in mesh.indices.chunks_exact(3) {
+        let v = [weld[tri[0] as usize], weld[tri[1] as usize], weld[tri[2] as usize]];
+        if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
+            continue;
+        }
+        let p = v.map(|i| positions[i]);
+        let double_area = (p[1] - p[0]).cross(p[2] - p[0]).length();
+        if double_area <= 0.0 || !double_area.is_finite() {
+            continue;
+        }
+        let cot = [0, 1, 2].map(|a| {
+            // The angle at a faces edge (b, c): cot = (u . w) / |u x w|.
+            let (u, w) = (p[(a + 1) % 3] - p[a], p[(a + 2) % 3] - p[a]);
+            u.dot(w) / double_area
+        });
+        let obtuse = cot.iter().position(|&c| c < 0.0);
+        for corner in 0..3 {
+            let (a, b, c) = (corner, (corner + 1) % 3, (corner + 2) % 3);
+            laplacian[v[b]] += cot[a] * (p[c] - p[b]);
+            laplacian[v[c]] += cot[a] * (p[b] - p[c]);
+            // Meyer et al.'s mixed area: the Voronoi cell's share where the triangle is not
+            // obtuse, else half the triangle at the obtuse corner and a quarter elsewhere.
+            area[v[a]] += match obtuse {
+                None => ((p[b] - p[a]).length_squared() * cot[c] + (p[c] - p[a]).length_squared() * cot[b]) / 8.0,
+                Some(o) if o == a => double_area / 4.0,
+                Some(_) => double_area / 8.0,
+            };
+            edges.push(((v[b].min(v[c]) as u64) << 32) | v[b].max(v[c]) as u64);
+        }
+        triangles.push(v);
+    }
+    // An edge of other than two triangles is on a boundary (or non-manifold).
+    edges.sort_unstable();
+    let mut on_boundary = vec![false; welded];
+    for run in edges.chunk_by(|a, b| a == b) {
+        if run.len() != 2 {
+            on_boundary[(run[0] >> 32) as usize] = true;
+            on_boundary[(run[0] & 0xffff_ffff) as usize] = true;
+        }
+    }
+    // The vertex normals (welded: their mean) give the sign: Laplacian . n = k1 + k2 with
+    // outward normals, -2 / R on a sphere.
+    let mut normal = vec![DVec3::ZERO; welded];
+    for (i, &w) in weld.iter().enumerate() {
+        normal[w] += mesh.normals[i].as_dvec3();
+    }
+    let mut sum: Vec<Option<f64>> = (0..welded)
+        .map(|i| {
+            let n = normal[i].normalize_or_zero();
+            let known = !on_boundary[i] && area[i] > 0.0 && n != DVec3::ZERO;
+            known.then(|| laplacian[i].dot(n) / (2.0 * area[i]))
+        })
+        .collect();
+    // Vertices without a value take their neighbours' mean (a few sweeps reach into
+    // boundary strips); any left (isolated) are 0.
+    for _ in 0..4 {
+        if sum.iter().all(Option::is_some) {
+            break;
+        }
+        // (total, count) of the known neighbours of each vertex without a value.
+        let mut gathered = vec![(0.0f64, 0u32); welded];
+        for t in &triangles {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0]), (t[1], t[0]), (t[2], t[1]), (t[0], t[2])] {
+                if let (None, Some(k)) = (sum[a], sum[b]) {
+                    gathered[a].0 += k;
+                    gathered[a].1 += 1;
+                }
+            }
+        }
+        for (i, &(total, count)) in gathered.iter().enumerate() {
+            if sum[i].is_none() && count > 0 {
+                sum[i] = Some(total / count as f64);
+            }
+        }
+    }
+    weld.iter().map(|&w| sum[w].unwrap_or(0.0) as f32).collect()
+}
+
+/// Each vertex's index among the distinct positions, and how many there are. Positions
+/// closer than a millionth of the bounding box's diagonal are one (a grid of that cell
+/// size: procedural seams such as sin(2 pi) != sin(0) differ in their last bits).
+fn weld(positions: &[Vec3]) -> (Vec<usize>, usize) {
+    let (lo, hi) =
+        positions.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    let cell = ((hi - lo).length() as f64 * 1e-6).max(f64::MIN_POSITIVE);
+    let mut first: HashMap<[i64; 3], usize> = HashMap::with_capacity(positions.len());
+    let map = positions
+        .iter()
+        .map(|p| {
+            let key = ((p.as_dvec3() - lo.as_dvec3()) / cell).round().to_array().map(|c| c as i64);
+            let next = first.len();
+            *first.entry(key).or_insert(next)
+        })
+        .collect();
+    (map, first.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::builtin;
+
+    fn median(mut v: Vec<f32>) -> f32 {
+        v.sort_by(f32::total_cmp);
+        v[v.len() / 2]
+    }
+
+    #[test]
+    fn a_sphere_has_minus_two_over_r_everywhere() {
+        let mesh = builtin::sphere(2.0, 128, 64);
+        let sums = mean_curvature_sum(&mesh);
+        let worst = sums.iter().map(|k| (k + 1.0).abs()).fold(0.0f32, f32::max);
+        // The poles' fans and the seam are welded; every vertex within 1 % of -2 / R.
+        assert!(worst < 0.01, "worst |k1 + k2 + 1| = {worst}");
+    }
+
+    #[test]
+    fn a_torus_matches_its_closed_form_and_changes_sign_inside() {
+        let (major, minor) = (1.0f32, 0.4f32);
+        let mesh = builtin::torus(major, minor, 256, 128);
+        let sums = mean_curvature_sum(&mesh);
+        let errors: Vec<f32> = mesh
+            .positions
+            .iter()
+            .zip(&sums)
+            .map(|(p, &k)| {
+                let rho = p.truncate().length();
+                let truth = -(1.0 / minor + (rho - major) / minor / rho);
+                ((k - truth) / truth).abs()
+            })
+            .collect();
+        assert!(median(errors) < 0.01);
+        // The inner equator is a saddle with k1 + k2 = -(1/r - 1/(R - r)) = -0.833 < 0, the
+        // outer one convex at -(1/r + 1/(R + r)) = -3.21.
+        let at = |rho: f32| {
+            let i = mesh.positions.iter().position(|p| (p.truncate().length() - rho).abs() < 1e-3 && p.z.abs() < 1e-3);
+            sums[i.expect("a vertex on the equator")]
+        };
+        assert!((at(major - minor) + 0.8333).abs() < 0.02, "{}", at(major - minor));
+        assert!((at(major + minor) + 3.2143).abs() < 0.03, "{}", at(major + minor));
+    }
+
+    #[test]
+    fn a_plane_is_flat_and_its_boundary_takes_its_neighbours_value() {
+        let mesh = builtin::plane(1.0, 16);
+        let sums = mean_curvature_sum(&mesh);
+        assert!(sums.iter().all(|k| k.abs() < 1e-5), "{sums:?}");
+    }
+
+    #[test]
+    fn flipped_normals_flip_the_sign() {
+        let mut mesh = builtin::sphere(1.0, 64, 32);
+        for n in &mut mesh.normals {
+            *n = -*n;
+        }
+        let sums = mean_curvature_sum(&mesh);
+        assert!(sums.iter().all(|&k| (k - 2.0).abs() < 0.02));
+    }
+}
