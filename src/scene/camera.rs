@@ -149,17 +149,6 @@ impl Camera {
 }
 
 impl Camera {
-    /// The size of one pixel in view units at linear depth `depth` (view units in front
-    /// of the eye) in an image `height` pixels high: the pixel size of an orthographic
-    /// camera everywhere, 2 z / (proj[1][1] height) for a perspective one. Curvature per
-    /// view unit is curvature per pixel divided by this.
-    pub fn pixel_size(&self, depth: f32, height: u32) -> f32 {
-        match self.view_units_per_pixel {
-            Some(s) => s,
-            None => 2.0 * depth / (self.proj.y_axis.y * height as f32),
-        }
-    }
-
     /// The view-space ray through the point (`x`, `y`) of a `width` x `height` image, in
     /// pixels from its top-left corner (rows grow downward; a pixel's centre is at
     /// (i + 0.5, j + 0.5), where the rasterizer samples it): its origin and unit direction.
