@@ -10,9 +10,11 @@ use crate::gpu::timing::FrameTimes;
 use crate::gpu::upload::{self, Upload};
 use crate::gpu::{Buffer, Commands, Gpu, GpuOptions, GpuTimer, MemoryLocation, Owned, TimingReport};
 use crate::params::RenderParams;
+use crate::passes::gbuffer::MeshCurvature;
 use crate::passes::gbuffer::{DEPTH_FORMAT, MESH_CURVATURE_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
 use crate::passes::{gbuffer, FrameUniforms, GpuMesh};
+use crate::scene::mesh_curvature;
 use crate::scene::{Camera, Mesh};
 use ash::vk;
 use std::sync::Arc;
@@ -268,20 +270,47 @@ impl Renderer {
         })
     }
 
-    /// Computes the mesh's own curvature per vertex (scene::mesh_curvature) and uploads it
-    /// beside `gpu_mesh`, for `--estimator mesh`; `mesh` is what `gpu_mesh` was uploaded from.
-    pub fn add_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, mesh: &Mesh) -> Result<()> {
-        if gpu_mesh.curvature.is_some() {
-            return Ok(());
+    /// Computes the mesh's own curvature per vertex (scene::mesh_curvature) for
+    /// `--estimator mesh` as `params` render it: smoothed along the surface over half the
+    /// kernel's footprint at the model's centre (the mesh_curvature pass averages the other
+    /// half on screen), and uploads it beside `gpu_mesh`. `mesh` is what `gpu_mesh` was
+    /// uploaded from. Does nothing when the values for that radius are there already.
+    pub fn add_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, mesh: &Mesh, params: &RenderParams) -> Result<()> {
+        let radius = mesh_curvature::smoothing_radius(&gpu_mesh.bounds, params);
+        let raw = match gpu_mesh.curvature.take() {
+            Some(c) if c.radius == radius => {
+                gpu_mesh.curvature = Some(c);
+                return Ok(());
+            }
+            Some(c) if c.radius.is_finite() => c.raw,
+            _ => mesh_curvature::mean_curvature_sum(mesh),
+        };
+        let smoothed = mesh_curvature::smooth_over(mesh, &raw, radius);
+        self.set_mesh_curvature(gpu_mesh, &smoothed)?;
+        let c = gpu_mesh.curvature.as_mut().expect("just set");
+        (c.raw, c.radius) = (raw, radius);
+        Ok(())
+    }
+
+    /// Uploads `curvature` (one value per vertex, per world unit) as `gpu_mesh`'s curvature
+    /// for `--estimator mesh`, replacing any before (the real-scan comparison draws its
+    /// smoothed ground truth through the same channel).
+    pub fn set_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, curvature: &[f32]) -> Result<()> {
+        let vertices = gpu_mesh.vertices.size / gbuffer::VERTEX_STRIDE as u64;
+        if curvature.len() as u64 != vertices {
+            return Err(Error::usage(format!(
+                "{} curvature values for a mesh of {vertices} vertices",
+                curvature.len()
+            )));
         }
-        let curvature = crate::scene::mesh_curvature::mean_curvature_sum(mesh);
         let upload = Upload {
             name: "mesh.curvature",
-            bytes: bytemuck::cast_slice(&curvature),
+            bytes: bytemuck::cast_slice(curvature),
             usage: vk::BufferUsageFlags::VERTEX_BUFFER,
             first_use: sync::VERTEX_READ,
         };
-        gpu_mesh.curvature = upload::device_local(&self.gpu, &[upload])?.pop();
+        let buffer = upload::device_local(&self.gpu, &[upload])?.pop().ok_or(Error::Device("upload".into()))?;
+        gpu_mesh.curvature = Some(MeshCurvature { buffer, raw: Vec::new(), radius: f32::NAN });
         Ok(())
     }
 

@@ -379,3 +379,74 @@ where
     }
     Ok(())
 }
+
+/// The real scans' sign agreement (accuracy::scans) into `dir`/scans.{png,svg}: one line
+/// per estimator across the pixel classes, the models' pixels pooled.
+pub fn scans(dir: &Path, rows: &[super::scans::Agreement]) -> Result<Vec<PathBuf>> {
+    Ok(both!(dir.join("scans"), (900, 480), |root| draw_scans(&root, rows)))
+}
+
+fn draw_scans<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[super::scans::Agreement]) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    use super::scans::BINS;
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let mut names: Vec<&str> = Vec::new();
+    for r in rows {
+        if !names.contains(&r.estimator.as_str()) {
+            names.push(&r.estimator);
+        }
+    }
+    let pooled = |name: &str, b: usize| -> Option<f64> {
+        let (n, right) = rows
+            .iter()
+            .filter(|r| r.estimator == name)
+            .fold((0, 0), |(n, right), r| (n + r.bins[b].0, right + r.bins[b].1));
+        (n > 0).then(|| 100.0 * right as f64 / n as f64)
+    };
+    let lowest = names.iter().flat_map(|n| (0..BINS.len()).filter_map(move |b| pooled(n, b))).fold(100.0, f64::min);
+    let y_low = ((lowest - 5.0) / 5.0).floor().max(0.0) * 5.0;
+    let models: Vec<&str> = rows.iter().map(|r| r.model.as_str()).fold(Vec::new(), |mut v, m| {
+        if !v.contains(&m) {
+            v.push(m);
+        }
+        v
+    });
+    let mut chart = ChartBuilder::on(root)
+        .caption(format!("Sign of k1 + k2 against the mesh's curvature ({})", models.join(", ")), ("sans-serif", 17))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(56)
+        .build_cartesian_2d(-0.3f64..(BINS.len() as f64 - 0.7), y_low..100.5)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .light_line_style(RGBColor(238, 238, 238))
+        .x_labels(BINS.len())
+        .x_label_formatter(&|x| BINS.get(x.round() as usize).map(|s| s.to_string()).unwrap_or_default())
+        .y_desc("pixels with the right sign, %")
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    for (i, name) in names.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let points: Vec<(f64, f64)> = (0..BINS.len()).filter_map(|b| pooled(name, b).map(|v| (b as f64, v))).collect();
+        chart
+            .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))
+            .map_err(e)?
+            .label(name.to_string())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(e)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerLeft)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}

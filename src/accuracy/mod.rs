@@ -9,6 +9,7 @@
 
 pub mod charts;
 pub mod report;
+pub mod scans;
 pub mod scenes;
 pub mod stats;
 pub mod sweep;

@@ -3,7 +3,7 @@
 
 use super::progress::Progress;
 use clap::Args;
-use gbshade::accuracy::{charts, report, sweep};
+use gbshade::accuracy::{charts, report, scans, sweep};
 use gbshade::{Error, GpuOptions, Renderer};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -17,6 +17,14 @@ pub struct AccuracyArgs {
     /// (about a minute on lavapipe).
     #[arg(long)]
     pub quick: bool,
+    /// Instead of the analytic sweep: the real scans (tools/fetch-models) against the
+    /// mesh's own curvature, the sign agreement per estimator by n_z and by distance to
+    /// the silhouette (scans.md, scans.csv, scans.json).
+    #[arg(long)]
+    pub scans: bool,
+    /// With --scans: the models, LABEL=PATH each (default: dragon, armadillo, elephant).
+    #[arg(long = "scan", value_name = "LABEL=PATH")]
+    pub scan: Vec<String>,
     /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
     #[arg(long, value_name = "NAME")]
     pub device: Option<String>,
@@ -25,6 +33,9 @@ pub struct AccuracyArgs {
 pub fn run(args: AccuracyArgs, quiet: bool) -> Result<(), Error> {
     if !args.out.is_dir() {
         std::fs::create_dir(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    }
+    if args.scans {
+        return run_scans(&args, quiet);
     }
     let started = Instant::now();
     let plan = sweep::Plan::new(args.quick);
@@ -52,6 +63,54 @@ pub fn run(args: AccuracyArgs, quiet: bool) -> Result<(), Error> {
     written.extend(charts::all(&args.out, &rows)?);
     for path in written {
         progress.note(&format!("wrote {}", path.display()));
+    }
+    Ok(())
+}
+
+/// `--scans`: the real scans' sign agreement, 800x600 orthographic, kernel 5.
+fn run_scans(args: &AccuracyArgs, quiet: bool) -> Result<(), Error> {
+    let scans: Vec<(String, String)> = if args.scan.is_empty() {
+        scans::SCANS.iter().map(|&(l, p)| (l.to_string(), p.to_string())).collect()
+    } else {
+        args.scan
+            .iter()
+            .map(|s| match s.split_once('=') {
+                Some((l, p)) if !l.is_empty() && !p.is_empty() => Ok((l.to_string(), p.to_string())),
+                _ => Err(Error::usage(format!("--scan {s:?}: expected LABEL=PATH"))),
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
+    let progress = Progress::new((scans.len() * (scans::ESTIMATORS.len() + 1)) as u64, quiet);
+    let mut first = true;
+    let rows = scans::run(&mut renderer, &scans, (800, 600, 5), |what| {
+        if !first {
+            progress.step();
+        }
+        first = false;
+        progress.doing(what);
+    })?;
+    progress.step();
+    progress.finish();
+    renderer.check_validation()?;
+    let table = scans::markdown(&rows);
+    let files = [
+        ("scans.md", format!("# Real scans: sign of k1 + k2 against the mesh's own curvature\n\n800x600, orthographic, kernel 5, normal mode smooth; share of pixels with the right sign (pixels counted), where |truth| is in the upper half.\n\n{table}")),
+        ("scans.csv", scans::csv(&rows)),
+        ("scans.json", serde_json::to_string_pretty(&rows).map_err(|e| Error::usage(e.to_string()))?),
+    ];
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let path = args.out.join(name);
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+        written.push(path);
+    }
+    written.extend(charts::scans(&args.out, &rows)?);
+    for path in written {
+        progress.note(&format!("wrote {}", path.display()));
+    }
+    if !quiet {
+        print!("{table}");
     }
     Ok(())
 }

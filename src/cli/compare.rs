@@ -105,9 +105,6 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| (p.width.max(w), p.height.max(h)));
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let mut gpu_mesh = renderer.upload(&mesh)?;
-    if variants.iter().any(|(_, p)| p.enhancement.estimator == Estimator::Mesh) {
-        renderer.add_mesh_curvature(&mut gpu_mesh, &mesh)?;
-    }
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
     println!("{} on {}: {} triangles", model, renderer.device_name(), mesh.triangle_count());
     let mut tiles = Vec::new();
@@ -115,6 +112,9 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     for (n, (label, params)) in variants.iter().enumerate() {
         if !quiet {
             eprintln!("[{}/{}] {label}", n + 1, variants.len());
+        }
+        if params.enhancement.estimator == Estimator::Mesh {
+            renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, params)?;
         }
         let out = renderer.render(&gpu_mesh, params, &run)?;
         println!("\n{label}: {}x{}", out.width, out.height);

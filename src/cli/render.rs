@@ -317,7 +317,7 @@ pub fn run(
         renderer.check_memory(&mesh, params.width, params.height, &limits)?;
         let mut gpu_mesh = renderer.upload(&mesh)?;
         if params.enhancement.estimator == Estimator::Mesh {
-            renderer.add_mesh_curvature(&mut gpu_mesh, &mesh)?;
+            renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
         }
         let mut frames = Vec::new();
         for k in 0..views {

@@ -32,13 +32,23 @@ pub struct GpuMesh {
     /// The mesh's own k1 + k2 per vertex (scene::mesh_curvature), for `--estimator mesh`:
     /// computed only when asked for (Renderer::add_mesh_curvature), as it costs about as
     /// much as loading the mesh.
-    pub curvature: Option<Buffer>,
+    pub curvature: Option<MeshCurvature>,
     /// Indices to draw.
     pub index_count: u32,
     /// For framing the camera.
     pub bounds: crate::scene::BoundingSphere,
     /// Triangles in the mesh.
     pub triangle_count: usize,
+}
+
+/// The mesh's curvature per vertex on the GPU, and what it was made from.
+pub struct MeshCurvature {
+    /// One float per vertex: the vertex buffer of binding 1.
+    pub buffer: Buffer,
+    /// The unsmoothed values (so another smoothing radius needs no new Laplacian).
+    pub raw: Vec<f32>,
+    /// The world-units radius they were smoothed over (NaN: values given by the caller).
+    pub radius: f32,
 }
 
 /// The G-buffer pass's render pass and pipeline.
@@ -162,7 +172,7 @@ impl GBufferPass {
                 d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
                 d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                 if let (Some(_), Some(curvature)) = (mesh_curvature, &mesh.curvature) {
-                    d.cmd_bind_vertex_buffers(cmd, 1, &[curvature.raw], &[0]);
+                    d.cmd_bind_vertex_buffers(cmd, 1, &[curvature.buffer.raw], &[0]);
                 }
                 d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
                 d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);

@@ -9,7 +9,9 @@
 //! get no curvature of their own: the Laplacian there is not the mean curvature. They, and
 //! vertices whose triangles have no area, take the mean of their neighbours' values.
 
-use super::mesh::Mesh;
+use super::mesh::{BoundingSphere, Mesh};
+use super::Camera;
+use crate::params::RenderParams;
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
 
@@ -107,6 +109,70 @@ pub fn mean_curvature_sum(mesh: &Mesh) -> Vec<f32> {
     weld.iter().map(|&w| sum[w].unwrap_or(0.0) as f32).collect()
 }
 
+/// `values` (one per vertex of `mesh`) smoothed over about `radius` world units along the
+/// surface: repeated averaging with the edge neighbours (seams welded), a random walk
+/// whose spread after t sweeps is about the mean edge length times sqrt(t / 2), so
+/// t = 2 (radius / mean edge)^2 sweeps (at most `MAX_SWEEPS`). The ground truth of the
+/// real-scan comparison (accuracy::scans): the mesh's curvature at the scale a kernel's
+/// footprint sees.
+pub fn smooth_over(mesh: &Mesh, values: &[f32], radius: f32) -> Vec<f32> {
+    let (weld, welded) = weld(&mesh.positions);
+    let mut value = vec![0.0f64; welded];
+    let mut count = vec![0u32; welded];
+    for (i, &w) in weld.iter().enumerate() {
+        value[w] += values[i] as f64;
+        count[w] += 1;
+    }
+    for (v, &c) in value.iter_mut().zip(&count) {
+        *v /= c.max(1) as f64;
+    }
+    let mut edges: Vec<(usize, usize)> = Vec::with_capacity(mesh.indices.len());
+    let mut length = 0.0f64;
+    for tri in mesh.indices.chunks_exact(3) {
+        for (a, b) in [(tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])] {
+            let (wa, wb) = (weld[a as usize], weld[b as usize]);
+            if wa != wb {
+                edges.push((wa.min(wb), wa.max(wb)));
+                length += (mesh.positions[a as usize] - mesh.positions[b as usize]).length() as f64;
+            }
+        }
+    }
+    if edges.is_empty() {
+        return values.to_vec();
+    }
+    let mean_edge = length / edges.len() as f64;
+    edges.sort_unstable();
+    edges.dedup();
+    let sweeps = (2.0 * (radius as f64 / mean_edge).powi(2)).ceil().clamp(0.0, MAX_SWEEPS as f64) as usize;
+    for _ in 0..sweeps {
+        let mut sum = value.clone();
+        let mut n = vec![1.0f64; welded];
+        for &(a, b) in &edges {
+            sum[a] += value[b];
+            sum[b] += value[a];
+            n[a] += 1.0;
+            n[b] += 1.0;
+        }
+        for ((v, s), n) in value.iter_mut().zip(&sum).zip(&n) {
+            *v = s / n;
+        }
+    }
+    weld.iter().map(|&w| value[w] as f32).collect()
+}
+
+/// The radius `--estimator mesh` smooths the mesh's curvature over for a render with
+/// `params` of a mesh with `bounds`: half the kernel's footprint, (r / 2 + 1/2) pixels,
+/// in world units at the depth of the model's centre.
+pub fn smoothing_radius(bounds: &BoundingSphere, params: &RenderParams) -> f32 {
+    let camera = Camera::framing(bounds, &params.camera, params.width, params.height);
+    let depth = -camera.view.transform_point3(Vec3::from(bounds.center)).z;
+    let footprint = (params.enhancement.kernel as f32 / 2.0 + 0.5) * camera.pixel_size(depth, params.height);
+    0.5 * footprint
+}
+
+/// The most averaging sweeps `smooth_over` runs.
+pub const MAX_SWEEPS: usize = 400;
+
 /// Each vertex's index among the distinct positions, and how many there are. Positions
 /// closer than a millionth of the bounding box's diagonal are one (a grid of that cell
 /// size: procedural seams such as sin(2 pi) != sin(0) differ in their last bits).
@@ -176,6 +242,25 @@ mod tests {
         let mesh = builtin::plane(1.0, 16);
         let sums = mean_curvature_sum(&mesh);
         assert!(sums.iter().all(|k| k.abs() < 1e-5), "{sums:?}");
+    }
+
+    #[test]
+    fn smoothing_keeps_a_constant_and_spreads_a_spike_about_the_radius() {
+        let mesh = builtin::plane(1.0, 64);
+        let constant = smooth_over(&mesh, &vec![3.0; mesh.positions.len()], 0.2);
+        assert!(constant.iter().all(|v| (v - 3.0).abs() < 1e-5));
+        let centre = mesh.positions.iter().position(|p| p.truncate().length() < 1e-4).unwrap();
+        let mut spike = vec![0.0; mesh.positions.len()];
+        spike[centre] = 1.0;
+        let spread = smooth_over(&mesh, &spike, 0.1);
+        let total: f32 = spread.iter().sum();
+        // The mass stays (up to the welded seams) and spreads to about the radius: half of
+        // it within 0.15 of the centre, little beyond 0.3.
+        let within = |r: f32| -> f32 {
+            mesh.positions.iter().zip(&spread).filter(|(p, _)| p.truncate().length() < r).map(|(_, v)| v).sum()
+        };
+        assert!(within(0.15) > 0.5 * total && within(0.3) > 0.95 * total, "{} {}", within(0.15), within(0.3));
+        assert!(spread[centre] < 0.2, "{}", spread[centre]);
     }
 
     #[test]

@@ -41,7 +41,7 @@ pub fn finish(renderer: Renderer) {
 pub fn render(renderer: &mut Renderer, mesh: &Mesh, params: &RenderParams) -> RenderOutput {
     let mut gpu_mesh = renderer.upload(mesh).expect("upload");
     if params.enhancement.estimator == gbshade::params::Estimator::Mesh {
-        renderer.add_mesh_curvature(&mut gpu_mesh, mesh).expect("the mesh's curvature");
+        renderer.add_mesh_curvature(&mut gpu_mesh, mesh, params).expect("the mesh's curvature");
     }
     renderer.render(&gpu_mesh, params, &RunOptions { read_buffers: true, ..Default::default() }).expect("render")
 }
