@@ -41,8 +41,12 @@ fn job(scene: &str, view: View, size: (u32, u32), estimator: usize, kernel: u32)
 /// Renders `job` and evaluates it as the sweep does; returns the render too.
 fn evaluate(renderer: &mut Renderer, job: &Job) -> (Evaluation, RenderOutput, truth::Truth) {
     let scene = &scenes::all()[job.scene];
-    let mesh = renderer.upload(&scene.mesh(job.cells, job.noise)).expect("upload");
+    let cpu_mesh = scene.mesh(job.cells, job.noise);
+    let mut mesh = renderer.upload(&cpu_mesh).expect("upload");
     let params = sweep::params(job);
+    if params.enhancement.estimator == gbshade::params::Estimator::Mesh {
+        renderer.add_mesh_curvature(&mut mesh, &cpu_mesh, &params).expect("mesh curvature");
+    }
     let out =
         renderer.render(&mesh, &params, &RunOptions { read_buffers: true, ..Default::default() }).expect("render");
     let t = truth::image(&scene.surface, &out.camera, job.size.0, job.size.1);

@@ -113,7 +113,7 @@ where
     chart
         .configure_mesh()
         .light_line_style(RGBColor(238, 238, 238))
-        .x_desc("GPU ms: blur, enhancement and curvature passes (median over the scenes)")
+        .x_desc("GPU ms: blur, enhancement and curvature passes (fastest frame over the scenes)")
         .y_desc("median relative error (median over the scenes)")
         .y_label_formatter(&percent)
         .label_style(("sans-serif", 14))

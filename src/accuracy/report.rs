@@ -45,7 +45,9 @@ pub struct Config {
     pub sign_right: f64,
     /// The median over scenes of the error against the estimator's own quantity.
     pub own_error: f64,
-    /// The median over scenes of the descriptor passes' median GPU ms.
+    /// The fastest over the scenes of the descriptor passes' GPU ms (each the fastest of
+    /// its frames): the passes do the same work per pixel whatever the scene, and on a
+    /// shared CPU the slower samples time other processes.
     pub descriptor_ms: f64,
     /// On the Pareto front of (descriptor_ms, error) at its size.
     pub pareto: bool,
@@ -89,7 +91,7 @@ pub fn configs(rows: &[Row]) -> Vec<Config> {
             p95: same.iter().map(|r| r.evaluation.sum.p95).fold(f64::NAN, f64::max),
             sign_right: same.iter().map(|r| r.evaluation.sign_right).fold(f64::NAN, f64::min),
             own_error: median(same.iter().filter_map(|r| r.evaluation.own_sum.map(|o| o.median)).collect()),
-            descriptor_ms: median(same.iter().map(|r| r.descriptor_ms).collect()),
+            descriptor_ms: same.iter().map(|r| r.descriptor_ms).fold(f64::INFINITY, f64::min),
             pareto: false,
         });
     }
@@ -276,8 +278,8 @@ pub fn markdown(rows: &[Row], info: &RunInfo) -> String {
          (covered in truth and render, at least {} px from the silhouette) whose |k1 + k2| is at least the scene's \
          threshold; sign right on the same pixels. \"Own\": against the quantity the estimator measures (the depth \
          Hessian for hessian and rs, orthographic views only). Per configuration: the median over the scenes of each \
-         scene's median, the largest p95, the smallest sign fraction; descriptor ms: the median GPU time of the passes \
-         between the G-buffer and the shading.\n",
+         scene's median, the largest p95, the smallest sign fraction; descriptor ms: the GPU time of the passes \
+         between the G-buffer and the shading, the fastest frame over the scenes (the CPU lavapipe runs on is shared).\n",
         rows.len(),
         info.device,
         if info.quick { "quick" } else { "full" },

@@ -47,6 +47,7 @@ pub const ESTIMATORS: &[EstimatorSpec] = &[
         measures: Measures::Principal,
         select: |p| p.enhancement.estimator = Estimator::ShapeOperator,
     },
+    EstimatorSpec { name: "mesh", measures: Measures::Sum, select: |p| p.enhancement.estimator = Estimator::Mesh },
 ];
 
 /// How n' is made: the normal mode and its blur and sharpening.
@@ -342,8 +343,9 @@ pub struct Row {
     pub normals: NormalSetting,
     /// The scene's sign and relative-error threshold on |k1 + k2|, per view unit.
     pub threshold: f64,
-    /// Median GPU ms of the passes after the G-buffer and before the shading (the
-    /// normal blur and enhancement and the curvature passes), summed.
+    /// GPU ms of the passes after the G-buffer and before the shading (the normal blur
+    /// and enhancement and the curvature passes), summed per frame: the fastest of the
+    /// measured frames (on a shared CPU, lavapipe's slower frames time other processes).
     pub descriptor_ms: f64,
     /// Each pass's median GPU ms.
     pub passes: Vec<(String, f64)>,
@@ -359,7 +361,7 @@ pub fn is_descriptor_pass(name: &str) -> bool {
 /// Where the sweep's wall time went, seconds.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Costs {
-    /// Building and uploading meshes.
+    /// Building and uploading meshes, and the mesh estimator's per-vertex curvature.
     pub meshes: f64,
     /// Computing the truth images.
     pub truth: f64,
@@ -382,8 +384,7 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
         let started = clock();
         let mesh = scene.mesh(first.cells, first.noise);
         let triangles = mesh.triangle_count();
-        let gpu_mesh = renderer.upload(&mesh)?;
-        drop(mesh);
+        let mut gpu_mesh = renderer.upload(&mesh)?;
         costs.meshes += started.elapsed().as_secs_f64();
         let mut truths: HashMap<String, Truth> = HashMap::new();
         let group_end = plan.jobs[i..]
@@ -409,6 +410,13 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
             let truth =
                 truths.entry(key).or_insert_with(|| truth::image(&scene.surface, &camera, job.size.0, job.size.1));
             costs.truth += started.elapsed().as_secs_f64();
+            if params.enhancement.estimator == Estimator::Mesh {
+                // The mesh's own curvature, smoothed for this kernel and view (kept while
+                // the radius stays the same).
+                let started = clock();
+                renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
+                costs.meshes += started.elapsed().as_secs_f64();
+            }
             let started = clock();
             let run = RunOptions { warmup: job.warmup, frames: job.frames, read_buffers: true };
             let out = renderer.render(&gpu_mesh, &params, &run)?;
@@ -441,7 +449,11 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
                 kernel: job.kernel,
                 normals: job.normals,
                 threshold: scene.threshold,
-                descriptor_ms: passes.iter().filter(|(n, _)| is_descriptor_pass(n)).map(|(_, ms)| ms).sum(),
+                descriptor_ms: out
+                    .frame_times
+                    .iter()
+                    .map(|f| f.passes.iter().filter(|p| is_descriptor_pass(p.name)).map(|p| p.ms).sum::<f64>())
+                    .fold(f64::INFINITY, f64::min),
                 passes,
                 evaluation,
             });
