@@ -36,7 +36,7 @@ enum Command {
     /// Benchmark sweeps: the paper's Table 1 and cost-growth charts.
     Bench(cli::bench::BenchArgs),
     /// Curvature estimators against analytic ground truth: errors, sign, GPU time; CSV,
-    /// JSON, markdown and charts (full sweep about 5 minutes on lavapipe, --quick about 1).
+    /// JSON, markdown and charts (full sweep about 4 minutes on lavapipe, --quick 20 s).
     Accuracy(cli::accuracy::AccuracyArgs),
     /// Render the jobs of a TOML or JSON file in one process, with a summary at the end.
     Batch(cli::batch::BatchArgs),

@@ -70,9 +70,9 @@ fn estimator_names(rows: &[Row]) -> Vec<&'static str> {
     v
 }
 
-/// Errors on a log axis: at least 1e-4 (0.01 %).
+/// Errors on a log axis: at least 1e-6 (0.0001 %).
 fn floor(v: f64) -> f64 {
-    v.max(1e-4)
+    v.max(1e-6)
 }
 
 fn error_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
@@ -80,7 +80,7 @@ fn error_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(floor(v)), hi.max(floor(v))));
     if !lo.is_finite() {
-        return 1e-4..1.0;
+        return 1e-6..1.0;
     }
     (lo / 1.5)..(hi * 1.5).max(lo * 3.0)
 }
@@ -90,8 +90,10 @@ fn percent(v: &f64) -> String {
         format!("{:.0} %", v * 100.0)
     } else if *v >= 0.01 {
         format!("{:.1} %", v * 100.0)
-    } else {
+    } else if *v >= 1e-4 {
         format!("{:.2} %", v * 100.0)
+    } else {
+        format!("{:.4} %", v * 100.0)
     }
 }
 

@@ -53,13 +53,19 @@ pub struct Config {
     pub pareto: bool,
 }
 
-/// The median of `values` (NaN when empty; NaNs sort last).
+/// The median of `values`, the mean of the middle two for an even count (NaN when empty;
+/// NaNs sort last).
 pub fn median(mut values: Vec<f64>) -> f64 {
     if values.is_empty() {
         return f64::NAN;
     }
     values.sort_by(f64::total_cmp);
-    values[(values.len() - 1) / 2]
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
 }
 
 /// The main sweep's configurations, each over its scenes, Pareto front marked per size.
@@ -196,7 +202,9 @@ fn name<T: serde::Serialize>(v: &T) -> String {
 }
 
 fn pct(v: f64) -> String {
-    if v.is_finite() {
+    if v.is_finite() && v < 1e-3 {
+        format!("{:.4} %", v * 100.0)
+    } else if v.is_finite() {
         format!("{:.2} %", v * 100.0)
     } else if v.is_nan() {
         "-".into()
@@ -435,4 +443,16 @@ pub fn write(dir: &Path, rows: &[Row], info: &RunInfo) -> Result<Vec<PathBuf>> {
     crate::output::write_json(&paths[2], &json)?;
     crate::bench::write_text(&paths[3], &markdown(rows, info))?;
     Ok(paths.to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn medians_of_odd_and_even_counts() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
+        assert!(median(vec![]).is_nan());
+    }
 }

@@ -14,7 +14,7 @@ pub struct AccuracyArgs {
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// The reduced sweep: 320x240 only, fewer views, noise levels and fields of view
-    /// (about a minute on lavapipe).
+    /// (under half a minute on lavapipe; the full sweep takes about 4).
     #[arg(long)]
     pub quick: bool,
     /// Instead of the analytic sweep: the real scans (tools/fetch-models) against the
