@@ -70,11 +70,13 @@ fn name(e: Estimator) -> String {
 
 /// Compares every estimator on each of `scans` (label, path) at `width` x `height`,
 /// orthographic, kernel `kernel`, the other parameters at their defaults (normal mode
-/// smooth). `step` is told what is being done.
+/// smooth). `step` is told what is being done. With `export`, each scan is also written
+/// there as LABEL-curvature.ply with its per-vertex k1 + k2 (unsmoothed) as `quality`.
 pub fn run(
     renderer: &mut Renderer,
     scans: &[(String, String)],
     (width, height, kernel): (u32, u32, u32),
+    export: Option<&std::path::Path>,
     mut step: impl FnMut(&str),
 ) -> Result<Vec<Agreement>> {
     let mut rows = Vec::new();
@@ -87,6 +89,9 @@ pub fn run(
         let camera = scene::Camera::framing(&mesh.bounds(), &base.camera, width, height);
         let pixel = camera.view_units_per_pixel.expect("orthographic");
         let raw = mesh_curvature::mean_curvature_sum(&mesh);
+        if let Some(dir) = export {
+            scene::ply::write_with_quality(&dir.join(format!("{label}-curvature.ply")), &mesh, &raw)?;
+        }
         let footprint = (kernel as f32 / 2.0 + 0.5) * pixel;
         let truth_per_vertex = mesh_curvature::smooth_over(&mesh, &raw, footprint);
         let mut gpu_mesh = renderer.upload(&mesh)?;

@@ -25,6 +25,11 @@ pub struct AccuracyArgs {
     /// With --scans: the models, LABEL=PATH each (default: dragon, armadillo, elephant).
     #[arg(long = "scan", value_name = "LABEL=PATH")]
     pub scan: Vec<String>,
+    /// With --scans: also write each scan as DIR/LABEL-curvature.ply, its per-vertex
+    /// k1 + k2 as `quality` (MeshLab colours by it; tools/check-mesh-curvature compares it
+    /// with libigl's).
+    #[arg(long)]
+    pub ply: bool,
     /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
     #[arg(long, value_name = "NAME")]
     pub device: Option<String>,
@@ -83,7 +88,8 @@ fn run_scans(args: &AccuracyArgs, quiet: bool) -> Result<(), Error> {
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
     let progress = Progress::new((scans.len() * (scans::ESTIMATORS.len() + 1)) as u64, quiet);
     let mut first = true;
-    let rows = scans::run(&mut renderer, &scans, (800, 600, 5), |what| {
+    let export = args.ply.then_some(args.out.as_path());
+    let rows = scans::run(&mut renderer, &scans, (800, 600, 5), export, |what| {
         if !first {
             progress.step();
         }

@@ -327,9 +327,48 @@ impl<'a, T: Iterator<Item = &'a [u8]>> Body<'a, T> {
     }
 }
 
+/// Writes `mesh` as binary little-endian PLY with each vertex's `quality` (MeshLab's name
+/// for a per-vertex scalar, which it can colour by): positions, normals, quality, faces.
+/// The real-scan comparison writes the mesh's own curvature this way for other tools
+/// (tools/check-mesh-curvature compares it with libigl's).
+pub fn write_with_quality(path: &Path, mesh: &Mesh, quality: &[f32]) -> crate::Result<()> {
+    assert_eq!(quality.len(), mesh.positions.len(), "one quality per vertex");
+    let header = format!(
+        "ply\nformat binary_little_endian 1.0\ncomment written by gbshade: quality = k1 + k2 per world unit (negative convex)\n\
+         element vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n\
+         property float nz\nproperty float quality\nelement face {}\nproperty list uchar uint vertex_indices\nend_header\n",
+        mesh.positions.len(),
+        mesh.triangle_count()
+    );
+    let mut bytes = header.into_bytes();
+    for ((p, n), q) in mesh.positions.iter().zip(&mesh.normals).zip(quality) {
+        for v in [p.x, p.y, p.z, n.x, n.y, n.z, *q] {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    for tri in mesh.indices.chunks_exact(3) {
+        bytes.push(3);
+        for &i in tri {
+            bytes.extend_from_slice(&i.to_le_bytes());
+        }
+    }
+    std::fs::write(path, bytes).map_err(|e| crate::Error::io(path, e))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_written_mesh_reads_back_with_its_quality_skipped() {
+        let mesh = from_bytes(QUAD.as_bytes(), &Limits::default()).unwrap();
+        let path = std::env::temp_dir().join(format!("gbshade-ply-{}.ply", std::process::id()));
+        write_with_quality(&path, &mesh, &vec![-2.0; mesh.positions.len()]).unwrap();
+        let back = load(&path, &Limits::default()).unwrap();
+        std::fs::remove_file(&path).ok();
+        assert_eq!(back.indices, mesh.indices);
+        assert_eq!(back.positions, mesh.positions);
+    }
 
     const QUAD: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
@@ -352,3 +391,4 @@ mod tests {
         assert!(e.contains("30000000 faces exceed --max-triangles"), "{e}");
     }
 }
+
