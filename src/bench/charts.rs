@@ -283,3 +283,117 @@ where
         .map_err(e)?;
     Ok(())
 }
+
+/// The level-of-detail chart: frame GPU ms against the mean curvature difference from the
+/// full mesh, one point per (model, size, level of detail); colour by model, marker by
+/// size, each point labelled with its level, the points of one model and size joined in
+/// order of triangle count.
+pub fn lod_chart(stem: &Path, records: &[super::lod::LodRecord]) -> Result<Vec<PathBuf>> {
+    register_font();
+    let size = (1100, 700);
+    let svg_path = stem.with_extension("svg");
+    let png_path = stem.with_extension("png");
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        draw_lod(&root, records).map_err(|e| chart_error(&svg_path, e))?;
+        root.present().map_err(|e| chart_error(&svg_path, e))?;
+    }
+    super::write_text(&svg_path, &svg)?;
+    let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        draw_lod(&root, records).map_err(|e| chart_error(&png_path, e))?;
+        root.present().map_err(|e| chart_error(&png_path, e))?;
+    }
+    write_rgb_png(&png_path, size, &rgb)?;
+    Ok(vec![png_path, svg_path])
+}
+
+fn draw_lod<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, records: &[super::lod::LodRecord]) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let x_hi = records.iter().map(|r| r.frame_ms.median).fold(0.0f64, f64::max) * 1.08;
+    let y_hi = records.iter().map(|r| r.k_mean_abs_diff).fold(0.0f64, f64::max) * 1.1;
+    let mut models: Vec<&str> = Vec::new();
+    let mut sizes: Vec<(u32, u32)> = Vec::new();
+    for r in records {
+        if !models.contains(&r.model.as_str()) {
+            models.push(&r.model);
+        }
+        if !sizes.contains(&(r.width, r.height)) {
+            sizes.push((r.width, r.height));
+        }
+    }
+    let device = "GPU";
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            "Level of detail: frame time against curvature difference from the full mesh (GBS, k=5)",
+            ("sans-serif", 20),
+        )
+        .margin(16)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..x_hi.max(1e-3), 0.0..y_hi.max(1e-3))
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .light_line_style(RGBColor(238, 238, 238))
+        .x_desc(format!("frame {device} ms (median)"))
+        .y_desc("mean |k_lod - k_full| over pixels covered in both")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(e)?;
+    for (mi, model) in models.iter().enumerate() {
+        let color = COLORS[mi % COLORS.len()];
+        for (si, &(w, h)) in sizes.iter().enumerate() {
+            let mut pts: Vec<&super::lod::LodRecord> =
+                records.iter().filter(|r| r.model == *model && (r.width, r.height) == (w, h)).collect();
+            // Joined from the fewest triangles to the most (the full mesh).
+            pts.sort_by_key(|r| r.triangles);
+            let line: Vec<(f64, f64)> = pts.iter().map(|r| (r.frame_ms.median, r.k_mean_abs_diff)).collect();
+            let series = chart.draw_series(LineSeries::new(line.clone(), color.mix(0.5).stroke_width(1))).map_err(e)?;
+            if si == 0 {
+                series.label(model.to_string()).legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+            }
+            for (r, &p) in pts.iter().zip(&line) {
+                let style = color.filled();
+                match si % 3 {
+                    0 => chart.draw_series(std::iter::once(Circle::new(p, 5, style))).map_err(e)?,
+                    1 => chart.draw_series(std::iter::once(TriangleMarker::new(p, 6, style))).map_err(e)?,
+                    _ => chart.draw_series(std::iter::once(Cross::new(p, 5, color.stroke_width(2)))).map_err(e)?,
+                };
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        r.lod.clone(),
+                        (p.0, p.1),
+                        ("sans-serif", 11).into_font().color(&BLACK.mix(0.7)),
+                    )))
+                    .map_err(e)?;
+            }
+        }
+    }
+    // The marker key: one entry per size, in grey.
+    for (si, &(w, h)) in sizes.iter().enumerate() {
+        let grey = RGBColor(90, 90, 90);
+        let label = format!("{w}x{h}");
+        let series = chart.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>()).map_err(e)?;
+        match si % 3 {
+            0 => series.label(label).legend(move |(x, y)| Circle::new((x + 10, y), 5, grey.filled())),
+            1 => series.label(label).legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, grey.filled())),
+            _ => series.label(label).legend(move |(x, y)| Cross::new((x + 10, y), 5, grey.stroke_width(2))),
+        };
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}

@@ -6,10 +6,8 @@ use super::table1::ModelSpec;
 use super::{charts, measure, progress, records_csv, write_text, LoadedModel, Record};
 use crate::error::{Error, Result};
 use crate::params::{Limits, RenderParams, Technique};
-use crate::scene::mesh::area_weighted_normals;
 use crate::scene::Mesh;
 use crate::{scene, Renderer, RunOptions};
-use glam::Vec3;
 use std::path::{Path, PathBuf};
 
 /// The image sizes of the pixel-count sweep.
@@ -101,33 +99,17 @@ pub struct GrowthResults {
     pub kernels: Vec<Record>,
 }
 
-/// `mesh` simplified to about `fraction` of its triangles by meshoptimizer (its
-/// edge-collapse simplifier, any error allowed so the count is what decides), the unused
-/// vertices dropped and the normals recomputed as the loader does.
+/// `mesh` simplified to about `fraction` of its triangles by the `--lod` simplifier
+/// (`scene::lod::simplify` with a triangle budget and any error, so the count is what
+/// decides): the kept vertices with their loaded normals, the unused ones dropped, the
+/// triangles in the loader's vertex-cache order, so the levels differ from the model in
+/// their triangle count only.
 pub fn simplify(mesh: &Mesh, fraction: f32) -> Mesh {
     if fraction >= 1.0 {
         return mesh.clone();
     }
-    let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
-    let target = ((mesh.indices.len() as f32 * fraction) as usize / 3 * 3).max(3);
-    let indices =
-        meshopt::simplify_decoder(&mesh.indices, &positions, target, 1.0, meshopt::SimplifyOptions::None, None);
-    let mut remap = vec![u32::MAX; mesh.positions.len()];
-    let mut kept: Vec<Vec3> = Vec::new();
-    let indices: Vec<u32> = indices
-        .iter()
-        .map(|&i| {
-            if remap[i as usize] == u32::MAX {
-                remap[i as usize] = kept.len() as u32;
-                kept.push(mesh.positions[i as usize]);
-            }
-            remap[i as usize]
-        })
-        .collect();
-    let normals = area_weighted_normals(&kept, &indices);
-    // In the loader's vertex-cache order, so the levels differ from the model in their
-    // triangle count only.
-    crate::scene::mesh::vertex_cache_order(&Mesh { positions: kept, normals, indices, origin: mesh.origin }, false)
+    let target = ((mesh.triangle_count() as f32 * fraction) as usize).max(1);
+    scene::lod::simplify(mesh, Some(target), None).mesh
 }
 
 /// Runs the three sweeps with one progress bar.

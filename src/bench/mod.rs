@@ -8,6 +8,7 @@
 
 pub mod charts;
 pub mod growth;
+pub mod lod;
 pub mod peer;
 pub mod probes;
 pub mod samples;

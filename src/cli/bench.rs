@@ -1,8 +1,10 @@
-//! `gbshade bench`: the paper's Table 1 sweep (`--table1`) and the cost-growth sweeps with
-//! their charts (`--growth`), full or reduced (`--quick`), written into one folder.
+//! `gbshade bench`: the paper's Table 1 sweep (`--table1`), the cost-growth sweeps with
+//! their charts (`--growth`), full or reduced (`--quick`), and the level-of-detail sweep
+//! (`--lod`), written into one folder. Table 1 and growth measure the models as loaded
+//! (their triangle counts are what they measure); `--lod` measures the simplification.
 
 use clap::Args;
-use gbshade::bench::{growth, peer, table1};
+use gbshade::bench::{growth, lod, peer, table1};
 use gbshade::{output, Error, GpuOptions, Renderer};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -18,6 +20,12 @@ pub struct BenchArgs {
     /// CSV, PNG and SVG.
     #[arg(long)]
     pub growth: bool,
+    /// Level of detail: dragon, armadillo and elephant (or --model) at 400x300, 800x600 and
+    /// 1024x768, each as loaded, under --lod auto (and its bound halved and doubled) and
+    /// three triangle budgets: G-buffer and frame GPU ms and the curvature's difference
+    /// from the full mesh; writes lod.csv, lod.json, lod.md, lod.png and lod.svg.
+    #[arg(long)]
+    pub lod: bool,
     /// A reduced sweep: the real elephant only, both sizes, kernels 3 and 7 (growth: the
     /// elephant at five levels of detail, five sizes, kernels 3, 7, 11, 15).
     #[arg(long)]
@@ -54,8 +62,8 @@ pub struct BenchArgs {
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Error> {
-    if !args.table1 && !args.growth {
-        return Err(Error::usage("bench: choose --table1, --growth or both"));
+    if !args.table1 && !args.growth && !args.lod {
+        return Err(Error::usage("bench: choose --table1, --growth, --lod, or several"));
     }
     if args.peer && !args.table1 {
         return Err(Error::usage("bench: --peer compares with the Table 1 cells: add --table1"));
@@ -95,7 +103,11 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             growth::GrowthSweep::full(overrides.as_deref(), frames, warmup)
         }
     });
+    let lod_sweep = args.lod.then(|| lod::LodSweep::new(overrides.clone(), frames, warmup));
     // Everything that can fail without the GPU fails first.
+    if let Some(s) = &lod_sweep {
+        table1::check_models(&s.models)?;
+    }
     if let Some(s) = &table1_sweep {
         table1::check_models(&s.models)?;
     }
@@ -157,6 +169,15 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             eprintln!("wrote {}", path.display());
         }
         eprintln!("growth: {:.1} s", t.elapsed().as_secs_f64());
+    }
+    if let Some(sweep) = &lod_sweep {
+        eprintln!("lod: up to {} cells", sweep.cell_count());
+        let t = Instant::now();
+        let records = lod::run(&mut renderer, sweep)?;
+        for path in lod::write(&args.out, &records, renderer.device_name(), &sweep.run)? {
+            eprintln!("wrote {}", path.display());
+        }
+        eprintln!("lod: {:.1} s", t.elapsed().as_secs_f64());
     }
     eprintln!("bench: {:.1} s in all", started.elapsed().as_secs_f64());
     renderer.check_validation()

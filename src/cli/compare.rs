@@ -99,7 +99,19 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     output::prepare_png(&args.out)?;
 
     let model = args.scene.single_model()?;
-    let mesh = scene::load_model_with_limits(&model, &limits)?;
+    // One mesh for every tile: simplified for the finest pixel of them, so every variant
+    // draws the same triangles.
+    let lod = variants.first().map(|(_, p)| p.lod).unwrap_or(base.lod);
+    if let Some((label, _)) = variants.iter().find(|(_, p)| p.lod != lod) {
+        return Err(Error::usage(format!(
+            "--variant {label:?}: --lod differs from the first variant's; the variants share one mesh, give --lod once"
+        )));
+    }
+    let views: Vec<scene::lod::View> = variants.iter().map(|(_, p)| scene::lod::View::of(p)).collect();
+    let (mesh, lod_report) = scene::load_for_views(&model, &limits, lod, &views)?;
+    if lod != scene::lod::Lod::Off && !quiet {
+        eprintln!("{model}: {}", lod_report.line());
+    }
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| (p.width.max(w), p.height.max(h)));
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;

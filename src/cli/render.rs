@@ -312,7 +312,11 @@ pub fn run(
     let mut written = Vec::new();
     for (model, target) in models.iter().zip(&targets) {
         progress.doing(model);
-        let mesh = scene::load_model_with_limits(model, &limits)?;
+        // Every view of a turntable has the same pixel size (the camera orbits at one distance).
+        let (mesh, lod) = scene::load_for_views(model, &limits, params.lod, &[scene::lod::View::of(&params)])?;
+        if params.lod != scene::lod::Lod::Off {
+            progress.note(&format!("{model}: {}", lod.line()));
+        }
         let renderer = device.get()?;
         renderer.check_memory(&mesh, params.width, params.height, &limits)?;
         let gpu_mesh = renderer.upload(&mesh)?;

@@ -135,3 +135,27 @@ impl<T: clap::ValueEnum + Clone + Send + Sync + 'static> Kind for Choice<T> {
             .value_parser(clap::builder::EnumValueParser::<T>::new())
     }
 }
+
+/// `--lod`: auto, off, or a triangle budget of 1 or more (scene::lod).
+pub struct LodKind;
+
+impl Kind for LodKind {
+    type Value = crate::scene::lod::Lod;
+    fn check(&self, name: &str, value: &Self::Value) -> Result<()> {
+        match value {
+            crate::scene::lod::Lod::Triangles(n) => check_whole(name, (*n).into(), 1, u32::MAX.into()),
+            _ => Ok(()),
+        }
+    }
+    fn arg(
+        &self,
+        flag: &'static str,
+        value_name: Option<&'static str>,
+        help: &str,
+        default: &Self::Value,
+    ) -> clap::Arg {
+        option(flag, value_name, format!("{help}. [default: {default}]"))
+            .value_parser(|text: &str| crate::scene::lod::parse(text))
+            .allow_negative_numbers(true)
+    }
+}

@@ -300,6 +300,8 @@ pub struct RenderParams {
     pub radiance_scaling: RadianceScaling,
     /// The style's parameters.
     pub style: StyleParams,
+    /// The level of detail the mesh is drawn at (scene::lod; applied when it is loaded).
+    pub lod: crate::scene::lod::Lod,
 }
 
 impl Default for RenderParams {
@@ -340,6 +342,7 @@ impl Default for RenderParams {
                 gooch_alpha: 0.0,
                 gooch_beta: 0.0,
             },
+            lod: crate::scene::lod::Lod::Off,
         };
         table::set_defaults(&mut p);
         p

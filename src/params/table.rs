@@ -8,12 +8,13 @@
 //! their own (src/cli/args.rs), and the load limits (scene::Limits). The camera's defaults
 //! are the scene's own (scene::CameraParams::default), named here rather than repeated.
 
-use super::kind::{Choice, Color, Kind, Number, Odd, Switch, Whole};
+use super::kind::{Choice, Color, Kind, LodKind, Number, Odd, Switch, Whole};
 use super::{
     GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL, MAX_SIGMA,
     MAX_TOON_LEVELS,
 };
 use crate::error::Result;
+use crate::scene::lod::Lod;
 use crate::scene::{CameraParams, Projection};
 
 /// One parameter's row, type-erased, for listings and the warnings.
@@ -93,6 +94,12 @@ parameters! {
     "zoom" => camera.zoom: Number(0.01, 100.0), default CameraParams::default().zoom, read by Reads::Always;
     /// Vertical field of view of the perspective camera, degrees.
     "fov" <"DEG"> => camera.fov_y: Number(1.0, 150.0), default CameraParams::default().fov_y, read by Reads::Perspective;
+
+    /// Level of detail: off draws the mesh as loaded; auto simplifies it once after
+    /// loading to the error the image resolves (half a pixel at the nearest point of the
+    /// bounding sphere, the normals weighed); a number simplifies it to at most that many
+    /// triangles (README: Level of detail says why off is the default).
+    "lod" <"auto|off|TRIANGLES"> => lod: LodKind, default Lod::Off, read by Reads::Always;
 
     /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
     /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance

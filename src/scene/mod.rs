@@ -7,6 +7,7 @@ pub mod gather;
 pub mod gltf_loader;
 pub mod light;
 pub mod limits;
+pub mod lod;
 pub mod mesh;
 pub mod obj;
 pub mod ply;
@@ -76,4 +77,20 @@ pub fn load_model_in_stored_order(spec: &str, limits: &Limits) -> Result<Mesh> {
     }
     mesh.validate().map_err(|message| Error::model(spec, message))?;
     Ok(mesh)
+}
+
+/// Loads `spec` within `limits` (as `load_model_with_limits`) and brings it to the level of
+/// detail `lod` for drawing in each of `views` (`lod::apply`): the load path of render,
+/// batch and compare, so a mesh is simplified in this one place.
+pub fn load_for_views(
+    spec: &str,
+    limits: &Limits,
+    lod: lod::Lod,
+    views: &[lod::View],
+) -> Result<(Mesh, lod::LodReport)> {
+    let mesh = load_model_with_limits(spec, limits)?;
+    lod::apply(&mesh, lod, views).map_err(|e| match e {
+        Error::Model { message, .. } => Error::model(spec, message),
+        other => other,
+    })
 }

@@ -1,0 +1,166 @@
+//! `--lod`: the simplification to the error the image resolves, triangle budgets, the
+//! values refused, and the one load path that applies it.
+
+mod common;
+
+use common::{assert_exit, gbshade, stderr};
+use gbshade::bench::lod::curvature_diff;
+use gbshade::params::RenderParams;
+use gbshade::scene::lod::{self, Lod, View};
+use gbshade::scene::{builtin, Mesh};
+
+/// A dense unit sphere: 256 x 256 segments (130 560 triangles once the poles' empty ones
+/// are dropped), exact normals.
+fn dense_sphere() -> Mesh {
+    builtin::sphere(1.0, 256, 256)
+}
+
+fn small_view() -> RenderParams {
+    RenderParams { width: 200, height: 150, ..Default::default() }
+}
+
+/// The tolerances of the dense sphere's curvature image under auto against the full mesh:
+/// mean |dk| and the share of sign flips where |k_full| > 0.1 (k in [-1, 1]). Measured
+/// 0.0119 and 0.02 % (this test prints them), coverage mismatch 0.59 % (under 1 %).
+const MEAN_DK: f64 = 0.02;
+const SIGN_FLIPS: f64 = 0.005;
+
+#[test]
+fn auto_on_a_dense_mesh_reduces_it_and_keeps_the_curvature() {
+    let full = dense_sphere();
+    let params = small_view();
+    let (simplified, report) = lod::apply(&full, Lod::Auto, &[View::of(&params)]).unwrap();
+    assert_eq!(report.triangles_before, full.triangle_count());
+    assert_eq!(report.triangles_after, simplified.triangle_count());
+    assert!(
+        simplified.triangle_count() * 4 < full.triangle_count(),
+        "auto kept {} of {} triangles at 200x150",
+        simplified.triangle_count(),
+        full.triangle_count()
+    );
+    assert!(report.error_pixels <= lod::AUTO_PIXELS * 1.001, "{report:?}");
+    // Every vertex is used, and the bounding sphere (so the framing) is the full mesh's.
+    let mut used = vec![false; simplified.positions.len()];
+    simplified.indices.iter().for_each(|&i| used[i as usize] = true);
+    assert!(used.iter().all(|&u| u), "unreferenced vertices left");
+    let (a, b) = (full.bounds(), simplified.bounds());
+    assert_eq!((a.center, a.radius), (b.center, b.radius));
+
+    let mut renderer = common::renderer();
+    let reference = common::render(&mut renderer, &full, &params);
+    let lod_out = common::render(&mut renderer, &simplified, &params);
+    let diff = curvature_diff(&reference, &lod_out).unwrap();
+    println!(
+        "{} -> {} triangles: mean |dk| {:.4}, p95 {:.4}, sign flips {:.3} %, coverage mismatch {:.3} %",
+        full.triangle_count(),
+        simplified.triangle_count(),
+        diff.mean,
+        diff.p95,
+        diff.sign_flips * 100.0,
+        diff.coverage_mismatch * 100.0
+    );
+    assert!(diff.covered_both > 10_000, "{} pixels covered", diff.covered_both);
+    assert!(diff.mean < MEAN_DK && diff.sign_flips < SIGN_FLIPS, "mean {} flips {}", diff.mean, diff.sign_flips);
+    assert!(diff.coverage_mismatch < 0.01, "coverage mismatch {}", diff.coverage_mismatch);
+    common::finish(renderer);
+}
+
+#[test]
+fn auto_leaves_a_mesh_that_is_already_coarse_for_the_image_unchanged() {
+    // 24 x 12 segments drawn at 1024x768: every collapse would move the surface by many
+    // pixels.
+    let coarse = builtin::sphere(1.0, 24, 12);
+    let params = RenderParams { width: 1024, height: 768, ..Default::default() };
+    let (same, report) = lod::apply(&coarse, Lod::Auto, &[View::of(&params)]).unwrap();
+    assert_eq!(report.triangles_after, report.triangles_before);
+    assert_eq!(same.indices, coarse.indices);
+    assert_eq!(same.positions, coarse.positions);
+    assert!(report.line().contains("kept"), "{}", report.line());
+}
+
+#[test]
+fn the_bound_follows_the_pixel_not_the_model_units() {
+    // The same sphere in millimetres: the camera frames it the same, so auto must keep the
+    // same triangles (an error bound taken in view units instead of pixels would not).
+    let params = small_view();
+    let unit = dense_sphere();
+    let mut big = unit.clone();
+    big.positions.iter_mut().for_each(|p| *p *= 1000.0);
+    let (a, ra) = lod::apply(&unit, Lod::Auto, &[View::of(&params)]).unwrap();
+    let (b, rb) = lod::apply(&big, Lod::Auto, &[View::of(&params)]).unwrap();
+    let (na, nb) = (a.triangle_count() as f64, b.triangle_count() as f64);
+    // Not exactly: the simplifier's float rounding differs at the two scales (measured 1855
+    // and 1752); a bound in view units would keep all or almost none.
+    assert!((na / nb - 1.0).abs() < 0.1, "{na} triangles at radius 1, {nb} at radius 1000");
+    assert!((rb.pixel_size / ra.pixel_size - 1000.0).abs() < 1.0, "{} vs {}", ra.pixel_size, rb.pixel_size);
+    // A larger image resolves more: more triangles kept.
+    let large = RenderParams { width: 800, height: 600, ..Default::default() };
+    let (c, _) = lod::apply(&unit, Lod::Auto, &[View::of(&large)]).unwrap();
+    assert!(c.triangle_count() as f64 > na * 2.0, "{} at 800x600, {na} at 200x150", c.triangle_count());
+    // Orthographic: exactly the camera's pixel.
+    let ortho = common::ortho_params(200, 150);
+    let (_, ro) = lod::apply(&unit, Lod::Auto, &[View::of(&ortho)]).unwrap();
+    let camera = gbshade::scene::Camera::framing(&unit.bounds(), &ortho.camera, 200, 150);
+    assert_eq!(Some(ro.pixel_size), camera.view_units_per_pixel);
+}
+
+#[test]
+fn a_triangle_budget_is_respected() {
+    let full = dense_sphere();
+    for budget in [20_000u32, 1_000, 300] {
+        let (mesh, report) = lod::apply(&full, Lod::Triangles(budget), &[]).unwrap();
+        assert!(mesh.triangle_count() <= budget as usize, "{} > {budget}", mesh.triangle_count());
+        assert!(mesh.triangle_count() as f64 > budget as f64 * 0.5, "{} for {budget}", mesh.triangle_count());
+        assert_eq!(report.bound_pixels, None);
+        mesh.validate().unwrap();
+    }
+    // A budget above the mesh's count keeps it.
+    let (mesh, _) = lod::apply(&full, Lod::Triangles(1_000_000), &[]).unwrap();
+    assert_eq!(mesh.indices, full.indices);
+    // Off is the mesh as loaded.
+    let (mesh, _) = lod::apply(&full, Lod::Off, &[]).unwrap();
+    assert_eq!(mesh.indices, full.indices);
+    // One the simplifier cannot reach (it keeps the bounding vertices) is an error, not
+    // more triangles than asked.
+    let e = lod::apply(&full, Lod::Triangles(1), &[]).unwrap_err();
+    assert!(e.is_usage() && e.to_string().contains("--lod 1: the simplifier stops at"), "{e}");
+}
+
+#[test]
+fn bad_values_are_usage_errors() {
+    assert_exit(&gbshade(&["render", "--lod", "-3"]), 2, "-3 triangles; allowed: auto, off, or a triangle budget");
+    assert_exit(&gbshade(&["render", "--lod", "foo"]), 2, "\"foo\" is not auto, off or a whole number of triangles");
+    assert_exit(&gbshade(&["render", "--lod", "0"]), 2, "0 triangles; allowed");
+    assert_exit(&gbshade(&["compare", "--variant", "a: --lod 0"]), 2, "--variant \"a\"");
+    let mut p = RenderParams { lod: Lod::Triangles(0), ..Default::default() };
+    assert!(p.validate().unwrap_err().to_string().contains("--lod is 0; allowed: 1 to"));
+    p.lod = Lod::Auto;
+    p.validate().unwrap();
+}
+
+#[test]
+fn the_cli_says_what_it_did_unless_quiet() {
+    let dir = common::output_dir("lod_cli");
+    let png = dir.join("relief.png");
+    let args =
+        ["render", "--model", "builtin:sphere", "--size", "64x48", "--lod", "auto", "--out", png.to_str().unwrap()];
+    let out = gbshade(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let line = stderr(&out).lines().find(|l| l.contains("lod auto")).map(str::to_string).unwrap_or_default();
+    assert!(line.contains("65024 ->") && line.contains("error bound 0.5 px"), "{}", stderr(&out));
+    let out = gbshade(&[&["-q"], &args[..]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("lod auto"), "{}", stderr(&out));
+    let out = gbshade(&[
+        "render",
+        "--model",
+        "builtin:sphere",
+        "--size",
+        "64x48",
+        "--lod",
+        "off",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(!stderr(&out).contains("lod off"), "{}", stderr(&out));
+}
