@@ -164,3 +164,43 @@ fn the_cli_says_what_it_did_unless_quiet() {
     ]);
     assert!(!stderr(&out).contains("lod off"), "{}", stderr(&out));
 }
+
+#[test]
+fn the_lod_bench_writes_its_tables_and_chart() {
+    let dir = common::output_dir("lod_bench");
+    let out = gbshade(&[
+        "bench",
+        "--lod",
+        "--model",
+        "builtin:sphere",
+        "--frames",
+        "1",
+        "--warmup",
+        "0",
+        "--device",
+        &common::test_device(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    for name in ["lod.csv", "lod.json", "lod.md", "lod.png", "lod.svg"] {
+        assert!(dir.join(name).is_file(), "{name} missing");
+    }
+    let csv = std::fs::read_to_string(dir.join("lod.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    // Three sizes; off is the reference (no difference), auto draws fewer triangles.
+    let off: Vec<_> = rows.iter().filter(|r| r[col("lod")] == "off").collect();
+    assert_eq!(off.len(), 3);
+    assert!(off.iter().all(|r| r[col("k_mean_abs_diff")].parse::<f64>().unwrap() == 0.0));
+    for r in rows.iter().filter(|r| r[col("lod")] == "auto") {
+        let (full, drawn): (usize, usize) =
+            (r[col("triangles_full")].parse().unwrap(), r[col("triangles")].parse().unwrap());
+        assert!(drawn < full, "{r:?}");
+        assert!(r[col("gbuffer_ms_median")].parse::<f64>().unwrap() > 0.0);
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("lod.json")).unwrap()).unwrap();
+    assert_eq!(json["records"].as_array().unwrap().len(), rows.len());
+}
