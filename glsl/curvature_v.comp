@@ -8,8 +8,9 @@
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normals;
 layout(set = 1, binding = 1, rgba32f) uniform readonly image2D curvature_a;
 layout(set = 1, binding = 2, rgba32f) uniform readonly image2D curvature_b;
-layout(set = 1, binding = 3, rgba32f) uniform writeonly image2D curvature;
-layout(set = 1, binding = 4, rgba32f) uniform writeonly image2D direction;
+layout(set = 1, binding = 3, r32f) uniform readonly image2D mesh_curvature;  // --estimator blend
+layout(set = 1, binding = 4, rgba32f) uniform writeonly image2D curvature;
+layout(set = 1, binding = 5, rgba32f) uniform writeonly image2D direction;
 
 #include "curvature.glsl"
 

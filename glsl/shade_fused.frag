@@ -15,9 +15,10 @@ layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;  //
 layout(set = 1, binding = 1, rgba32f) uniform readonly image2D normals;       // n' (or n)
 layout(set = 1, binding = 2, rgba32f) uniform readonly image2D curvature_a;   // curvature_h's sums
 layout(set = 1, binding = 3, rgba32f) uniform readonly image2D curvature_b;
-layout(set = 1, binding = 4, rgba32f) uniform writeonly image2D curvature;    // read-back only
-layout(set = 1, binding = 5, rgba32f) uniform writeonly image2D direction;
-layout(set = 1, binding = 6, rgba32f) uniform writeonly image2D color_linear;  // read-back only
+layout(set = 1, binding = 4, r32f) uniform readonly image2D mesh_curvature;   // --estimator blend
+layout(set = 1, binding = 5, rgba32f) uniform writeonly image2D curvature;    // read-back only
+layout(set = 1, binding = 6, rgba32f) uniform writeonly image2D direction;
+layout(set = 1, binding = 7, rgba32f) uniform writeonly image2D color_linear;  // read-back only
 
 #include "curvature.glsl"
 

@@ -14,6 +14,8 @@
 //!          enhanced ─► [shape_operator] ─► curvature, direction ─► [shade] as staged
 //!  --estimator mesh: [gbuffer] also ─► mesh_curvature (R32F: the mesh's k1 + k2, interpolated)
 //!          enhanced, mesh_curvature ─► [mesh_curvature] ─► curvature ─► [shade] as staged
+//!  --estimator blend: as hessian, and [gbuffer] also ─► mesh_curvature, which the column
+//!          sums (curvature_v or curvature_v+shade) mix in at grazing angles and edges
 //!  color (+ the float buffers when asked) ─► copies to host-visible readback buffers
 //! ```
 //!
@@ -296,10 +298,11 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // pass's descriptors name.
     rec.discard(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT), (color, COLOR_ATTACHMENT)]);
     // The mesh's curvature only where the mesh estimator draws it.
+    // The mesh's curvature is drawn only for the estimators that read it; otherwise it
+    // waits in GENERAL, bound but unread by the curvature's column sums.
+    let mesh_channel = plan.curvature && plan.estimator.uses_mesh_curvature();
     let mesh_estimator = plan.curvature && plan.estimator == Estimator::Mesh;
-    if mesh_estimator {
-        rec.discard(&[(mesh_k, COLOR_ATTACHMENT)]);
-    }
+    rec.discard(&[(mesh_k, if mesh_channel { COLOR_ATTACHMENT } else { STORAGE })]);
     let storage = [partial, enhanced, blurred, rows_a, rows_b, curvature, direction, linear];
     rec.discard(&storage.map(|image| (image, STORAGE)));
     // Where a recording of one pass alone must leave every target (Recorder::isolating).
@@ -309,7 +312,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // Pass 1: G-buffer (with the mesh's curvature as a second attachment for the mesh
     // estimator only: the others do not pay for its bandwidth).
     rec.to(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT)]);
-    if mesh_estimator {
+    if mesh_channel {
         rec.to(&[(mesh_k, COLOR_ATTACHMENT)]);
         passes.gbuffer.record(rec, &t.gbuffer_mesh_framebuffer, globals, inputs.mesh, (nd, depth, Some(mesh_k)))?;
     } else {
@@ -338,15 +341,16 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     if plan.fused {
         // Pass 4b + 5, fused: the columns' sums inside the shading, where k is used (it is
         // stored only for the read-back).
-        rec.to(&[(rows_a, FRAGMENT_READ), (rows_b, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
+        rec.to(&[(rows_a, FRAGMENT_READ), (rows_b, FRAGMENT_READ), (mesh_k, FRAGMENT_READ), (color, COLOR_ATTACHMENT)]);
         rec.to(&[(curvature, sync::FRAGMENT_WRITE), (direction, sync::FRAGMENT_WRITE), (linear, sync::FRAGMENT_WRITE)]);
-        let images = [nd, normals, rows_a, rows_b, curvature, direction, linear];
+        let images = [nd, normals, rows_a, rows_b, mesh_k, curvature, direction, linear];
         passes.curvature_v_shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &images, color)?;
     } else {
         if separable {
             rec.to(&[(rows_a, COMPUTE_READ), (rows_b, COMPUTE_READ), (curvature, COMPUTE_WRITE)]);
-            rec.to(&[(direction, COMPUTE_WRITE)]);
-            passes.curvature_v.dispatch(rec, globals, &[normals, rows_a, rows_b, curvature, direction], extent)?;
+            rec.to(&[(direction, COMPUTE_WRITE), (mesh_k, COMPUTE_READ)]);
+            let images = [normals, rows_a, rows_b, mesh_k, curvature, direction];
+            passes.curvature_v.dispatch(rec, globals, &images, extent)?;
         } else if mesh_estimator {
             // The mesh's own curvature, averaged over the kernel's footprint.
             rec.to(&[(mesh_k, COMPUTE_READ), (curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
@@ -367,7 +371,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let mut copies = vec![&t.color];
     if inputs.read_buffers {
         copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction, &t.color_linear]);
-        if mesh_estimator {
+        if mesh_channel {
             copies.push(&t.mesh_curvature);
         }
     }

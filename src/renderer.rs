@@ -162,9 +162,9 @@ impl Renderer {
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
-        if plan.curvature && plan.estimator == crate::params::Estimator::Mesh && mesh.curvature.is_none() {
+        if plan.curvature && plan.estimator.uses_mesh_curvature() && mesh.curvature.is_none() {
             return Err(Error::usage(
-                "--estimator mesh needs the mesh's curvature: upload it with Renderer::add_mesh_curvature",
+                "--estimator mesh and blend need the mesh's curvature: upload it with Renderer::add_mesh_curvature",
             ));
         }
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
@@ -387,7 +387,7 @@ impl Renderer {
                 direction = Some(floats(&targets.direction)?);
             }
             color_linear = Some(floats(&targets.color_linear)?);
-            if plan.curvature && plan.estimator == crate::params::Estimator::Mesh {
+            if plan.curvature && plan.estimator.uses_mesh_curvature() {
                 mesh_curvature = Some(floats(&targets.mesh_curvature)?);
             }
         }

@@ -69,6 +69,9 @@ shared_constants! {
     uint ESTIMATOR_SHAPE_OPERATOR = 3;
     /// The mesh's own curvature, averaged over the kernel's footprint.
     uint ESTIMATOR_MESH = 4;
+    /// The depth slope's Hessian where the surface faces the camera, the mesh's own
+    /// curvature at grazing angles and near silhouettes.
+    uint ESTIMATOR_BLEND = 5;
 
     /// Bits of the uniform block's mode.y.
     /// --depth-aware-blur.

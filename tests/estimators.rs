@@ -189,3 +189,37 @@ fn near_the_silhouette_the_position_and_mesh_estimators_keep_the_sign_the_depth_
     assert!(shares[0] < 0.97 && shares[1] > 0.999 && shares[2] > 0.999, "{shares:?}");
     common::finish(renderer);
 }
+
+#[test]
+fn blend_is_the_hessian_facing_the_camera_and_the_mesh_at_the_rim() {
+    // The tilted torus again: where n'_z >= 0.5 and the filter stays on the surface (w = 1)
+    // blend's k_u and k_v are hessian's exactly; within 2 px of a silhouette its sign is
+    // right where hessian's is not (measured 100 % against hessian's 93.3 %).
+    let mut renderer = common::renderer();
+    let mesh = builtin::torus(1.0, 0.4, 512, 256);
+    let render = |renderer: &mut gbshade::Renderer, estimator| {
+        let mut p = params(estimator, Projection::Ortho, 5);
+        p.camera.pitch = 60.0;
+        common::render(renderer, &mesh, &p)
+    };
+    let (hessian, blend) = (render(&mut renderer, Estimator::Hessian), render(&mut renderer, Estimator::Blend));
+    let mut facing = 0;
+    for j in 0..blend.height {
+        for i in 0..blend.width {
+            let (n, depth) = common::gbuffer_at(&blend, i, j);
+            let [_, hu, hv, w] = common::curvature_at(&hessian, i, j);
+            if depth > 0.0 && n.z >= 0.5 && w == 1.0 {
+                let [_, bu, bv, _] = common::curvature_at(&blend, i, j);
+                assert_eq!((bu, bv), (hu, hv), "pixel ({i}, {j})");
+                facing += 1;
+            }
+        }
+    }
+    assert!(facing > 50_000, "{facing} facing pixels");
+    let (rim, _) = rim_sign_agreement(&blend, 2, torus_sum);
+    let (rim_hessian, _) = rim_sign_agreement(&hessian, 2, torus_sum);
+    eprintln!("rim sign: blend {:.2} %, hessian {:.2} %", rim * 100.0, rim_hessian * 100.0);
+    assert!(rim > 0.995 && rim_hessian < 0.97, "{rim} {rim_hessian}");
+    assert!(blend.mesh_curvature.is_some(), "blend reads the mesh's curvature back");
+    common::finish(renderer);
+}

@@ -82,9 +82,14 @@ fn each_estimator_times_exactly_its_passes() {
     let mesh = builtin::by_name("sphere").unwrap();
     let enhance = ["gbuffer", "blur_h", "blur_v+enhance"];
     for layout in [PassLayout::Staged, PassLayout::Fused] {
-        for estimator in
-            [Estimator::Hessian, Estimator::Rs, Estimator::Divergence, Estimator::ShapeOperator, Estimator::Mesh]
-        {
+        for estimator in [
+            Estimator::Hessian,
+            Estimator::Rs,
+            Estimator::Divergence,
+            Estimator::ShapeOperator,
+            Estimator::Mesh,
+            Estimator::Blend,
+        ] {
             let mut params = RenderParams { width: 48, height: 40, passes: layout, ..Default::default() };
             params.enhancement.estimator = estimator;
             let out = common::render(&mut renderer, &mesh, &params);
@@ -99,7 +104,7 @@ fn each_estimator_times_exactly_its_passes() {
             assert_eq!(names, expected, "{layout:?} / {estimator:?}");
             assert_eq!(out.plan.fused, layout == PassLayout::Fused && estimator.separable());
             assert!(out.curvature.is_some(), "{layout:?} / {estimator:?}: curvature read back");
-            assert_eq!(out.mesh_curvature.is_some(), estimator == Estimator::Mesh, "{layout:?} / {estimator:?}");
+            assert_eq!(out.mesh_curvature.is_some(), estimator.uses_mesh_curvature(), "{layout:?} / {estimator:?}");
         }
     }
     common::finish(renderer);

@@ -21,8 +21,15 @@
 //   k = tanh(s_k (k_u + k_v)) * w (theta.glsl: the tanh argument is clamped)
 // Entries of H below a float noise floor are zero (see below), so planes give k = 0.
 //
+// --estimator blend: k1 + k2 = b H + (1 - b) M with H the above, M the mesh's own k1 + k2
+// (the G-buffer's mesh_curvature, per view unit, times pixel_size), and
+// b = smoothstep(0.3, 0.5, n'_z) smoothstep(0.6, 1, w): the paper's estimator where the
+// surface faces the camera and the filter stays on it, the mesh's curvature where
+// screen-space differentiation fails (grazing normals, silhouettes), k not attenuated there.
+//
 // The including shader declares the images `normals` (n' or n, with depth),
-// `curvature_a` and `curvature_b` (curvature_h's sums) before including this file.
+// `curvature_a` and `curvature_b` (curvature_h's sums) and, for the column sums,
+// `mesh_curvature` before including this file.
 
 #ifndef CURVATURE_GLSL
 #define CURVATURE_GLSL
@@ -110,12 +117,24 @@ Curvature from_sums(Sums sums, vec2 d_p) {
     return Curvature(vec4(k, k_u, k_v, w), vec2(-sin(angle), cos(angle)));
 }
 
+// --estimator blend: `h` (the Hessian's, w in h.k.w) mixed with the mesh's curvature at
+// the covered pixel p whose n' and depth are `centre`.
+Curvature with_mesh(Curvature h, vec4 centre, ivec2 p) {
+    float mesh_sum = imageLoad(mesh_curvature, p).x * pixel_size(centre.w);
+    float b = smoothstep(0.3, 0.5, centre.z) * smoothstep(0.6, 1.0, h.k.w);
+    float k_u = mix(0.5 * mesh_sum, h.k.y, b);
+    float k_v = mix(0.5 * mesh_sum, h.k.z, b);
+    float k = curvature_measure(k_u + k_v, frame.curvature.y) * mix(1.0, h.k.w, b);
+    return Curvature(vec4(k, k_u, k_v, h.k.w), h.u);
+}
+
 // The curvature at p from its column of curvature_h sums, loaded here (the fused shading
 // pass: one pixel per invocation).
 Curvature estimate(ivec2 p, ivec2 size) {
     vec4 c = imageLoad(normals, p);
+    bool blend = frame.mode.z == ESTIMATOR_BLEND;
     if (!differentiable(c)) {
-        return no_curvature();
+        return blend && c.w > 0.0 ? with_mesh(no_curvature(), c, p) : no_curvature();
     }
     vec2 d_p = depth_slope(c.xyz);
     int half_size = int(frame.curvature.x);
@@ -127,7 +146,8 @@ Curvature estimate(ivec2 p, ivec2 size) {
         if (!differentiable(t) || !same_surface(t, c.w)) continue;
         sums = add_row(sums, b, imageLoad(curvature_a, m), imageLoad(curvature_b, m), d_p);
     }
-    return from_sums(sums, d_p);
+    Curvature h = from_sums(sums, d_p);
+    return blend ? with_mesh(h, c, p) : h;
 }
 
 #endif  // CURVATURE_ROWS_ONLY

@@ -23,8 +23,14 @@ pub const SCANS: &[(&str, &str)] =
     &[("dragon", "models/dragon.glb"), ("armadillo", "models/armadillo.glb"), ("elephant", "models/elephant.glb")];
 
 /// The estimators compared, in order.
-pub const ESTIMATORS: [Estimator; 5] =
-    [Estimator::Hessian, Estimator::Rs, Estimator::Divergence, Estimator::ShapeOperator, Estimator::Mesh];
+pub const ESTIMATORS: [Estimator; 6] = [
+    Estimator::Hessian,
+    Estimator::Rs,
+    Estimator::Divergence,
+    Estimator::ShapeOperator,
+    Estimator::Mesh,
+    Estimator::Blend,
+];
 
 /// The pixel classes agreement is counted in.
 pub const BINS: [&str; 5] = ["interior", "n_z 0.1-0.3", "n_z < 0.1", "<= 2 px", "2-8 px"];
@@ -128,11 +134,14 @@ pub fn run(
         magnitudes.sort_by(f32::total_cmp);
         let median = magnitudes.get(magnitudes.len() / 2).copied().unwrap_or(0.0);
 
-        renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &base)?;
+        gpu_mesh.curvature = None; // the truth's values, not the estimator's
         for estimator in ESTIMATORS {
             step(&format!("{label}: {}", name(estimator)));
             let mut params = base.clone();
             params.enhancement.estimator = estimator;
+            if estimator.uses_mesh_curvature() {
+                renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
+            }
             let out = renderer.render(&gpu_mesh, &params, &read)?;
             let k = out.curvature.expect("the curvature pass ran");
             let mut bins = vec![(0usize, 0usize); BINS.len()];

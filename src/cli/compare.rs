@@ -4,7 +4,6 @@
 use super::args::{warn, ParamArgs, SceneArgs};
 use clap::{Args, Parser};
 use gbshade::montage::{self, Tile};
-use gbshade::params::Estimator;
 use gbshade::{output, scene, Error, GpuOptions, Renderer, RunOptions};
 use std::path::PathBuf;
 
@@ -125,7 +124,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         if !quiet {
             eprintln!("[{}/{}] {label}", n + 1, variants.len());
         }
-        if params.enhancement.estimator == Estimator::Mesh {
+        if params.enhancement.estimator.uses_mesh_curvature() {
             renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, params)?;
         }
         let out = renderer.render(&gpu_mesh, params, &run)?;

@@ -6,7 +6,7 @@ use super::args::{warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
 use clap::Args;
 use gbshade::output::{self, ImageKind};
-use gbshade::params::{self, Estimator, RenderParams};
+use gbshade::params::{self, RenderParams};
 use gbshade::{scene, Error, GpuOptions, RenderOutput, Renderer, RunOptions};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -320,7 +320,7 @@ pub fn run(
         let renderer = device.get()?;
         renderer.check_memory(&mesh, params.width, params.height, &limits)?;
         let mut gpu_mesh = renderer.upload(&mesh)?;
-        if params.enhancement.estimator == Estimator::Mesh {
+        if params.enhancement.estimator.uses_mesh_curvature() {
             renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
         }
         let mut frames = Vec::new();

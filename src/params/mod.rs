@@ -140,6 +140,11 @@ pub enum Estimator {
     /// paper's "conventional" curvature (Fig. 12), which does not degrade at grazing angles
     /// or near silhouettes; the normal enhancement does not change it.
     Mesh = sc::ESTIMATOR_MESH,
+    /// hessian where the surface faces the camera and the filter stays on it, the mesh's
+    /// own k1 + k2 (smoothed over the whole footprint) at grazing angles and near
+    /// silhouettes, where screen-space differentiation fails: k1 + k2 = b hessian +
+    /// (1 - b) mesh, b = smoothstep(0.3, 0.5, n'_z) smoothstep(0.6, 1, w).
+    Blend = sc::ESTIMATOR_BLEND,
 }
 
 impl Estimator {
@@ -151,12 +156,17 @@ impl Estimator {
     /// Computed by the separable pair curvature_h, curvature_v (which the fused layout
     /// can fold into the shading pass).
     pub fn separable(self) -> bool {
-        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Divergence)
+        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Divergence | Estimator::Blend)
+    }
+
+    /// Reads the mesh's own curvature, drawn by the G-buffer into its second attachment.
+    pub fn uses_mesh_curvature(self) -> bool {
+        matches!(self, Estimator::Mesh | Estimator::Blend)
     }
 
     /// Differentiates n'_xy / n'_z, so grazing normals are left out (--nz-min).
     pub fn divides_by_nz(self) -> bool {
-        matches!(self, Estimator::Hessian | Estimator::Rs)
+        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Blend)
     }
 }
 

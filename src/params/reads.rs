@@ -62,7 +62,7 @@ impl Reads {
                 false => Some(no_curvature()),
                 true => (!p.enhancement.estimator.divides_by_nz()).then(|| {
                     let estimator = name(p.enhancement.estimator);
-                    format!("--estimator {estimator} does not divide by n'_z (only hessian and rs do)")
+                    format!("--estimator {estimator} does not divide by n'_z (only hessian, rs and blend do)")
                 }),
             },
             Reads::CurvatureOrDepthAwareBlur => {

@@ -122,7 +122,8 @@ parameters! {
     "depth-aware-blur" <"BOOL"> => enhancement.depth_aware_blur: Switch, default true, read by Reads::Blur;
     /// hessian: the paper's depth-slope Hessian; rs: MeshLab's softened slope; divergence:
     /// -div(n'_xy), the mean curvature under ortho; shape-operator: dN against dP, exact
-    /// under perspective; mesh: the mesh's own curvature, averaged over the kernel.
+    /// under perspective; mesh: the mesh's own curvature, averaged over the kernel; blend:
+    /// hessian facing the camera, mesh at grazing angles and silhouettes.
     "estimator" => enhancement.estimator: Choice::<Estimator>::new(), default Estimator::Hessian,
         read by Reads::Curvature;
     /// Derivative filter size R for the curvature (3 is Sobel).

@@ -20,11 +20,13 @@ use std::sync::Arc;
 /// normals (n' or n, with depth) -> the row sums curvature_a, curvature_b.
 pub const HORIZONTAL: &[Slot] = &[Slot::read("normals"), Slot::write("curvature_a"), Slot::write("curvature_b")];
 
-/// normals, row sums -> curvature (k, k_u, k_v, w), direction (u.xy).
+/// normals, row sums (and the mesh's curvature, read by --estimator blend) -> curvature
+/// (k, k_u, k_v, w), direction (u.xy).
 pub const VERTICAL: &[Slot] = &[
     Slot::read("normals"),
     Slot::read("curvature_a"),
     Slot::read("curvature_b"),
+    Slot::read_scalar("mesh_curvature"),
     Slot::write("curvature"),
     Slot::write("direction"),
 ];

@@ -31,6 +31,7 @@ pub const FUSED: &[Slot] = &[
     Slot::read("normals"),
     Slot::read("curvature_a"),
     Slot::read("curvature_b"),
+    Slot::read_scalar("mesh_curvature"),
     Slot::write("curvature"),
     Slot::write("direction"),
     Slot::write("color_linear"),

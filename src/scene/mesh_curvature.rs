@@ -160,14 +160,19 @@ pub fn smooth_over(mesh: &Mesh, values: &[f32], radius: f32) -> Vec<f32> {
     weld.iter().map(|&w| value[w] as f32).collect()
 }
 
-/// The radius `--estimator mesh` smooths the mesh's curvature over for a render with
-/// `params` of a mesh with `bounds`: half the kernel's footprint, (r / 2 + 1/2) pixels,
-/// in world units at the depth of the model's centre.
+/// The radius `--estimator mesh` (and blend) smooths the mesh's curvature over for a
+/// render with `params` of a mesh with `bounds`, in world units at the depth of the
+/// model's centre: half the kernel's footprint of (r / 2 + 1/2) pixels for mesh (whose
+/// pass averages the other half on screen), the whole of it for blend (which reads the
+/// channel at the pixel).
 pub fn smoothing_radius(bounds: &BoundingSphere, params: &RenderParams) -> f32 {
     let camera = Camera::framing(bounds, &params.camera, params.width, params.height);
     let depth = -camera.view.transform_point3(Vec3::from(bounds.center)).z;
     let footprint = (params.enhancement.kernel as f32 / 2.0 + 0.5) * camera.pixel_size(depth, params.height);
-    0.5 * footprint
+    match params.enhancement.estimator {
+        crate::params::Estimator::Blend => footprint,
+        _ => 0.5 * footprint,
+    }
 }
 
 /// The most averaging sweeps `smooth_over` runs.

@@ -391,4 +391,3 @@ mod tests {
         assert!(e.contains("30000000 faces exceed --max-triangles"), "{e}");
     }
 }
-
