@@ -23,10 +23,11 @@ layout(set = 1, binding = 6, rgba32f) uniform writeonly image2D color_linear;  /
 
 layout(location = 0) out vec4 out_color;
 
-// With FLAG_STORE_FOR_READBACK, the linear colour before the target's 8-bit sRGB encoding
-// (and unclamped): what 16-bit PNG and EXR outputs are made from.
+// With FLAG_STORE_FOR_READBACK or FLAG_STORE_LINEAR_COLOR, the linear colour before the
+// target's 8-bit sRGB encoding (and unclamped): what 16-bit PNG and EXR outputs, and the
+// supersampled image's filtering, are made from.
 void store_linear(ivec2 pixel, vec4 color) {
-    if ((frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u) {
+    if ((frame.mode.y & (FLAG_STORE_FOR_READBACK | FLAG_STORE_LINEAR_COLOR)) != 0u) {
         imageStore(color_linear, pixel, color);
     }
 }

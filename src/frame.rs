@@ -244,6 +244,9 @@ pub struct FrameInputs<'a> {
     pub plan: FramePlan,
     /// Also copy the float buffers (G-buffer, n', n_s, curvature, direction) to the host.
     pub read_buffers: bool,
+    /// Also copy the linear colour to the host (the supersampled image filtered down on
+    /// the host); implied by `read_buffers`.
+    pub read_linear_color: bool,
     /// The shading pipeline for this frame's style, technique and layout (ShadePass::prepare).
     pub shading: vk::Pipeline,
 }
@@ -311,6 +314,8 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let mut copies = vec![&t.color];
     if inputs.read_buffers {
         copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction, &t.color_linear]);
+    } else if inputs.read_linear_color {
+        copies.push(&t.color_linear);
     }
     let to_copy: Vec<(&Image, Use)> = copies.iter().map(|c| (&c.image, sync::TRANSFER_READ)).collect();
     rec.to(&to_copy);

@@ -17,6 +17,7 @@ pub mod passes;
 mod renderer;
 pub mod scene;
 pub mod shader_constants;
+pub mod supersample;
 
 pub use error::{Error, Result};
 pub use gpu::{GpuOptions, TimingReport};

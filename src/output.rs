@@ -264,6 +264,7 @@ pub fn frame_report(
 ) -> serde_json::Value {
     serde_json::json!({
         "image": { "width": output.width, "height": output.height },
+        "buffers_size": { "width": output.buffer_width, "height": output.buffer_height },
         "model": model,
         "camera": output.camera,
         "params": params,

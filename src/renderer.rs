@@ -34,13 +34,20 @@ impl Default for RunOptions {
     }
 }
 
-/// What one `render` call produced.
+/// What one `render` call produced. `color` and `color_linear` are `width` x `height`;
+/// the other float buffers are what the passes computed, at `buffer_width` x
+/// `buffer_height` (`--supersample` N times the image size each way).
 pub struct RenderOutput {
     /// Image width.
     pub width: u32,
     /// Image height.
     pub height: u32,
-    /// RGBA8, sRGB-encoded, rows top to bottom.
+    /// The passes' (and the float buffers') width: `width` times the supersampling factor.
+    pub buffer_width: u32,
+    /// The passes' (and the float buffers') height.
+    pub buffer_height: u32,
+    /// RGBA8, sRGB-encoded, rows top to bottom (filtered down from the passes' resolution
+    /// under `--supersample`).
     pub color: Vec<u8>,
     /// RGBA32F G-buffer (view-space normal, linear depth; 0 = background), if requested.
     pub normal_depth: Option<Vec<f32>>,
@@ -48,7 +55,8 @@ pub struct RenderOutput {
     /// ran), if requested.
     pub enhanced: Option<Vec<f32>>,
     /// RGBA32F linear colour before the target's 8-bit sRGB encoding, unclamped, rows top to
-    /// bottom (alpha as written), if the float buffers were requested.
+    /// bottom (alpha as written), if the float buffers were requested; under
+    /// `--supersample` always, filtered down to `width` x `height` (and clamped to [0, 1]).
     pub color_linear: Option<Vec<f32>>,
     /// RGBA32F blurred normals n_s and depth, if requested and the enhancement passes ran.
     pub blurred: Option<Vec<f32>>,
@@ -56,7 +64,7 @@ pub struct RenderOutput {
     pub curvature: Option<Vec<f32>>,
     /// RGBA32F (u.x, u.y, 0, 0): the direction of k_u, when `curvature` is there.
     pub direction: Option<Vec<f32>>,
-    /// The camera the frame used.
+    /// The camera the frame used (at the passes' resolution).
     pub camera: Camera,
     /// Which optional passes ran.
     pub plan: FramePlan,
@@ -153,12 +161,14 @@ impl Renderer {
         run: &RunOptions,
     ) -> Result<Vec<(String, crate::gpu::Stats)>> {
         let full = self.render(mesh, params, &RunOptions { warmup: 0, frames: 1, read_buffers: false })?;
+        let params = &params.supersampled()?;
         let names: Vec<&'static str> =
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
-        let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, shading };
+        let inputs =
+            FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, read_linear_color: false, shading };
         let mut out = Vec::new();
         for name in names {
             let cmd = self.commands.begin()?;
@@ -260,12 +270,15 @@ impl Renderer {
     }
 
     /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
-    /// the statistics of the measured frames.
-    pub fn render(&mut self, mesh: &GpuMesh, params: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
-        params.validate()?;
+    /// the statistics of the measured frames. Under `--supersample N` the passes run on
+    /// `params.supersampled()` and the colour is filtered down on the host (not timed).
+    pub fn render(&mut self, mesh: &GpuMesh, outer: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
+        outer.validate()?;
         if run.frames == 0 {
             return Err(Error::usage("--frames must be at least 1"));
         }
+        let n = outer.supersample.max(1);
+        let params = &outer.supersampled()?;
         let limit = self.gpu.properties.max_image_dimension_2d;
         if params.width > limit || params.height > limit {
             return Err(Error::usage(format!(
@@ -285,12 +298,22 @@ impl Renderer {
         if run.read_buffers {
             uniforms.mode.y |= crate::shader_constants::FLAG_STORE_FOR_READBACK;
         }
+        if n > 1 {
+            uniforms.mode.y |= crate::shader_constants::FLAG_STORE_LINEAR_COLOR;
+        }
         self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
         let plan = FramePlan::for_params(params);
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
-        let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: run.read_buffers, shading };
+        let inputs = FrameInputs {
+            mesh,
+            globals: self.globals,
+            plan,
+            read_buffers: run.read_buffers,
+            read_linear_color: n > 1,
+            shading,
+        };
         let cmd = self.commands.begin()?;
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
@@ -317,7 +340,7 @@ impl Renderer {
         let floats = |t: &frame::Target2d| -> Result<Vec<f32>> {
             Ok(bytemuck::cast_slice::<u8, f32>(readback(t)?.mapped()).to_vec())
         };
-        let color = readback(&targets.color)?.mapped().to_vec();
+        let mut color = readback(&targets.color)?.mapped().to_vec();
         let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) =
             (None, None, None, None, None);
         let mut color_linear = None;
@@ -333,9 +356,20 @@ impl Renderer {
             }
             color_linear = Some(floats(&targets.color_linear)?);
         }
+        if n > 1 {
+            let full = match color_linear.take() {
+                Some(full) => full,
+                None => floats(&targets.color_linear)?,
+            };
+            let small = crate::supersample::filter_down(&full, params.width, params.height, n);
+            color = crate::supersample::srgb8_from_linear(&small);
+            color_linear = Some(small);
+        }
         Ok(RenderOutput {
-            width: params.width,
-            height: params.height,
+            width: outer.width,
+            height: outer.height,
+            buffer_width: params.width,
+            buffer_height: params.height,
             color,
             normal_depth,
             enhanced,

@@ -70,4 +70,7 @@ shared_constants! {
     /// Set by the renderer when buffers are read back: passes also store what only the
     /// read-back uses (n_s in blur_v+enhance; k and its direction in the fused shading pass).
     uint FLAG_STORE_FOR_READBACK = 16;
+    /// Set by the renderer when it filters the colour down itself (--supersample): the
+    /// shading pass stores its linear colour (color_linear) and nothing else extra.
+    uint FLAG_STORE_LINEAR_COLOR = 32;
 }

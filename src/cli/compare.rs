@@ -101,7 +101,10 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     let model = args.scene.single_model()?;
     let mesh = scene::load_model_with_limits(&model, &limits)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
-    let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| (p.width.max(w), p.height.max(h)));
+    let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| {
+        let n = p.supersample.max(1);
+        ((p.width * n).max(w), (p.height * n).max(h))
+    });
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };

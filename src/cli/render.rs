@@ -314,7 +314,8 @@ pub fn run(
         progress.doing(model);
         let mesh = scene::load_model_with_limits(model, &limits)?;
         let renderer = device.get()?;
-        renderer.check_memory(&mesh, params.width, params.height, &limits)?;
+        let n = params.supersample.max(1);
+        renderer.check_memory(&mesh, params.width * n, params.height * n, &limits)?;
         let gpu_mesh = renderer.upload(&mesh)?;
         let mut frames = Vec::new();
         for k in 0..views {
@@ -390,13 +391,11 @@ fn write_image(path: &Path, kind: ImageKind, params: &RenderParams, out: &Render
     match kind {
         ImageKind::Png8 => output::write_png(path, w, h, &out.color),
         ImageKind::Png16 => output::write_png16(path, w, h, &output::srgb16_from_linear(&linear_color(out))),
-        ImageKind::Exr => {
-            let values = match output::raw_view(params.style.style, out) {
-                Some(raw) => raw,
-                None => linear_color(out),
-            };
-            output::write_exr(path, w, h, &values)
-        }
+        ImageKind::Exr => match output::raw_view(params.style.style, out) {
+            // A study view's raw values are the passes' own, at their resolution.
+            Some(raw) => output::write_exr(path, out.buffer_width, out.buffer_height, &raw),
+            None => output::write_exr(path, w, h, &linear_color(out)),
+        },
         ImageKind::Apng | ImageKind::Gif => unreachable!("animations are written once all views are rendered"),
     }
 }
@@ -409,7 +408,8 @@ fn write_dump(
     out: &RenderOutput,
     device: &str,
 ) -> Result<Vec<&'static str>, Error> {
-    let (w, h) = (out.width, out.height);
+    // The float buffers are the passes' own: under --supersample N, N times the image size.
+    let (w, h) = (out.buffer_width, out.buffer_height);
     let mut written = vec!["normal.exr", "enhanced_normal.exr"];
     output::write_exr(&dir.join("normal.exr"), w, h, out.normal_depth.as_ref().expect("requested with --dump"))?;
     output::write_exr(&dir.join("enhanced_normal.exr"), w, h, out.enhanced.as_ref().expect("requested with --dump"))?;

@@ -247,6 +247,8 @@ impl Default for StyleParams {
 pub const MAX_KERNEL: u32 = crate::shader_constants::MAX_KERNEL;
 /// The largest blur scale; the radius is ceil(3 sigma) pixels.
 pub const MAX_SIGMA: f32 = 16.0;
+/// The largest --supersample.
+pub const MAX_SUPERSAMPLE: u32 = 4;
 /// The most cartoon bands --toon-levels allows.
 pub const MAX_TOON_LEVELS: u32 = 64;
 
@@ -294,6 +296,8 @@ pub struct RenderParams {
     pub technique: Technique,
     /// The pass layout.
     pub passes: PassLayout,
+    /// Anti-aliasing factor N: the passes run at N x the size, the colour is filtered down.
+    pub supersample: u32,
     /// The enhancement passes' parameters: normal blur and enhancement, curvature, scaling.
     pub enhancement: Enhancement,
     /// Radiance Scaling's parameters.
@@ -315,6 +319,7 @@ impl Default for RenderParams {
             background: [1.0; 4],
             technique: Technique::Gbs,
             passes: PassLayout::Staged,
+            supersample: 0,
             enhancement: Enhancement {
                 normal_mode: NormalMode::None,
                 sigma: 0.0,
@@ -380,6 +385,41 @@ impl RenderParams {
             check_range("--background", v, 0.0, 1.0)?;
         }
         table::validate(self)
+    }
+
+    /// The parameters the passes run with under `--supersample N` (these, when N is 1):
+    /// the image N times as wide and as high, and every length in pixels N times as long so
+    /// the filtered-down image keeps the look it has at N = 1: the blur's sigma, the
+    /// derivative filter's support (r becomes N (r - 1) + 1 taps, at most MAX_KERNEL) and
+    /// the curvature scale s_k (k_u + k_v are per pixel: N times smaller at N times the
+    /// resolution, so s_k N keeps k = tanh(s_k (k_u + k_v)) the same). Errors when a scaled
+    /// value leaves its range.
+    pub fn supersampled(&self) -> Result<RenderParams> {
+        let n = self.supersample.max(1);
+        let mut p = self.clone();
+        if n == 1 {
+            return Ok(p);
+        }
+        p.supersample = 1;
+        p.width = self.width * n;
+        p.height = self.height * n;
+        if p.width > MAX_IMAGE_SIDE || p.height > MAX_IMAGE_SIDE {
+            return Err(Error::usage(format!(
+                "--supersample {n} renders {}x{}; allowed: up to {MAX_IMAGE_SIDE} pixels a side",
+                p.width, p.height
+            )));
+        }
+        let e = &mut p.enhancement;
+        e.sigma = self.enhancement.sigma * n as f32;
+        if e.sigma > MAX_SIGMA {
+            return Err(Error::usage(format!(
+                "--supersample {n} with --sigma {} blurs with sigma {} pixels; allowed: up to {MAX_SIGMA} (lower --sigma or --supersample)",
+                self.enhancement.sigma, e.sigma
+            )));
+        }
+        e.kernel = (n * (self.enhancement.kernel - 1) + 1).min(MAX_KERNEL);
+        e.curvature_scale = self.enhancement.curvature_scale * n as f32;
+        Ok(p)
     }
 }
 

@@ -11,7 +11,7 @@
 use super::kind::{Choice, Color, Kind, Number, Odd, Switch, Whole};
 use super::{
     GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL, MAX_SIGMA,
-    MAX_TOON_LEVELS,
+    MAX_SUPERSAMPLE, MAX_TOON_LEVELS,
 };
 use crate::error::Result;
 use crate::scene::{CameraParams, Projection};
@@ -101,6 +101,13 @@ parameters! {
     /// staged: one pass per step, each timed on its own; fused: the curvature's vertical
     /// half inside the shading pass (one full-image pass fewer).
     "passes" => passes: Choice::<PassLayout>::new(), default PassLayout::Fused, read by Reads::Curvature;
+    /// Anti-aliasing: every pass runs at N times the width and height (the curvature is
+    /// computed at that resolution) and the final colour is box-filtered down in linear
+    /// light to the requested size. Lengths in pixels scale with N so the image keeps its
+    /// look: --sigma and the derivative filter's support are N times as many pixels, and
+    /// s_k is N times as large (k_u + k_v are per pixel, N times smaller); the float
+    /// buffers of --dump are at the N times larger size.
+    "supersample" <"N"> => supersample: Whole(1, MAX_SUPERSAMPLE), default 1, read by Reads::Always;
     /// A lighting style, or a view of a buffer (normals, enhanced-normals, curvature, depth).
     "style" => style.style: Choice::<Style>::new(), default Style::Phong, read by Reads::Always;
 
