@@ -25,7 +25,7 @@ pub struct SceneArgs {
     #[arg(long, value_name = "X,Y,Z[:R,G,B]", value_parser = params::parse_light, allow_hyphen_values = true)]
     pub light: Vec<DirectionalLight>,
     /// Colour where no surface is, linear RGB in [0, 1], and its alpha A in [0, 1] (0: the
-    /// PNG is transparent there; surfaces stay opaque). [default: 1,1,1,1]
+    /// PNG is transparent there; surfaces stay opaque). [default: 0.18,0.18,0.18,1, middle grey]
     #[arg(long, value_name = "R,G,B[,A]", value_parser = params::parse_background, allow_hyphen_values = true)]
     pub background: Option<[f32; 4]>,
     /// Frames to render and measure (the image is the last one), 1 to 100000.

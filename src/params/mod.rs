@@ -16,6 +16,12 @@ use glam::Vec3;
 
 /// The largest image side gbshade accepts before asking the device (which may allow less).
 pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// The default background, linear grey (opaque): photography's middle grey, 18 %
+/// reflectance (sRGB 118). Against it both a shape's lit edges (near white) and its unlit
+/// ones (the ambient term, 0.08) stand out in every lighting style: on the built-in relief
+/// and sphere in Blinn-Phong, toon and Gooch, 3.0 % of silhouette pixels are within 10 L*
+/// of it, against 12.2 % for white (tests/background.rs).
+pub const DEFAULT_BACKGROUND: f32 = 0.18;
 /// The image width without --size.
 pub const DEFAULT_WIDTH: u32 = 800;
 /// The image height without --size.
@@ -307,7 +313,7 @@ pub struct RenderParams {
 }
 
 impl Default for RenderParams {
-    /// The image size, one default light and an opaque white background; every other value
+    /// The image size, one default light and an opaque middle-grey background (DEFAULT_BACKGROUND); every other value
     /// from the parameter table (params/table.rs), where each default is written once.
     fn default() -> Self {
         let mut p = RenderParams {
@@ -316,7 +322,7 @@ impl Default for RenderParams {
             camera: CameraParams::default(),
             lights: vec![DirectionalLight::default()],
             material: Material { ambient: [0.0; 3], diffuse: [0.0; 3], specular: [0.0; 3], shininess: 1.0 },
-            background: [1.0; 4],
+            background: [DEFAULT_BACKGROUND, DEFAULT_BACKGROUND, DEFAULT_BACKGROUND, 1.0],
             technique: Technique::Gbs,
             passes: PassLayout::Staged,
             supersample: 0,
