@@ -119,11 +119,22 @@ fn atomically(path: &Path, write: impl FnOnce(&mut File) -> Result<()>) -> Resul
 }
 
 /// RGBA8 pixels, rows top to bottom.
+/// Compressed as small as the encoder makes it (best compression, adaptive filters); an
+/// image that is opaque everywhere is stored as RGB, without the alpha channel.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let opaque = rgba.chunks_exact(4).all(|p| p[3] == 255);
+    let rgb: Vec<u8>;
+    let (bytes, color) = if opaque {
+        rgb = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+        (&rgb[..], ExtendedColorType::Rgb8)
+    } else {
+        (rgba, ExtendedColorType::Rgba8)
+    };
     atomically(path, |file| {
-        let encoder = image::codecs::png::PngEncoder::new(BufWriter::new(file));
+        let encoder = PngEncoder::new_with_quality(BufWriter::new(file), CompressionType::Best, FilterType::Adaptive);
         encoder
-            .write_image(rgba, width, height, ExtendedColorType::Rgba8)
+            .write_image(bytes, width, height, color)
             .map_err(|e| Error::Output(format!("{}: PNG encoding failed: {e}", path.display())))
     })
 }

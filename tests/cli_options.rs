@@ -267,3 +267,24 @@ fn bad_light_colours_and_backgrounds_are_usage_errors() {
     let help = String::from_utf8_lossy(&help.stdout);
     assert!(help.contains("--light <X,Y,Z[:R,G,B]>") && help.contains("--background <R,G,B[,A]>"), "{help}");
 }
+
+#[test]
+fn supersampled_renders_keep_their_size_and_dump_the_passes_buffers() {
+    let dir = common::output_dir("cli_options");
+    let png = dir.join("supersampled.png");
+    let dump = dir.join("supersampled-dump");
+    let args = ["render", "--size", "40x30", "--supersample", "2", "--out", png.to_str().unwrap()];
+    let out = gbshade(&[&args[..], &["--dump", dump.to_str().unwrap()]].concat());
+    assert_exit(&out, 0, "");
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (40, 30), "the image keeps the requested size");
+    let normal = image::open(dump.join("normal.exr")).unwrap();
+    assert_eq!((normal.width(), normal.height()), (80, 60), "the float buffers are the passes' size");
+    let frame: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dump.join("frame.json")).unwrap()).unwrap();
+    assert_eq!(frame["buffers_size"]["width"], 80);
+    assert_eq!(frame["image"]["width"], 40);
+    // A scaled value out of its range is a usage error that says why.
+    assert_exit(&gbshade(&["render", "--supersample", "4", "--sigma", "5"]), 2, "blurs with sigma 20 pixels");
+    assert_exit(&gbshade(&["render", "--supersample", "5"]), 2, "--supersample is 5; allowed: 1 to 4");
+}

@@ -283,3 +283,72 @@ where
         .map_err(e)?;
     Ok(())
 }
+
+/// A line chart for the figures (the paper's Fig. 6): each series a curve of (x, y) points,
+/// written as PNG at `size`.
+pub struct Curves<'a> {
+    /// The title above the plot.
+    pub title: &'a str,
+    /// The x axis's name.
+    pub x_desc: &'a str,
+    /// The y axis's name.
+    pub y_desc: &'a str,
+    /// The x range shown.
+    pub x: std::ops::Range<f64>,
+    /// The y range shown.
+    pub y: std::ops::Range<f64>,
+    /// (legend, points) per curve.
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// Draws `curves` into an RGB buffer of `size` (for montages or `write_curves`).
+pub fn draw_curves_rgb(curves: &Curves, size: (u32, u32)) -> Result<Vec<u8>> {
+    register_font();
+    let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        draw_curves(&root, curves).map_err(|e| Error::Output(format!("drawing {:?} failed: {e}", curves.title)))?;
+        root.present().map_err(|e| Error::Output(format!("drawing {:?} failed: {e:?}", curves.title)))?;
+    }
+    Ok(rgb)
+}
+
+fn draw_curves<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, curves: &Curves) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(curves.title, ("sans-serif", 20))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(56)
+        .build_cartesian_2d(curves.x.clone(), curves.y.clone())
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .light_line_style(RGBColor(238, 238, 238))
+        .x_desc(curves.x_desc)
+        .y_desc(curves.y_desc)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(e)?;
+    for (i, (name, line)) in curves.series.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+            .map_err(e)?
+            .label(name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}

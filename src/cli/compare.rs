@@ -14,8 +14,9 @@ pub struct CompareArgs {
     /// Technique and style flags here are the base every variant starts from.
     #[command(flatten)]
     pub technique: ParamArgs,
-    /// One tile: "LABEL: FLAGS", FLAGS being technique, style and material options (for
-    /// example "enhanced: --technique gbs --style toon"); repeat for more tiles. Without
+    /// One tile: "LABEL: FLAGS", FLAGS being technique, style, camera, material and
+    /// --light options (for example "enhanced: --technique gbs --style toon"; a variant's
+    /// --light replaces the base's lights); repeat for more tiles. Without
     /// any, the tiles are the four techniques: none, normal, rs, gbs.
     #[arg(long, value_name = "LABEL: FLAGS")]
     pub variant: Vec<String>,
@@ -33,6 +34,9 @@ pub struct CompareArgs {
 struct VariantFlags {
     #[command(flatten)]
     technique: ParamArgs,
+    /// The variant's lights, replacing the base's (as --light on the command line).
+    #[arg(long, value_parser = gbshade::params::parse_light, allow_hyphen_values = true)]
+    light: Vec<gbshade::scene::DirectionalLight>,
 }
 
 /// Warns of the base flags that no variant reads. A base flag that some variant reads
@@ -88,6 +92,9 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         })?;
         let mut params = base.clone();
         parsed.technique.apply(&mut params);
+        if !parsed.light.is_empty() {
+            params.lights = parsed.light.clone();
+        }
         params.validate().map_err(|e| Error::usage(format!("--variant {label:?}: {e}")))?;
         let label = label.trim().to_string();
         for (flag, why) in parsed.technique.ignored(&params) {
@@ -115,19 +122,32 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         if !quiet {
             eprintln!("[{}/{}] {label}", n + 1, variants.len());
         }
+        let started = std::time::Instant::now();
         let out = renderer.render(&gpu_mesh, params, &run)?;
-        println!("\n{label}: {}x{}", out.width, out.height);
+        let seconds = started.elapsed().as_secs_f64();
+        println!("\n{label}: {}x{} (passes at {}x{})", out.width, out.height, out.buffer_width, out.buffer_height);
         print!("{}", out.timings.table());
-        report.push(
-            serde_json::json!({ "label": label, "params": params, "passes_run": out.plan, "timings_ms": out.timings }),
-        );
+        report.push(serde_json::json!({
+            "label": label,
+            "params": params,
+            "passes_size": [out.buffer_width, out.buffer_height],
+            "passes_run": out.plan,
+            "timings_ms": out.timings,
+            "wall_seconds": seconds,
+        }));
         tiles.push(Tile { label: label.clone(), width: out.width, height: out.height, rgba: out.color });
     }
     let columns = args.columns.map(|c| c as usize).unwrap_or(tiles.len().min(4));
     let (w, h, page) = montage::compose(&tiles, columns);
     output::write_png(&args.out, w, h, &page)?;
     let json_path = args.out.with_extension("json");
-    let json = serde_json::json!({ "model": model, "device": renderer.device_name(), "variants": report });
+    let json = serde_json::json!({
+        "model": model,
+        "triangles": mesh.triangle_count(),
+        "device": renderer.device_name(),
+        "frames": { "warmup": run.warmup, "measured": run.frames },
+        "variants": report,
+    });
     output::write_json(&json_path, &json)?;
     if !quiet {
         eprintln!("wrote {} and {}", args.out.display(), json_path.display());

@@ -390,7 +390,9 @@ impl RenderParams {
         for v in self.background {
             check_range("--background", v, 0.0, 1.0)?;
         }
-        table::validate(self)
+        table::validate(self)?;
+        // The values the passes would run with under --supersample.
+        self.supersampled().map(|_| ())
     }
 
     /// The parameters the passes run with under `--supersample N` (these, when N is 1):
