@@ -125,7 +125,12 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         let started = std::time::Instant::now();
         let out = renderer.render(&gpu_mesh, params, &run)?;
         let seconds = started.elapsed().as_secs_f64();
-        println!("\n{label}: {}x{} (passes at {}x{})", out.width, out.height, out.buffer_width, out.buffer_height);
+        let passes_size = if (out.buffer_width, out.buffer_height) == (out.width, out.height) {
+            String::new()
+        } else {
+            format!(" (passes at {}x{})", out.buffer_width, out.buffer_height)
+        };
+        println!("\n{label}: {}x{}{passes_size}", out.width, out.height);
         print!("{}", out.timings.table());
         report.push(serde_json::json!({
             "label": label,
