@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""Writes docs/figures/README.md, the gallery: each figure of tools/figures with its
+caption (below, by hand), the numbers its JSON sidecar holds (model, triangles, panel
+size, wall time) and the command that made it (read from tools/figures, its variables
+expanded). tools/figures runs it last. Standard library only."""
+import json
+import os
+import re
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+src=open(os.path.join(ROOT,'tools/figures')).read()
+vars={}
+for m in re.finditer(r'^(\w+)="([^"]*)"$',src,re.M): vars[m.group(1)]=m.group(2)
+lines=src.split('\n'); i=0; cmds={}
+while i<len(lines):
+    l=lines[i]
+    if l.startswith('compare ') or l.startswith('  run $plots') or l.startswith('run $plots'):
+        block=l.strip()
+        while block.endswith('\\'):
+            i+=1; block=block[:-1].rstrip()+' '+lines[i].strip()
+        for k,v in vars.items(): block=block.replace('$'+k,v)
+        block=block.replace(' 2>/dev/null','')
+        if block.startswith('compare'):
+            parts=block.split(' ',3)
+            name,model=parts[1],parts[2]; rest=parts[3] if len(parts)>3 else ''
+            cmd=f'gbshade compare --model {model} --supersample 2 --warmup 2 --frames 3 --out docs/figures/{name}.png {rest}'
+        else:
+            b=block.replace('run $plots','cargo run --release --example paper_figures --').replace('"$out/','docs/figures/').replace('.png"','.png')
+            name=re.search(r'docs/figures/([\w-]+)\.png',b).group(1); cmd=b
+        cmds[name]=cmd
+    i+=1
+
+D=os.path.join(ROOT,'docs/figures/')
+F=[
+("default","The default scene","`gbshade render` with no options: the built-in relief (307 200 triangles), GBS in Blinn-Phong, one light, 800x600, not supersampled (the default `--supersample 1`). Look for: bumps lighter, grooves darker, planes untouched.",None),
+("styles","Original and GBS in each style (armadillo)","Blinn-Phong, toon and Gooch, each original and with Geometry-based Shading. Look for: the armour plates' seams and the knee ridges, which GBS darkens (concave) and lightens (convex) in every style, where the original shows them only where the light happens to graze.",None),
+("dragon","A real scan: the Stanford dragon","Original, GBS and the curvature view. Look for: the scales along the body, flat in the original and each one read in GBS, with no halo at the silhouettes.",None),
+("fig3-curvature","Fig. 3: curvature from smoothed, original and sharpened normals (dragon)","The signed curvature k (convex blue, planar yellow, concave red) from n' smoothed (sigma 2), the G-buffer normals, and sharpened (lambda_n 1). Look for: smoothing keeps the large forms and drops the scales' fine noise; sharpening makes every scale and ridge crisper and more saturated.",None),
+("fig5-unsharp-masking","Fig. 5: unsharp masking of the normal map (lion head)","The G-buffer normals n, the blurred n_s, the scaled difference lambda_n (n - n_s) (shown as 0.5 + 0.5 x, so grey is zero), and the result n' of eq. 6, as `--style normals` colours them. Look for: the difference lives only at creases (eyes, mouth, ears); n' is n with those creases exaggerated.",None),
+("fig6-curves","Fig. 6: the curvature mapping and the reflectance scaling","P = sign(k) (lambda_k |k|)^alpha against |k| for alpha in {0.25, 0.33, 0.5, 1, 2, 3, 4} (lambda_k = 1), and Theta(delta, P) against delta for P from -4 to 4: every point computed by the shader's own functions (glsl/include/theta.glsl) through the probe pass, so the curves are what the renderer computes. Look for: alpha < 1 lifts small curvature; Theta keeps 0 and 1 fixed and bends the middle up for convex (P < 0) and down for concave.",None),
+("fig7-lobes","Fig. 7: the diffuse lobe and the specular lobe, each enhanced alone (Stanford bunny, CGAL's bunny00)","The diffuse lobe alone (no specular), original and with its own scaling; the specular lobe alone (no ambient, no diffuse), original and scaled. Look for: the diffuse scaling brings out the bumps of the fur scan across the whole lit side; the specular scaling sharpens and moves highlights onto convex ridges.",None),
+("fig8-blinn-phong","Fig. 8: Blinn-Phong, original and enhanced (armadillo)","Blinn-Phong with the original shading and with GBS. Look for: the chest and thigh armour, the fingers and the muscle grooves on the belly, which the original lights nearly flat.",None),
+("fig9-toon-elephant","Fig. 9: cartoon shading on the elephant (CGAL's refined elephant, the paper's model)","Toon original, GBS applying Theta after the quantization (eq. 13: the bands shade with curvature) and before it (`--toon-order scale-first`: hard bands whose borders move with curvature). Look for: the ear's rim, the trunk's folds and the leg joints, which become separate bands in scale-first, closer to the paper's cartoon figures.",None),
+("fig10-gooch","Fig. 10: Gooch, original and enhanced (CGAL's lion head: the paper's bimba is not public)","Gooch cool-to-warm shading, original and GBS. Look for: the brow, the cheek folds and the ears, drawn in cool blue where concave, which the original's tone ramp leaves uniform.",None),
+("fig11-distances","Fig. 11: one model at three distances (armadillo)","The curvature view and GBS with the model near, in the middle and far. Look for: screen-space curvature is per pixel, so far away it describes the coarse forms only (limbs, head) and the shading simplifies with the distance instead of turning into noise.",None),
+("fig12-noise","Fig. 12: noise (the raw Stanford bunny scan, CGAL's bunny00)","Top: the curvature and GBS from the original normals (the view-centred descriptor of the scan as it is); bottom: from normals smoothed with sigma 3. The paper's \"conventional curvature\" panel is a mesh-based estimate: no mesh estimator exists here (main's `--estimator` has hessian, rs, divergence and shape-operator, all screen-space), so the top row is the unsmoothed screen-space curvature. Look for: the scan's bumps become speckle in the top row's curvature; smoothing keeps the body's forms and drops that speckle.",None),
+("fig13-lights","Fig. 13: one light and three lights (CGAL's lion, the paper's vase-lion stand-in)","Original and GBS under one white light and under three coloured lights. Look for: the scaling is applied per light and per lobe before the sum, so the mane's folds read under every light.",None),
+("fig14-kernel","Fig. 14: kernel 3 and kernel 5 (CGAL's Chinese dragon)","Curvature and GBS with the 3x3 (Sobel) and 5x5 derivative filters, of the unsmoothed normals (`--normal-mode none`) so that the filter alone smooths. Look for: kernel 3 resolves finer detail and also the mesh's faceting (19 994 triangles: the derivative of linearly interpolated vertex normals is constant over each triangle and jumps at its edges, so the curvature is patchy per triangle, which shows on the belly); kernel 5 averages over the edges and is smoother.",None),
+("fig15-dual","Fig. 15: dual enhancement (armadillo)","Original, normal enhancement only (eq. 6, lambda_n 2), reflectance scaling only, both. Look for: normal enhancement sharpens the highlights' edges, scaling darkens grooves and lightens ridges; together both, plus the fringes extreme sharpening brings.",None),
+("fig16-descriptor","Fig. 16: descriptor close-up (the Stanford dragon's body)","The curvature of the original normals and of smoothed ones, close up, and their GBS. Look for: the view-centred descriptor of the raw normals is noisy at the scan's resolution, and its GBS mottled; smoothing (sigma 2) keeps each scale as one form. The thin yellow (k = 0) strip right of the hole is a narrow band of surface between two depth edges, where every tap of the filter lies across a discontinuity and the weight w takes k to 0: no enhancement there.",None),
+("fig17-rs-vs-gbs","Fig. 17: Radiance Scaling against GBS, per lobe (elephant)","The diffuse lobe, the specular lobe and Blinn-Phong: original, Radiance Scaling (Vergne et al.) and GBS. Look for: RS adds contrast around its fixed point (bright caps, dark skirts, and it darkens convex regions below the fixed point: the dark streaks on the ear); GBS keeps the curvature's sign everywhere, gentler and uniform. On a coarse mesh (the lion head's 16 674 triangles, tried first) RS, which differentiates the unsmoothed normals, shows every triangle: the derivative of linearly interpolated vertex normals is constant over a triangle and jumps at its edges; GBS's default smoothing hides that.",None),
+("fig19-toon-hand","Fig. 19: cartoon shading on the hand (CGAL's hand)","Toon original, with Radiance Scaling, with GBS, and GBS scale-first. The mesh has 2 390 triangles: its faceting shows in the curvature (the interpolated vertex normals bend at every edge) and so in the enhanced bands. Look for: the knuckles and finger joints gain bands of their own.",None),
+("fig22-sharpening","Fig. 22: smoothing, reasonable and extreme sharpening (the Stanford dragon)","GBS with n' smoothed (sigma 2), sharpened with lambda_n 1 and with lambda_n 6. Look for: lambda_n 1 crisps the scales; lambda_n 6 brings out the scan's noise and the tessellation (the paper's point: sharpening has a limit).",None),
+]
+sizes={}
+out=["# Figures","",
+"Every figure of the paper (SPEC section 10) that shows the technique, on real scans, made by one",
+"command: `tools/fetch-models && tools/figures` (release build, `nice`d; about 4 minutes on lavapipe",
+"with 2 cores once built). Each PNG has a `.json` beside it with the model and its triangle count,",
+"each tile's parameters, its GPU timings (at the passes' resolution; 2 warm-up and 3 measured",
+"frames) and its wall seconds. All panels are supersampled (`--supersample 2`: the passes at 2x",
+"the size each way, the colour box-filtered down in linear light) on the default middle-grey",
+"background. Fig. 18 (3D gradient enhancement) has no counterpart here.",""]
+for name,title,cap,_ in F:
+    j=json.load(open(D+name+'.json')) if os.path.exists(D+name+'.json') else {}
+    if 'variants' in j:
+        v=j['variants']; p=v[0]['params']
+        info=f"{j['model'].split('/')[-1]}, {format(j['triangles'],',').replace(',',' ')} triangles, {len(v)} panels of {p['width']}x{p['height']} (passes at {v[0]['passes_size'][0]}x{v[0]['passes_size'][1]}), {sum(x['wall_seconds'] for x in v):.1f} s to render, 5 frames a panel".replace(',',' ',0)
+    elif 'triangles' in j:
+        p=j['params']; info=f"{j['model'].split('/')[-1]}, {format(j['triangles'],',').replace(',',' ')} triangles, panels of {p['width']}x{p['height']}, {j['wall_seconds']:.1f} s"
+    elif name=='fig6-curves':
+        info=f"{j.get('samples_per_curve')} probe samples a curve, {j.get('wall_seconds',0):.1f} s"
+    elif name=='default':
+        info="builtin:relief, 307 200 triangles, 800x600"
+    else:
+        info="not rendered here: its model is missing (tools/fetch-models)"
+    out+= [f"## {title}","",f"![{title}]({name}.png)","",f"{cap} *({info}.)*",""]
+    c=cmds.get(name, "gbshade render --out docs/figures/default.png")
+    out+=["<details><summary>command</summary>","","```sh",c,"```","","</details>",""]
+open(D+'README.md','w').write('\n'.join(out)+'\n')
