@@ -215,3 +215,27 @@ fn the_embedding_example_renders_and_reports() {
     assert!(text.contains("320x240") && text.contains("curvature") && text.contains("frame"), "{text}");
     assert_eq!(image::open(&png).unwrap().to_rgba8().dimensions(), (320, 240));
 }
+
+#[test]
+fn the_paper_figures_example_plots_the_shaders_curves() {
+    // tools/figures' Fig. 6: two plotters charts of values the probe pass computed.
+    let exe = std::env::current_exe().unwrap();
+    let example = exe.parent().unwrap().parent().unwrap().join("examples").join("paper_figures");
+    let dir = common::output_dir("cli_tools/paper_figures");
+    let png = dir.join("fig6.png");
+    let out = std::process::Command::new(&example)
+        .args(["fig6", png.to_str().unwrap()])
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", example.display()));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let image = image::open(&png).unwrap().to_rgb8();
+    assert!(image.width() > 2 * 560 && image.height() > 420, "{:?}", image.dimensions());
+    // Curves are drawn in colour on the white charts.
+    assert!(image.pixels().any(|p| p.0[0] > 150 && p.0[1] < 100 && p.0[2] < 100), "no red curve");
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(png.with_extension("json")).unwrap()).unwrap();
+    assert_eq!(json["alphas"].as_array().unwrap().len(), 7);
+    let out = std::process::Command::new(&example).arg("fig7").output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "an unknown figure is a usage error");
+}

@@ -66,6 +66,8 @@ for name,title,cap,_ in F:
     if 'variants' in j:
         v=j['variants']; p=v[0]['params']
         info=f"{j['model'].split('/')[-1]}, {format(j['triangles'],',').replace(',',' ')} triangles, {len(v)} panels of {p['width']}x{p['height']} (passes at {v[0]['passes_size'][0]}x{v[0]['passes_size'][1]}), {sum(x['wall_seconds'] for x in v):.1f} s to render, 5 frames a panel".replace(',',' ',0)
+    elif name=='default' and 'samples' in j:
+        info=f"builtin:relief, {format(j['triangles'],',').replace(',',' ')} triangles, {j['width']}x{j['height']}, {j['stats']['frame_ms']['median']:.0f} ms GPU time a frame (median of {j['frames']})"
     elif 'triangles' in j:
         p=j['params']; info=f"{j['model'].split('/')[-1]}, {format(j['triangles'],',').replace(',',' ')} triangles, panels of {p['width']}x{p['height']}, {j['wall_seconds']:.1f} s"
     elif name=='fig6-curves':
@@ -75,6 +77,6 @@ for name,title,cap,_ in F:
     else:
         info="not rendered here: its model is missing (tools/fetch-models)"
     out+= [f"## {title}","",f"![{title}]({name}.png)","",f"{cap} *({info}.)*",""]
-    c=cmds.get(name, "gbshade render --out docs/figures/default.png")
+    c=cmds.get(name, "gbshade render --out docs/figures/default.png --timings-out docs/figures/default.json")
     out+=["<details><summary>command</summary>","","```sh",c,"```","","</details>",""]
 open(D+'README.md','w').write('\n'.join(out)+'\n')
