@@ -12,7 +12,12 @@
 //!   (glsl/include/theta.glsl) through the probe pass, so the plots are what the renderer
 //!   computes.
 //!
-//! Each writes OUT.json beside the PNG: the parameters, the device and the time taken.
+//! - `noisy MODEL OUT.obj [AMPLITUDE]`: MODEL with every vertex moved by a pseudo-random
+//!   offset in a cube of half-side AMPLITUDE mean edge lengths (default 0.3), the same
+//!   offset for vertices at the same position (no cracks at split vertices), written as
+//!   OBJ (positions and triangles; gbshade computes its normals): the noisy scan of Fig. 12.
+//!
+//! Each figure writes OUT.json beside the PNG: the parameters, the device and the time taken.
 //! `cargo run --release --example paper_figures -- fig6 docs/figures/fig6-curves.png`
 
 use gbshade::bench::charts::{draw_curves_rgb, Curves};
@@ -28,7 +33,13 @@ fn main() -> std::process::ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("fig5") if args.len() >= 3 => fig5(&args[1], Path::new(&args[2]), &args[3..]),
         Some("fig6") if args.len() == 2 => fig6(Path::new(&args[1])),
-        _ => Err(Error::usage("usage: paper_figures fig5 MODEL OUT.png [options] | fig6 OUT.png")),
+        Some("noisy") if args.len() == 3 || args.len() == 4 => {
+            let amplitude = if args.len() == 4 { number("noisy AMPLITUDE", args.get(3)) } else { Ok(0.3) };
+            amplitude.and_then(|a| noisy(&args[1], Path::new(&args[2]), a))
+        }
+        _ => Err(Error::usage(
+            "usage: paper_figures fig5 MODEL OUT.png [options] | fig6 OUT.png | noisy MODEL OUT.obj [AMPLITUDE]",
+        )),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -208,4 +219,45 @@ fn fig6(out: &Path) -> Result<(), Error> {
     output::write_json(&PathBuf::from(out).with_extension("json"), &json)?;
     eprintln!("wrote {}", out.display());
     renderer.check_validation()
+}
+
+/// A pseudo-random number in [-1, 1] from `bits` and `salt` (a splitmix64 step).
+fn hash_unit(bits: u64, salt: u64) -> f32 {
+    let mut z = bits.wrapping_add(salt.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+}
+
+fn noisy(model: &str, out: &Path, amplitude: f32) -> Result<(), Error> {
+    use std::io::Write;
+    let mesh = scene::load_model(model)?;
+    let p = &mesh.positions;
+    let edges: f64 = mesh
+        .indices
+        .chunks_exact(3)
+        .map(|t| {
+            let [a, b, c] = [p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]];
+            (a.distance(b) + b.distance(c) + c.distance(a)) as f64
+        })
+        .sum();
+    let mean_edge = (edges / (mesh.indices.len() as f64).max(1.0)) as f32;
+    let step = amplitude * mean_edge;
+    let mut text = String::with_capacity(p.len() * 40 + mesh.indices.len() * 12);
+    text.push_str(&format!(
+        "# {model} with pseudo-random offsets of up to {amplitude} mean edge lengths ({step} units) per axis\n"
+    ));
+    for v in p {
+        let key = (v.x.to_bits() as u64) ^ ((v.y.to_bits() as u64) << 21) ^ ((v.z.to_bits() as u64) << 42);
+        let d = [hash_unit(key, 1), hash_unit(key, 2), hash_unit(key, 3)];
+        text.push_str(&format!("v {} {} {}\n", v.x + step * d[0], v.y + step * d[1], v.z + step * d[2]));
+    }
+    for t in mesh.indices.chunks_exact(3) {
+        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
+    }
+    let mut file = std::fs::File::create(out).map_err(|e| Error::io(out, e))?;
+    file.write_all(text.as_bytes()).map_err(|e| Error::io(out, e))?;
+    eprintln!("wrote {} ({} triangles, offsets up to {step} units)", out.display(), mesh.triangle_count());
+    Ok(())
 }

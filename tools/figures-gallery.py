@@ -18,7 +18,7 @@ while i<len(lines):
         block=l.strip()
         while block.endswith('\\'):
             i+=1; block=block[:-1].rstrip()+' '+lines[i].strip()
-        for k,v in vars.items(): block=block.replace('$'+k,v)
+        for k,v in vars.items(): block=block.replace('"$'+k+'"',v).replace('$'+k,v)
         block=block.replace(' 2>/dev/null','')
         if block.startswith('compare'):
             parts=block.split(' ',3)
@@ -26,7 +26,11 @@ while i<len(lines):
             cmd=f'gbshade compare --model {model} --supersample 2 --warmup 2 --frames 3 --out docs/figures/{name}.png {rest}'
         else:
             b=block.replace('run $plots','cargo run --release --example paper_figures --').replace('"$out/','docs/figures/').replace('.png"','.png')
-            name=re.search(r'docs/figures/([\w-]+)\.png',b).group(1); cmd=b
+            found=re.search(r'docs/figures/([\w-]+)\.png',b)
+            if not found:  # a step that makes no figure (the noisy mesh)
+                i+=1
+                continue
+            name=found.group(1); cmd=b
         cmds[name]=cmd
     i+=1
 
@@ -43,7 +47,7 @@ F=[
 ("fig9-toon-elephant","Fig. 9: cartoon shading on the elephant (CGAL's refined elephant, the paper's model)","Toon original, GBS applying Theta after the quantization (eq. 13: the bands shade with curvature) and before it (`--toon-order scale-first`: hard bands whose borders move with curvature). Look for: the ear's rim, the trunk's folds and the leg joints, which become separate bands in scale-first, closer to the paper's cartoon figures.",None),
 ("fig10-gooch","Fig. 10: Gooch, original and enhanced (CGAL's lion head: the paper's bimba is not public)","Gooch cool-to-warm shading, original and GBS. Look for: the brow, the cheek folds and the ears, drawn in cool blue where concave, which the original's tone ramp leaves uniform.",None),
 ("fig11-distances","Fig. 11: one model at three distances (armadillo)","The curvature view and GBS with the model near, in the middle and far. Look for: screen-space curvature is per pixel, so far away it describes the coarse forms only (limbs, head) and the shading simplifies with the distance instead of turning into noise.",None),
-("fig12-noise","Fig. 12: noise (the raw Stanford bunny scan, CGAL's bunny00)","Top: the curvature and GBS from the original normals (the view-centred descriptor of the scan as it is); bottom: from normals smoothed with sigma 3. The paper's \"conventional curvature\" panel is a mesh-based estimate: no mesh estimator exists here (main's `--estimator` has hessian, rs, divergence and shape-operator, all screen-space), so the top row is the unsmoothed screen-space curvature. Look for: the scan's bumps become speckle in the top row's curvature; smoothing keeps the body's forms and drops that speckle.",None),
+("fig12-noise","Fig. 12: noise (the Stanford bunny, CGAL's bunny00, made noisy)","The scan with every vertex moved by a pseudo-random offset of up to 0.3 mean edge lengths per axis (`paper_figures noisy`, deterministic). Top: the original shading, and the curvature and GBS from the original normals; bottom: the smoothed normals unscaled, and the curvature and GBS from normals smoothed with sigma 3. The paper's \"conventional curvature\" panel is a mesh-based estimate: no mesh estimator exists here (main's `--estimator` has hessian, rs, divergence and shape-operator, all screen-space), so the top row is the unsmoothed screen-space curvature. Look for: the noise turns the top row's curvature into speckle, and GBS of it into a mottled, sandpaper surface; smoothing drops the speckle and keeps the body's forms (the haunch's spiral, the neck), which GBS then enhances.",None),
 ("fig13-lights","Fig. 13: one light and three lights (CGAL's lion, the paper's vase-lion stand-in)","Original and GBS under one white light and under three coloured lights. Look for: the scaling is applied per light and per lobe before the sum, so the mane's folds read under every light.",None),
 ("fig14-kernel","Fig. 14: kernel 3 and kernel 5 (CGAL's Chinese dragon)","Curvature and GBS with the 3x3 (Sobel) and 5x5 derivative filters, of the unsmoothed normals (`--normal-mode none`) so that the filter alone smooths. Look for: kernel 3 resolves finer detail and also the mesh's faceting (19 994 triangles: the derivative of linearly interpolated vertex normals is constant over each triangle and jumps at its edges, so the curvature is patchy per triangle, which shows on the belly); kernel 5 averages over the edges and is smoother.",None),
 ("fig15-dual","Fig. 15: dual enhancement (armadillo)","Original, normal enhancement only (eq. 6, lambda_n 2), reflectance scaling only, both. Look for: normal enhancement sharpens the highlights' edges, scaling darkens grooves and lightens ridges; together both, plus the fringes extreme sharpening brings.",None),
@@ -78,5 +82,7 @@ for name,title,cap,_ in F:
         info="not rendered here: its model is missing (tools/fetch-models)"
     out+= [f"## {title}","",f"![{title}]({name}.png)","",f"{cap} *({info}.)*",""]
     c=cmds.get(name, "gbshade render --out docs/figures/default.png --timings-out docs/figures/default.json")
+    if name=='fig12-noise':
+        c=f"cargo run --release --example paper_figures -- noisy models/bunny00.glb {vars['noisy']} 0.3 &&\n{c}"
     out+=["<details><summary>command</summary>","","```sh",c,"```","","</details>",""]
 open(D+'README.md','w').write('\n'.join(out)+'\n')
