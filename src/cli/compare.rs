@@ -14,8 +14,9 @@ pub struct CompareArgs {
     /// Technique and style flags here are the base every variant starts from.
     #[command(flatten)]
     pub technique: ParamArgs,
-    /// One tile: "LABEL: FLAGS", FLAGS being technique, style and material options (for
-    /// example "enhanced: --technique gbs --style toon"); repeat for more tiles. Without
+    /// One tile: "LABEL: FLAGS", FLAGS being technique, style, camera, material and
+    /// --light options (for example "enhanced: --technique gbs --style toon"; a variant's
+    /// --light replaces the base's lights); repeat for more tiles. Without
     /// any, the tiles are the four techniques: none, normal, rs, gbs.
     #[arg(long, value_name = "LABEL: FLAGS")]
     pub variant: Vec<String>,
@@ -33,6 +34,9 @@ pub struct CompareArgs {
 struct VariantFlags {
     #[command(flatten)]
     technique: ParamArgs,
+    /// The variant's lights, replacing the base's (as --light on the command line).
+    #[arg(long, value_parser = gbshade::params::parse_light, allow_hyphen_values = true)]
+    light: Vec<gbshade::scene::DirectionalLight>,
 }
 
 /// Warns of the base flags that no variant reads. A base flag that some variant reads
@@ -88,6 +92,9 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         })?;
         let mut params = base.clone();
         parsed.technique.apply(&mut params);
+        if !parsed.light.is_empty() {
+            params.lights = parsed.light.clone();
+        }
         params.validate().map_err(|e| Error::usage(format!("--variant {label:?}: {e}")))?;
         let label = label.trim().to_string();
         for (flag, why) in parsed.technique.ignored(&params) {
@@ -113,7 +120,10 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         eprintln!("{model}: {}", lod_report.line());
     }
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
-    let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| (p.width.max(w), p.height.max(h)));
+    let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| {
+        let n = p.supersample.max(1);
+        ((p.width * n).max(w), (p.height * n).max(h))
+    });
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let mut gpu_mesh = renderer.upload(&mesh)?;
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
@@ -127,19 +137,37 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         if params.enhancement.estimator.uses_mesh_curvature() {
             renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, params)?;
         }
+        let started = std::time::Instant::now();
         let out = renderer.render(&gpu_mesh, params, &run)?;
-        println!("\n{label}: {}x{}", out.width, out.height);
+        let seconds = started.elapsed().as_secs_f64();
+        let passes_size = if (out.buffer_width, out.buffer_height) == (out.width, out.height) {
+            String::new()
+        } else {
+            format!(" (passes at {}x{})", out.buffer_width, out.buffer_height)
+        };
+        println!("\n{label}: {}x{}{passes_size}", out.width, out.height);
         print!("{}", out.timings.table());
-        report.push(
-            serde_json::json!({ "label": label, "params": params, "passes_run": out.plan, "timings_ms": out.timings }),
-        );
+        report.push(serde_json::json!({
+            "label": label,
+            "params": params,
+            "passes_size": [out.buffer_width, out.buffer_height],
+            "passes_run": out.plan,
+            "timings_ms": out.timings,
+            "wall_seconds": seconds,
+        }));
         tiles.push(Tile { label: label.clone(), width: out.width, height: out.height, rgba: out.color });
     }
     let columns = args.columns.map(|c| c as usize).unwrap_or(tiles.len().min(4));
     let (w, h, page) = montage::compose(&tiles, columns);
     output::write_png(&args.out, w, h, &page)?;
     let json_path = args.out.with_extension("json");
-    let json = serde_json::json!({ "model": model, "device": renderer.device_name(), "variants": report });
+    let json = serde_json::json!({
+        "model": model,
+        "triangles": mesh.triangle_count(),
+        "device": renderer.device_name(),
+        "frames": { "warmup": run.warmup, "measured": run.frames },
+        "variants": report,
+    });
     output::write_json(&json_path, &json)?;
     if !quiet {
         eprintln!("wrote {} and {}", args.out.display(), json_path.display());
