@@ -194,7 +194,7 @@ fn completions_and_man_pages_come_from_the_clap_definitions() {
     );
     let out = gbshade(&["man", "rendr"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("the commands are render, compare, bench, batch"));
+    assert!(stderr(&out).contains("the commands are render, compare, bench, accuracy, batch"));
 }
 
 #[test]
