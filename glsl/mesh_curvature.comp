@@ -1,7 +1,7 @@
 #version 460
 // Pass 4 with --estimator mesh: the mesh's own k1 + k2 (per view unit, interpolated by the
 // G-buffer from src/scene/mesh_curvature.rs's per-vertex values, smoothed along the surface over
-// half the kernel's footprint by Renderer::add_mesh_curvature) averaged over the
+// half the kernel's footprint by Renderer::render) averaged over the
 // kernel's footprint on screen (the binomial r x r weights, taps on the centre's surface
 // only), so that it describes the shape at the scale the screen-space estimators see it,
 // then per pixel (times pixel_size) like them. Nothing is differentiated on screen, so

@@ -171,11 +171,6 @@ impl Renderer {
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
-        if plan.curvature && plan.estimator.uses_mesh_curvature() && mesh.curvature.is_none() {
-            return Err(Error::usage(
-                "--estimator mesh and blend need the mesh's curvature: upload it with Renderer::add_mesh_curvature",
-            ));
-        }
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
         let inputs =
             FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, read_linear_color: false, shading };
@@ -273,39 +268,44 @@ impl Renderer {
         Ok(GpuMesh {
             vertices: vertex_buffer,
             indices: index_buffer,
-            curvature: None,
+            curvature: std::cell::RefCell::new(None),
+            source: mesh.clone(),
             index_count: mesh.indices.len() as u32,
             bounds: mesh.bounds(),
             triangle_count: mesh.triangle_count(),
         })
     }
 
-    /// Computes the mesh's own curvature per vertex (scene::mesh_curvature) for
-    /// `--estimator mesh` as `params` render it: smoothed along the surface over half the
-    /// kernel's footprint at the model's centre (the mesh_curvature pass averages the other
-    /// half on screen), and uploads it beside `gpu_mesh`. `mesh` is what `gpu_mesh` was
-    /// uploaded from. Does nothing when the values for that radius are there already.
-    pub fn add_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, mesh: &Mesh, params: &RenderParams) -> Result<()> {
+    /// Makes sure `gpu_mesh` has the mesh's own curvature per vertex (scene::mesh_curvature)
+    /// as the mesh and blend estimators read it for `params`: smoothed along the surface
+    /// over the radius scene::mesh_curvature::smoothing_radius gives. Computed on first use
+    /// and again when the radius changes; values a caller set are kept.
+    fn ensure_mesh_curvature(&self, gpu_mesh: &GpuMesh, params: &RenderParams) -> Result<()> {
         let radius = mesh_curvature::smoothing_radius(&gpu_mesh.bounds, params);
         let raw = match gpu_mesh.curvature.take() {
-            Some(c) if c.radius == radius => {
-                gpu_mesh.curvature = Some(c);
+            Some(c) if c.radius == radius || c.radius.is_nan() => {
+                gpu_mesh.curvature.replace(Some(c));
                 return Ok(());
             }
-            Some(c) if c.radius.is_finite() => c.raw,
-            _ => mesh_curvature::mean_curvature_sum(mesh),
+            Some(c) => c.raw,
+            None => mesh_curvature::mean_curvature_sum(&gpu_mesh.source),
         };
-        let smoothed = mesh_curvature::smooth_over(mesh, &raw, radius);
-        self.set_mesh_curvature(gpu_mesh, &smoothed)?;
-        let c = gpu_mesh.curvature.as_mut().expect("just set");
-        (c.raw, c.radius) = (raw, radius);
+        let smoothed = mesh_curvature::smooth_over(&gpu_mesh.source, &raw, radius);
+        let buffer = self.upload_curvature(gpu_mesh, &smoothed)?;
+        gpu_mesh.curvature.replace(Some(MeshCurvature { buffer, raw, radius }));
         Ok(())
     }
 
     /// Uploads `curvature` (one value per vertex, per world unit) as `gpu_mesh`'s curvature
-    /// for `--estimator mesh`, replacing any before (the real-scan comparison draws its
-    /// smoothed ground truth through the same channel).
-    pub fn set_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, curvature: &[f32]) -> Result<()> {
+    /// for the mesh and blend estimators, kept until GpuMesh::forget_curvature (the
+    /// real-scan comparison draws its smoothed ground truth through the same channel).
+    pub fn set_mesh_curvature(&self, gpu_mesh: &GpuMesh, curvature: &[f32]) -> Result<()> {
+        let buffer = self.upload_curvature(gpu_mesh, curvature)?;
+        gpu_mesh.curvature.replace(Some(MeshCurvature { buffer, raw: Vec::new(), radius: f32::NAN }));
+        Ok(())
+    }
+
+    fn upload_curvature(&self, gpu_mesh: &GpuMesh, curvature: &[f32]) -> Result<Buffer> {
         let vertices = gpu_mesh.vertices.size / gbuffer::VERTEX_STRIDE as u64;
         if curvature.len() as u64 != vertices {
             return Err(Error::usage(format!(
@@ -319,9 +319,7 @@ impl Renderer {
             usage: vk::BufferUsageFlags::VERTEX_BUFFER,
             first_use: sync::VERTEX_READ,
         };
-        let buffer = upload::device_local(&self.gpu, &[upload])?.pop().ok_or(Error::Device("upload".into()))?;
-        gpu_mesh.curvature = Some(MeshCurvature { buffer, raw: Vec::new(), radius: f32::NAN });
-        Ok(())
+        upload::device_local(&self.gpu, &[upload])?.pop().ok_or(Error::Device("upload".into()))
     }
 
     /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
@@ -360,6 +358,11 @@ impl Renderer {
         self.uniforms.flush()?;
 
         let plan = FramePlan::for_params(params);
+        if plan.curvature && plan.estimator.uses_mesh_curvature() {
+            // At the requested size and kernel: the same world footprint the supersampled
+            // passes' scaled kernel covers.
+            self.ensure_mesh_curvature(mesh, outer)?;
+        }
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
         let inputs = FrameInputs {
             mesh,

@@ -100,10 +100,10 @@ pub fn run(
         }
         let footprint = (kernel as f32 / 2.0 + 0.5) * pixel;
         let truth_per_vertex = mesh_curvature::smooth_over(&mesh, &raw, footprint);
-        let mut gpu_mesh = renderer.upload(&mesh)?;
+        let gpu_mesh = renderer.upload(&mesh)?;
 
         // The truth, through the G-buffer's curvature channel.
-        renderer.set_mesh_curvature(&mut gpu_mesh, &truth_per_vertex)?;
+        renderer.set_mesh_curvature(&gpu_mesh, &truth_per_vertex)?;
         let mut truth_params = base.clone();
         truth_params.enhancement.estimator = Estimator::Mesh;
         let read = RunOptions { read_buffers: true, ..Default::default() };
@@ -134,14 +134,11 @@ pub fn run(
         magnitudes.sort_by(f32::total_cmp);
         let median = magnitudes.get(magnitudes.len() / 2).copied().unwrap_or(0.0);
 
-        gpu_mesh.curvature = None; // the truth's values, not the estimator's
+        gpu_mesh.forget_curvature(); // the truth's values, not the estimator's
         for estimator in ESTIMATORS {
             step(&format!("{label}: {}", name(estimator)));
             let mut params = base.clone();
             params.enhancement.estimator = estimator;
-            if estimator.uses_mesh_curvature() {
-                renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
-            }
             let out = renderer.render(&gpu_mesh, &params, &read)?;
             let k = out.curvature.expect("the curvature pass ran");
             let mut bins = vec![(0usize, 0usize); BINS.len()];

@@ -125,7 +125,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         ((p.width * n).max(w), (p.height * n).max(h))
     });
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
-    let mut gpu_mesh = renderer.upload(&mesh)?;
+    let gpu_mesh = renderer.upload(&mesh)?;
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
     println!("{} on {}: {} triangles", model, renderer.device_name(), mesh.triangle_count());
     let mut tiles = Vec::new();
@@ -133,9 +133,6 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     for (n, (label, params)) in variants.iter().enumerate() {
         if !quiet {
             eprintln!("[{}/{}] {label}", n + 1, variants.len());
-        }
-        if params.enhancement.estimator.uses_mesh_curvature() {
-            renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, params)?;
         }
         let started = std::time::Instant::now();
         let out = renderer.render(&gpu_mesh, params, &run)?;

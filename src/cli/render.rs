@@ -320,10 +320,7 @@ pub fn run(
         let renderer = device.get()?;
         let n = params.supersample.max(1);
         renderer.check_memory(&mesh, params.width * n, params.height * n, &limits)?;
-        let mut gpu_mesh = renderer.upload(&mesh)?;
-        if params.enhancement.estimator.uses_mesh_curvature() {
-            renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
-        }
+        let gpu_mesh = renderer.upload(&mesh)?;
         let mut frames = Vec::new();
         for k in 0..views {
             let mut view = params.clone();

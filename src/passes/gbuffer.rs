@@ -10,6 +10,7 @@ use crate::gpu::pipeline::{self, GraphicsDesc};
 use crate::gpu::recorder::{Recorder, Slot};
 use crate::gpu::{descriptors, shaders, sync, Buffer, Gpu, Image, Owned};
 use ash::vk;
+use std::cell::RefCell;
 use std::sync::Arc;
 
 /// 32-bit floats: curvature differentiates the normals, and half floats' 11-bit
@@ -29,16 +30,26 @@ pub struct GpuMesh {
     pub vertices: Buffer,
     /// u32 indices.
     pub indices: Buffer,
-    /// The mesh's own k1 + k2 per vertex (scene::mesh_curvature), for `--estimator mesh`:
-    /// computed only when asked for (Renderer::add_mesh_curvature), as it costs about as
-    /// much as loading the mesh.
-    pub curvature: Option<MeshCurvature>,
+    /// The mesh's own k1 + k2 per vertex (scene::mesh_curvature), for the mesh and blend
+    /// estimators: computed by Renderer::render on first use and again when the smoothing
+    /// radius changes (it costs about as much as loading the mesh, so other runs skip it).
+    pub curvature: RefCell<Option<MeshCurvature>>,
+    /// The mesh as uploaded, kept on the host for that curvature.
+    pub source: crate::scene::Mesh,
     /// Indices to draw.
     pub index_count: u32,
     /// For framing the camera.
     pub bounds: crate::scene::BoundingSphere,
     /// Triangles in the mesh.
     pub triangle_count: usize,
+}
+
+impl GpuMesh {
+    /// Drops the mesh's curvature (values a caller set with Renderer::set_mesh_curvature
+    /// stay until then); the next frame that needs it computes it.
+    pub fn forget_curvature(&self) {
+        self.curvature.replace(None);
+    }
 }
 
 /// The mesh's curvature per vertex on the GPU, and what it was made from.
@@ -164,6 +175,10 @@ impl GBufferPass {
             None => (&self.render_pass, &self.pipeline, vec![black, far]),
         };
         let gpu = rec.gpu;
+        let curvature = mesh.curvature.borrow();
+        if mesh_curvature.is_some() && curvature.is_none() {
+            return Err(crate::Error::Device("the mesh's curvature was not uploaded before the frame".into()));
+        }
         rec.pass(Self::NAME, "render pass", &bound, |cmd| {
             pipeline::begin_render_pass(gpu, cmd, render_pass, framebuffer, normal_depth.extent, &clear);
             unsafe {
@@ -171,7 +186,7 @@ impl GBufferPass {
                 d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw());
                 d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw(), 0, &[globals], &[]);
                 d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                if let (Some(_), Some(curvature)) = (mesh_curvature, &mesh.curvature) {
+                if let (Some(_), Some(curvature)) = (mesh_curvature, curvature.as_ref()) {
                     d.cmd_bind_vertex_buffers(cmd, 1, &[curvature.buffer.raw], &[0]);
                 }
                 d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);

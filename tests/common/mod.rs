@@ -39,10 +39,7 @@ pub fn finish(renderer: Renderer) {
 
 /// Renders `mesh` once with `params`, reading the G-buffer back too.
 pub fn render(renderer: &mut Renderer, mesh: &Mesh, params: &RenderParams) -> RenderOutput {
-    let mut gpu_mesh = renderer.upload(mesh).expect("upload");
-    if params.enhancement.estimator.uses_mesh_curvature() {
-        renderer.add_mesh_curvature(&mut gpu_mesh, mesh, params).expect("the mesh's curvature");
-    }
+    let gpu_mesh = renderer.upload(mesh).expect("upload");
     renderer.render(&gpu_mesh, params, &RunOptions { read_buffers: true, ..Default::default() }).expect("render")
 }
 
