@@ -15,18 +15,20 @@ layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;  //
 layout(set = 1, binding = 1, rgba32f) uniform readonly image2D normals;       // n' (or n)
 layout(set = 1, binding = 2, rgba32f) uniform readonly image2D curvature_a;   // curvature_h's sums
 layout(set = 1, binding = 3, rgba32f) uniform readonly image2D curvature_b;
-layout(set = 1, binding = 4, rgba32f) uniform writeonly image2D curvature;    // read-back only
-layout(set = 1, binding = 5, rgba32f) uniform writeonly image2D direction;
-layout(set = 1, binding = 6, rgba32f) uniform writeonly image2D color_linear;  // read-back only
+layout(set = 1, binding = 4, r32f) uniform readonly image2D mesh_curvature;   // --estimator blend
+layout(set = 1, binding = 5, rgba32f) uniform writeonly image2D curvature;    // read-back only
+layout(set = 1, binding = 6, rgba32f) uniform writeonly image2D direction;
+layout(set = 1, binding = 7, rgba32f) uniform writeonly image2D color_linear;  // read-back only
 
 #include "curvature.glsl"
 
 layout(location = 0) out vec4 out_color;
 
-// With FLAG_STORE_FOR_READBACK, the linear colour before the target's 8-bit sRGB encoding
-// (and unclamped): what 16-bit PNG and EXR outputs are made from.
+// With FLAG_STORE_FOR_READBACK or FLAG_STORE_LINEAR_COLOR, the linear colour before the
+// target's 8-bit sRGB encoding (and unclamped): what 16-bit PNG and EXR outputs, and the
+// supersampled image's filtering, are made from.
 void store_linear(ivec2 pixel, vec4 color) {
-    if ((frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u) {
+    if ((frame.mode.y & (FLAG_STORE_FOR_READBACK | FLAG_STORE_LINEAR_COLOR)) != 0u) {
         imageStore(color_linear, pixel, color);
     }
 }

@@ -36,13 +36,20 @@ impl Default for RunOptions {
     }
 }
 
-/// What one `render` call produced.
+/// What one `render` call produced. `color` and `color_linear` are `width` x `height`;
+/// the other float buffers are what the passes computed, at `buffer_width` x
+/// `buffer_height` (`--supersample` N times the image size each way).
 pub struct RenderOutput {
     /// Image width.
     pub width: u32,
     /// Image height.
     pub height: u32,
-    /// RGBA8, sRGB-encoded, rows top to bottom.
+    /// The passes' (and the float buffers') width: `width` times the supersampling factor.
+    pub buffer_width: u32,
+    /// The passes' (and the float buffers') height.
+    pub buffer_height: u32,
+    /// RGBA8, sRGB-encoded, rows top to bottom (filtered down from the passes' resolution
+    /// under `--supersample`).
     pub color: Vec<u8>,
     /// RGBA32F G-buffer (view-space normal, linear depth; 0 = background), if requested.
     pub normal_depth: Option<Vec<f32>>,
@@ -50,7 +57,8 @@ pub struct RenderOutput {
     /// ran), if requested.
     pub enhanced: Option<Vec<f32>>,
     /// RGBA32F linear colour before the target's 8-bit sRGB encoding, unclamped, rows top to
-    /// bottom (alpha as written), if the float buffers were requested.
+    /// bottom (alpha as written), if the float buffers were requested; under
+    /// `--supersample` always, filtered down to `width` x `height` (and clamped to [0, 1]).
     pub color_linear: Option<Vec<f32>>,
     /// RGBA32F blurred normals n_s and depth, if requested and the enhancement passes ran.
     pub blurred: Option<Vec<f32>>,
@@ -61,7 +69,7 @@ pub struct RenderOutput {
     /// R32F: the mesh's own k1 + k2 per view unit as the G-buffer interpolated it (no
     /// footprint average), if requested and the estimator is mesh.
     pub mesh_curvature: Option<Vec<f32>>,
-    /// The camera the frame used.
+    /// The camera the frame used (at the passes' resolution).
     pub camera: Camera,
     /// Which optional passes ran.
     pub plan: FramePlan,
@@ -158,17 +166,14 @@ impl Renderer {
         run: &RunOptions,
     ) -> Result<Vec<(String, crate::gpu::Stats)>> {
         let full = self.render(mesh, params, &RunOptions { warmup: 0, frames: 1, read_buffers: false })?;
+        let params = &params.supersampled()?;
         let names: Vec<&'static str> =
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
-        if plan.curvature && plan.estimator == crate::params::Estimator::Mesh && mesh.curvature.is_none() {
-            return Err(Error::usage(
-                "--estimator mesh needs the mesh's curvature: upload it with Renderer::add_mesh_curvature",
-            ));
-        }
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
-        let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, shading };
+        let inputs =
+            FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, read_linear_color: false, shading };
         let mut out = Vec::new();
         for name in names {
             let cmd = self.commands.begin()?;
@@ -263,39 +268,44 @@ impl Renderer {
         Ok(GpuMesh {
             vertices: vertex_buffer,
             indices: index_buffer,
-            curvature: None,
+            curvature: std::cell::RefCell::new(None),
+            source: mesh.clone(),
             index_count: mesh.indices.len() as u32,
             bounds: mesh.bounds(),
             triangle_count: mesh.triangle_count(),
         })
     }
 
-    /// Computes the mesh's own curvature per vertex (scene::mesh_curvature) for
-    /// `--estimator mesh` as `params` render it: smoothed along the surface over half the
-    /// kernel's footprint at the model's centre (the mesh_curvature pass averages the other
-    /// half on screen), and uploads it beside `gpu_mesh`. `mesh` is what `gpu_mesh` was
-    /// uploaded from. Does nothing when the values for that radius are there already.
-    pub fn add_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, mesh: &Mesh, params: &RenderParams) -> Result<()> {
+    /// Makes sure `gpu_mesh` has the mesh's own curvature per vertex (scene::mesh_curvature)
+    /// as the mesh and blend estimators read it for `params`: smoothed along the surface
+    /// over the radius scene::mesh_curvature::smoothing_radius gives. Computed on first use
+    /// and again when the radius changes; values a caller set are kept.
+    fn ensure_mesh_curvature(&self, gpu_mesh: &GpuMesh, params: &RenderParams) -> Result<()> {
         let radius = mesh_curvature::smoothing_radius(&gpu_mesh.bounds, params);
         let raw = match gpu_mesh.curvature.take() {
-            Some(c) if c.radius == radius => {
-                gpu_mesh.curvature = Some(c);
+            Some(c) if c.radius == radius || c.radius.is_nan() => {
+                gpu_mesh.curvature.replace(Some(c));
                 return Ok(());
             }
-            Some(c) if c.radius.is_finite() => c.raw,
-            _ => mesh_curvature::mean_curvature_sum(mesh),
+            Some(c) => c.raw,
+            None => mesh_curvature::mean_curvature_sum(&gpu_mesh.source),
         };
-        let smoothed = mesh_curvature::smooth_over(mesh, &raw, radius);
-        self.set_mesh_curvature(gpu_mesh, &smoothed)?;
-        let c = gpu_mesh.curvature.as_mut().expect("just set");
-        (c.raw, c.radius) = (raw, radius);
+        let smoothed = mesh_curvature::smooth_over(&gpu_mesh.source, &raw, radius);
+        let buffer = self.upload_curvature(gpu_mesh, &smoothed)?;
+        gpu_mesh.curvature.replace(Some(MeshCurvature { buffer, raw, radius }));
         Ok(())
     }
 
     /// Uploads `curvature` (one value per vertex, per world unit) as `gpu_mesh`'s curvature
-    /// for `--estimator mesh`, replacing any before (the real-scan comparison draws its
-    /// smoothed ground truth through the same channel).
-    pub fn set_mesh_curvature(&self, gpu_mesh: &mut GpuMesh, curvature: &[f32]) -> Result<()> {
+    /// for the mesh and blend estimators, kept until GpuMesh::forget_curvature (the
+    /// real-scan comparison draws its smoothed ground truth through the same channel).
+    pub fn set_mesh_curvature(&self, gpu_mesh: &GpuMesh, curvature: &[f32]) -> Result<()> {
+        let buffer = self.upload_curvature(gpu_mesh, curvature)?;
+        gpu_mesh.curvature.replace(Some(MeshCurvature { buffer, raw: Vec::new(), radius: f32::NAN }));
+        Ok(())
+    }
+
+    fn upload_curvature(&self, gpu_mesh: &GpuMesh, curvature: &[f32]) -> Result<Buffer> {
         let vertices = gpu_mesh.vertices.size / gbuffer::VERTEX_STRIDE as u64;
         if curvature.len() as u64 != vertices {
             return Err(Error::usage(format!(
@@ -309,18 +319,19 @@ impl Renderer {
             usage: vk::BufferUsageFlags::VERTEX_BUFFER,
             first_use: sync::VERTEX_READ,
         };
-        let buffer = upload::device_local(&self.gpu, &[upload])?.pop().ok_or(Error::Device("upload".into()))?;
-        gpu_mesh.curvature = Some(MeshCurvature { buffer, raw: Vec::new(), radius: f32::NAN });
-        Ok(())
+        upload::device_local(&self.gpu, &[upload])?.pop().ok_or(Error::Device("upload".into()))
     }
 
     /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
-    /// the statistics of the measured frames.
-    pub fn render(&mut self, mesh: &GpuMesh, params: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
-        params.validate()?;
+    /// the statistics of the measured frames. Under `--supersample N` the passes run on
+    /// `params.supersampled()` and the colour is filtered down on the host (not timed).
+    pub fn render(&mut self, mesh: &GpuMesh, outer: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
+        outer.validate()?;
         if run.frames == 0 {
             return Err(Error::usage("--frames must be at least 1"));
         }
+        let n = outer.supersample.max(1);
+        let params = &outer.supersampled()?;
         let limit = self.gpu.properties.max_image_dimension_2d;
         if params.width > limit || params.height > limit {
             return Err(Error::usage(format!(
@@ -340,12 +351,27 @@ impl Renderer {
         if run.read_buffers {
             uniforms.mode.y |= crate::shader_constants::FLAG_STORE_FOR_READBACK;
         }
+        if n > 1 {
+            uniforms.mode.y |= crate::shader_constants::FLAG_STORE_LINEAR_COLOR;
+        }
         self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
         let plan = FramePlan::for_params(params);
+        if plan.curvature && plan.estimator.uses_mesh_curvature() {
+            // At the requested size and kernel: the same world footprint the supersampled
+            // passes' scaled kernel covers.
+            self.ensure_mesh_curvature(mesh, outer)?;
+        }
         let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
-        let inputs = FrameInputs { mesh, globals: self.globals, plan, read_buffers: run.read_buffers, shading };
+        let inputs = FrameInputs {
+            mesh,
+            globals: self.globals,
+            plan,
+            read_buffers: run.read_buffers,
+            read_linear_color: n > 1,
+            shading,
+        };
         let cmd = self.commands.begin()?;
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
@@ -372,7 +398,7 @@ impl Renderer {
         let floats = |t: &frame::Target2d| -> Result<Vec<f32>> {
             Ok(bytemuck::cast_slice::<u8, f32>(readback(t)?.mapped()).to_vec())
         };
-        let color = readback(&targets.color)?.mapped().to_vec();
+        let mut color = readback(&targets.color)?.mapped().to_vec();
         let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) =
             (None, None, None, None, None);
         let (mut color_linear, mut mesh_curvature) = (None, None);
@@ -387,13 +413,24 @@ impl Renderer {
                 direction = Some(floats(&targets.direction)?);
             }
             color_linear = Some(floats(&targets.color_linear)?);
-            if plan.curvature && plan.estimator == crate::params::Estimator::Mesh {
+            if plan.curvature && plan.estimator.uses_mesh_curvature() {
                 mesh_curvature = Some(floats(&targets.mesh_curvature)?);
             }
         }
+        if n > 1 {
+            let full = match color_linear.take() {
+                Some(full) => full,
+                None => floats(&targets.color_linear)?,
+            };
+            let small = crate::supersample::filter_down(&full, params.width, params.height, n);
+            color = crate::supersample::srgb8_from_linear(&small);
+            color_linear = Some(small);
+        }
         Ok(RenderOutput {
-            width: params.width,
-            height: params.height,
+            width: outer.width,
+            height: outer.height,
+            buffer_width: params.width,
+            buffer_height: params.height,
             color,
             normal_depth,
             enhanced,

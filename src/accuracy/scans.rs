@@ -23,8 +23,14 @@ pub const SCANS: &[(&str, &str)] =
     &[("dragon", "models/dragon.glb"), ("armadillo", "models/armadillo.glb"), ("elephant", "models/elephant.glb")];
 
 /// The estimators compared, in order.
-pub const ESTIMATORS: [Estimator; 5] =
-    [Estimator::Hessian, Estimator::Rs, Estimator::Divergence, Estimator::ShapeOperator, Estimator::Mesh];
+pub const ESTIMATORS: [Estimator; 6] = [
+    Estimator::Hessian,
+    Estimator::Rs,
+    Estimator::Divergence,
+    Estimator::ShapeOperator,
+    Estimator::Mesh,
+    Estimator::Blend,
+];
 
 /// The pixel classes agreement is counted in.
 pub const BINS: [&str; 5] = ["interior", "n_z 0.1-0.3", "n_z < 0.1", "<= 2 px", "2-8 px"];
@@ -70,11 +76,13 @@ fn name(e: Estimator) -> String {
 
 /// Compares every estimator on each of `scans` (label, path) at `width` x `height`,
 /// orthographic, kernel `kernel`, the other parameters at their defaults (normal mode
-/// smooth). `step` is told what is being done.
+/// smooth). `step` is told what is being done. With `export`, each scan is also written
+/// there as LABEL-curvature.ply with its per-vertex k1 + k2 (unsmoothed) as `quality`.
 pub fn run(
     renderer: &mut Renderer,
     scans: &[(String, String)],
     (width, height, kernel): (u32, u32, u32),
+    export: Option<&std::path::Path>,
     mut step: impl FnMut(&str),
 ) -> Result<Vec<Agreement>> {
     let mut rows = Vec::new();
@@ -87,12 +95,15 @@ pub fn run(
         let camera = scene::Camera::framing(&mesh.bounds(), &base.camera, width, height);
         let pixel = camera.view_units_per_pixel.expect("orthographic");
         let raw = mesh_curvature::mean_curvature_sum(&mesh);
+        if let Some(dir) = export {
+            scene::ply::write_with_quality(&dir.join(format!("{label}-curvature.ply")), &mesh, &raw)?;
+        }
         let footprint = (kernel as f32 / 2.0 + 0.5) * pixel;
         let truth_per_vertex = mesh_curvature::smooth_over(&mesh, &raw, footprint);
-        let mut gpu_mesh = renderer.upload(&mesh)?;
+        let gpu_mesh = renderer.upload(&mesh)?;
 
         // The truth, through the G-buffer's curvature channel.
-        renderer.set_mesh_curvature(&mut gpu_mesh, &truth_per_vertex)?;
+        renderer.set_mesh_curvature(&gpu_mesh, &truth_per_vertex)?;
         let mut truth_params = base.clone();
         truth_params.enhancement.estimator = Estimator::Mesh;
         let read = RunOptions { read_buffers: true, ..Default::default() };
@@ -123,7 +134,7 @@ pub fn run(
         magnitudes.sort_by(f32::total_cmp);
         let median = magnitudes.get(magnitudes.len() / 2).copied().unwrap_or(0.0);
 
-        renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &base)?;
+        gpu_mesh.forget_curvature(); // the truth's values, not the estimator's
         for estimator in ESTIMATORS {
             step(&format!("{label}: {}", name(estimator)));
             let mut params = base.clone();

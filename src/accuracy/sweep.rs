@@ -361,7 +361,7 @@ pub fn is_descriptor_pass(name: &str) -> bool {
 /// Where the sweep's wall time went, seconds.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Costs {
-    /// Building and uploading meshes, and the mesh estimator's per-vertex curvature.
+    /// Building and uploading meshes.
     pub meshes: f64,
     /// Computing the truth images.
     pub truth: f64,
@@ -384,7 +384,8 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
         let started = clock();
         let mesh = scene.mesh(first.cells, first.noise);
         let triangles = mesh.triangle_count();
-        let mut gpu_mesh = renderer.upload(&mesh)?;
+        let gpu_mesh = renderer.upload(&mesh)?;
+        drop(mesh);
         costs.meshes += started.elapsed().as_secs_f64();
         let mut truths: HashMap<String, Truth> = HashMap::new();
         let group_end = plan.jobs[i..]
@@ -410,13 +411,6 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
             let truth =
                 truths.entry(key).or_insert_with(|| truth::image(&scene.surface, &camera, job.size.0, job.size.1));
             costs.truth += started.elapsed().as_secs_f64();
-            if params.enhancement.estimator == Estimator::Mesh {
-                // The mesh's own curvature, smoothed for this kernel and view (kept while
-                // the radius stays the same).
-                let started = clock();
-                renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
-                costs.meshes += started.elapsed().as_secs_f64();
-            }
             let started = clock();
             let run = RunOptions { warmup: job.warmup, frames: job.frames, read_buffers: true };
             let out = renderer.render(&gpu_mesh, &params, &run)?;

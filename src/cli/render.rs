@@ -6,7 +6,7 @@ use super::args::{warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
 use clap::Args;
 use gbshade::output::{self, ImageKind};
-use gbshade::params::{self, Estimator, RenderParams};
+use gbshade::params::{self, RenderParams};
 use gbshade::{scene, Error, GpuOptions, RenderOutput, Renderer, RunOptions};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -312,13 +312,15 @@ pub fn run(
     let mut written = Vec::new();
     for (model, target) in models.iter().zip(&targets) {
         progress.doing(model);
-        let mesh = scene::load_model_with_limits(model, &limits)?;
-        let renderer = device.get()?;
-        renderer.check_memory(&mesh, params.width, params.height, &limits)?;
-        let mut gpu_mesh = renderer.upload(&mesh)?;
-        if params.enhancement.estimator == Estimator::Mesh {
-            renderer.add_mesh_curvature(&mut gpu_mesh, &mesh, &params)?;
+        // Every view of a turntable has the same pixel size (the camera orbits at one distance).
+        let (mesh, lod) = scene::load_for_views(model, &limits, params.lod, &[scene::lod::View::of(&params)])?;
+        if params.lod != scene::lod::Lod::Off {
+            progress.note(&format!("{model}: {}", lod.line()));
         }
+        let renderer = device.get()?;
+        let n = params.supersample.max(1);
+        renderer.check_memory(&mesh, params.width * n, params.height * n, &limits)?;
+        let gpu_mesh = renderer.upload(&mesh)?;
         let mut frames = Vec::new();
         for k in 0..views {
             let mut view = params.clone();
@@ -393,13 +395,11 @@ fn write_image(path: &Path, kind: ImageKind, params: &RenderParams, out: &Render
     match kind {
         ImageKind::Png8 => output::write_png(path, w, h, &out.color),
         ImageKind::Png16 => output::write_png16(path, w, h, &output::srgb16_from_linear(&linear_color(out))),
-        ImageKind::Exr => {
-            let values = match output::raw_view(params.style.style, out) {
-                Some(raw) => raw,
-                None => linear_color(out),
-            };
-            output::write_exr(path, w, h, &values)
-        }
+        ImageKind::Exr => match output::raw_view(params.style.style, out) {
+            // A study view's raw values are the passes' own, at their resolution.
+            Some(raw) => output::write_exr(path, out.buffer_width, out.buffer_height, &raw),
+            None => output::write_exr(path, w, h, &linear_color(out)),
+        },
         ImageKind::Apng | ImageKind::Gif => unreachable!("animations are written once all views are rendered"),
     }
 }
@@ -412,7 +412,8 @@ fn write_dump(
     out: &RenderOutput,
     device: &str,
 ) -> Result<Vec<&'static str>, Error> {
-    let (w, h) = (out.width, out.height);
+    // The float buffers are the passes' own: under --supersample N, N times the image size.
+    let (w, h) = (out.buffer_width, out.buffer_height);
     let mut written = vec!["normal.exr", "enhanced_normal.exr"];
     output::write_exr(&dir.join("normal.exr"), w, h, out.normal_depth.as_ref().expect("requested with --dump"))?;
     output::write_exr(&dir.join("enhanced_normal.exr"), w, h, out.enhanced.as_ref().expect("requested with --dump"))?;

@@ -16,6 +16,12 @@ use glam::Vec3;
 
 /// The largest image side gbshade accepts before asking the device (which may allow less).
 pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// The default background, linear grey (opaque): photography's middle grey, 18 %
+/// reflectance (sRGB 118). Against it both a shape's lit edges (near white) and its unlit
+/// ones (the ambient term, 0.08) stand out in every lighting style: on the built-in relief
+/// and sphere in Blinn-Phong, toon and Gooch, 3.0 % of silhouette pixels are within 10 L*
+/// of it, against 12.2 % for white (tests/background.rs).
+pub const DEFAULT_BACKGROUND: f32 = 0.18;
 /// The image width without --size.
 pub const DEFAULT_WIDTH: u32 = 800;
 /// The image height without --size.
@@ -140,6 +146,11 @@ pub enum Estimator {
     /// paper's "conventional" curvature (Fig. 12), which does not degrade at grazing angles
     /// or near silhouettes; the normal enhancement does not change it.
     Mesh = sc::ESTIMATOR_MESH,
+    /// hessian where the surface faces the camera and the filter stays on it, the mesh's
+    /// own k1 + k2 (smoothed over the whole footprint) at grazing angles and near
+    /// silhouettes, where screen-space differentiation fails: k1 + k2 = b hessian +
+    /// (1 - b) mesh, b = smoothstep(0.3, 0.5, n'_z) smoothstep(0.6, 1, w).
+    Blend = sc::ESTIMATOR_BLEND,
 }
 
 impl Estimator {
@@ -151,12 +162,17 @@ impl Estimator {
     /// Computed by the separable pair curvature_h, curvature_v (which the fused layout
     /// can fold into the shading pass).
     pub fn separable(self) -> bool {
-        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Divergence)
+        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Divergence | Estimator::Blend)
+    }
+
+    /// Reads the mesh's own curvature, drawn by the G-buffer into its second attachment.
+    pub fn uses_mesh_curvature(self) -> bool {
+        matches!(self, Estimator::Mesh | Estimator::Blend)
     }
 
     /// Differentiates n'_xy / n'_z, so grazing normals are left out (--nz-min).
     pub fn divides_by_nz(self) -> bool {
-        matches!(self, Estimator::Hessian | Estimator::Rs)
+        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Blend)
     }
 }
 
@@ -294,6 +310,8 @@ impl Default for StyleParams {
 pub const MAX_KERNEL: u32 = crate::shader_constants::MAX_KERNEL;
 /// The largest blur scale; the radius is ceil(3 sigma) pixels.
 pub const MAX_SIGMA: f32 = 16.0;
+/// The largest --supersample.
+pub const MAX_SUPERSAMPLE: u32 = 4;
 /// The most cartoon bands --toon-levels allows.
 pub const MAX_TOON_LEVELS: u32 = 64;
 
@@ -347,16 +365,20 @@ pub struct RenderParams {
     pub technique: Technique,
     /// The pass layout.
     pub passes: PassLayout,
+    /// Anti-aliasing factor N: the passes run at N x the size, the colour is filtered down.
+    pub supersample: u32,
     /// The enhancement passes' parameters: normal blur and enhancement, curvature, scaling.
     pub enhancement: Enhancement,
     /// Radiance Scaling's parameters.
     pub radiance_scaling: RadianceScaling,
     /// The style's parameters.
     pub style: StyleParams,
+    /// The level of detail the mesh is drawn at (scene::lod; applied when it is loaded).
+    pub lod: crate::scene::lod::Lod,
 }
 
 impl Default for RenderParams {
-    /// The image size, one default light and an opaque white background; every other value
+    /// The image size, one default light and an opaque middle-grey background (DEFAULT_BACKGROUND); every other value
     /// from the parameter table (params/table.rs), where each default is written once.
     fn default() -> Self {
         let mut p = RenderParams {
@@ -365,9 +387,10 @@ impl Default for RenderParams {
             camera: CameraParams::default(),
             lights: vec![DirectionalLight::default()],
             material: Material { ambient: [0.0; 3], diffuse: [0.0; 3], specular: [0.0; 3], shininess: 1.0 },
-            background: [1.0; 4],
+            background: [DEFAULT_BACKGROUND, DEFAULT_BACKGROUND, DEFAULT_BACKGROUND, 1.0],
             technique: Technique::Gbs,
             passes: PassLayout::Staged,
+            supersample: 0,
             enhancement: Enhancement {
                 normal_mode: NormalMode::None,
                 sigma: 0.0,
@@ -394,6 +417,7 @@ impl Default for RenderParams {
                 gooch_alpha: 0.0,
                 gooch_beta: 0.0,
             },
+            lod: crate::scene::lod::Lod::Off,
         };
         table::set_defaults(&mut p);
         p
@@ -433,7 +457,44 @@ impl RenderParams {
         for v in self.background {
             check_range("--background", v, 0.0, 1.0)?;
         }
-        table::validate(self)
+        table::validate(self)?;
+        // The values the passes would run with under --supersample.
+        self.supersampled().map(|_| ())
+    }
+
+    /// The parameters the passes run with under `--supersample N` (these, when N is 1):
+    /// the image N times as wide and as high, and every length in pixels N times as long so
+    /// the filtered-down image keeps the look it has at N = 1: the blur's sigma, the
+    /// derivative filter's support (r becomes N (r - 1) + 1 taps, at most MAX_KERNEL) and
+    /// the curvature scale s_k (k_u + k_v are per pixel: N times smaller at N times the
+    /// resolution, so s_k N keeps k = tanh(s_k (k_u + k_v)) the same). Errors when a scaled
+    /// value leaves its range.
+    pub fn supersampled(&self) -> Result<RenderParams> {
+        let n = self.supersample.max(1);
+        let mut p = self.clone();
+        if n == 1 {
+            return Ok(p);
+        }
+        p.supersample = 1;
+        p.width = self.width * n;
+        p.height = self.height * n;
+        if p.width > MAX_IMAGE_SIDE || p.height > MAX_IMAGE_SIDE {
+            return Err(Error::usage(format!(
+                "--supersample {n} renders {}x{}; allowed: up to {MAX_IMAGE_SIDE} pixels a side",
+                p.width, p.height
+            )));
+        }
+        let e = &mut p.enhancement;
+        e.sigma = self.enhancement.sigma * n as f32;
+        if e.sigma > MAX_SIGMA {
+            return Err(Error::usage(format!(
+                "--supersample {n} with --sigma {} blurs with sigma {} pixels; allowed: up to {MAX_SIGMA} (lower --sigma or --supersample)",
+                self.enhancement.sigma, e.sigma
+            )));
+        }
+        e.kernel = (n * (self.enhancement.kernel - 1) + 1).min(MAX_KERNEL);
+        e.curvature_scale = self.enhancement.curvature_scale * n as f32;
+        Ok(p)
     }
 }
 

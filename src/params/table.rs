@@ -8,12 +8,13 @@
 //! their own (src/cli/args.rs), and the load limits (scene::Limits). The camera's defaults
 //! are the scene's own (scene::CameraParams::default), named here rather than repeated.
 
-use super::kind::{Choice, Color, Kind, Number, Odd, Switch, Whole};
+use super::kind::{Choice, Color, Kind, LodKind, Number, Odd, Switch, Whole};
 use super::{
     Estimator, GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL,
-    MAX_SIGMA, MAX_TOON_LEVELS,
+    MAX_SIGMA, MAX_SUPERSAMPLE, MAX_TOON_LEVELS,
 };
 use crate::error::Result;
+use crate::scene::lod::Lod;
 use crate::scene::{CameraParams, Projection};
 
 /// One parameter's row, type-erased, for listings and the warnings.
@@ -94,6 +95,12 @@ parameters! {
     /// Vertical field of view of the perspective camera, degrees.
     "fov" <"DEG"> => camera.fov_y: Number(1.0, 150.0), default CameraParams::default().fov_y, read by Reads::Perspective;
 
+    /// Level of detail: off draws the mesh as loaded; auto simplifies it once after
+    /// loading to the error the image resolves (half a pixel at the nearest point of the
+    /// bounding sphere, the normals weighed); a number simplifies it to at most that many
+    /// triangles (README: Level of detail says why off is the default).
+    "lod" <"auto|off|TRIANGLES"> => lod: LodKind, default Lod::Off, read by Reads::Always;
+
     /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
     /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance
     /// Scaling (Vergne et al.).
@@ -101,6 +108,13 @@ parameters! {
     /// staged: one pass per step, each timed on its own; fused: the curvature's vertical
     /// half inside the shading pass (one full-image pass fewer).
     "passes" => passes: Choice::<PassLayout>::new(), default PassLayout::Fused, read by Reads::Curvature;
+    /// Anti-aliasing: every pass runs at N times the width and height (the curvature is
+    /// computed at that resolution) and the final colour is box-filtered down in linear
+    /// light to the requested size. Lengths in pixels scale with N so the image keeps its
+    /// look: --sigma and the derivative filter's support are N times as many pixels, and
+    /// s_k is N times as large (k_u + k_v are per pixel, N times smaller); the float
+    /// buffers of --dump are at the N times larger size.
+    "supersample" <"N"> => supersample: Whole(1, MAX_SUPERSAMPLE), default 1, read by Reads::Always;
     /// A lighting style, or a view of a buffer (normals, enhanced-normals, curvature, depth).
     "style" => style.style: Choice::<Style>::new(), default Style::Phong, read by Reads::Always;
 
@@ -115,7 +129,8 @@ parameters! {
     "depth-aware-blur" <"BOOL"> => enhancement.depth_aware_blur: Switch, default true, read by Reads::Blur;
     /// hessian: the paper's depth-slope Hessian; rs: MeshLab's softened slope; divergence:
     /// -div(n'_xy), the mean curvature under ortho; shape-operator: dN against dP, exact
-    /// under perspective; mesh: the mesh's own curvature, averaged over the kernel.
+    /// under perspective; mesh: the mesh's own curvature, averaged over the kernel; blend:
+    /// hessian facing the camera, mesh at grazing angles and silhouettes.
     "estimator" => enhancement.estimator: Choice::<Estimator>::new(), default Estimator::Hessian,
         read by Reads::Curvature;
     /// Derivative filter size R for the curvature (3 is Sobel).
