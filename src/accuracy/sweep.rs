@@ -25,6 +25,9 @@ pub struct EstimatorSpec {
     pub measures: Measures,
     /// Sets the parameters that select it.
     pub select: fn(&mut RenderParams),
+    /// Its curvature depends on n' (the normal setting): the sweeps vary the normal
+    /// setting only for those that do.
+    pub reads_enhanced_normals: bool,
 }
 
 /// Every estimator the sweep measures: one line each. `rs` differentiates the softened
@@ -35,19 +38,39 @@ pub const ESTIMATORS: &[EstimatorSpec] = &[
         name: "hessian",
         measures: Measures::DepthHessian,
         select: |p| p.enhancement.estimator = Estimator::Hessian,
+        reads_enhanced_normals: true,
     },
-    EstimatorSpec { name: "rs", measures: Measures::DepthHessian, select: |p| p.enhancement.estimator = Estimator::Rs },
+    EstimatorSpec {
+        name: "rs",
+        measures: Measures::DepthHessian,
+        select: |p| p.enhancement.estimator = Estimator::Rs,
+        reads_enhanced_normals: true,
+    },
     EstimatorSpec {
         name: "divergence",
         measures: Measures::Sum,
         select: |p| p.enhancement.estimator = Estimator::Divergence,
+        reads_enhanced_normals: true,
     },
     EstimatorSpec {
         name: "shape-operator",
         measures: Measures::Principal,
         select: |p| p.enhancement.estimator = Estimator::ShapeOperator,
+        reads_enhanced_normals: true,
     },
-    EstimatorSpec { name: "mesh", measures: Measures::Sum, select: |p| p.enhancement.estimator = Estimator::Mesh },
+    EstimatorSpec {
+        name: "mesh",
+        measures: Measures::Sum,
+        select: |p| p.enhancement.estimator = Estimator::Mesh,
+        reads_enhanced_normals: false,
+    },
+    // hessian facing the camera, mesh at grazing angles and rims: its (k_u, k_v) are a mix.
+    EstimatorSpec {
+        name: "blend",
+        measures: Measures::Sum,
+        select: |p| p.enhancement.estimator = Estimator::Blend,
+        reads_enhanced_normals: true,
+    },
 ];
 
 /// How n' is made: the normal mode and its blur and sharpening.
@@ -199,6 +222,9 @@ impl Plan {
                 for e in estimators.clone() {
                     for &kernel in kernels {
                         for &normals in settings {
+                            if !ESTIMATORS[e].reads_enhanced_normals && normals != NormalSetting::NONE {
+                                continue;
+                            }
                             jobs.push(job(
                                 Part::Main,
                                 scene,
@@ -253,6 +279,9 @@ impl Plan {
             for &noise in amplitudes {
                 for e in estimators.clone() {
                     for &normals in &noise_settings {
+                        if !ESTIMATORS[e].reads_enhanced_normals && normals != NormalSetting::NONE {
+                            continue;
+                        }
                         jobs.push(job(Part::Noise, scene, Density::Fine, noise, FRONT, small, e, 5, normals, 1));
                     }
                 }
