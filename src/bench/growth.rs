@@ -75,7 +75,8 @@ impl GrowthSweep {
     }
 
     fn params(&self, (width, height): (u32, u32), kernel: Option<u32>) -> RenderParams {
-        let mut params = RenderParams { width, height, technique: self.technique, ..Default::default() };
+        let mut params =
+            super::paper_estimator(RenderParams { width, height, technique: self.technique, ..Default::default() });
         if let Some(k) = kernel {
             params.enhancement.kernel = k;
         }

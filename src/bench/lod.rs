@@ -203,7 +203,7 @@ pub fn run(renderer: &mut Renderer, sweep: &LodSweep) -> Result<Vec<LodRecord>> 
             }
         }
         for &(width, height) in &sweep.sizes {
-            let params = RenderParams { width, height, lod: Lod::Off, ..Default::default() };
+            let params = super::paper_estimator(RenderParams { width, height, lod: Lod::Off, ..Default::default() });
             renderer.check_memory(&full, width, height, &limits)?;
             let full_gpu = renderer.upload(&full)?;
             bar.set_message(format!("{} {width}x{height} off", spec.label));

@@ -353,3 +353,11 @@ fn csv_field(text: &str) -> String {
         text.to_string()
     }
 }
+
+/// The benches time the paper's technique: its curvature estimator (Algorithm 1's Hessian),
+/// whatever the renderer's default, so that Table 1 and the growth and level-of-detail
+/// sweeps stay comparable with the paper and with each other.
+pub fn paper_estimator(mut params: RenderParams) -> RenderParams {
+    params.enhancement.estimator = crate::params::Estimator::Hessian;
+    params
+}

@@ -149,8 +149,13 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep, command: &Path, dir: &Path) -
         let gpu_mesh = renderer.upload(&mesh)?;
         drop(mesh);
         for &(width, height) in &sweep.sizes {
-            let mut params =
-                RenderParams { width, height, technique: Technique::Gbs, passes: sweep.passes, ..Default::default() };
+            let mut params = super::paper_estimator(RenderParams {
+                width,
+                height,
+                technique: Technique::Gbs,
+                passes: sweep.passes,
+                ..Default::default()
+            });
             params.enhancement.kernel = PEER_KERNEL;
             let out = renderer.render(&gpu_mesh, &params, &RunOptions { warmup: 0, frames: 1, read_buffers: true })?;
             let cell = format!("{}-{width}x{height}", file_safe(&spec.label));

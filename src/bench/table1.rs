@@ -117,14 +117,15 @@ impl Sweep {
         for &(width, height) in &self.sizes {
             if self.original {
                 let passes = self.passes;
-                cells.push(RenderParams { width, height, technique: Technique::None, passes, ..Default::default() });
+                let original = RenderParams { width, height, technique: Technique::None, passes, ..Default::default() };
+                cells.push(super::paper_estimator(original));
             }
             for &kernel in &self.kernels {
                 for &technique in &self.techniques {
                     let mut params =
                         RenderParams { width, height, technique, passes: self.passes, ..Default::default() };
                     params.enhancement.kernel = kernel;
-                    cells.push(params);
+                    cells.push(super::paper_estimator(params));
                 }
             }
         }

@@ -131,7 +131,7 @@ parameters! {
     /// -div(n'_xy), the mean curvature under ortho; shape-operator: dN against dP, exact
     /// under perspective; mesh: the mesh's own curvature, averaged over the kernel; blend:
     /// hessian facing the camera, mesh at grazing angles and silhouettes.
-    "estimator" => enhancement.estimator: Choice::<Estimator>::new(), default Estimator::Hessian,
+    "estimator" => enhancement.estimator: Choice::<Estimator>::new(), default Estimator::Blend,
         read by Reads::Curvature;
     /// Derivative filter size R for the curvature (3 is Sobel).
     "kernel" <"R"> => enhancement.kernel: Odd(3, MAX_KERNEL), default 5, read by Reads::Curvature;

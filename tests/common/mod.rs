@@ -126,13 +126,15 @@ pub fn direction_at(out: &RenderOutput, i: u32, j: u32) -> Vec2 {
     Vec2::new(d[k], d[k + 1])
 }
 
-/// Orthographic, Geometry-based Shading on the unenhanced normals (n' = n): the estimator
-/// alone, as the curvature tests want it.
+/// Orthographic, Geometry-based Shading on the unenhanced normals (n' = n) with the
+/// paper's estimator (hessian): the estimator alone, as the curvature tests want it
+/// (tests/estimators.rs sets the others).
 pub fn estimator_params(width: u32, height: u32, kernel: u32) -> RenderParams {
     let mut params = ortho_params(width, height);
     params.technique = gbshade::params::Technique::Gbs;
     params.enhancement.normal_mode = gbshade::params::NormalMode::None;
     params.enhancement.kernel = kernel;
+    params.enhancement.estimator = gbshade::params::Estimator::Hessian;
     params
 }
 
