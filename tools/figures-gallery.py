@@ -23,7 +23,7 @@ while i<len(lines):
         if block.startswith('compare'):
             parts=block.split(' ',3)
             name,model=parts[1],parts[2]; rest=parts[3] if len(parts)>3 else ''
-            cmd=f'gbshade compare --model {model} --supersample 2 --warmup 2 --frames 3 --out docs/figures/{name}.png {rest}'
+            cmd=f'gbshade compare --model {model} --estimator hessian --supersample 2 --warmup 2 --frames 3 --out docs/figures/{name}.png {rest}'
         else:
             b=block.replace('run $plots','cargo run --release --example paper_figures --').replace('"$out/','docs/figures/').replace('.png"','.png')
             found=re.search(r'docs/figures/([\w-]+)\.png',b)
@@ -64,7 +64,9 @@ out=["# Figures","",
 "each tile's parameters, its GPU timings (at the passes' resolution; 2 warm-up and 3 measured",
 "frames) and its wall seconds. All panels are supersampled (`--supersample 2`: the passes at 2x",
 "the size each way, the colour box-filtered down in linear light) on the default middle-grey",
-"background. Fig. 18 (3D gradient enhancement) has no counterpart here.",""]
+"background, with the paper's curvature estimator (`--estimator hessian`; the default, blend,",
+"differs from it only at grazing angles and silhouettes) unless a panel names another.",
+"Fig. 18 (3D gradient enhancement) has no counterpart here.",""]
 for name,title,cap,_ in F:
     j=json.load(open(D+name+'.json')) if os.path.exists(D+name+'.json') else {}
     if 'variants' in j:
