@@ -2,10 +2,12 @@
 //! compared, through the harness's own ray-cast truth and statistics, with the closed
 //! forms of the analytic scenes. Small images except where a bound names its size.
 //!
-//! Mutations these catch: a camera or pixel-centre convention off by half a pixel or a
-//! flipped row direction in Camera::pixel_ray (the coverage mismatch and the depth-Hessian
-//! errors jump); a flipped sign or a dropped factor of the pixel size in the comparison;
-//! an estimator that returns NaN at grazing angles or writes curvature on background.
+//! Mutations tried and caught: the truth's pixel centres shifted by half a pixel (the
+//! ortho sphere's depth-Hessian error rises from 0.12 % / 1.6 % to 0.67 % / 4.6 %, past
+//! its bounds). Expected to be caught, not tried: a flipped sign or a dropped factor of the
+//! pixel size in the comparison; an estimator that returns NaN at grazing angles or writes
+//! curvature on background. Not caught here: a flipped row direction in Camera::pixel_ray
+//! (the sphere and torus are symmetric; the camera's unit test catches it).
 
 mod common;
 

@@ -5,7 +5,7 @@
 
 use super::report::{self, median, Config};
 use super::sweep::{Part, Row};
-use crate::bench::charts::{chart_error, register_font, write_rgb_png, COLORS};
+use crate::bench::charts::{svg_and_png, COLORS};
 use crate::error::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -13,49 +13,23 @@ use std::path::{Path, PathBuf};
 
 type DrawResult = std::result::Result<(), String>;
 
-/// Draws `$draw(root)` into `$stem`.svg and `$stem`.png (a macro: the drawing is generic
-/// over the backend, and a closure cannot be).
-macro_rules! both {
-    ($stem:expr, $size:expr, |$root:ident| $draw:expr) => {{
-        register_font();
-        let (stem, size): (PathBuf, (u32, u32)) = ($stem, $size);
-        let svg_path = stem.with_extension("svg");
-        let png_path = stem.with_extension("png");
-        let mut svg = String::new();
-        {
-            let $root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            $draw.map_err(|e| chart_error(&svg_path, e))?;
-            $root.present().map_err(|e| chart_error(&svg_path, e))?;
-        }
-        crate::bench::write_text(&svg_path, &svg)?;
-        let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
-        {
-            let $root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-            $draw.map_err(|e| chart_error(&png_path, e))?;
-            $root.present().map_err(|e| chart_error(&png_path, e))?;
-        }
-        write_rgb_png(&png_path, size, &rgb)?;
-        vec![png_path, svg_path]
-    }};
-}
-
 /// Every chart into `dir`; returns the paths.
 pub fn all(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>> {
     let configs = report::configs(rows);
     let mut out = Vec::new();
     if !configs.is_empty() {
-        out.extend(both!(dir.join("speed-accuracy"), (1000, 640), |root| draw_speed(&root, &configs)));
+        out.extend(svg_and_png!(&dir.join("speed-accuracy"), (1000, 640), |root| draw_speed(&root, &configs)));
     }
     if rows.iter().any(|r| r.part == Part::Main) {
-        out.extend(both!(dir.join("error-vs-nz"), (1100, 480), |root| draw_binned(&root, rows, Binned::Nz)));
-        out.extend(both!(dir.join("error-vs-distance"), (1100, 480), |root| draw_binned(
+        out.extend(svg_and_png!(&dir.join("error-vs-nz"), (1100, 480), |root| draw_binned(&root, rows, Binned::Nz)));
+        out.extend(svg_and_png!(&dir.join("error-vs-distance"), (1100, 480), |root| draw_binned(
             &root,
             rows,
             Binned::Distance
         )));
     }
     if rows.iter().any(|r| r.part == Part::Noise) {
-        out.extend(both!(dir.join("error-vs-noise"), (1100, 860), |root| draw_noise(&root, rows)));
+        out.extend(svg_and_png!(&dir.join("error-vs-noise"), (1100, 860), |root| draw_noise(&root, rows)));
     }
     Ok(out)
 }
@@ -380,7 +354,7 @@ where
 /// The real scans' sign agreement (accuracy::scans) into `dir`/scans.{png,svg}: one line
 /// per estimator across the pixel classes, the models' pixels pooled.
 pub fn scans(dir: &Path, rows: &[super::scans::Agreement]) -> Result<Vec<PathBuf>> {
-    Ok(both!(dir.join("scans"), (900, 480), |root| draw_scans(&root, rows)))
+    Ok(svg_and_png!(&dir.join("scans"), (900, 480), |root| draw_scans(&root, rows)))
 }
 
 fn draw_scans<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[super::scans::Agreement]) -> DrawResult

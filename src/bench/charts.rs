@@ -65,50 +65,42 @@ pub(crate) fn chart_error(what: &Path, e: impl std::fmt::Debug) -> Error {
     Error::Output(format!("{}: drawing the chart failed: {e:?}", what.display()))
 }
 
+/// Draws `$draw(root)` into `$stem`.svg and `$stem`.png and returns both paths: the drawing
+/// is generic over the backend, which a closure cannot be, hence a macro. Used by every
+/// chart of the benches and of the accuracy harness.
+macro_rules! svg_and_png {
+    ($stem:expr, $size:expr, |$root:ident| $draw:expr) => {{
+        $crate::bench::charts::register_font();
+        let (stem, size): (&std::path::Path, (u32, u32)) = ($stem, $size);
+        let svg_path = stem.with_extension("svg");
+        let png_path = stem.with_extension("png");
+        let mut svg = String::new();
+        {
+            let $root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            $draw.map_err(|e| $crate::bench::charts::chart_error(&svg_path, e))?;
+            $root.present().map_err(|e| $crate::bench::charts::chart_error(&svg_path, e))?;
+        }
+        $crate::bench::write_text(&svg_path, &svg)?;
+        let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
+        {
+            let $root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            $draw.map_err(|e| $crate::bench::charts::chart_error(&png_path, e))?;
+            $root.present().map_err(|e| $crate::bench::charts::chart_error(&png_path, e))?;
+        }
+        $crate::bench::charts::write_rgb_png(&png_path, size, &rgb)?;
+        vec![png_path, svg_path]
+    }};
+}
+pub(crate) use svg_and_png;
+
 /// The medians of the frame and each pass against `axis`, one line each.
 pub fn growth_chart(stem: &Path, records: &[Record], axis: Axis) -> Result<Vec<PathBuf>> {
-    register_font();
-    let size = (960, 600);
-    let svg_path = stem.with_extension("svg");
-    let png_path = stem.with_extension("png");
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_growth(&root, records, axis).map_err(|e| chart_error(&svg_path, e))?;
-        root.present().map_err(|e| chart_error(&svg_path, e))?;
-    }
-    super::write_text(&svg_path, &svg)?;
-    let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        draw_growth(&root, records, axis).map_err(|e| chart_error(&png_path, e))?;
-        root.present().map_err(|e| chart_error(&png_path, e))?;
-    }
-    write_rgb_png(&png_path, size, &rgb)?;
-    Ok(vec![png_path, svg_path])
+    Ok(svg_and_png!(stem, (960, 600), |root| draw_growth(&root, records, axis)))
 }
 
 /// A horizontal stacked bar per Table 1 cell: its passes' median GPU ms end to end.
 pub fn stacked_passes(stem: &Path, records: &[Record]) -> Result<Vec<PathBuf>> {
-    register_font();
-    let size = (1100, 160 + 22 * records.len() as u32);
-    let svg_path = stem.with_extension("svg");
-    let png_path = stem.with_extension("png");
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_stacked(&root, records).map_err(|e| chart_error(&svg_path, e))?;
-        root.present().map_err(|e| chart_error(&svg_path, e))?;
-    }
-    super::write_text(&svg_path, &svg)?;
-    let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        draw_stacked(&root, records).map_err(|e| chart_error(&png_path, e))?;
-        root.present().map_err(|e| chart_error(&png_path, e))?;
-    }
-    write_rgb_png(&png_path, size, &rgb)?;
-    Ok(vec![png_path, svg_path])
+    Ok(svg_and_png!(stem, (1100, 160 + 22 * records.len() as u32), |root| draw_stacked(&root, records)))
 }
 
 pub(crate) fn write_rgb_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<()> {
@@ -289,25 +281,7 @@ where
 /// size, each point labelled with its level, the points of one model and size joined in
 /// order of triangle count.
 pub fn lod_chart(stem: &Path, records: &[super::lod::LodRecord]) -> Result<Vec<PathBuf>> {
-    register_font();
-    let size = (1100, 700);
-    let svg_path = stem.with_extension("svg");
-    let png_path = stem.with_extension("png");
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_lod(&root, records).map_err(|e| chart_error(&svg_path, e))?;
-        root.present().map_err(|e| chart_error(&svg_path, e))?;
-    }
-    super::write_text(&svg_path, &svg)?;
-    let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        draw_lod(&root, records).map_err(|e| chart_error(&png_path, e))?;
-        root.present().map_err(|e| chart_error(&png_path, e))?;
-    }
-    write_rgb_png(&png_path, size, &rgb)?;
-    Ok(vec![png_path, svg_path])
+    Ok(svg_and_png!(stem, (1100, 700), |root| draw_lod(&root, records)))
 }
 
 fn draw_lod<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, records: &[super::lod::LodRecord]) -> DrawResult

@@ -46,14 +46,7 @@ pub fn run(args: AccuracyArgs, quiet: bool) -> Result<(), Error> {
     let plan = sweep::Plan::new(args.quick);
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
     let progress = Progress::new(plan.jobs.len() as u64, quiet);
-    let mut first = true;
-    let (rows, costs) = sweep::run(&mut renderer, &plan, |what| {
-        if !first {
-            progress.step();
-        }
-        first = false;
-        progress.doing(what);
-    })?;
+    let (rows, costs) = sweep::run(&mut renderer, &plan, steps(&progress))?;
     progress.step();
     progress.finish();
     renderer.check_validation()?;
@@ -87,15 +80,8 @@ fn run_scans(args: &AccuracyArgs, quiet: bool) -> Result<(), Error> {
     };
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
     let progress = Progress::new((scans.len() * (scans::ESTIMATORS.len() + 1)) as u64, quiet);
-    let mut first = true;
     let export = args.ply.then_some(args.out.as_path());
-    let rows = scans::run(&mut renderer, &scans, (800, 600, 5), export, |what| {
-        if !first {
-            progress.step();
-        }
-        first = false;
-        progress.doing(what);
-    })?;
+    let rows = scans::run(&mut renderer, &scans, (800, 600, 5), export, steps(&progress))?;
     progress.step();
     progress.finish();
     renderer.check_validation()?;
@@ -119,4 +105,16 @@ fn run_scans(args: &AccuracyArgs, quiet: bool) -> Result<(), Error> {
         print!("{table}");
     }
     Ok(())
+}
+
+/// The callback a sweep calls with what it starts: each call after the first ends a step.
+fn steps(progress: &Progress) -> impl FnMut(&str) + '_ {
+    let mut first = true;
+    move |what| {
+        if !first {
+            progress.step();
+        }
+        first = false;
+        progress.doing(what);
+    }
 }
