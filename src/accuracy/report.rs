@@ -404,6 +404,31 @@ pub fn markdown(rows: &[Row], info: &RunInfo) -> String {
             pct(e.principal.map_or(f64::NAN, |o| o.median))
         );
     }
+    let _ = writeln!(
+        s,
+        "\n## Level of detail: meshes {}x denser than the fine ones, as built and with --lod auto (orthographic, kernel 5, n' = n)\n",
+        super::sweep::LOD_DENSITY * super::sweep::LOD_DENSITY
+    );
+    let _ = writeln!(s, "| scene | size | lod | triangles | estimator | gbuffer ms | median | p95 | sign right |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    for r in rows.iter().filter(|r| r.part == Part::Lod) {
+        let e = &r.evaluation;
+        let gbuffer = r.passes.iter().find(|(n, _)| n == "gbuffer").map_or(f64::NAN, |p| p.1);
+        let _ = writeln!(
+            s,
+            "| {} | {}x{} | {} | {} | {} | {:.2} | {} | {} | {} |",
+            r.scene,
+            r.width,
+            r.height,
+            r.lod,
+            r.triangles,
+            r.estimator,
+            gbuffer,
+            pct(e.sum.median),
+            pct(e.sum.p95),
+            pct(e.sign_right)
+        );
+    }
     let _ = writeln!(s, "\n## Views and tessellation (orthographic, kernel 5, n' = n)\n");
     let _ = writeln!(s, "| scene | density | triangles | view | estimator | median | p95 | sign right | own median |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");

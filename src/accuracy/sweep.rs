@@ -2,7 +2,9 @@
 //! on every analytic scene (the main sweep, which also times the descriptor passes), and
 //! the side sweeps: view directions and tessellation densities, noise against the normal
 //! smoothing and sharpening (the paper's Fig. 22), and perspective against field of view
-//! and distance (Fig. 11).
+//! and distance (Fig. 11), and the level of detail (`--lod auto` on meshes denser than the
+//! image: the curvature's error against the truth and the G-buffer's time, with the mesh as
+//! built and as simplified).
 //!
 //! One Renderer renders everything; each mesh is built and uploaded once and rendered with
 //! every variant that uses it, and each truth image is computed once per camera and size.
@@ -12,6 +14,7 @@ use super::stats::{self, Estimate, Evaluation, Measures};
 use super::truth::{self, Truth};
 use crate::error::Result;
 use crate::params::{Estimator, NormalMode, PassLayout, RenderParams, Style, Technique};
+use crate::scene::lod::{self, Lod, View as LodView};
 use crate::scene::{Camera, CameraParams, Projection};
 use crate::{Renderer, RunOptions};
 use serde::Serialize;
@@ -121,6 +124,8 @@ pub enum Part {
     Noise,
     /// Perspective against field of view and distance.
     Perspective,
+    /// Meshes with several triangles a pixel, drawn as built and with `--lod auto`.
+    Lod,
 }
 
 /// A named camera placement.
@@ -168,6 +173,8 @@ pub struct Job {
     pub frames: u32,
     /// Frames rendered before them.
     pub warmup: u32,
+    /// The level of detail the mesh is drawn at.
+    pub lod: Lod,
 }
 
 /// The sweep to run.
@@ -215,6 +222,7 @@ impl Plan {
                 frames,
                 // Timed renders get a warm-up frame first (caches, first-use costs).
                 warmup: (part == Part::Main) as u32,
+                lod: Lod::Off,
             };
         let frames = if quick { 1 } else { 2 };
         for scene in 0..all.len() {
@@ -314,11 +322,33 @@ impl Plan {
                 }
             }
         }
+        // Level of detail: each scene tessellated at LOD_DENSITY x its fine density (several
+        // triangles a pixel, as a dense scan), as built and with --lod auto: the two exact
+        // estimators (so what the error shows is the level of detail's) and the default.
+        let lod_sizes: &[(u32, u32)] = if quick { &[small] } else { &[small, (640, 480)] };
+        let lod_scenes: Vec<usize> = if quick { vec![index("sine")] } else { (0..all.len()).collect() };
+        for &scene in &lod_scenes {
+            for &size in lod_sizes {
+                for lod in [Lod::Off, Lod::Auto] {
+                    for name in ["shape-operator", "mesh", "blend"] {
+                        let e = ESTIMATORS.iter().position(|s| s.name == name).expect("estimator");
+                        let mut j = job(Part::Lod, scene, Density::Fine, 0.0, FRONT, size, e, 5, NormalSetting::NONE, 2);
+                        j.cells *= LOD_DENSITY;
+                        (j.lod, j.warmup) = (lod, 1);
+                        jobs.push(j);
+                    }
+                }
+            }
+        }
         // Adjacent by mesh, then by camera and size (stable: the order above within).
-        jobs.sort_by_key(|j| (j.scene, j.cells, j.noise.to_bits()));
+        jobs.sort_by_key(|j| (j.scene, j.cells, j.noise.to_bits(), j.lod, j.size));
         Plan { jobs, margin: INTERIOR_MARGIN }
     }
 }
+
+/// How much denser than the fine tessellation the level-of-detail part's meshes are, per
+/// parameter (so LOD_DENSITY^2 as many triangles).
+pub const LOD_DENSITY: u32 = 3;
 
 /// The render parameters of a job.
 pub fn params(job: &Job) -> RenderParams {
@@ -370,6 +400,8 @@ pub struct Row {
     pub kernel: u32,
     /// The normal setting.
     pub normals: NormalSetting,
+    /// The level of detail drawn.
+    pub lod: Lod,
     /// The scene's sign and relative-error threshold on |k1 + k2|, per view unit.
     pub threshold: f64,
     /// GPU ms of the passes after the G-buffer and before the shading (the normal blur
@@ -412,6 +444,9 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
         let scene: &Scene = &all[first.scene];
         let started = clock();
         let mesh = scene.mesh(first.cells, first.noise);
+        // --lod auto for the first job's view and size (a group shares them: see the key).
+        let lod_view = LodView { camera: first.view.camera, width: first.size.0, height: first.size.1 };
+        let (mesh, _) = lod::apply(&mesh, first.lod, &[lod_view])?;
         let triangles = mesh.triangle_count();
         let gpu_mesh = renderer.upload(&mesh)?;
         drop(mesh);
@@ -419,7 +454,10 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
         let mut truths: HashMap<String, Truth> = HashMap::new();
         let group_end = plan.jobs[i..]
             .iter()
-            .position(|j| (j.scene, j.cells, j.noise) != (first.scene, first.cells, first.noise))
+            .position(|j| {
+                let lod_key = |j: &Job| if j.lod == Lod::Off { None } else { Some((j.lod, j.size)) };
+                (j.scene, j.cells, j.noise, lod_key(j)) != (first.scene, first.cells, first.noise, lod_key(first))
+            })
             .map_or(plan.jobs.len(), |k| i + k);
         for job in &plan.jobs[i..group_end] {
             let est = &ESTIMATORS[job.estimator];
@@ -471,6 +509,7 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
                 estimator: est.name,
                 kernel: job.kernel,
                 normals: job.normals,
+                lod: job.lod,
                 threshold: scene.threshold,
                 descriptor_ms: out
                     .frame_times

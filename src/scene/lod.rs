@@ -16,7 +16,7 @@ use glam::Vec3;
 use std::fmt;
 
 /// What `--lod` asks for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Lod {
     /// Simplify to the error the image resolves: `AUTO_PIXELS` of a pixel at the nearest
     /// point of the bounding sphere.
