@@ -37,6 +37,7 @@ fn job(scene: &str, view: View, size: (u32, u32), estimator: usize, kernel: u32)
         normals: NormalSetting::NONE,
         frames: 1,
         warmup: 0,
+        lod: gbshade::scene::lod::Lod::Off,
     }
 }
 

@@ -332,7 +332,8 @@ impl Plan {
                 for lod in [Lod::Off, Lod::Auto] {
                     for name in ["shape-operator", "mesh", "blend"] {
                         let e = ESTIMATORS.iter().position(|s| s.name == name).expect("estimator");
-                        let mut j = job(Part::Lod, scene, Density::Fine, 0.0, FRONT, size, e, 5, NormalSetting::NONE, 2);
+                        let mut j =
+                            job(Part::Lod, scene, Density::Fine, 0.0, FRONT, size, e, 5, NormalSetting::NONE, 2);
                         j.cells *= LOD_DENSITY;
                         (j.lod, j.warmup) = (lod, 1);
                         jobs.push(j);
