@@ -303,7 +303,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // The mesh's curvature only where the mesh estimator draws it.
     // The mesh's curvature is drawn only for the estimators that read it; otherwise it
     // waits in GENERAL, bound but unread by the curvature's column sums.
-    let mesh_channel = plan.curvature && plan.estimator.uses_mesh_curvature();
+    let mesh_channel = plan.draws_mesh_curvature();
     let mesh_estimator = plan.curvature && plan.estimator == Estimator::Mesh;
     rec.discard(&[(mesh_k, if mesh_channel { COLOR_ATTACHMENT } else { STORAGE })]);
     let storage = [partial, enhanced, blurred, rows_a, rows_b, curvature, direction, linear];

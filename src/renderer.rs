@@ -358,7 +358,7 @@ impl Renderer {
         self.uniforms.flush()?;
 
         let plan = FramePlan::for_params(params);
-        if plan.curvature && plan.estimator.uses_mesh_curvature() {
+        if plan.draws_mesh_curvature() {
             // At the requested size and kernel: the same world footprint the supersampled
             // passes' scaled kernel covers.
             self.ensure_mesh_curvature(mesh, outer)?;
@@ -413,7 +413,7 @@ impl Renderer {
                 direction = Some(floats(&targets.direction)?);
             }
             color_linear = Some(floats(&targets.color_linear)?);
-            if plan.curvature && plan.estimator.uses_mesh_curvature() {
+            if plan.draws_mesh_curvature() {
                 mesh_curvature = Some(floats(&targets.mesh_curvature)?);
             }
         }

@@ -82,14 +82,7 @@ fn each_estimator_times_exactly_its_passes() {
     let mesh = builtin::by_name("sphere").unwrap();
     let enhance = ["gbuffer", "blur_h", "blur_v+enhance"];
     for layout in [PassLayout::Staged, PassLayout::Fused] {
-        for estimator in [
-            Estimator::Hessian,
-            Estimator::Rs,
-            Estimator::Divergence,
-            Estimator::ShapeOperator,
-            Estimator::Mesh,
-            Estimator::Blend,
-        ] {
+        for estimator in Estimator::ALL {
             let mut params = RenderParams { width: 48, height: 40, passes: layout, ..Default::default() };
             params.enhancement.estimator = estimator;
             let out = common::render(&mut renderer, &mesh, &params);

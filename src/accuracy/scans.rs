@@ -14,23 +14,13 @@
 
 use super::truth::distance_to_uncovered;
 use crate::error::Result;
-use crate::params::{Estimator, RenderParams};
+use crate::params::{value_name, Estimator, RenderParams};
 use crate::scene::{self, mesh_curvature, Limits, Projection};
 use crate::{Renderer, RunOptions};
 
 /// The scans compared by default, each a label and a path (tools/fetch-models).
 pub const SCANS: &[(&str, &str)] =
     &[("dragon", "models/dragon.glb"), ("armadillo", "models/armadillo.glb"), ("elephant", "models/elephant.glb")];
-
-/// The estimators compared, in order.
-pub const ESTIMATORS: [Estimator; 6] = [
-    Estimator::Hessian,
-    Estimator::Rs,
-    Estimator::Divergence,
-    Estimator::ShapeOperator,
-    Estimator::Mesh,
-    Estimator::Blend,
-];
 
 /// The pixel classes agreement is counted in.
 pub const BINS: [&str; 5] = ["interior", "n_z 0.1-0.3", "n_z < 0.1", "<= 2 px", "2-8 px"];
@@ -67,11 +57,6 @@ fn bins_of(nz: f32, distance: f32) -> impl Iterator<Item = usize> {
         .into_iter()
         .enumerate()
         .filter_map(|(b, yes)| yes.then_some(b))
-}
-
-/// The estimator's command-line name.
-fn name(e: Estimator) -> String {
-    clap::ValueEnum::to_possible_value(&e).map(|v| v.get_name().to_string()).unwrap_or_default()
 }
 
 /// Compares every estimator on each of `scans` (label, path) at `width` x `height`,
@@ -135,8 +120,8 @@ pub fn run(
         let median = magnitudes.get(magnitudes.len() / 2).copied().unwrap_or(0.0);
 
         gpu_mesh.forget_curvature(); // the truth's values, not the estimator's
-        for estimator in ESTIMATORS {
-            step(&format!("{label}: {}", name(estimator)));
+        for estimator in Estimator::ALL {
+            step(&format!("{label}: {}", value_name(estimator)));
             let mut params = base.clone();
             params.enhancement.estimator = estimator;
             let out = renderer.render(&gpu_mesh, &params, &read)?;
@@ -155,7 +140,7 @@ pub fn run(
             rows.push(Agreement {
                 model: label.clone(),
                 triangles: mesh.triangle_count(),
-                estimator: name(estimator),
+                estimator: value_name(estimator),
                 bins,
             });
         }

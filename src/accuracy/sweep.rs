@@ -26,8 +26,8 @@ pub struct EstimatorSpec {
     pub name: &'static str,
     /// What its (k_u, k_v) are.
     pub measures: Measures,
-    /// Sets the parameters that select it.
-    pub select: fn(&mut RenderParams),
+    /// The estimator (`name` is its command-line name: a unit test holds them equal).
+    pub estimator: Estimator,
     /// Its curvature depends on n' (the normal setting): the sweeps vary the normal
     /// setting only for those that do.
     pub reads_enhanced_normals: bool,
@@ -40,40 +40,30 @@ pub const ESTIMATORS: &[EstimatorSpec] = &[
     EstimatorSpec {
         name: "hessian",
         measures: Measures::DepthHessian,
-        select: |p| p.enhancement.estimator = Estimator::Hessian,
+        estimator: Estimator::Hessian,
         reads_enhanced_normals: true,
     },
     EstimatorSpec {
         name: "rs",
         measures: Measures::DepthHessian,
-        select: |p| p.enhancement.estimator = Estimator::Rs,
+        estimator: Estimator::Rs,
         reads_enhanced_normals: true,
     },
     EstimatorSpec {
         name: "divergence",
         measures: Measures::Sum,
-        select: |p| p.enhancement.estimator = Estimator::Divergence,
+        estimator: Estimator::Divergence,
         reads_enhanced_normals: true,
     },
     EstimatorSpec {
         name: "shape-operator",
         measures: Measures::Principal,
-        select: |p| p.enhancement.estimator = Estimator::ShapeOperator,
+        estimator: Estimator::ShapeOperator,
         reads_enhanced_normals: true,
     },
-    EstimatorSpec {
-        name: "mesh",
-        measures: Measures::Sum,
-        select: |p| p.enhancement.estimator = Estimator::Mesh,
-        reads_enhanced_normals: false,
-    },
+    EstimatorSpec { name: "mesh", measures: Measures::Sum, estimator: Estimator::Mesh, reads_enhanced_normals: false },
     // hessian facing the camera, mesh at grazing angles and rims: its (k_u, k_v) are a mix.
-    EstimatorSpec {
-        name: "blend",
-        measures: Measures::Sum,
-        select: |p| p.enhancement.estimator = Estimator::Blend,
-        reads_enhanced_normals: true,
-    },
+    EstimatorSpec { name: "blend", measures: Measures::Sum, estimator: Estimator::Blend, reads_enhanced_normals: true },
 ];
 
 /// How n' is made: the normal mode and its blur and sharpening.
@@ -366,7 +356,7 @@ pub fn params(job: &Job) -> RenderParams {
     p.enhancement.normal_mode = job.normals.mode;
     p.enhancement.sigma = job.normals.sigma;
     p.enhancement.sharpen = job.normals.sharpen;
-    (ESTIMATORS[job.estimator].select)(&mut p);
+    p.enhancement.estimator = ESTIMATORS[job.estimator].estimator;
     p
 }
 
@@ -524,4 +514,15 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
         i = group_end;
     }
     Ok((rows, costs))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn each_estimator_is_named_as_on_the_command_line_and_all_are_swept() {
+        for spec in super::ESTIMATORS {
+            assert_eq!(spec.name, crate::params::value_name(spec.estimator));
+        }
+        assert_eq!(super::ESTIMATORS.len(), crate::params::Estimator::ALL.len());
+    }
 }

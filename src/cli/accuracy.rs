@@ -79,7 +79,7 @@ fn run_scans(args: &AccuracyArgs, quiet: bool) -> Result<(), Error> {
             .collect::<Result<_, _>>()?
     };
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
-    let progress = Progress::new((scans.len() * (scans::ESTIMATORS.len() + 1)) as u64, quiet);
+    let progress = Progress::new((scans.len() * (gbshade::params::Estimator::ALL.len() + 1)) as u64, quiet);
     let export = args.ply.then_some(args.out.as_path());
     let rows = scans::run(&mut renderer, &scans, (800, 600, 5), export, steps(&progress))?;
     progress.step();

@@ -154,6 +154,16 @@ pub enum Estimator {
 }
 
 impl Estimator {
+    /// Every estimator, in the order `--help` lists them.
+    pub const ALL: [Estimator; 6] = [
+        Estimator::Hessian,
+        Estimator::Rs,
+        Estimator::Divergence,
+        Estimator::ShapeOperator,
+        Estimator::Mesh,
+        Estimator::Blend,
+    ];
+
     /// The uniform block's mode.z (ESTIMATOR_* in src/shader_constants.rs).
     pub fn index(self) -> u32 {
         self as u32
@@ -330,6 +340,13 @@ pub struct FramePlan {
 }
 
 impl FramePlan {
+    /// The G-buffer also draws the mesh's own curvature (the mesh and blend estimators).
+    pub fn draws_mesh_curvature(&self) -> bool {
+        self.curvature && self.estimator.uses_mesh_curvature()
+    }
+}
+
+impl FramePlan {
     /// The passes a frame with `params` runs.
     pub fn for_params(params: &RenderParams) -> FramePlan {
         let scales = matches!(params.technique, Technique::Gbs | Technique::Rs);
@@ -344,7 +361,7 @@ impl FramePlan {
     }
 }
 
-pub use reads::Reads;
+pub use reads::{name as value_name, Reads};
 
 /// Everything one frame is rendered with.
 #[derive(Clone, Debug, serde::Serialize)]

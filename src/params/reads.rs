@@ -28,7 +28,7 @@ pub enum Reads {
 }
 
 /// A value-enum's command-line name, as the messages spell it.
-fn name(value: impl clap::ValueEnum) -> String {
+pub fn name(value: impl clap::ValueEnum) -> String {
     value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
 }
 
