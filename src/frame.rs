@@ -76,16 +76,22 @@ impl Passes {
         })
     }
 
-    /// The shading pipeline a frame with `params` and `plan` records: the fused layout's
-    /// pass or the staged one's, for the style and technique (made on first use).
-    pub fn shading_pipeline(
-        &mut self,
-        gpu: &Arc<Gpu>,
-        params: &RenderParams,
-        plan: &FramePlan,
-    ) -> Result<vk::Pipeline> {
-        let shade = if plan.fused { &mut self.curvature_v_shade } else { &mut self.shade };
-        shade.prepare(gpu, params.style.style, params.technique)
+    /// Makes the pipelines a frame with `params` and `plan` records that depend on them
+    /// (on first use): the curvature passes specialized to the estimator, and the shading
+    /// pipeline (the fused layout's pass or the staged one's, for the style, technique and
+    /// estimator), which it returns for `FrameInputs::shading`.
+    pub fn prepare(&mut self, gpu: &Arc<Gpu>, params: &RenderParams, plan: &FramePlan) -> Result<vk::Pipeline> {
+        let estimator = plan.estimator;
+        if plan.curvature && estimator.separable() {
+            self.curvature_h.prepare(gpu, estimator.index())?;
+            self.curvature_v.prepare(gpu, estimator.index())?;
+        }
+        // The staged shading reads k, not the estimator: one pipeline serves them all.
+        let (shade, estimator) = match plan.fused {
+            true => (&mut self.curvature_v_shade, estimator),
+            false => (&mut self.shade, crate::params::Estimator::Hessian),
+        };
+        shade.prepare(gpu, params.style.style, params.technique, estimator)
     }
 
     /// The timing scope name of the pass called `name`, if there is one.
@@ -339,7 +345,8 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let separable = plan.curvature && plan.estimator.separable();
     if separable {
         rec.to(&[(rows_a, COMPUTE_WRITE), (rows_b, COMPUTE_WRITE)]);
-        passes.curvature_h.dispatch(rec, globals, &[normals, rows_a, rows_b], extent)?;
+        let estimator = plan.estimator.index();
+        passes.curvature_h.dispatch_specialized(rec, globals, &[normals, rows_a, rows_b], extent, estimator)?;
     }
     if plan.fused {
         // Pass 4b + 5, fused: the columns' sums inside the shading, where k is used (it is
@@ -353,7 +360,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
             rec.to(&[(rows_a, COMPUTE_READ), (rows_b, COMPUTE_READ), (curvature, COMPUTE_WRITE)]);
             rec.to(&[(direction, COMPUTE_WRITE), (mesh_k, COMPUTE_READ)]);
             let images = [normals, rows_a, rows_b, mesh_k, curvature, direction];
-            passes.curvature_v.dispatch(rec, globals, &images, extent)?;
+            passes.curvature_v.dispatch_specialized(rec, globals, &images, extent, plan.estimator.index())?;
         } else if mesh_estimator {
             // The mesh's own curvature, averaged over the kernel's footprint.
             rec.to(&[(mesh_k, COMPUTE_READ), (curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);

@@ -171,7 +171,7 @@ impl Renderer {
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
-        let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
+        let shading = self.passes.prepare(&self.gpu, params, &plan)?;
         let inputs =
             FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, read_linear_color: false, shading };
         let mut out = Vec::new();
@@ -363,7 +363,7 @@ impl Renderer {
             // passes' scaled kernel covers.
             self.ensure_mesh_curvature(mesh, outer)?;
         }
-        let shading = self.passes.shading_pipeline(&self.gpu, params, &plan)?;
+        let shading = self.passes.prepare(&self.gpu, params, &plan)?;
         let inputs = FrameInputs {
             mesh,
             globals: self.globals,

@@ -58,7 +58,7 @@ shared_constants! {
     /// Unsharp masking, eq. 6.
     uint NORMAL_SHARPEN = 2;
 
-    /// Curvature estimators (the uniform block's mode.z).
+    /// Curvature estimators (the specialization constant ESTIMATOR of curvature.glsl).
     /// The depth slope's Hessian (the paper's).
     uint ESTIMATOR_HESSIAN = 0;
     /// MeshLab's softened slope.

@@ -37,22 +37,27 @@
 #include "frame.glsl"
 #include "theta.glsl"
 
-// The field the separable estimators differentiate (--estimator, frame.mode.z):
+// The estimator (--estimator; ESTIMATOR_* in constants.glsl): a specialization constant,
+// so each pipeline is compiled for one and nothing branches on it per tap
+// (passes/compute.rs ESTIMATOR_CONSTANT_ID; ids 0 and 1 are the shading's STYLE, TECHNIQUE).
+layout(constant_id = 2) const uint ESTIMATOR = ESTIMATOR_HESSIAN;
+
+// The field the separable estimators differentiate (ESTIMATOR):
 //   hessian:    D = -n_xy / n_z, the depth slope (the paper's);
 //   rs:         D = -n_xy / n_z^0.4, MeshLab's softened slope (exponent in curvature.w);
 //   divergence: D = -n_xy, whose Jacobian's trace is -div(n_xy) = k1 + k2 exactly under an
 //               orthographic camera; it needs no division, so grazing taps count.
 vec2 depth_slope(vec3 n) {
-    if (frame.mode.z == ESTIMATOR_DIVERGENCE) {
+    if (ESTIMATOR == ESTIMATOR_DIVERGENCE) {
         return -n.xy;
     }
     float nz = max(n.z, frame.curvature.z);
-    return -n.xy / (frame.curvature.w == 1.0 ? nz : pow(nz, frame.curvature.w));
+    return -n.xy / (ESTIMATOR == ESTIMATOR_RS ? pow(nz, frame.curvature.w) : nz);
 }
 
 // A texel the estimator differentiates: covered, and not grazing where D divides by n_z.
 bool differentiable(vec4 t) {
-    return t.w > 0.0 && (frame.mode.z == ESTIMATOR_DIVERGENCE || t.z >= frame.curvature.z);
+    return t.w > 0.0 && (ESTIMATOR == ESTIMATOR_DIVERGENCE || t.z >= frame.curvature.z);
 }
 
 // curvature_h, which writes the row sums, defines CURVATURE_ROWS_ONLY: the column sums
@@ -132,7 +137,7 @@ Curvature with_mesh(Curvature h, vec4 centre, ivec2 p) {
 // pass: one pixel per invocation).
 Curvature estimate(ivec2 p, ivec2 size) {
     vec4 c = imageLoad(normals, p);
-    bool blend = frame.mode.z == ESTIMATOR_BLEND;
+    const bool blend = ESTIMATOR == ESTIMATOR_BLEND;
     if (!differentiable(c)) {
         return blend && c.w > 0.0 ? with_mesh(no_curvature(), c, p) : no_curvature();
     }

@@ -22,9 +22,9 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     vec4 specular;       // rgb: k_s; a: Blinn-Phong exponent f
     vec4 background;     // rgb: colour where no surface is; a: its alpha (0 transparent)
     uvec4 counts;        // x: number of lights
-    uvec4 mode;          // x: normal mode, y: FLAG_* bits, z: curvature estimator (ESTIMATOR_*)
+    uvec4 mode;          // x: normal mode, y: FLAG_* bits (the estimator is a specialization constant)
     vec4 blur;           // x: sigma, y: radius (pixels), z: lambda_n (sharpen), w: depth threshold
-    vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum, w: exponent of n_z in D
+    vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum, w: exponent of n_z in D (--estimator rs)
     vec4 lobes;          // x: lambda_d, y: alpha_d, z: lambda_s, w: alpha_s
     vec4 radiance_scaling;  // x: fixed point a, y: enhancement gamma
     vec4 toon;           // x: levels Q_L, y: power r

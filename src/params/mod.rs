@@ -164,7 +164,7 @@ impl Estimator {
         Estimator::Blend,
     ];
 
-    /// The uniform block's mode.z (ESTIMATOR_* in src/shader_constants.rs).
+    /// The curvature shaders' specialization constant ESTIMATOR (ESTIMATOR_* in src/shader_constants.rs).
     pub fn index(self) -> u32 {
         self as u32
     }

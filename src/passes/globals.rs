@@ -116,7 +116,7 @@ impl FrameUniforms {
             specular: Vec3::from(m.specular).extend(m.shininess),
             background: Vec4::from(params.background),
             counts: UVec4::new(params.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0),
-            mode: UVec4::new(normal_mode, flags, e.estimator.index(), 0),
+            mode: UVec4::new(normal_mode, flags, 0, 0),
             blur: Vec4::new(e.sigma, (3.0 * e.sigma).ceil(), e.sharpen, e.depth_threshold),
             curvature: Vec4::new((e.kernel / 2) as f32, e.curvature_scale, e.nz_min, nz_exponent),
             lobes: Vec4::new(e.diffuse.lambda, e.diffuse.alpha, e.specular.lambda, e.specular.alpha),

@@ -2,8 +2,9 @@
 //! in the chosen style from the normals and the curvature, with the curvature-based
 //! reflectance scaling, and writes the sRGB colour target (glsl/shade.frag).
 //!
-//! The style and technique are specialization constants: one pipeline per pair, made the
-//! first time a frame asks for it (`prepare`) and kept. Its images are push descriptors
+//! The style, technique and curvature estimator are specialization constants: one
+//! pipeline per triple, made the first time a frame asks for it (`prepare`) and kept (the
+//! staged pass does not read the estimator; the fused one computes the curvature). Its images are push descriptors
 //! bound by slot, like the compute passes'.
 
 use super::contract;
@@ -11,7 +12,7 @@ use crate::error::Result;
 use crate::gpu::pipeline::{self, GraphicsDesc};
 use crate::gpu::recorder::{Access, Recorder, Slot};
 use crate::gpu::{descriptors, shaders, sync, Gpu, Image, Owned};
-use crate::params::{Style, Technique};
+use crate::params::{Estimator, Style, Technique};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -50,7 +51,7 @@ pub struct ShadePass {
     /// Its render pass (the colour target).
     pub render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
-    pipelines: HashMap<(Style, Technique), Owned<vk::Pipeline>>,
+    pipelines: HashMap<(Style, Technique, Estimator), Owned<vk::Pipeline>>,
     _inputs: Owned<vk::DescriptorSetLayout>,
 }
 
@@ -83,11 +84,17 @@ impl ShadePass {
     }
 
     /// The pipeline for `style` and `technique`, made on first use.
-    pub fn prepare(&mut self, gpu: &Arc<Gpu>, style: Style, technique: Technique) -> Result<vk::Pipeline> {
-        if let Some(p) = self.pipelines.get(&(style, technique)) {
+    pub fn prepare(
+        &mut self,
+        gpu: &Arc<Gpu>,
+        style: Style,
+        technique: Technique,
+        estimator: Estimator,
+    ) -> Result<vk::Pipeline> {
+        if let Some(p) = self.pipelines.get(&(style, technique, estimator)) {
             return Ok(p.raw());
         }
-        let name = format!("{}.pipeline({style:?}, {technique:?})", self.name);
+        let name = format!("{}.pipeline({style:?}, {technique:?}, {estimator:?})", self.name);
         let pipeline = pipeline::graphics(
             gpu,
             &GraphicsDesc {
@@ -99,12 +106,12 @@ impl ShadePass {
                 vertex_bindings: &[],
                 vertex_attributes: &[],
                 depth_test: false,
-                fragment_constants: &[style.index(), technique.index()],
+                fragment_constants: &[style.index(), technique.index(), estimator.index()],
                 color_attachments: 1,
             },
         )?;
         let raw = pipeline.raw();
-        self.pipelines.insert((style, technique), pipeline);
+        self.pipelines.insert((style, technique, estimator), pipeline);
         Ok(raw)
     }
 
