@@ -1,0 +1,178 @@
+//! The parameters whose value is one of a few named choices (clap value-enums): the
+//! technique, the style, the normal mode, the curvature estimator, the toon and Gooch
+//! orders, the pass layout, with the indices the shaders take.
+
+use crate::shader_constants as sc;
+
+/// Which shading technique runs (SPEC sections 5 and 7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+#[repr(u32)]
+pub enum Technique {
+    /// The original shading: n' = n, P = 0; the enhancement passes do not run.
+    None,
+    /// Normal enhancement only (Cignoni et al. 2005, screen-space): n' sharpened by eq. 6
+    /// with --sigma and --sharpen, whatever --normal-mode says; P = 0.
+    Normal = sc::TECHNIQUE_NORMAL,
+    /// Radiance Scaling (Vergne et al. 2010): curvature of the unenhanced normals, each
+    /// lobe's reflectance scaled by sigma around the fixed point --rs-alpha.
+    Rs = sc::TECHNIQUE_RS,
+    /// Geometry-based Shading: enhanced normals and curvature-based reflectance scaling.
+    Gbs = sc::TECHNIQUE_GBS,
+}
+
+/// What the shading pass draws: a lighting style or a view of an intermediate buffer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+#[repr(u32)]
+pub enum Style {
+    /// Blinn-Phong (eq. 12).
+    Phong = sc::STYLE_PHONG,
+    /// Cartoon shading (eq. 13).
+    Toon = sc::STYLE_TOON,
+    /// Gooch cool-to-warm shading (eq. 14).
+    Gooch = sc::STYLE_GOOCH,
+    /// The G-buffer normals as colours (n * 0.5 + 0.5).
+    Normals = sc::STYLE_NORMALS,
+    /// The enhanced normals n' as colours.
+    EnhancedNormals = sc::STYLE_ENHANCED_NORMALS,
+    /// Signed curvature k: convex blue, planar yellow, concave red (Fig. 3).
+    Curvature = sc::STYLE_CURVATURE,
+    /// Linear depth, near white to far black.
+    Depth = sc::STYLE_DEPTH,
+}
+
+impl Style {
+    /// The shading pass's specialization constant STYLE (STYLE_* in src/shader_constants.rs).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+}
+
+impl Technique {
+    /// The shading pass's specialization constant TECHNIQUE (TECHNIQUE_*).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+}
+
+/// How the normal field is changed before curvature and shading (SPEC section 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+#[repr(u32)]
+pub enum NormalMode {
+    /// n' = n.
+    None = sc::NORMAL_NONE,
+    /// n' = normalize(n_s), eq. 5.
+    Smooth = sc::NORMAL_SMOOTH,
+    /// n' = normalize(n + lambda_n (n - n_s)), eq. 6 (unsharp masking).
+    Sharpen = sc::NORMAL_SHARPEN,
+}
+
+impl NormalMode {
+    /// The uniform block's mode.x (NORMAL_* in src/shader_constants.rs).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+}
+
+/// The curvature estimator: what the curvature pass measures (SPEC sections 4 and 9). Each
+/// writes the same outputs, (k, k_u, k_v, w) with k_u + k_v per pixel (negative convex),
+/// so each feeds the same shading.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+#[repr(u32)]
+pub enum Estimator {
+    /// The paper's (Algorithm 1): the Hessian of the depth slope D = -n'_xy / n'_z, by the
+    /// separable derivative filter. Under an orthographic camera this is the Hessian of the
+    /// view-space height field, not the surface's curvature (sphere: -R^2/h^3, -1/h).
+    Hessian = sc::ESTIMATOR_HESSIAN,
+    /// Radiance Scaling's descriptor as MeshLab computes it: the same filter on the softened
+    /// slope -n'_xy / n'_z^0.4, with the depth-jump weight.
+    Rs = sc::ESTIMATOR_RS,
+    /// Minus the screen-space divergence of the view-space normal's n'_xy, by the same
+    /// separable filter: exactly k1 + k2 (twice the mean curvature) per pixel under an
+    /// orthographic camera, and defined at grazing angles (no division by n'_z).
+    Divergence = sc::ESTIMATOR_DIVERGENCE,
+    /// The shape operator fitted by least squares to dN against dP over the r x r
+    /// neighbourhood (view-space positions from the depth): principal curvatures in view
+    /// units, exact under perspective too, then per pixel like the others.
+    ShapeOperator = sc::ESTIMATOR_SHAPE_OPERATOR,
+    /// The mesh's own k1 + k2 per vertex (cotangent Laplacian, src/scene/mesh_curvature.rs),
+    /// carried through the G-buffer and averaged over the kernel's footprint on screen: the
+    /// paper's "conventional" curvature (Fig. 12), which does not degrade at grazing angles
+    /// or near silhouettes; the normal enhancement does not change it.
+    Mesh = sc::ESTIMATOR_MESH,
+    /// hessian where the surface faces the camera and the filter stays on it, the mesh's
+    /// own k1 + k2 (smoothed over the whole footprint) at grazing angles and near
+    /// silhouettes, where screen-space differentiation fails: k1 + k2 = b hessian +
+    /// (1 - b) mesh, b = smoothstep(0.3, 0.5, n'_z) smoothstep(0.6, 1, w).
+    Blend = sc::ESTIMATOR_BLEND,
+}
+
+impl Estimator {
+    /// Every estimator, in the order `--help` lists them.
+    pub const ALL: [Estimator; 6] = [
+        Estimator::Hessian,
+        Estimator::Rs,
+        Estimator::Divergence,
+        Estimator::ShapeOperator,
+        Estimator::Mesh,
+        Estimator::Blend,
+    ];
+
+    /// The curvature shaders' specialization constant ESTIMATOR (ESTIMATOR_* in src/shader_constants.rs).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+
+    /// Computed by the separable pair curvature_h, curvature_v (which the fused layout
+    /// can fold into the shading pass).
+    pub fn separable(self) -> bool {
+        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Divergence | Estimator::Blend)
+    }
+
+    /// Reads the mesh's own curvature, drawn by the G-buffer into its second attachment.
+    pub fn uses_mesh_curvature(self) -> bool {
+        matches!(self, Estimator::Mesh | Estimator::Blend)
+    }
+
+    /// Differentiates n'_xy / n'_z, so grazing normals are left out (--nz-min).
+    pub fn divides_by_nz(self) -> bool {
+        matches!(self, Estimator::Hessian | Estimator::Rs | Estimator::Blend)
+    }
+}
+
+/// When the cartoon quantization happens relative to the reflectance scaling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToonOrder {
+    /// Quantize, then scale (eq. 13 as written): the bands shade with curvature.
+    QuantizeFirst,
+    /// Scale, then quantize: hard bands whose borders move with curvature.
+    ScaleFirst,
+}
+
+/// Which end of Gooch's tone scale the light falls on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GoochOrder {
+    /// Warm toward the light, cool away from it (Gooch et al. 1998; Real-Time Rendering).
+    WarmLit,
+    /// Eq. 14 as the paper prints it: cool at full light, warm away from it (the lit side
+    /// renders darker than the unlit side, and brightening a tone cools it).
+    Eq14AsPrinted,
+}
+
+/// How the frame's passes are laid out (the same technique either way; tests hold the two
+/// equal within stated tolerances).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum PassLayout {
+    /// One pass per step of the technique, each timed on its own: blur_h, blur_v+enhance,
+    /// curvature_h, curvature_v, shade.
+    Staged,
+    /// The vertical half of the curvature fused into the shading pass: one full-image pass
+    /// fewer.
+    Fused,
+}
