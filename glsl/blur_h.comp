@@ -4,42 +4,36 @@
 // constant field blurs to itself exactly:
 //   partial = (sum_a w_a m_a (n_a - n_c), sum_a w_a m_a)
 // The vertical half (blur_v_enhance.comp) completes the 2D Gaussian and divides.
+// Register tiling: an invocation blurs a row strip of STRIP pixels from one window of
+// STRIP + 2 BLUR_RADIUS taps, each loaded once (at sigma 1: 14 loads for 8 pixels
+// instead of 56); every pixel still adds its own taps in the order of a.
 #include "frame.glsl"
 #include "compute.glsl"
+#include "blur.glsl"
 
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;
 layout(set = 1, binding = 1, rgba32f) uniform writeonly image2D partial;
 
-float gauss(int offset) {
-    float s = frame.blur.x;
-    return exp(-0.5 * float(offset * offset) / (s * s));
-}
-
-void blur_row(ivec2 p) {
-    vec4 c = imageLoad(normal_depth, p);
-    if (c.w <= 0.0) {
-        imageStore(partial, p, vec4(0.0));
-        return;
-    }
-    bool depth_aware = (frame.mode.y & FLAG_DEPTH_AWARE_BLUR) != 0u;
-    int radius = int(frame.blur.y);
-    vec3 sum = vec3(0.0);
-    float weight = 0.0;
-    for (int a = -radius; a <= radius; ++a) {
-        ivec2 q = p + ivec2(a, 0);
-        if (!inside(q)) continue;
-        vec4 t = imageLoad(normal_depth, q);
-        if (t.w <= 0.0 || (depth_aware && !same_surface(t, c.w))) continue;
-        float w = gauss(a);
-        sum += w * (t.xyz - c.xyz);
-        weight += w;
-    }
-    imageStore(partial, p, vec4(sum, weight));
-}
-
 void main() {
-    for (int i = 0; i < PIXELS_PER_INVOCATION; ++i) {
-        ivec2 p = invocation_pixel(i);
-        if (inside(p)) blur_row(p);
+    ivec2 origin = strip_origin();
+    bool depth_aware = (frame.mode.y & FLAG_DEPTH_AWARE_BLUR) != 0u;
+    vec4 window[BLUR_WINDOW];  // (0, 0, 0, 0) outside the image, like background
+    [[unroll]] for (int t = 0; t < BLUR_WINDOW; ++t) {
+        ivec2 q = origin + strip_step() * (t - BLUR_RADIUS);
+        window[t] = inside(q) ? imageLoad(normal_depth, q) : vec4(0.0);
+    }
+    [[unroll]] for (int i = 0; i < STRIP; ++i) {
+        ivec2 p = origin + strip_step() * i;
+        vec4 c = window[i + BLUR_RADIUS];
+        vec3 sum = vec3(0.0);
+        float weight = 0.0;
+        [[unroll]] for (int a = -BLUR_RADIUS; a <= BLUR_RADIUS; ++a) {
+            vec4 t = window[i + BLUR_RADIUS + a];
+            if (t.w <= 0.0 || (depth_aware && !same_surface(t, c.w))) continue;
+            float w = gauss(a);
+            sum += w * (t.xyz - c.xyz);
+            weight += w;
+        }
+        if (inside(p)) imageStore(partial, p, c.w > 0.0 ? vec4(sum, weight) : vec4(0.0));
     }
 }

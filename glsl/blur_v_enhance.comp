@@ -7,8 +7,12 @@
 // (set only when the buffers are read back, e.g. for --dump) also (n_s, linear depth), the
 // blurred normals of the paper's Fig. 5; otherwise that store is skipped, since on lavapipe
 // every full-image store costs.
+// Register tiling: an invocation handles a column strip of STRIP pixels from one window of
+// STRIP + 2 BLUR_RADIUS rows of normals and partial sums, each loaded once.
+#define STRIP_ALONG_COLUMN
 #include "frame.glsl"
 #include "compute.glsl"
+#include "blur.glsl"
 #include "enhance.glsl"
 
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;
@@ -16,43 +20,41 @@ layout(set = 1, binding = 1, rgba32f) uniform readonly image2D partial;
 layout(set = 1, binding = 2, rgba32f) uniform writeonly image2D enhanced;
 layout(set = 1, binding = 3, rgba32f) uniform writeonly image2D blurred;
 
-float gauss(int offset) {
-    float s = frame.blur.x;
-    return exp(-0.5 * float(offset * offset) / (s * s));
-}
-
-void blur_column_and_enhance(ivec2 p) {
-    vec4 c = imageLoad(normal_depth, p);
-    bool write_blurred = (frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u;
-    if (c.w <= 0.0) {
-        imageStore(enhanced, p, vec4(0.0));
-        if (write_blurred) imageStore(blurred, p, vec4(0.0));
-        return;
-    }
-    bool depth_aware = (frame.mode.y & FLAG_DEPTH_AWARE_BLUR) != 0u;
-    int radius = int(frame.blur.y);
-    vec3 sum = vec3(0.0);
-    float weight = 0.0;
-    for (int b = -radius; b <= radius; ++b) {
-        ivec2 q = p + ivec2(0, b);
-        if (!inside(q)) continue;
-        vec4 t = imageLoad(normal_depth, q);
-        if (t.w <= 0.0 || (depth_aware && !same_surface(t, c.w))) continue;
-        // Row q's partial sums are relative to n_q; shift them to be relative to n_c.
-        vec4 h = imageLoad(partial, q);
-        float w = gauss(b);
-        sum += w * (h.xyz + h.w * (t.xyz - c.xyz));
-        weight += w * h.w;
-    }
-    vec3 n = c.xyz;
-    vec3 n_s = n + sum / weight;  // weight > 0: the centre tap always counts
-    imageStore(enhanced, p, vec4(enhance_normal(n, n_s, frame.mode.x, frame.blur.z), c.w));
-    if (write_blurred) imageStore(blurred, p, vec4(n_s, c.w));
-}
-
 void main() {
-    for (int i = 0; i < PIXELS_PER_INVOCATION; ++i) {
-        ivec2 p = invocation_pixel(i);
-        if (inside(p)) blur_column_and_enhance(p);
+    ivec2 origin = strip_origin();
+    bool write_blurred = (frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u;
+    bool depth_aware = (frame.mode.y & FLAG_DEPTH_AWARE_BLUR) != 0u;
+    vec4 taps[BLUR_WINDOW];  // (0, 0, 0, 0) outside the image, like background
+    vec4 rows[BLUR_WINDOW];
+    [[unroll]] for (int t = 0; t < BLUR_WINDOW; ++t) {
+        ivec2 q = origin + strip_step() * (t - BLUR_RADIUS);
+        bool in_image = inside(q);
+        taps[t] = in_image ? imageLoad(normal_depth, q) : vec4(0.0);
+        rows[t] = in_image ? imageLoad(partial, q) : vec4(0.0);
+    }
+    [[unroll]] for (int i = 0; i < STRIP; ++i) {
+        ivec2 p = origin + strip_step() * i;
+        vec4 c = taps[i + BLUR_RADIUS];
+        if (!inside(p)) continue;
+        if (c.w <= 0.0) {
+            imageStore(enhanced, p, vec4(0.0));
+            if (write_blurred) imageStore(blurred, p, vec4(0.0));
+            continue;
+        }
+        vec3 sum = vec3(0.0);
+        float weight = 0.0;
+        [[unroll]] for (int b = -BLUR_RADIUS; b <= BLUR_RADIUS; ++b) {
+            vec4 t = taps[i + BLUR_RADIUS + b];
+            if (t.w <= 0.0 || (depth_aware && !same_surface(t, c.w))) continue;
+            // Row q's partial sums are relative to n_q; shift them to be relative to n_c.
+            vec4 h = rows[i + BLUR_RADIUS + b];
+            float w = gauss(b);
+            sum += w * (h.xyz + h.w * (t.xyz - c.xyz));
+            weight += w * h.w;
+        }
+        vec3 n = c.xyz;
+        vec3 n_s = n + sum / weight;  // weight > 0: the centre tap always counts
+        imageStore(enhanced, p, vec4(enhance_normal(n, n_s, frame.mode.x, frame.blur.z), c.w));
+        if (write_blurred) imageStore(blurred, p, vec4(n_s, c.w));
     }
 }

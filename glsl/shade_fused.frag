@@ -38,7 +38,7 @@ void main() {
     vec4 g = imageLoad(normal_depth, pixel);
     bool store = (frame.mode.y & FLAG_STORE_FOR_READBACK) != 0u;
     const bool needs_k = TECHNIQUE == TECHNIQUE_GBS || TECHNIQUE == TECHNIQUE_RS || STYLE == STYLE_CURVATURE;
-    Curvature c = (needs_k && g.w > 0.0) ? estimate(pixel, ivec2(frame.viewport.xy)) : no_curvature();
+    Curvature c = (needs_k && g.w > 0.0) ? estimate(pixel, ivec2(frame.viewport.xy), store) : no_curvature();
     if (store) {
         imageStore(curvature, pixel, c.k);
         imageStore(direction, pixel, vec4(c.u, 0.0, 0.0));

@@ -7,7 +7,7 @@
 //!  normal_depth ─► [blur_h] ─► partial (horizontal Gaussian sums)
 //!  normal_depth, partial ─► [blur_v+enhance] ─► enhanced (n'.xyz, depth) (+ blurred n_s for --dump)
 //!  enhanced (or normal_depth) ─► [curvature_h] ─► curvature_a, curvature_b (row sums of D's taps)
-//!  staged: enhanced, row sums ─► [curvature_v] ─► curvature (k, k_u, k_v, w), direction (u.xy)
+//!  staged: enhanced, row sums ─► [curvature_v] ─► curvature (k, k_u, k_v, w) (+ direction u.xy for --dump)
 //!          normal_depth, enhanced, curvature ─► [shade] fullscreen ─► color (RGBA8 sRGB)
 //!  fused:  normal_depth, enhanced, row sums ─► [curvature_v+shade] fullscreen ─► color
 //!  --estimator shape-operator (not separable; either layout):
@@ -32,6 +32,7 @@ use crate::gpu::sync::{self, Use};
 use crate::gpu::{pipeline, Buffer, Gpu, Image, MemoryLocation, Owned};
 use crate::params::Estimator;
 use crate::params::RenderParams;
+use crate::passes::compute::Specialization;
 use crate::passes::gbuffer::{DEPTH_FORMAT, MESH_CURVATURE_FORMAT, NORMAL_DEPTH_FORMAT};
 use crate::passes::shade::COLOR_FORMAT;
 use crate::passes::{blur, curvature, ComputePass, GBufferPass, GpuMesh, ShadePass};
@@ -81,17 +82,22 @@ impl Passes {
     /// pipeline (the fused layout's pass or the staged one's, for the style, technique and
     /// estimator), which it returns for `FrameInputs::shading`.
     pub fn prepare(&mut self, gpu: &Arc<Gpu>, params: &RenderParams, plan: &FramePlan) -> Result<vk::Pipeline> {
-        let estimator = plan.estimator;
-        if plan.curvature && estimator.separable() {
-            self.curvature_h.prepare(gpu, estimator.index())?;
-            self.curvature_v.prepare(gpu, estimator.index())?;
+        let spec = specialization(plan);
+        if plan.enhance {
+            self.blur_h.prepare(gpu, spec)?;
+            self.blur_v_enhance.prepare(gpu, spec)?;
         }
-        // The staged shading reads k, not the estimator: one pipeline serves them all.
-        let (shade, estimator) = match plan.fused {
-            true => (&mut self.curvature_v_shade, estimator),
-            false => (&mut self.shade, crate::params::Estimator::Hessian),
+        if plan.curvature && plan.estimator.separable() {
+            self.curvature_h.prepare(gpu, spec)?;
+            self.curvature_v.prepare(gpu, spec)?;
+        }
+        // The staged shading reads k, not the estimator or the filters: one pipeline per
+        // number of lights serves them all.
+        let (shade, spec) = match plan.fused {
+            true => (&mut self.curvature_v_shade, spec),
+            false => (&mut self.shade, Specialization { lights: spec.lights, ..Specialization::default() }),
         };
-        shade.prepare(gpu, params.style.style, params.technique, estimator)
+        shade.prepare(gpu, params.style.style, params.technique, spec)
     }
 
     /// The timing scope name of the pass called `name`, if there is one.
@@ -106,6 +112,16 @@ impl Passes {
 }
 
 pub use crate::params::FramePlan;
+
+/// The specialization constants `plan`'s blur and curvature passes are compiled for.
+pub fn specialization(plan: &FramePlan) -> Specialization {
+    Specialization {
+        estimator: plan.estimator.index(),
+        blur_radius: plan.blur_radius,
+        half_size: plan.half_size,
+        lights: plan.lights,
+    }
+}
 
 /// One render target: what `Targets::new` allocates and `Targets::bytes` counts.
 struct Target {
@@ -198,7 +214,8 @@ pub struct Targets {
     pub curvature_b: Target2d,
     /// k, k_u, k_v (per pixel, before tanh), w.
     pub curvature: Target2d,
-    /// Unit direction of k_u in view x, y.
+    /// Unit direction of k_u in view x, y; written only when the float buffers are read
+    /// back (FLAG_STORE_FOR_READBACK: the shading does not read it).
     pub direction: Target2d,
     /// The shaded image (RGBA8 sRGB), always read back.
     /// The shading's linear colour before the 8-bit sRGB encoding (stored only when read back).
@@ -295,6 +312,7 @@ pub struct FrameInputs<'a> {
 pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameInputs) -> Result<()> {
     use sync::{COLOR_ATTACHMENT, COMPUTE_READ, COMPUTE_WRITE, DEPTH_ATTACHMENT, FRAGMENT_READ, SHADER_READ, STORAGE};
     let (plan, globals, extent) = (inputs.plan, inputs.globals, t.extent);
+    let spec = specialization(&plan);
     let (nd, depth, color) = (&t.normal_depth.image, &t.depth.image, &t.color.image);
     let mesh_k = &t.mesh_curvature.image;
     let (partial, enhanced, blurred) = (&t.partial.image, &t.enhanced.image, &t.blurred.image);
@@ -332,9 +350,9 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // Passes 2 and 3: normal blur, then its vertical half fused with the enhancement.
     if plan.enhance {
         rec.to(&[(partial, COMPUTE_WRITE)]);
-        passes.blur_h.dispatch(rec, globals, &[nd, partial], extent)?;
+        passes.blur_h.dispatch_specialized(rec, globals, &[nd, partial], extent, spec)?;
         rec.to(&[(partial, COMPUTE_READ), (enhanced, COMPUTE_WRITE), (blurred, COMPUTE_WRITE)]);
-        passes.blur_v_enhance.dispatch(rec, globals, &[nd, partial, enhanced, blurred], extent)?;
+        passes.blur_v_enhance.dispatch_specialized(rec, globals, &[nd, partial, enhanced, blurred], extent, spec)?;
         rec.to(&[(enhanced, SHADER_READ)]); // blurred is only read back
     }
     // n' where it was computed, else n itself.
@@ -345,8 +363,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let separable = plan.curvature && plan.estimator.separable();
     if separable {
         rec.to(&[(rows_a, COMPUTE_WRITE), (rows_b, COMPUTE_WRITE)]);
-        let estimator = plan.estimator.index();
-        passes.curvature_h.dispatch_specialized(rec, globals, &[normals, rows_a, rows_b], extent, estimator)?;
+        passes.curvature_h.dispatch_specialized(rec, globals, &[normals, rows_a, rows_b], extent, spec)?;
     }
     if plan.fused {
         // Pass 4b + 5, fused: the columns' sums inside the shading, where k is used (it is
@@ -360,7 +377,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
             rec.to(&[(rows_a, COMPUTE_READ), (rows_b, COMPUTE_READ), (curvature, COMPUTE_WRITE)]);
             rec.to(&[(direction, COMPUTE_WRITE), (mesh_k, COMPUTE_READ)]);
             let images = [normals, rows_a, rows_b, mesh_k, curvature, direction];
-            passes.curvature_v.dispatch_specialized(rec, globals, &images, extent, plan.estimator.index())?;
+            passes.curvature_v.dispatch_specialized(rec, globals, &images, extent, spec)?;
         } else if mesh_estimator {
             // The mesh's own curvature, averaged over the kernel's footprint.
             rec.to(&[(mesh_k, COMPUTE_READ), (curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);

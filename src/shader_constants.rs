@@ -23,6 +23,9 @@ shared_constants! {
     int LOCAL_SIZE = 8;
     /// Compute passes: horizontally adjacent pixels each invocation handles.
     int PIXELS_PER_INVOCATION = 4;
+    /// Register-tiled compute passes (blur, curvature): the pixels of an invocation's
+    /// strip, along a row or a column (glsl/include/compute.glsl strip_origin).
+    int STRIP = 8;
 
     /// Style indices: the shading pass's specialization constant STYLE.
     /// Blinn-Phong.

@@ -18,4 +18,17 @@ ivec2 invocation_pixel(int i) {
     return ivec2(int(gl_GlobalInvocationID.x) * PIXELS_PER_INVOCATION + i, int(gl_GlobalInvocationID.y));
 }
 
+// Register-tiled passes: an invocation handles STRIP adjacent pixels from strip_origin(),
+// one strip_step() apart: along a row, or along a column where the shader defines
+// STRIP_ALONG_COLUMN before including this file (the passes whose taps are vertical), so
+// that each texel of the strip's window is loaded once and reused by every pixel it
+// reaches. src/passes/compute.rs sizes the dispatch from the pass's `Strip`.
+#ifdef STRIP_ALONG_COLUMN
+ivec2 strip_step() { return ivec2(0, 1); }
+ivec2 strip_origin() { return ivec2(gl_GlobalInvocationID.x, gl_GlobalInvocationID.y * STRIP); }
+#else
+ivec2 strip_step() { return ivec2(1, 0); }
+ivec2 strip_origin() { return ivec2(gl_GlobalInvocationID.x * STRIP, gl_GlobalInvocationID.y); }
+#endif
+
 #endif

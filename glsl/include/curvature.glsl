@@ -42,6 +42,14 @@
 // (passes/compute.rs ESTIMATOR_CONSTANT_ID; ids 0 and 1 are the shading's STYLE, TECHNIQUE).
 layout(constant_id = 2) const uint ESTIMATOR = ESTIMATOR_HESSIAN;
 
+// The derivative filter's taps on each side, r / 2 (= frame.curvature.x): a specialization
+// constant too (passes/compute.rs Specialization), so the loops over the taps unroll and
+// the register-tiled passes keep a strip's window of taps in registers.
+layout(constant_id = 4) const int HALF_SIZE = 1;
+
+// The taps of one pixel's row or column: r.
+const int FILTER_TAPS = 2 * HALF_SIZE + 1;
+
 // The field the separable estimators differentiate (ESTIMATOR):
 //   hessian:    D = -n_xy / n_z, the depth slope (the paper's);
 //   rs:         D = -n_xy / n_z^0.4, MeshLab's softened slope (exponent in curvature.w);
@@ -86,16 +94,17 @@ Sums no_sums() {
 
 // Adds row b (offset from the pixel) with its sums a (curvature_a) and s (curvature_b).
 Sums add_row(Sums sums, int b, vec4 a, vec4 s, vec2 d_p) {
-    int half_size = int(frame.curvature.x);
     vec2 shift = s.zw - d_p;
-    sums.d_dx += smooth_tap(b + half_size) * (a.xy + shift * s.x);
-    sums.d_drow += diff_tap(b + half_size) * (a.zw + shift * s.y);
-    sums.valid += smooth_tap(b + half_size) * s.y;
+    sums.d_dx += smooth_tap(b + HALF_SIZE) * (a.xy + shift * s.x);
+    sums.d_drow += diff_tap(b + HALF_SIZE) * (a.zw + shift * s.y);
+    sums.valid += smooth_tap(b + HALF_SIZE) * s.y;
     return sums;
 }
 
-// The symmetrized Hessian of D from the sums, its eigenvalues, k and k_u's direction.
-Curvature from_sums(Sums sums, vec2 d_p) {
+// The symmetrized Hessian of D from the sums, its eigenvalues, k and, when `direction`
+// (only the read-back uses it: the shading does not), k_u's direction; otherwise u = 0
+// (its atan, sin and cos cost lavapipe about 3 ms a frame at 1024x768).
+Curvature from_sums(Sums sums, vec2 d_p, bool direction) {
     vec2 d_dx = sums.d_dx;
     vec2 d_dy = -sums.d_drow;
     // H = [[dDx/dx, dDx/dy], [dDy/dx, dDy/dy]], symmetrized.
@@ -116,10 +125,14 @@ Curvature from_sums(Sums sums, vec2 d_p) {
     float k_v = mean + radius;
     // The larger eigenvalue's eigenvector is at angle 0.5 atan2(2 hxy, hxx - hyy);
     // k_u's is perpendicular to it.
-    float angle = radius > 0.0 ? 0.5 * atan(2.0 * hxy, hxx - hyy) : 0.0;
+    vec2 u = vec2(0.0);
+    if (direction) {
+        float angle = radius > 0.0 ? 0.5 * atan(2.0 * hxy, hxx - hyy) : 0.0;
+        u = vec2(-sin(angle), cos(angle));
+    }
     float w = clamp(sums.valid, 0.0, 1.0);
     float k = curvature_measure(k_u + k_v, frame.curvature.y) * w;
-    return Curvature(vec4(k, k_u, k_v, w), vec2(-sin(angle), cos(angle)));
+    return Curvature(vec4(k, k_u, k_v, w), u);
 }
 
 // --estimator blend: `h` (the Hessian's, w in h.k.w) mixed with the mesh's curvature at
@@ -133,26 +146,40 @@ Curvature with_mesh(Curvature h, vec4 centre, ivec2 p) {
     return Curvature(vec4(k, k_u, k_v, h.k.w), h.u);
 }
 
-// The curvature at p from its column of curvature_h sums, loaded here (the fused shading
-// pass: one pixel per invocation).
-Curvature estimate(ivec2 p, ivec2 size) {
-    vec4 c = imageLoad(normals, p);
+// The curvature at the pixel p from its column: `column[j]` the normals (n' or n, with
+// depth) at row offset j - HALF_SIZE, `a[j]` and `s[j]` curvature_h's sums there, all
+// (0, 0, 0, 0) outside the image. Rows are added in order of their offset. With
+// `direction`, also k_u's direction (from_sums).
+Curvature estimate_column(ivec2 p, vec4 column[FILTER_TAPS], vec4 a[FILTER_TAPS], vec4 s[FILTER_TAPS], bool direction) {
+    vec4 c = column[HALF_SIZE];
     const bool blend = ESTIMATOR == ESTIMATOR_BLEND;
     if (!differentiable(c)) {
         return blend && c.w > 0.0 ? with_mesh(no_curvature(), c, p) : no_curvature();
     }
     vec2 d_p = depth_slope(c.xyz);
-    int half_size = int(frame.curvature.x);
     Sums sums = no_sums();
-    for (int b = -half_size; b <= half_size; ++b) {
-        ivec2 m = p + ivec2(0, b);
-        if (m.y < 0 || m.y >= size.y) continue;
-        vec4 t = imageLoad(normals, m);
-        if (!differentiable(t) || !same_surface(t, c.w)) continue;
-        sums = add_row(sums, b, imageLoad(curvature_a, m), imageLoad(curvature_b, m), d_p);
+    [[unroll]] for (int j = 0; j < FILTER_TAPS; ++j) {
+        if (!differentiable(column[j]) || !same_surface(column[j], c.w)) continue;
+        sums = add_row(sums, j - HALF_SIZE, a[j], s[j], d_p);
     }
-    Curvature h = from_sums(sums, d_p);
+    Curvature h = from_sums(sums, d_p, direction);
     return blend ? with_mesh(h, c, p) : h;
+}
+
+// The curvature at p, its column loaded here (the fused shading pass: one pixel per
+// invocation); k_u's direction only with `direction`.
+Curvature estimate(ivec2 p, ivec2 size, bool direction) {
+    vec4 column[FILTER_TAPS];
+    vec4 a[FILTER_TAPS];
+    vec4 s[FILTER_TAPS];
+    [[unroll]] for (int j = 0; j < FILTER_TAPS; ++j) {
+        ivec2 m = p + ivec2(0, j - HALF_SIZE);
+        bool in_image = m.y >= 0 && m.y < size.y;
+        column[j] = in_image ? imageLoad(normals, m) : vec4(0.0);
+        a[j] = in_image ? imageLoad(curvature_a, m) : vec4(0.0);
+        s[j] = in_image ? imageLoad(curvature_b, m) : vec4(0.0);
+    }
+    return estimate_column(p, column, a, s, direction);
 }
 
 #endif  // CURVATURE_ROWS_ONLY

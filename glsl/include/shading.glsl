@@ -10,6 +10,12 @@
 #include "frame.glsl"
 #include "theta.glsl"
 
+// The number of lights (frame.counts.x): a specialization constant (passes/compute.rs
+// Specialization), so the loops over the lights unroll. A loop bounded by the uniform cost
+// lavapipe 28 of the 46 ms of Blinn-Phong's pass at 1024x768 (masked iterations and
+// per-lane indexing of the light arrays).
+layout(constant_id = 5) const uint LIGHTS = 1u;
+
 // What scales a pixel's reflectances: the technique, the curvature k and, for GBS, the
 // two lobes' mapped curvature P.
 struct Scaling {
@@ -50,7 +56,7 @@ float specular_reflectance(vec3 n, vec3 l, vec3 v, float rho_d) {
 // Blinn-Phong, eq. 12: k_a L_a + sum [k_d L Theta(rho_d, P_d) + k_s L Theta(rho_s, P_s)].
 vec3 shade_phong(vec3 n, vec3 v, Scaling s) {
     vec3 color = frame.ambient.rgb;
-    for (uint i = 0u; i < frame.counts.x; ++i) {
+    [[unroll]] for (uint i = 0u; i < LIGHTS; ++i) {
         vec3 l = frame.light_direction[i].xyz;
         float rho_d = max(dot(n, l), 0.0);
         float rho_s = specular_reflectance(n, l, v, rho_d);
@@ -79,7 +85,7 @@ vec3 shade_toon(vec3 n, vec3 v, Scaling s) {
     vec3 color = frame.ambient.rgb;
     bool scale_first = (frame.mode.y & FLAG_TOON_SCALE_FIRST) != 0u;
     bool specular = (frame.mode.y & FLAG_TOON_SPECULAR) != 0u;
-    for (uint i = 0u; i < frame.counts.x; ++i) {
+    [[unroll]] for (uint i = 0u; i < LIGHTS; ++i) {
         vec3 l = frame.light_direction[i].xyz;
         float rho_d = max(dot(n, l), 0.0);
         float delta = scale_first ? toon_quantize(scale_diffuse(rho_d, s)) : scale_diffuse(toon_quantize(rho_d), s);
@@ -109,7 +115,7 @@ vec3 shade_gooch(vec3 n, vec3 v, Scaling s) {
     vec3 unlit = as_printed ? warm : cool;
     vec3 tone = vec3(0.0);
     vec3 highlight = vec3(0.0);
-    for (uint i = 0u; i < frame.counts.x; ++i) {
+    [[unroll]] for (uint i = 0u; i < LIGHTS; ++i) {
         vec3 l = frame.light_direction[i].xyz;
         float t = scale_diffuse(0.5 * (1.0 + dot(n, l)), s);
         tone += t * lit + (1.0 - t) * unlit;
@@ -118,7 +124,7 @@ vec3 shade_gooch(vec3 n, vec3 v, Scaling s) {
         float scaled_s = s.technique == TECHNIQUE_RS ? rho_s : scale_specular(rho_s, s);
         highlight += frame.light_color[i].rgb * frame.specular.rgb * scaled_s;
     }
-    return tone / float(max(frame.counts.x, 1u)) + highlight;
+    return tone / float(max(LIGHTS, 1u)) + highlight;
 }
 
 // Oklab (Ottosson 2020) from and to linear sRGB.

@@ -87,6 +87,18 @@ pub struct Enhancement {
     pub specular: Lobe,
 }
 
+impl Enhancement {
+    /// The normal blur's radius in pixels, ceil(3 sigma).
+    pub fn blur_radius(&self) -> u32 {
+        (3.0 * self.sigma).ceil() as u32
+    }
+
+    /// The derivative filter's taps on each side of its centre, r / 2.
+    pub fn half_size(&self) -> u32 {
+        self.kernel / 2
+    }
+}
+
 impl Default for Enhancement {
     /// The table's defaults (params/table.rs).
     fn default() -> Self {
@@ -166,6 +178,14 @@ pub struct FramePlan {
     pub fused: bool,
     /// Which curvature estimator's passes run (when `curvature`).
     pub estimator: Estimator,
+    /// The normal blur's radius (Enhancement::blur_radius): the blur passes are compiled
+    /// for it (a specialization constant), so their loops unroll over a register window.
+    pub blur_radius: u32,
+    /// The derivative filter's half size (Enhancement::half_size), likewise for the
+    /// separable curvature passes.
+    pub half_size: u32,
+    /// The number of lights, likewise for the shading passes.
+    pub lights: u32,
 }
 
 impl FramePlan {
@@ -186,6 +206,9 @@ impl FramePlan {
                 && (scales || params.style.style == Style::Curvature)
                 && params.enhancement.estimator.separable(),
             estimator: params.enhancement.estimator,
+            blur_radius: params.enhancement.blur_radius(),
+            half_size: params.enhancement.half_size(),
+            lights: params.lights.len().min(MAX_LIGHTS) as u32,
         }
     }
 }

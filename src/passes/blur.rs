@@ -3,7 +3,7 @@
 //! the vertical half saves a full-image pass, which on lavapipe costs about as much as the
 //! blur itself (its cost is per invocation, not per tap).
 
-use super::compute::ComputePass;
+use super::compute::{ComputePass, Invocation};
 use crate::error::Result;
 use crate::gpu::recorder::Slot;
 use crate::gpu::{shaders, Gpu, Owned};
@@ -20,10 +20,12 @@ pub const VERTICAL_AND_ENHANCE: &[Slot] =
 
 /// The horizontal blur pass.
 pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, HORIZONTAL, globals)
+    Ok(ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, HORIZONTAL, globals)?
+        .with_invocation(Invocation::RowStrip))
 }
 
 /// The vertical blur fused with the enhancement.
 pub fn vertical_and_enhance(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, VERTICAL_AND_ENHANCE, globals)
+    Ok(ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, VERTICAL_AND_ENHANCE, globals)?
+        .with_invocation(Invocation::ColumnStrip))
 }

@@ -16,7 +16,31 @@ use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-pub use crate::shader_constants::{LOCAL_SIZE, PIXELS_PER_INVOCATION};
+pub use crate::shader_constants::{LOCAL_SIZE, PIXELS_PER_INVOCATION, STRIP};
+
+/// Which pixels one invocation handles (glsl/include/compute.glsl).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Invocation {
+    /// PIXELS_PER_INVOCATION adjacent pixels along a row, each computed on its own.
+    Pixels,
+    /// A register tile: STRIP adjacent pixels along a row, sharing their row's taps.
+    RowStrip,
+    /// A register tile: STRIP adjacent pixels along a column, sharing their column's taps
+    /// (the shader defines STRIP_ALONG_COLUMN).
+    ColumnStrip,
+}
+
+impl Invocation {
+    /// The workgroups covering `extent`.
+    pub fn groups(self, extent: vk::Extent2D) -> (u32, u32) {
+        let (per_x, per_y) = match self {
+            Invocation::Pixels => (PIXELS_PER_INVOCATION, 1),
+            Invocation::RowStrip => (STRIP, 1),
+            Invocation::ColumnStrip => (1, STRIP),
+        };
+        (extent.width.div_ceil(LOCAL_SIZE * per_x), extent.height.div_ceil(LOCAL_SIZE * per_y))
+    }
+}
 
 /// A compute pipeline and its declared slots.
 pub struct ComputePass {
@@ -24,18 +48,42 @@ pub struct ComputePass {
     pub name: &'static str,
     /// The images it binds, in binding order.
     pub slots: &'static [Slot],
+    /// The pixels each invocation handles.
+    pub invocation: Invocation,
     shader: Spirv,
     layout: Owned<vk::PipelineLayout>,
-    /// Its pipelines by the value of the specialization constant ESTIMATOR (constant_id
-    /// `ESTIMATOR_CONSTANT_ID`; glsl/include/curvature.glsl): the unspecialized one under
-    /// 0 (the constant's default, hessian), others made by `prepare`.
-    pipelines: HashMap<u32, Owned<vk::Pipeline>>,
+    /// The pipeline with the shader's own constants (`dispatch`).
+    base: Owned<vk::Pipeline>,
+    /// Its pipelines specialized by `prepare` (`dispatch_specialized`).
+    pipelines: HashMap<Specialization, Owned<vk::Pipeline>>,
     _images: Owned<vk::DescriptorSetLayout>,
 }
 
-/// The constant_id of the curvature shaders' ESTIMATOR (0 and 1 are the shading pass's
-/// STYLE and TECHNIQUE, which include the same file).
-pub const ESTIMATOR_CONSTANT_ID: usize = 2;
+/// What a frame fixes that the blur, curvature and shading shaders are compiled for: their
+/// specialization constants, by constant_id (0 and 1 are the shading pass's STYLE and
+/// TECHNIQUE, which include the same files). A shader ignores the ids it does not declare.
+/// Compiled in, nothing branches on them per tap (lavapipe pays for both sides of a
+/// uniform branch), and loops over the blur's and the derivative filter's taps and over the
+/// lights unroll, so
+/// a strip's window of taps is loaded once into registers (glsl/include/compute.glsl).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Specialization {
+    /// ESTIMATOR (constant_id 2; glsl/include/curvature.glsl): `Estimator::index`.
+    pub estimator: u32,
+    /// BLUR_RADIUS (constant_id 3; blur_h, blur_v+enhance): the Gaussian's radius.
+    pub blur_radius: u32,
+    /// HALF_SIZE (constant_id 4; curvature.glsl): the derivative filter's half size.
+    pub half_size: u32,
+    /// LIGHTS (constant_id 5; shading.glsl): the number of lights.
+    pub lights: u32,
+}
+
+impl Specialization {
+    /// The values by constant_id.
+    pub fn constants(&self) -> [u32; 6] {
+        [0, 0, self.estimator, self.blur_radius, self.half_size, self.lights]
+    }
+}
 
 impl ComputePass {
     /// Builds the pass after checking `shader` declares exactly `slots` (passes/contract.rs).
@@ -51,21 +99,23 @@ impl ComputePass {
             descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::COMPUTE)?;
         let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), images.raw()], 0)?;
         let pipeline = crate::gpu::pipeline::compute(gpu, &format!("{name}.pipeline"), &layout, shader)?;
-        let pipelines = HashMap::from([(0, pipeline)]);
-        Ok(ComputePass { name, slots, shader, layout, pipelines, _images: images })
+        let (invocation, pipelines) = (Invocation::Pixels, HashMap::new());
+        Ok(ComputePass { name, slots, invocation, shader, layout, base: pipeline, pipelines, _images: images })
     }
 
-    /// Makes the pipeline specialized to ESTIMATOR = `estimator` (once): the estimator is
-    /// fixed per frame, so the shader is compiled for it rather than branching on it per
-    /// tap (lavapipe pays for both sides of a uniform branch).
-    pub fn prepare(&mut self, gpu: &Arc<Gpu>, estimator: u32) -> Result<()> {
-        if !self.pipelines.contains_key(&estimator) {
-            let mut constants = [0; ESTIMATOR_CONSTANT_ID + 1];
-            constants[ESTIMATOR_CONSTANT_ID] = estimator;
-            let name = format!("{}.pipeline(estimator {estimator})", self.name);
+    /// The pass with each invocation handling `invocation`'s pixels (as its shader does).
+    pub fn with_invocation(self, invocation: Invocation) -> ComputePass {
+        ComputePass { invocation, ..self }
+    }
+
+    /// Makes the pipeline specialized to `spec` (once per value).
+    pub fn prepare(&mut self, gpu: &Arc<Gpu>, spec: Specialization) -> Result<()> {
+        if !self.pipelines.contains_key(&spec) {
+            let name = format!("{}.pipeline({spec:?})", self.name);
+            let constants = spec.constants();
             let pipeline =
                 crate::gpu::pipeline::compute_specialized(gpu, &name, &self.layout, self.shader, &constants)?;
-            self.pipelines.insert(estimator, pipeline);
+            self.pipelines.insert(spec, pipeline);
         }
         Ok(())
     }
@@ -79,21 +129,33 @@ impl ComputePass {
         images: &[&Image],
         extent: vk::Extent2D,
     ) -> Result<()> {
-        self.dispatch_specialized(rec, globals, images, extent, 0)
+        self.record(rec, globals, images, extent, &self.base)
     }
 
-    /// `dispatch` with the pipeline specialized to ESTIMATOR = `estimator` (`prepare`).
+    /// `dispatch` with the pipeline specialized to `spec` (made by `prepare`).
     pub fn dispatch_specialized(
         &self,
         rec: &mut Recorder,
         globals: vk::DescriptorSet,
         images: &[&Image],
         extent: vk::Extent2D,
-        estimator: u32,
+        spec: Specialization,
     ) -> Result<()> {
-        let pipeline = self.pipelines.get(&estimator).ok_or_else(|| {
-            crate::Error::Device(format!("{}: no pipeline for estimator {estimator} (prepare it)", self.name))
-        })?;
+        let pipeline = self
+            .pipelines
+            .get(&spec)
+            .ok_or_else(|| crate::Error::Device(format!("{}: no pipeline for {spec:?} (prepare it)", self.name)))?;
+        self.record(rec, globals, images, extent, pipeline)
+    }
+
+    fn record(
+        &self,
+        rec: &mut Recorder,
+        globals: vk::DescriptorSet,
+        images: &[&Image],
+        extent: vk::Extent2D,
+        pipeline: &Owned<vk::Pipeline>,
+    ) -> Result<()> {
         assert_eq!(images.len(), self.slots.len(), "{}: one image per slot", self.name);
         let bound: Vec<_> = self
             .slots
@@ -105,8 +167,7 @@ impl ComputePass {
             .collect();
         let gpu = rec.gpu;
         rec.pass(self.name, "compute", &bound, |cmd| {
-            let groups_x = extent.width.div_ceil(LOCAL_SIZE * PIXELS_PER_INVOCATION);
-            let groups_y = extent.height.div_ceil(LOCAL_SIZE);
+            let (groups_x, groups_y) = self.invocation.groups(extent);
             let point = vk::PipelineBindPoint::COMPUTE;
             unsafe {
                 let d = &gpu.device;

@@ -10,7 +10,7 @@
 //! r x r pass fitting dN against dP (glsl/shape_operator.comp), not separable, so it always
 //! writes the curvature target for the staged shading pass.
 
-use super::compute::ComputePass;
+use super::compute::{ComputePass, Invocation};
 use crate::error::Result;
 use crate::gpu::recorder::Slot;
 use crate::gpu::{shaders, Gpu, Owned};
@@ -33,12 +33,14 @@ pub const VERTICAL: &[Slot] = &[
 
 /// The horizontal curvature pass, curvature_h (glsl/curvature_h.comp).
 pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "curvature_h", shaders::CURVATURE_H_COMP, HORIZONTAL, globals)
+    Ok(ComputePass::new(gpu, "curvature_h", shaders::CURVATURE_H_COMP, HORIZONTAL, globals)?
+        .with_invocation(Invocation::RowStrip))
 }
 
 /// The vertical curvature pass, curvature_v (glsl/curvature_v.comp).
 pub fn vertical(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "curvature_v", shaders::CURVATURE_V_COMP, VERTICAL, globals)
+    Ok(ComputePass::new(gpu, "curvature_v", shaders::CURVATURE_V_COMP, VERTICAL, globals)?
+        .with_invocation(Invocation::ColumnStrip))
 }
 
 /// normals (n' or n, with depth) -> curvature (k, k_u, k_v, w), direction (u.xy).

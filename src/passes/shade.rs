@@ -7,12 +7,13 @@
 //! staged pass does not read the estimator; the fused one computes the curvature). Its images are push descriptors
 //! bound by slot, like the compute passes'.
 
+use super::compute::Specialization;
 use super::contract;
 use crate::error::Result;
 use crate::gpu::pipeline::{self, GraphicsDesc};
 use crate::gpu::recorder::{Access, Recorder, Slot};
 use crate::gpu::{descriptors, shaders, sync, Gpu, Image, Owned};
-use crate::params::{Estimator, Style, Technique};
+use crate::params::{Style, Technique};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -51,7 +52,7 @@ pub struct ShadePass {
     /// Its render pass (the colour target).
     pub render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
-    pipelines: HashMap<(Style, Technique, Estimator), Owned<vk::Pipeline>>,
+    pipelines: HashMap<(Style, Technique, Specialization), Owned<vk::Pipeline>>,
     _inputs: Owned<vk::DescriptorSetLayout>,
 }
 
@@ -83,18 +84,21 @@ impl ShadePass {
         Ok(ShadePass { name, slots, shader, render_pass, layout, pipelines: HashMap::new(), _inputs: inputs })
     }
 
-    /// The pipeline for `style` and `technique`, made on first use.
+    /// The pipeline for `style` and `technique` (and, for the fused pass, the curvature
+    /// specialization `spec`), made on first use.
     pub fn prepare(
         &mut self,
         gpu: &Arc<Gpu>,
         style: Style,
         technique: Technique,
-        estimator: Estimator,
+        spec: Specialization,
     ) -> Result<vk::Pipeline> {
-        if let Some(p) = self.pipelines.get(&(style, technique, estimator)) {
+        if let Some(p) = self.pipelines.get(&(style, technique, spec)) {
             return Ok(p.raw());
         }
-        let name = format!("{}.pipeline({style:?}, {technique:?}, {estimator:?})", self.name);
+        let name = format!("{}.pipeline({style:?}, {technique:?}, {spec:?})", self.name);
+        let mut constants = spec.constants();
+        constants[..2].copy_from_slice(&[style.index(), technique.index()]);
         let pipeline = pipeline::graphics(
             gpu,
             &GraphicsDesc {
@@ -106,12 +110,12 @@ impl ShadePass {
                 vertex_bindings: &[],
                 vertex_attributes: &[],
                 depth_test: false,
-                fragment_constants: &[style.index(), technique.index(), estimator.index()],
+                fragment_constants: &constants,
                 color_attachments: 1,
             },
         )?;
         let raw = pipeline.raw();
-        self.pipelines.insert((style, technique, estimator), pipeline);
+        self.pipelines.insert((style, technique, spec), pipeline);
         Ok(raw)
     }
 
