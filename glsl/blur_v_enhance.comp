@@ -35,12 +35,6 @@ void main() {
     [[unroll]] for (int i = 0; i < STRIP; ++i) {
         ivec2 p = origin + strip_step() * i;
         vec4 c = taps[i + BLUR_RADIUS];
-        if (!inside(p)) continue;
-        if (c.w <= 0.0) {
-            imageStore(enhanced, p, vec4(0.0));
-            if (write_blurred) imageStore(blurred, p, vec4(0.0));
-            continue;
-        }
         vec3 sum = vec3(0.0);
         float weight = 0.0;
         [[unroll]] for (int b = -BLUR_RADIUS; b <= BLUR_RADIUS; ++b) {
@@ -52,9 +46,14 @@ void main() {
             sum += w * (h.xyz + h.w * (t.xyz - c.xyz));
             weight += w * h.w;
         }
+        // One store per image and pixel, background included (a store in each branch
+        // would be two masked stores per pixel on lavapipe).
+        bool covered = c.w > 0.0;
         vec3 n = c.xyz;
-        vec3 n_s = n + sum / weight;  // weight > 0: the centre tap always counts
-        imageStore(enhanced, p, vec4(enhance_normal(n, n_s, frame.mode.x, frame.blur.z), c.w));
-        if (write_blurred) imageStore(blurred, p, vec4(n_s, c.w));
+        vec3 n_s = n + sum / weight;  // where covered, weight > 0: the centre tap counts
+        vec4 n_enhanced = covered ? vec4(enhance_normal(n, n_s, frame.mode.x, frame.blur.z), c.w) : vec4(0.0);
+        if (!inside(p)) continue;
+        imageStore(enhanced, p, n_enhanced);
+        if (write_blurred) imageStore(blurred, p, covered ? vec4(n_s, c.w) : vec4(0.0));
     }
 }

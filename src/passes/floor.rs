@@ -69,11 +69,15 @@ pub fn measure(gpu: &Arc<Gpu>, timer: &mut GpuTimer, extent: vk::Extent2D, frame
         let mut rec = Recorder::new(gpu, cmd, timer);
         rec.discard(&[(&source, sync::STORAGE), (&destination, sync::STORAGE)]);
         rec.to(&[(&source, sync::COMPUTE_READ), (&destination, sync::COMPUTE_WRITE)]);
-        // An empty scope first: a pass is timed from the previous scope's end timestamp
-        // (gpu/timing.rs), since lavapipe writes a dispatch's begin timestamp late.
-        rec.pass("start", "marker", &[], |_| {})?;
+        // A pass is timed from the previous scope's end timestamp (gpu/timing.rs), since
+        // lavapipe writes a dispatch's begin timestamp late. The floor follows the same
+        // dispatch and a barrier, as a frame's passes follow theirs: after an empty scope
+        // instead, lavapipe wrote that scope's end timestamp late in some runs, and the
+        // floor came out at 0.2 ms where a read and write of the image takes 4 to 10.
         let bound = [(SLOTS[0], &source, sync::COMPUTE_READ), (SLOTS[1], &destination, sync::COMPUTE_WRITE)];
-        dispatch(&mut rec, &bound, &layout, &pipeline, shape, extent)?;
+        dispatch(&mut rec, "start", &bound, &layout, &pipeline, shape, extent)?;
+        rec.to(&[(&destination, sync::COMPUTE_WRITE)]);
+        dispatch(&mut rec, "floor", &bound, &layout, &pipeline, shape, extent)?;
         rec.finish();
         commands.end()?;
         let mut measured: Vec<FrameTimes> = Vec::new();
@@ -97,6 +101,7 @@ pub fn measure(gpu: &Arc<Gpu>, timer: &mut GpuTimer, extent: vk::Extent2D, frame
 
 fn dispatch(
     rec: &mut Recorder,
+    name: &'static str,
     bound: &[(Slot, &Image, sync::Use); 2],
     layout: &Owned<vk::PipelineLayout>,
     pipeline: &Owned<vk::Pipeline>,
@@ -104,7 +109,7 @@ fn dispatch(
     extent: vk::Extent2D,
 ) -> Result<()> {
     let gpu = rec.gpu;
-    rec.pass("floor", "compute", bound, |cmd| {
+    rec.pass(name, "compute", bound, |cmd| {
         let point = vk::PipelineBindPoint::COMPUTE;
         unsafe { gpu.device.cmd_bind_pipeline(cmd, point, pipeline.raw()) };
         descriptors::push_images(gpu, cmd, point, layout, 0, &[bound[0].1, bound[1].1]);
