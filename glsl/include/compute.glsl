@@ -1,12 +1,20 @@
 // Shared layout of the image-space compute passes. On lavapipe the cost of a dispatch is
-// dominated by per-invocation overhead, so each invocation handles PIXELS_PER_INVOCATION
-// horizontally adjacent pixels; src/passes/compute.rs sizes the dispatch to match.
+// dominated by per-invocation overhead, so each invocation handles several pixels: a
+// register-tiled strip of STRIP (below), or PIXELS_PER_INVOCATION horizontally adjacent
+// pixels computed one by one; src/passes/compute.rs (Invocation) sizes the dispatch to
+// match and checks the local size (passes/contract.rs).
 
 #ifndef COMPUTE_GLSL
 #define COMPUTE_GLSL
 
 // PIXELS_PER_INVOCATION and LOCAL_SIZE come from constants.glsl (src/shader_constants.rs).
+// Column strips run in 64 x 1 workgroups, so a workgroup reads whole 1 KB runs of each
+// row as an 8 x 8 workgroup of row strips does (Invocation::local_size).
+#ifdef STRIP_ALONG_COLUMN
+layout(local_size_x = LOCAL_SIZE * LOCAL_SIZE, local_size_y = 1, local_size_z = 1) in;
+#else
 layout(local_size_x = LOCAL_SIZE, local_size_y = LOCAL_SIZE, local_size_z = 1) in;
+#endif
 
 ivec2 image_size() { return ivec2(frame.viewport.xy); }
 

@@ -20,12 +20,16 @@ pub const VERTICAL_AND_ENHANCE: &[Slot] =
 
 /// The horizontal blur pass.
 pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    Ok(ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, HORIZONTAL, globals)?
-        .with_invocation(Invocation::RowStrip))
+    ComputePass::new(gpu, "blur_h", (shaders::BLUR_H_COMP, Invocation::RowStrip), HORIZONTAL, globals)
 }
 
 /// The vertical blur fused with the enhancement.
 pub fn vertical_and_enhance(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    Ok(ComputePass::new(gpu, "blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, VERTICAL_AND_ENHANCE, globals)?
-        .with_invocation(Invocation::ColumnStrip))
+    ComputePass::new(
+        gpu,
+        "blur_v+enhance",
+        (shaders::BLUR_V_ENHANCE_COMP, Invocation::ColumnStrip),
+        VERTICAL_AND_ENHANCE,
+        globals,
+    )
 }

@@ -31,14 +31,28 @@ pub enum Invocation {
 }
 
 impl Invocation {
+    /// The workgroup's shape in invocations (glsl/include/compute.glsl): 8 x 8, but 64 x 1
+    /// for column strips, so that a workgroup's strips cover 1 KB of each of its rows (at
+    /// RGBA32F), as a row-strip workgroup does, instead of 128 bytes of each of 64 rows. On
+    /// lavapipe at 1024x768 that cut blur_v+enhance from 25.6 to 22.0 ms and curvature_v
+    /// from 29.3 to 24.4 (interleaved runs); row strips with 64 x 1 workgroups gained 5 %
+    /// on their own passes and lost it in the next, so they stay 8 x 8.
+    pub fn local_size(self) -> [u32; 3] {
+        match self {
+            Invocation::ColumnStrip => [LOCAL_SIZE * LOCAL_SIZE, 1, 1],
+            _ => [LOCAL_SIZE, LOCAL_SIZE, 1],
+        }
+    }
+
     /// The workgroups covering `extent`.
     pub fn groups(self, extent: vk::Extent2D) -> (u32, u32) {
+        let [x, y, _] = self.local_size();
         let (per_x, per_y) = match self {
             Invocation::Pixels => (PIXELS_PER_INVOCATION, 1),
             Invocation::RowStrip => (STRIP, 1),
             Invocation::ColumnStrip => (1, STRIP),
         };
-        (extent.width.div_ceil(LOCAL_SIZE * per_x), extent.height.div_ceil(LOCAL_SIZE * per_y))
+        (extent.width.div_ceil(x * per_x), extent.height.div_ceil(y * per_y))
     }
 }
 
@@ -86,26 +100,22 @@ impl Specialization {
 }
 
 impl ComputePass {
-    /// Builds the pass after checking `shader` declares exactly `slots` (passes/contract.rs).
+    /// Builds the pass after checking `shader` declares exactly `slots` and the local size
+    /// `invocation` dispatches (passes/contract.rs).
     pub fn new(
         gpu: &Arc<Gpu>,
         name: &'static str,
-        shader: Spirv,
+        (shader, invocation): (Spirv, Invocation),
         slots: &'static [Slot],
         globals: &Owned<vk::DescriptorSetLayout>,
     ) -> Result<ComputePass> {
-        contract::check(name, shader, slots, true)?;
+        contract::check(name, shader, slots, Some(invocation.local_size()))?;
         let images =
             descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::COMPUTE)?;
         let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), images.raw()], 0)?;
         let pipeline = crate::gpu::pipeline::compute(gpu, &format!("{name}.pipeline"), &layout, shader)?;
-        let (invocation, pipelines) = (Invocation::Pixels, HashMap::new());
+        let pipelines = HashMap::new();
         Ok(ComputePass { name, slots, invocation, shader, layout, base: pipeline, pipelines, _images: images })
-    }
-
-    /// The pass with each invocation handling `invocation`'s pixels (as its shader does).
-    pub fn with_invocation(self, invocation: Invocation) -> ComputePass {
-        ComputePass { invocation, ..self }
     }
 
     /// Makes the pipeline specialized to `spec` (once per value).

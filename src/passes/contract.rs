@@ -9,23 +9,20 @@ use crate::gpu::recorder::{Access, Slot};
 use crate::gpu::reflect::BindingKind;
 use crate::gpu::shaders::{self, Spirv};
 use crate::passes::FrameUniforms;
-use crate::shader_constants::LOCAL_SIZE;
 
 /// SPIR-V's ImageFormat Rgba32f: the targets the passes bind are RGBA32F...
 const RGBA32F: u32 = 1;
 /// ...but for the scalar slots' R32F (SPIR-V ImageFormat R32f).
 const R32F: u32 = 3;
 
-/// Checks `shader` (of pass `pass`) against `slots`; `compute` also checks the local size.
-pub fn check(pass: &str, shader: Spirv, slots: &[Slot], compute: bool) -> Result<()> {
+/// Checks `shader` (of pass `pass`) against `slots`, and a compute shader's local size
+/// against `local_size`, the one its dispatch assumes.
+pub fn check(pass: &str, shader: Spirv, slots: &[Slot], local_size: Option<[u32; 3]>) -> Result<()> {
     let file = shader.0;
     let info = shaders::info(file)?;
     let wrong = |what: String| Err(Error::Device(format!("shader {file} does not match the {pass} pass: {what}")));
-    if compute && info.local_size != Some([LOCAL_SIZE, LOCAL_SIZE, 1]) {
-        return wrong(format!(
-            "local size {:?}, the dispatch assumes [{LOCAL_SIZE}, {LOCAL_SIZE}, 1]",
-            info.local_size
-        ));
+    if local_size.is_some() && info.local_size != local_size {
+        return wrong(format!("local size {:?}, the dispatch assumes {:?}", info.local_size, local_size));
     }
     for b in info.bindings.iter().filter(|b| b.set == 0) {
         let block = info.uniform_blocks.iter().find(|u| u.name == "FrameUniforms");
@@ -73,18 +70,33 @@ pub fn check(pass: &str, shader: Spirv, slots: &[Slot], compute: bool) -> Result
 mod tests {
     use super::*;
     use crate::gpu::shaders;
+    use crate::passes::compute::Invocation;
+
+    const ROWS: Option<[u32; 3]> = Some([8, 8, 1]);
 
     #[test]
     fn a_wrong_slot_list_names_the_shader_and_binding() {
         let slots = [Slot::read("normal_depth"), Slot::write("partial")];
-        check("blur_h", shaders::BLUR_H_COMP, &slots, true).unwrap();
+        check("blur_h", shaders::BLUR_H_COMP, &slots, ROWS).unwrap();
         let swapped = [Slot::read("partial"), Slot::write("normal_depth")];
-        let e = check("blur_h", shaders::BLUR_H_COMP, &swapped, true).unwrap_err().to_string();
+        let e = check("blur_h", shaders::BLUR_H_COMP, &swapped, ROWS).unwrap_err().to_string();
         assert!(e.contains("blur_h.comp") && e.contains("binding 0") && e.contains("\"normal_depth\""), "{e}");
         let access = [Slot::read("normal_depth"), Slot::read("partial")];
-        let e = check("blur_h", shaders::BLUR_H_COMP, &access, true).unwrap_err().to_string();
+        let e = check("blur_h", shaders::BLUR_H_COMP, &access, ROWS).unwrap_err().to_string();
         assert!(e.contains("binding 1") && e.contains("readonly"), "{e}");
-        let e = check("blur_h", shaders::BLUR_H_COMP, &slots[..1], true).unwrap_err().to_string();
+        let e = check("blur_h", shaders::BLUR_H_COMP, &slots[..1], ROWS).unwrap_err().to_string();
         assert!(e.contains("set 1 has bindings"), "{e}");
+    }
+
+    #[test]
+    fn a_local_size_other_than_the_dispatch_assumes_is_refused() {
+        let slots = [Slot::read("normal_depth"), Slot::write("partial")];
+        let column = Some(Invocation::ColumnStrip.local_size());
+        let e = check("blur_h", shaders::BLUR_H_COMP, &slots, column).unwrap_err().to_string();
+        assert!(e.contains("local size Some([8, 8, 1])") && e.contains("[64, 1, 1]"), "{e}");
+        let vertical =
+            [Slot::read("normal_depth"), Slot::read("partial"), Slot::write("enhanced"), Slot::write("blurred")];
+        check("blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, &vertical, column).unwrap();
+        assert!(check("blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, &vertical, ROWS).is_err());
     }
 }

@@ -79,10 +79,10 @@ impl GBufferPass {
 
     /// Builds the render pass and pipeline after checking the shaders (passes/contract.rs).
     pub fn new(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<GBufferPass> {
-        contract::check("gbuffer", shaders::GBUFFER_VERT, &[], false)?;
-        contract::check("gbuffer", shaders::GBUFFER_FRAG, &[], false)?;
-        contract::check("gbuffer", shaders::GBUFFER_MESH_VERT, &[], false)?;
-        contract::check("gbuffer", shaders::GBUFFER_MESH_FRAG, &[], false)?;
+        contract::check("gbuffer", shaders::GBUFFER_VERT, &[], None)?;
+        contract::check("gbuffer", shaders::GBUFFER_FRAG, &[], None)?;
+        contract::check("gbuffer", shaders::GBUFFER_MESH_VERT, &[], None)?;
+        contract::check("gbuffer", shaders::GBUFFER_MESH_FRAG, &[], None)?;
         let clear = vk::AttachmentLoadOp::CLEAR;
         let render_pass =
             pipeline::render_pass(gpu, "gbuffer.render_pass", &[NORMAL_DEPTH_FORMAT], clear, Some(DEPTH_FORMAT))?;

@@ -74,7 +74,7 @@ impl ShadePass {
         slots: &'static [Slot],
         globals: &Owned<vk::DescriptorSetLayout>,
     ) -> Result<ShadePass> {
-        contract::check(name, shader, slots, false)?;
+        contract::check(name, shader, slots, None)?;
         // Every pixel is written, so the old contents need not be loaded.
         let render_pass =
             pipeline::render_pass(gpu, "shade.render_pass", &[COLOR_FORMAT], vk::AttachmentLoadOp::DONT_CARE, None)?;
