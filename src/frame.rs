@@ -77,10 +77,10 @@ impl Passes {
         })
     }
 
-    /// Makes the pipelines a frame with `params` and `plan` records that depend on them
-    /// (on first use): the curvature passes specialized to the estimator, and the shading
-    /// pipeline (the fused layout's pass or the staged one's, for the style, technique and
-    /// estimator), which it returns for `FrameInputs::shading`.
+    /// Makes the pipelines a frame with `params` and `plan` records (on first use): the
+    /// compute passes it runs, specialized (`specialization`), and the shading pipeline (the
+    /// fused layout's pass or the staged one's, for the style, technique and
+    /// specialization), which it returns for `FrameInputs::shading`.
     pub fn prepare(&mut self, gpu: &Arc<Gpu>, params: &RenderParams, plan: &FramePlan) -> Result<vk::Pipeline> {
         let spec = specialization(plan);
         if plan.enhance {
@@ -90,6 +90,13 @@ impl Passes {
         if plan.curvature && plan.estimator.separable() {
             self.curvature_h.prepare(gpu, spec)?;
             self.curvature_v.prepare(gpu, spec)?;
+        } else if plan.curvature {
+            // The estimators that are not separable declare no constants.
+            let pass = match plan.estimator {
+                Estimator::Mesh => &mut self.mesh_curvature,
+                _ => &mut self.shape_operator,
+            };
+            pass.prepare(gpu, Specialization::default())?;
         }
         // The staged shading reads k, not the estimator or the filters: one pipeline per
         // number of lights serves them all.
@@ -102,10 +109,15 @@ impl Passes {
 
     /// The timing scope name of the pass called `name`, if there is one.
     pub fn scope_name(&self, name: &str) -> Option<&'static str> {
-        let computes = [&self.blur_h, &self.blur_v_enhance, &self.curvature_h, &self.curvature_v, &self.shape_operator]
-            .into_iter()
-            .chain([&self.mesh_curvature])
-            .map(|p| p.name);
+        let computes = [
+            &self.blur_h,
+            &self.blur_v_enhance,
+            &self.curvature_h,
+            &self.curvature_v,
+            &self.shape_operator,
+            &self.mesh_curvature,
+        ]
+        .map(|p| p.name);
         let shades = [&self.shade, &self.curvature_v_shade].map(|p| p.name);
         std::iter::once(GBufferPass::NAME).chain(computes).chain(shades).find(|n| *n == name)
     }
@@ -113,7 +125,7 @@ impl Passes {
 
 pub use crate::params::FramePlan;
 
-/// The specialization constants `plan`'s blur and curvature passes are compiled for.
+/// The specialization constants `plan`'s blur, curvature and shading passes are compiled for.
 pub fn specialization(plan: &FramePlan) -> Specialization {
     Specialization {
         estimator: plan.estimator.index(),
@@ -199,7 +211,8 @@ pub struct Targets {
     pub normal_depth: Target2d,
     /// Depth attachment of the G-buffer pass (D32).
     pub depth: Target2d,
-    /// The mesh's own k1 + k2 per view unit, interpolated (R32F; `--estimator mesh` only).
+    /// The mesh's own k1 + k2 per view unit, interpolated (R32F; drawn for `--estimator
+    /// mesh` and `blend` only).
     pub mesh_curvature: Target2d,
     /// Horizontal blur sums (sum w m (n - n_c), sum w m).
     pub partial: Target2d,
@@ -324,7 +337,6 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // shader use: a skipped pass leaves its output unwritten but in the layout the shading
     // pass's descriptors name.
     rec.discard(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT), (color, COLOR_ATTACHMENT)]);
-    // The mesh's curvature only where the mesh estimator draws it.
     // The mesh's curvature is drawn only for the estimators that read it; otherwise it
     // waits in GENERAL, bound but unread by the curvature's column sums.
     let mesh_channel = plan.draws_mesh_curvature();
@@ -336,8 +348,8 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let starts: Vec<_> =
         [nd, depth, mesh_k, color].iter().chain(&storage).map(|&i| (i, i.state.get().layout)).collect();
 
-    // Pass 1: G-buffer (with the mesh's curvature as a second attachment for the mesh
-    // estimator only: the others do not pay for its bandwidth).
+    // Pass 1: G-buffer (with the mesh's curvature as a second attachment for the mesh and
+    // blend estimators only: the others do not pay for its bandwidth).
     rec.to(&[(nd, COLOR_ATTACHMENT), (depth, DEPTH_ATTACHMENT)]);
     if mesh_channel {
         rec.to(&[(mesh_k, COLOR_ATTACHMENT)]);
@@ -350,9 +362,9 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // Passes 2 and 3: normal blur, then its vertical half fused with the enhancement.
     if plan.enhance {
         rec.to(&[(partial, COMPUTE_WRITE)]);
-        passes.blur_h.dispatch_specialized(rec, globals, &[nd, partial], extent, spec)?;
+        passes.blur_h.dispatch(rec, globals, &[nd, partial], extent, spec)?;
         rec.to(&[(partial, COMPUTE_READ), (enhanced, COMPUTE_WRITE), (blurred, COMPUTE_WRITE)]);
-        passes.blur_v_enhance.dispatch_specialized(rec, globals, &[nd, partial, enhanced, blurred], extent, spec)?;
+        passes.blur_v_enhance.dispatch(rec, globals, &[nd, partial, enhanced, blurred], extent, spec)?;
         rec.to(&[(enhanced, SHADER_READ)]); // blurred is only read back
     }
     // n' where it was computed, else n itself.
@@ -363,7 +375,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     let separable = plan.curvature && plan.estimator.separable();
     if separable {
         rec.to(&[(rows_a, COMPUTE_WRITE), (rows_b, COMPUTE_WRITE)]);
-        passes.curvature_h.dispatch_specialized(rec, globals, &[normals, rows_a, rows_b], extent, spec)?;
+        passes.curvature_h.dispatch(rec, globals, &[normals, rows_a, rows_b], extent, spec)?;
     }
     if plan.fused {
         // Pass 4b + 5, fused: the columns' sums inside the shading, where k is used (it is
@@ -377,16 +389,18 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
             rec.to(&[(rows_a, COMPUTE_READ), (rows_b, COMPUTE_READ), (curvature, COMPUTE_WRITE)]);
             rec.to(&[(direction, COMPUTE_WRITE), (mesh_k, COMPUTE_READ)]);
             let images = [normals, rows_a, rows_b, mesh_k, curvature, direction];
-            passes.curvature_v.dispatch_specialized(rec, globals, &images, extent, spec)?;
+            passes.curvature_v.dispatch(rec, globals, &images, extent, spec)?;
         } else if mesh_estimator {
             // The mesh's own curvature, averaged over the kernel's footprint.
             rec.to(&[(mesh_k, COMPUTE_READ), (curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
-            passes.mesh_curvature.dispatch(rec, globals, &[normals, mesh_k, curvature, direction], extent)?;
+            let images = [normals, mesh_k, curvature, direction];
+            passes.mesh_curvature.dispatch(rec, globals, &images, extent, Specialization::default())?;
         } else if plan.curvature {
             // The shape operator, one r x r pass (not separable: its least squares sums
             // products of two taps' differences).
             rec.to(&[(curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
-            passes.shape_operator.dispatch(rec, globals, &[normals, curvature, direction], extent)?;
+            let images = [normals, curvature, direction];
+            passes.shape_operator.dispatch(rec, globals, &images, extent, Specialization::default())?;
         }
         // Pass 5: shading.
         rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT), (linear, sync::FRAGMENT_WRITE)]);

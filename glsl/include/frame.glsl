@@ -24,9 +24,8 @@ layout(set = 0, binding = 0, std140) uniform FrameUniforms {
     vec4 diffuse;        // rgb: k_d
     vec4 specular;       // rgb: k_s; a: Blinn-Phong exponent f
     vec4 background;     // rgb: colour where no surface is; a: its alpha (0 transparent)
-    uvec4 counts;        // x: number of lights (the shading compiles it in: LIGHTS, shading.glsl)
     uvec4 mode;          // x: normal mode, y: FLAG_* bits (the estimator is a specialization constant)
-    vec4 blur;           // x: sigma, y: radius (pixels), z: lambda_n (sharpen), w: depth threshold
+    vec4 blur;           // x: sigma, y: radius (pixels; the blur passes compile it in), z: lambda_n (sharpen), w: depth threshold
     vec4 curvature;      // x: kernel half-size r / 2, y: s_k, z: n_z minimum, w: exponent of n_z in D (--estimator rs)
     vec4 lobes;          // x: lambda_d, y: alpha_d, z: lambda_s, w: alpha_s
     vec4 radiance_scaling;  // x: fixed point a, y: enhancement gamma

@@ -10,7 +10,7 @@
 #include "frame.glsl"
 #include "theta.glsl"
 
-// The number of lights (frame.counts.x): a specialization constant (passes/compute.rs
+// The number of lights (at most MAX_LIGHTS): a specialization constant (passes/compute.rs
 // Specialization), so the loops over the lights unroll. A loop bounded by the uniform cost
 // lavapipe 28 of the 46 ms of Blinn-Phong's pass at 1024x768 (masked iterations and
 // per-lane indexing of the light arrays).

@@ -66,9 +66,9 @@ pub struct ComputePass {
     pub invocation: Invocation,
     shader: Spirv,
     layout: Owned<vk::PipelineLayout>,
-    /// The pipeline with the shader's own constants (`dispatch`).
-    base: Owned<vk::Pipeline>,
-    /// Its pipelines specialized by `prepare` (`dispatch_specialized`).
+    /// Its pipelines, one per specialization, made by `prepare` (a shader ignores the
+    /// constants it does not declare: shape_operator and mesh_curvature take
+    /// `Specialization::default()`).
     pipelines: HashMap<Specialization, Owned<vk::Pipeline>>,
     _images: Owned<vk::DescriptorSetLayout>,
 }
@@ -113,9 +113,8 @@ impl ComputePass {
         let images =
             descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::COMPUTE)?;
         let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), images.raw()], 0)?;
-        let pipeline = crate::gpu::pipeline::compute(gpu, &format!("{name}.pipeline"), &layout, shader)?;
         let pipelines = HashMap::new();
-        Ok(ComputePass { name, slots, invocation, shader, layout, base: pipeline, pipelines, _images: images })
+        Ok(ComputePass { name, slots, invocation, shader, layout, pipelines, _images: images })
     }
 
     /// Makes the pipeline specialized to `spec` (once per value).
@@ -130,20 +129,10 @@ impl ComputePass {
         Ok(())
     }
 
-    /// Dispatches over the whole image with `images[i]` bound to slot i. Each image must
-    /// already have been moved to its use (sync::COMPUTE_READ or COMPUTE_WRITE).
+    /// Dispatches over the whole image with `images[i]` bound to slot i and the pipeline
+    /// specialized to `spec` (made by `prepare`). Each image must already have been moved
+    /// to its use (sync::COMPUTE_READ or COMPUTE_WRITE).
     pub fn dispatch(
-        &self,
-        rec: &mut Recorder,
-        globals: vk::DescriptorSet,
-        images: &[&Image],
-        extent: vk::Extent2D,
-    ) -> Result<()> {
-        self.record(rec, globals, images, extent, &self.base)
-    }
-
-    /// `dispatch` with the pipeline specialized to `spec` (made by `prepare`).
-    pub fn dispatch_specialized(
         &self,
         rec: &mut Recorder,
         globals: vk::DescriptorSet,
@@ -155,17 +144,6 @@ impl ComputePass {
             .pipelines
             .get(&spec)
             .ok_or_else(|| crate::Error::Device(format!("{}: no pipeline for {spec:?} (prepare it)", self.name)))?;
-        self.record(rec, globals, images, extent, pipeline)
-    }
-
-    fn record(
-        &self,
-        rec: &mut Recorder,
-        globals: vk::DescriptorSet,
-        images: &[&Image],
-        extent: vk::Extent2D,
-        pipeline: &Owned<vk::Pipeline>,
-    ) -> Result<()> {
         assert_eq!(images.len(), self.slots.len(), "{}: one image per slot", self.name);
         let bound: Vec<_> = self
             .slots

@@ -31,11 +31,10 @@ pub struct FrameUniforms {
     pub specular: Vec4,
     /// Background RGBA.
     pub background: Vec4,
-    /// (lights, 0, 0, 0).
-    pub counts: UVec4,
     /// (normal mode, FLAG_* bits, 0, 0).
     pub mode: UVec4,
-    /// (sigma, radius, lambda_n, depth threshold).
+    /// (sigma, radius, lambda_n, depth threshold); the blur passes compile the radius in
+    /// (BLUR_RADIUS), as the shading does the number of lights (LIGHTS).
     pub blur: Vec4,
     /// (kernel half size, s_k, nz_min, n_z exponent).
     pub curvature: Vec4,
@@ -115,7 +114,6 @@ impl FrameUniforms {
             diffuse: Vec3::from(m.diffuse).extend(0.0),
             specular: Vec3::from(m.specular).extend(m.shininess),
             background: Vec4::from(params.background),
-            counts: UVec4::new(params.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0),
             mode: UVec4::new(normal_mode, flags, 0, 0),
             blur: Vec4::new(e.sigma, e.blur_radius() as f32, e.sharpen, e.depth_threshold),
             curvature: Vec4::new(e.half_size() as f32, e.curvature_scale, e.nz_min, nz_exponent),
@@ -154,7 +152,6 @@ mod tests {
             ("diffuse", offset_of!(FrameUniforms, diffuse)),
             ("specular", offset_of!(FrameUniforms, specular)),
             ("background", offset_of!(FrameUniforms, background)),
-            ("counts", offset_of!(FrameUniforms, counts)),
             ("mode", offset_of!(FrameUniforms, mode)),
             ("blur", offset_of!(FrameUniforms, blur)),
             ("curvature", offset_of!(FrameUniforms, curvature)),
