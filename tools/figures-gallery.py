@@ -59,7 +59,7 @@ F=[
 sizes={}
 out=["# Figures","",
 "Every figure of the paper (SPEC section 10) that shows the technique, on real scans, made by one",
-"command: `tools/fetch-models && tools/figures` (release build, `nice`d; about 4 minutes on lavapipe",
+"command: `tools/fetch-models && tools/figures` (release build, `nice`d; about a minute on lavapipe",
 "with 2 cores once built). Each PNG has a `.json` beside it with the model and its triangle count,",
 "each tile's parameters, its GPU timings (at the passes' resolution; 2 warm-up and 3 measured",
 "frames) and its wall seconds. All panels are supersampled (`--supersample 2`: the passes at 2x",
