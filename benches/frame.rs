@@ -33,7 +33,7 @@ fn main() -> Result<(), gbshade::Error> {
         eprintln!("{note}");
         (table1::spec_for_path(&fallback), note)
     };
-    let options = GpuOptions { device: std::env::var("GBSHADE_DEVICE").ok(), validation: false };
+    let options = GpuOptions { device: std::env::var("GBSHADE_DEVICE").ok(), ..GpuOptions::default() };
     let mut renderer = Renderer::new(&options)?;
     let sweep = Sweep::quick(vec![model], frames, warmup);
     eprintln!(

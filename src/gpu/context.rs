@@ -19,14 +19,28 @@ pub struct GpuOptions {
     /// Pick the first device whose name contains this (case-insensitive).
     pub device: Option<String>,
     /// Enable the Khronos validation layer with synchronization validation.
+    ///
+    /// One validated GPU per process at a time: the layer Debian 12 ships (1.3.239) looks
+    /// its per-instance and per-device state up in a map that creating or destroying an
+    /// instance or device rewrites without a lock, so another thread's Vulkan call can read
+    /// it half-written (KhronosGroup/Vulkan-ValidationLayers#4391). `cargo run --example
+    /// validation_race` shows it: with validation the process dies in the layer (a call
+    /// through a null pointer) within seconds, without it runs 60 s clean. The tests take
+    /// turns (tests/common).
     pub validation: bool,
+    /// Print each validation message to standard error as it arrives (they are collected
+    /// either way: `Gpu::validation_messages`).
+    pub print_validation: bool,
 }
 
 impl GpuOptions {
-    /// Options from the environment: `GBSHADE_VALIDATION=1` turns validation on.
+    /// Options from the environment: `GBSHADE_VALIDATION=1` turns validation on and
+    /// `GBSHADE_QUIET_VALIDATION` (set to anything) stops its messages being printed as they
+    /// arrive.
     pub fn from_env(device: Option<String>) -> Self {
         let validation = std::env::var("GBSHADE_VALIDATION").map(|v| !v.is_empty() && v != "0").unwrap_or(false);
-        GpuOptions { device, validation }
+        let print_validation = std::env::var_os("GBSHADE_QUIET_VALIDATION").is_none();
+        GpuOptions { device, validation, print_validation }
     }
 }
 
@@ -49,6 +63,8 @@ pub struct DeviceInfo {
 #[derive(Default, Debug)]
 pub struct ValidationLog {
     messages: Mutex<Vec<String>>,
+    /// Whether each message is printed to standard error as well.
+    print: bool,
 }
 
 impl ValidationLog {
@@ -115,7 +131,7 @@ unsafe extern "system" fn validation_callback(
         CStr::from_ptr((*data).p_message).to_string_lossy().into_owned()
     };
     let line = format!("[{severity:?}] {message}");
-    if std::env::var_os("GBSHADE_QUIET_VALIDATION").is_none() {
+    if log.print {
         eprintln!("validation: {line}");
     }
     log.messages.lock().unwrap().push(line);
@@ -324,7 +340,7 @@ impl Gpu {
         let mut partial = PartialGpu { _log: None, instance: Some(instance.clone()), messenger: None, device: None };
 
         let (validation, messenger) = if options.validation && debug_utils {
-            let log = Arc::new(ValidationLog::default());
+            let log = Arc::new(ValidationLog { print: options.print_validation, ..ValidationLog::default() });
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
             let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
                 .message_severity(

@@ -10,27 +10,58 @@ use gbshade::scene::{CameraParams, Mesh, Projection};
 use gbshade::{GpuOptions, RenderOutput, Renderer, RunOptions};
 use glam::{Vec2, Vec3};
 use std::path::PathBuf;
+use std::sync::{Mutex, MutexGuard};
 
 /// The device the tests render on: lavapipe unless GBSHADE_TEST_DEVICE names another.
 pub fn test_device() -> String {
     std::env::var("GBSHADE_TEST_DEVICE").unwrap_or_else(|_| "llvmpipe".into())
 }
 
-/// A renderer on the test device with validation (and synchronization validation) on.
-pub fn renderer() -> Renderer {
-    std::env::set_var("GBSHADE_QUIET_VALIDATION", "1");
-    let options = GpuOptions { device: Some(test_device()), validation: true };
-    Renderer::new(&options).unwrap_or_else(|e| {
+/// A validated renderer and its turn: one at a time per test process (GpuOptions::validation
+/// says why: the validation layer races when one thread creates or destroys a device while
+/// another calls into Vulkan). It is used as a Renderer; `finish` ends it.
+pub struct TestRenderer {
+    renderer: Renderer,
+    // Dropped after the renderer: the next test's device is made once this one is gone.
+    _turn: MutexGuard<'static, ()>,
+}
+
+impl std::ops::Deref for TestRenderer {
+    type Target = Renderer;
+    fn deref(&self) -> &Renderer {
+        &self.renderer
+    }
+}
+
+impl std::ops::DerefMut for TestRenderer {
+    fn deref_mut(&mut self) -> &mut Renderer {
+        &mut self.renderer
+    }
+}
+
+/// Whose turn it is to hold a validated renderer in this process.
+static VALIDATED_RENDERER: Mutex<()> = Mutex::new(());
+
+/// A renderer on the test device with validation (and synchronization validation) on,
+/// once no other test of this process holds one. Its messages are collected for `finish`,
+/// not printed.
+pub fn renderer() -> TestRenderer {
+    // A test that panicked while holding its turn poisons the lock; the turn is still free.
+    let turn = VALIDATED_RENDERER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let options = GpuOptions { device: Some(test_device()), validation: true, print_validation: false };
+    let renderer = Renderer::new(&options).unwrap_or_else(|e| {
         panic!(
             "the tests need a Vulkan device named {:?} with validation layers: {e}\n\
              install them with: apt-get install mesa-vulkan-drivers vulkan-validationlayers libvulkan1",
             test_device()
         )
-    })
+    });
+    TestRenderer { renderer, _turn: turn }
 }
 
 /// Drops the renderer (so teardown is validated too) and fails on any validation message.
-pub fn finish(renderer: Renderer) {
+pub fn finish(renderer: TestRenderer) {
+    let TestRenderer { renderer, _turn } = renderer;
     let log = renderer.gpu().validation_log().expect("tests run with validation");
     drop(renderer);
     let messages = log.messages();
