@@ -78,38 +78,33 @@ impl Passes {
     }
 
     /// Makes the pipelines a frame with `params` and `plan` records (on first use): the
-    /// compute passes it runs, specialized (`specialization`), and the shading pipeline (the
-    /// fused layout's pass or the staged one's, for the style, technique and
-    /// specialization), which it returns for `FrameInputs::shading`.
+    /// compute passes it runs, specialized (`specialization`; each pass keeps only the
+    /// constants its shader declares), and the shading pipeline (the fused layout's pass or
+    /// the staged one's, for the style and technique), which it returns for
+    /// `FrameInputs::shading`.
     pub fn prepare(&mut self, gpu: &Arc<Gpu>, params: &RenderParams, plan: &FramePlan) -> Result<vk::Pipeline> {
         let spec = specialization(plan);
         if plan.enhance {
             self.blur_h.prepare(gpu, spec)?;
             self.blur_v_enhance.prepare(gpu, spec)?;
         }
-        if plan.curvature && plan.estimator.separable() {
-            self.curvature_h.prepare(gpu, spec)?;
-            self.curvature_v.prepare(gpu, spec)?;
-        } else if plan.curvature {
-            // The estimators that are not separable declare no constants.
-            let pass = match plan.estimator {
-                Estimator::Mesh => &mut self.mesh_curvature,
-                _ => &mut self.shape_operator,
-            };
-            pass.prepare(gpu, Specialization::default())?;
+        if plan.curvature {
+            match plan.estimator {
+                e if e.separable() => {
+                    self.curvature_h.prepare(gpu, spec)?;
+                    self.curvature_v.prepare(gpu, spec)?;
+                }
+                Estimator::Mesh => self.mesh_curvature.prepare(gpu, spec)?,
+                _ => self.shape_operator.prepare(gpu, spec)?,
+            }
         }
-        // The staged shading reads k, not the estimator or the filters: one pipeline per
-        // number of lights serves them all.
-        let (shade, spec) = match plan.fused {
-            true => (&mut self.curvature_v_shade, spec),
-            false => (&mut self.shade, Specialization { lights: spec.lights, ..Specialization::default() }),
-        };
+        let shade = if plan.fused { &mut self.curvature_v_shade } else { &mut self.shade };
         shade.prepare(gpu, params.style.style, params.technique, spec)
     }
 
-    /// The timing scope name of the pass called `name`, if there is one.
-    pub fn scope_name(&self, name: &str) -> Option<&'static str> {
-        let computes = [
+    /// The compute passes, in recording order.
+    fn computes(&self) -> [&ComputePass; 6] {
+        [
             &self.blur_h,
             &self.blur_v_enhance,
             &self.curvature_h,
@@ -117,9 +112,21 @@ impl Passes {
             &self.shape_operator,
             &self.mesh_curvature,
         ]
-        .map(|p| p.name);
+    }
+
+    /// The timing scope name of the pass called `name`, if there is one.
+    pub fn scope_name(&self, name: &str) -> Option<&'static str> {
+        let computes = self.computes().map(|p| p.name);
         let shades = [&self.shade, &self.curvature_v_shade].map(|p| p.name);
         std::iter::once(GBufferPass::NAME).chain(computes).chain(shades).find(|n| *n == name)
+    }
+
+    /// How many pipelines each specialized pass has made so far (one per value of the
+    /// constants its shader declares that a frame asked for).
+    pub fn pipeline_counts(&self) -> Vec<(&'static str, usize)> {
+        let computes = self.computes().map(|p| (p.name, p.pipeline_count()));
+        let shades = [&self.shade, &self.curvature_v_shade].map(|p| (p.name, p.pipeline_count()));
+        computes.into_iter().chain(shades).collect()
     }
 }
 
@@ -394,13 +401,13 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
             // The mesh's own curvature, averaged over the kernel's footprint.
             rec.to(&[(mesh_k, COMPUTE_READ), (curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
             let images = [normals, mesh_k, curvature, direction];
-            passes.mesh_curvature.dispatch(rec, globals, &images, extent, Specialization::default())?;
+            passes.mesh_curvature.dispatch(rec, globals, &images, extent, spec)?;
         } else if plan.curvature {
             // The shape operator, one r x r pass (not separable: its least squares sums
             // products of two taps' differences).
             rec.to(&[(curvature, COMPUTE_WRITE), (direction, COMPUTE_WRITE)]);
             let images = [normals, curvature, direction];
-            passes.shape_operator.dispatch(rec, globals, &images, extent, Specialization::default())?;
+            passes.shape_operator.dispatch(rec, globals, &images, extent, spec)?;
         }
         // Pass 5: shading.
         rec.to(&[(curvature, FRAGMENT_READ), (color, COLOR_ATTACHMENT), (linear, sync::FRAGMENT_WRITE)]);

@@ -144,6 +144,11 @@ impl Renderer {
         &self.gpu
     }
 
+    /// How many pipelines each specialized pass has made so far (Passes::pipeline_counts).
+    pub fn pipeline_counts(&self) -> Vec<(&'static str, usize)> {
+        self.passes.pipeline_counts()
+    }
+
     /// The floor at `width` x `height` (passes/floor.rs): the fastest read-write RGBA32F
     /// compute pass over the image, over `frames` submissions after `warmup`.
     pub fn measure_floor(

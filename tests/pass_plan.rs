@@ -102,3 +102,38 @@ fn each_estimator_times_exactly_its_passes() {
     }
     common::finish(renderer);
 }
+
+/// A pass compiles one pipeline per value of the constants its shader declares, and shares
+/// it between frames that differ only in the others (passes/compute.rs Specialization::only):
+/// three kernels make three curvature pipelines but one blur pipeline, two blur widths one
+/// curvature pipeline, and the staged shading's one serves every estimator and kernel.
+#[test]
+fn frames_share_the_pipelines_of_constants_a_pass_ignores() {
+    use gbshade::params::Estimator;
+    let mut renderer = common::renderer();
+    let mesh = builtin::by_name("sphere").unwrap();
+    let base = RenderParams { width: 48, height: 40, passes: PassLayout::Staged, ..Default::default() };
+    for kernel in [3, 5, 7] {
+        let mut params = base.clone();
+        params.enhancement.kernel = kernel;
+        params.enhancement.estimator = Estimator::Hessian;
+        common::render(&mut renderer, &mesh, &params);
+    }
+    for sigma in [1.0, 2.0] {
+        let mut params = base.clone();
+        params.enhancement.sigma = sigma;
+        params.enhancement.estimator = Estimator::Divergence;
+        common::render(&mut renderer, &mesh, &params);
+    }
+    let counts = renderer.pipeline_counts();
+    let count = |name: &str| counts.iter().find(|(n, _)| *n == name).map(|&(_, c)| c).unwrap();
+    // Kernels 3, 5, 7 at sigma 1, then sigma 2.
+    assert_eq!(count("blur_h"), 2, "{counts:?}");
+    assert_eq!(count("blur_v+enhance"), 2, "{counts:?}");
+    // Hessian at three kernels, divergence at the default kernel.
+    assert_eq!(count("curvature_h"), 4, "{counts:?}");
+    assert_eq!(count("curvature_v"), 4, "{counts:?}");
+    assert_eq!(count("shade"), 1, "{counts:?}");
+    assert_eq!(count("curvature_v+shade"), 0, "{counts:?}");
+    common::finish(renderer);
+}

@@ -7,7 +7,7 @@
 #ifndef COMPUTE_GLSL
 #define COMPUTE_GLSL
 
-// PIXELS_PER_INVOCATION and LOCAL_SIZE come from constants.glsl (src/shader_constants.rs).
+// PIXELS_PER_INVOCATION, STRIP and LOCAL_SIZE come from constants.glsl (src/shader_constants.rs).
 // Column strips run in 64 x 1 workgroups, so a workgroup reads whole 1 KB runs of each
 // row as an 8 x 8 workgroup of row strips does (Invocation::local_size).
 #ifdef STRIP_ALONG_COLUMN
@@ -30,7 +30,7 @@ ivec2 invocation_pixel(int i) {
 // one strip_step() apart: along a row, or along a column where the shader defines
 // STRIP_ALONG_COLUMN before including this file (the passes whose taps are vertical), so
 // that each texel of the strip's window is loaded once and reused by every pixel it
-// reaches. src/passes/compute.rs sizes the dispatch from the pass's `Strip`.
+// reaches. src/passes/compute.rs sizes the dispatch from the pass's `Invocation`.
 #ifdef STRIP_ALONG_COLUMN
 ivec2 strip_step() { return ivec2(0, 1); }
 ivec2 strip_origin() { return ivec2(gl_GlobalInvocationID.x, gl_GlobalInvocationID.y * STRIP); }

@@ -39,7 +39,7 @@
 
 // The estimator (--estimator; ESTIMATOR_* in constants.glsl): a specialization constant,
 // so each pipeline is compiled for one and nothing branches on it per tap
-// (passes/compute.rs ESTIMATOR_CONSTANT_ID; ids 0 and 1 are the shading's STYLE, TECHNIQUE).
+// (passes/compute.rs Specialization; ids 0 and 1 are the shading's STYLE, TECHNIQUE).
 layout(constant_id = 2) const uint ESTIMATOR = ESTIMATOR_HESSIAN;
 
 // The derivative filter's taps on each side, r / 2 (= frame.curvature.x): a specialization

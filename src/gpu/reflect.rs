@@ -65,6 +65,8 @@ pub struct ShaderInfo {
     pub bindings: Cow<'static, [Binding]>,
     /// Its uniform blocks.
     pub uniform_blocks: Cow<'static, [Block]>,
+    /// The constant_ids of its specialization constants, ascending.
+    pub spec_constants: Cow<'static, [u32]>,
 }
 
 // The SPIR-V opcodes, decorations and storage classes read here (SPIR-V 1.6 specification).
@@ -87,6 +89,7 @@ const OP_MEMBER_DECORATE: u32 = 72;
 const OP_EXECUTION_MODE_ID: u32 = 331;
 const MODE_LOCAL_SIZE: u32 = 17;
 const MODE_LOCAL_SIZE_ID: u32 = 38;
+const DECORATION_SPEC_ID: u32 = 1;
 const DECORATION_ARRAY_STRIDE: u32 = 6;
 const DECORATION_MATRIX_STRIDE: u32 = 7;
 const DECORATION_NON_WRITABLE: u32 = 24;
@@ -104,7 +107,8 @@ fn string(words: &[u32]) -> String {
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
-/// Reads the bindings, local size and uniform blocks of one SPIR-V module.
+/// Reads the bindings, local size, uniform blocks and specialization constant ids of one
+/// SPIR-V module.
 pub fn parse(file: &str, words: &[u32]) -> Result<ShaderInfo, String> {
     if words.len() < 5 || words[0] != 0x0723_0203 {
         return Err(format!("{file}: not a SPIR-V module"));
@@ -245,11 +249,15 @@ pub fn parse(file: &str, words: &[u32]) -> Result<ShaderInfo, String> {
         bindings.push(Binding { set, binding, name: Cow::Owned(name), kind });
     }
     bindings.sort_by_key(|b| (b.set, b.binding));
+    let mut spec_constants: Vec<u32> =
+        decorations.iter().filter(|((_, d), _)| *d == DECORATION_SPEC_ID).map(|(_, &id)| id).collect();
+    spec_constants.sort_unstable();
     Ok(ShaderInfo {
         file: Cow::Owned(file.to_string()),
         local_size,
         bindings: Cow::Owned(bindings),
         uniform_blocks: Cow::Owned(uniform_blocks),
+        spec_constants: Cow::Owned(spec_constants),
     })
 }
 
@@ -279,7 +287,7 @@ pub fn to_rust(shaders: &[ShaderInfo]) -> String {
             }
             out.push_str("]) },\n");
         }
-        out.push_str("        ]),\n    },\n");
+        let _ = writeln!(out, "        ]),\n        spec_constants: Cow::Borrowed(&{:?}),\n    }},", s.spec_constants);
     }
     out.push_str("];\n");
     out

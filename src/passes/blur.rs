@@ -20,7 +20,7 @@ pub const VERTICAL_AND_ENHANCE: &[Slot] =
 
 /// The horizontal blur pass.
 pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "blur_h", (shaders::BLUR_H_COMP, Invocation::RowStrip), HORIZONTAL, globals)
+    ComputePass::new(gpu, "blur_h", shaders::BLUR_H_COMP, Invocation::RowStrip, HORIZONTAL, globals)
 }
 
 /// The vertical blur fused with the enhancement.
@@ -28,7 +28,8 @@ pub fn vertical_and_enhance(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLay
     ComputePass::new(
         gpu,
         "blur_v+enhance",
-        (shaders::BLUR_V_ENHANCE_COMP, Invocation::ColumnStrip),
+        shaders::BLUR_V_ENHANCE_COMP,
+        Invocation::ColumnStrip,
         VERTICAL_AND_ENHANCE,
         globals,
     )

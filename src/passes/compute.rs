@@ -66,25 +66,26 @@ pub struct ComputePass {
     pub invocation: Invocation,
     shader: Spirv,
     layout: Owned<vk::PipelineLayout>,
-    /// Its pipelines, one per specialization, made by `prepare` (a shader ignores the
-    /// constants it does not declare: shape_operator and mesh_curvature take
-    /// `Specialization::default()`).
+    /// The constant_ids its shader declares (reflection).
+    declared: &'static [u32],
+    /// Its pipelines, made by `prepare`, keyed by the specialization `only` of `declared`.
     pipelines: HashMap<Specialization, Owned<vk::Pipeline>>,
     _images: Owned<vk::DescriptorSetLayout>,
 }
 
 /// What a frame fixes that the blur, curvature and shading shaders are compiled for: their
 /// specialization constants, by constant_id (0 and 1 are the shading pass's STYLE and
-/// TECHNIQUE, which include the same files). A shader ignores the ids it does not declare.
-/// Compiled in, nothing branches on them per tap (lavapipe pays for both sides of a
-/// uniform branch), and loops over the blur's and the derivative filter's taps and over the
-/// lights unroll, so
-/// a strip's window of taps is loaded once into registers (glsl/include/compute.glsl).
+/// TECHNIQUE, which include the same files). Compiled in, nothing branches on them per tap
+/// (lavapipe pays for both sides of a uniform branch), and the loops over the blur's and
+/// the derivative filter's taps and over the lights unroll, so a strip's window of taps is
+/// loaded once into registers (glsl/include/compute.glsl). A pass keys its pipelines by
+/// `only` the constants its shader declares, so frames that differ in the others share
+/// them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Specialization {
     /// ESTIMATOR (constant_id 2; glsl/include/curvature.glsl): `Estimator::index`.
     pub estimator: u32,
-    /// BLUR_RADIUS (constant_id 3; blur_h, blur_v+enhance): the Gaussian's radius.
+    /// BLUR_RADIUS (constant_id 3; glsl/include/blur.glsl): the Gaussian's radius.
     pub blur_radius: u32,
     /// HALF_SIZE (constant_id 4; curvature.glsl): the derivative filter's half size.
     pub half_size: u32,
@@ -93,9 +94,27 @@ pub struct Specialization {
 }
 
 impl Specialization {
-    /// The values by constant_id.
+    /// The constant_ids of the fields, in field order.
+    const IDS: [u32; 4] = [2, 3, 4, 5];
+
+    fn fields(&self) -> [u32; 4] {
+        [self.estimator, self.blur_radius, self.half_size, self.lights]
+    }
+
+    /// The values by constant_id (ids 0 and 1 at 0: the shading pass sets them).
     pub fn constants(&self) -> [u32; 6] {
-        [0, 0, self.estimator, self.blur_radius, self.half_size, self.lights]
+        let mut constants = [0; 6];
+        for (id, value) in Self::IDS.into_iter().zip(self.fields()) {
+            constants[id as usize] = value;
+        }
+        constants
+    }
+
+    /// The constants a shader declaring the constant_ids `declared` reads; the others 0.
+    pub fn only(&self, declared: &[u32]) -> Specialization {
+        let [estimator, blur_radius, half_size, lights] =
+            std::array::from_fn(|i| if declared.contains(&Self::IDS[i]) { self.fields()[i] } else { 0 });
+        Specialization { estimator, blur_radius, half_size, lights }
     }
 }
 
@@ -105,7 +124,8 @@ impl ComputePass {
     pub fn new(
         gpu: &Arc<Gpu>,
         name: &'static str,
-        (shader, invocation): (Spirv, Invocation),
+        shader: Spirv,
+        invocation: Invocation,
         slots: &'static [Slot],
         globals: &Owned<vk::DescriptorSetLayout>,
     ) -> Result<ComputePass> {
@@ -113,12 +133,15 @@ impl ComputePass {
         let images =
             descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::COMPUTE)?;
         let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), images.raw()], 0)?;
+        let declared: &'static [u32] = &crate::gpu::shaders::info(shader.0)?.spec_constants;
         let pipelines = HashMap::new();
-        Ok(ComputePass { name, slots, invocation, shader, layout, pipelines, _images: images })
+        Ok(ComputePass { name, slots, invocation, shader, layout, declared, pipelines, _images: images })
     }
 
-    /// Makes the pipeline specialized to `spec` (once per value).
+    /// Makes the pipeline specialized to `spec` (once per value of the constants its shader
+    /// declares).
     pub fn prepare(&mut self, gpu: &Arc<Gpu>, spec: Specialization) -> Result<()> {
+        let spec = spec.only(self.declared);
         if !self.pipelines.contains_key(&spec) {
             let name = format!("{}.pipeline({spec:?})", self.name);
             let constants = spec.constants();
@@ -127,6 +150,11 @@ impl ComputePass {
             self.pipelines.insert(spec, pipeline);
         }
         Ok(())
+    }
+
+    /// How many pipelines `prepare` has made.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
     }
 
     /// Dispatches over the whole image with `images[i]` bound to slot i and the pipeline
@@ -142,7 +170,7 @@ impl ComputePass {
     ) -> Result<()> {
         let pipeline = self
             .pipelines
-            .get(&spec)
+            .get(&spec.only(self.declared))
             .ok_or_else(|| crate::Error::Device(format!("{}: no pipeline for {spec:?} (prepare it)", self.name)))?;
         assert_eq!(images.len(), self.slots.len(), "{}: one image per slot", self.name);
         let bound: Vec<_> = self
@@ -166,5 +194,38 @@ impl ComputePass {
             unsafe { gpu.device.cmd_dispatch(cmd, groups_x, groups_y, 1) };
         })
         .map(drop)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::shaders;
+
+    const SPEC: Specialization = Specialization { estimator: 5, blur_radius: 3, half_size: 2, lights: 4 };
+
+    #[test]
+    fn constants_are_placed_by_constant_id() {
+        assert_eq!(SPEC.constants(), [0, 0, 5, 3, 2, 4]);
+    }
+
+    /// Each pass keys its pipelines by the constants its shader declares (reflection), so a
+    /// kernel sweep does not recompile the blur, nor a sigma sweep the curvature.
+    #[test]
+    fn only_keeps_the_constants_a_shader_declares() {
+        let declared = |file: &str| shaders::info(file).unwrap().spec_constants.to_vec();
+        assert_eq!(declared("blur_h.comp"), [3]);
+        assert_eq!(declared("blur_v_enhance.comp"), [3]);
+        assert_eq!(declared("curvature_h.comp"), [2, 4]);
+        assert_eq!(declared("curvature_v.comp"), [2, 4]);
+        assert_eq!(declared("shade.frag"), [0, 1, 5]);
+        assert_eq!(declared("shade_fused.frag"), [0, 1, 2, 4, 5]);
+        assert!(declared("shape_operator.comp").is_empty() && declared("mesh_curvature.comp").is_empty());
+        let none = Specialization::default();
+        assert_eq!(SPEC.only(&declared("blur_h.comp")), Specialization { blur_radius: 3, ..none });
+        assert_eq!(SPEC.only(&declared("curvature_v.comp")), Specialization { estimator: 5, half_size: 2, ..none });
+        assert_eq!(SPEC.only(&declared("shade.frag")), Specialization { lights: 4, ..none });
+        assert_eq!(SPEC.only(&declared("shade_fused.frag")), Specialization { blur_radius: 0, ..SPEC });
+        assert_eq!(SPEC.only(&[]), none);
     }
 }

@@ -33,12 +33,12 @@ pub const VERTICAL: &[Slot] = &[
 
 /// The horizontal curvature pass, curvature_h (glsl/curvature_h.comp).
 pub fn horizontal(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "curvature_h", (shaders::CURVATURE_H_COMP, Invocation::RowStrip), HORIZONTAL, globals)
+    ComputePass::new(gpu, "curvature_h", shaders::CURVATURE_H_COMP, Invocation::RowStrip, HORIZONTAL, globals)
 }
 
 /// The vertical curvature pass, curvature_v (glsl/curvature_v.comp).
 pub fn vertical(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "curvature_v", (shaders::CURVATURE_V_COMP, Invocation::ColumnStrip), VERTICAL, globals)
+    ComputePass::new(gpu, "curvature_v", shaders::CURVATURE_V_COMP, Invocation::ColumnStrip, VERTICAL, globals)
 }
 
 /// normals (n' or n, with depth) -> curvature (k, k_u, k_v, w), direction (u.xy).
@@ -51,10 +51,10 @@ pub const MESH: &[Slot] =
 /// The mesh estimator's pass: the mesh's curvature averaged over the kernel's footprint
 /// (glsl/mesh_curvature.comp).
 pub fn mesh(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "mesh_curvature", (shaders::MESH_CURVATURE_COMP, Invocation::Pixels), MESH, globals)
+    ComputePass::new(gpu, "mesh_curvature", shaders::MESH_CURVATURE_COMP, Invocation::Pixels, MESH, globals)
 }
 
 /// The least-squares shape operator pass (glsl/shape_operator.comp).
 pub fn shape_operator(gpu: &Arc<Gpu>, globals: &Owned<vk::DescriptorSetLayout>) -> Result<ComputePass> {
-    ComputePass::new(gpu, "shape_operator", (shaders::SHAPE_OPERATOR_COMP, Invocation::Pixels), SHAPE_OPERATOR, globals)
+    ComputePass::new(gpu, "shape_operator", shaders::SHAPE_OPERATOR_COMP, Invocation::Pixels, SHAPE_OPERATOR, globals)
 }

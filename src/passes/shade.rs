@@ -2,9 +2,10 @@
 //! in the chosen style from the normals and the curvature, with the curvature-based
 //! reflectance scaling, and writes the sRGB colour target (glsl/shade.frag).
 //!
-//! The style, technique and curvature estimator are specialization constants: one
-//! pipeline per triple, made the first time a frame asks for it (`prepare`) and kept (the
-//! staged pass does not read the estimator; the fused one computes the curvature). Its images are push descriptors
+//! The style, technique and the frame's `Specialization` (the number of lights; for the
+//! fused pass, which computes the curvature, also the estimator and the filter's half size)
+//! are specialization constants: one pipeline per value of those the shader declares, made
+//! the first time a frame asks for it (`prepare`) and kept. Its images are push descriptors
 //! bound by slot, like the compute passes'.
 
 use super::compute::Specialization;
@@ -42,13 +43,15 @@ pub const FUSED: &[Slot] = &[
 /// The colour target, as the render pass's attachment.
 const COLOR: Slot = Slot::write("color");
 
-/// The shading pass: one pipeline per style and technique.
+/// The shading pass: one pipeline per style, technique and specialization.
 pub struct ShadePass {
     /// The timing name.
     pub name: &'static str,
     /// The images it binds, in binding order.
     pub slots: &'static [Slot],
     shader: shaders::Spirv,
+    /// The constant_ids its shader declares beside STYLE and TECHNIQUE (reflection).
+    declared: &'static [u32],
     /// Its render pass (the colour target).
     pub render_pass: Owned<vk::RenderPass>,
     layout: Owned<vk::PipelineLayout>,
@@ -81,11 +84,13 @@ impl ShadePass {
         let inputs =
             descriptors::push_layout(gpu, &format!("{name}.images"), slots.len(), vk::ShaderStageFlags::FRAGMENT)?;
         let layout = descriptors::pipeline_layout(gpu, &format!("{name}.layout"), &[globals.raw(), inputs.raw()], 0)?;
-        Ok(ShadePass { name, slots, shader, render_pass, layout, pipelines: HashMap::new(), _inputs: inputs })
+        let declared: &'static [u32] = &shaders::info(shader.0)?.spec_constants;
+        let pipelines = HashMap::new();
+        Ok(ShadePass { name, slots, shader, declared, render_pass, layout, pipelines, _inputs: inputs })
     }
 
-    /// The pipeline for `style` and `technique` (and, for the fused pass, the curvature
-    /// specialization `spec`), made on first use.
+    /// The pipeline for `style`, `technique` and the constants of `spec` its shader
+    /// declares, made on first use.
     pub fn prepare(
         &mut self,
         gpu: &Arc<Gpu>,
@@ -93,6 +98,7 @@ impl ShadePass {
         technique: Technique,
         spec: Specialization,
     ) -> Result<vk::Pipeline> {
+        let spec = spec.only(self.declared);
         if let Some(p) = self.pipelines.get(&(style, technique, spec)) {
             return Ok(p.raw());
         }
@@ -117,6 +123,11 @@ impl ShadePass {
         let raw = pipeline.raw();
         self.pipelines.insert((style, technique, spec), pipeline);
         Ok(raw)
+    }
+
+    /// How many pipelines `prepare` has made.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
     }
 
     /// Records the pass with `pipeline` (from `prepare`), `images[i]` bound to slot i, into
