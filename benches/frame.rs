@@ -8,7 +8,8 @@
 //! GBSHADE_DEVICE (a device name substring; default: the preferred device),
 //! GBSHADE_BENCH_OUT (a folder to keep table1.json, .csv and .md in; default: none kept).
 
-use gbshade::bench::table1::{self, ModelSpec, Sweep};
+use gbshade::bench::models::{self, ModelSpec};
+use gbshade::bench::table1::{self, Sweep};
 use gbshade::scene::builtin;
 use gbshade::{GpuOptions, Renderer};
 use std::path::{Path, PathBuf};
@@ -22,7 +23,7 @@ fn main() -> Result<(), gbshade::Error> {
     // `cargo bench` runs from the package root; the models are relative to it.
     let frames = env_u32("GBSHADE_BENCH_FRAMES", 30).max(1);
     let warmup = env_u32("GBSHADE_BENCH_WARMUP", 5);
-    let (label, path) = table1::QUICK_MODEL;
+    let (label, path) = models::QUICK_MODEL;
     let (model, note) = if Path::new(path).is_file() {
         (ModelSpec { label: label.into(), path: path.into() }, String::new())
     } else {
@@ -31,7 +32,7 @@ fn main() -> Result<(), gbshade::Error> {
             "{path} is missing (run tools/fetch-models): this run sweeps {fallback} instead, which is not a Table 1 model."
         );
         eprintln!("{note}");
-        (table1::spec_for_path(&fallback), note)
+        (models::spec_for_path(&fallback), note)
     };
     let options = GpuOptions { device: std::env::var("GBSHADE_DEVICE").ok(), ..GpuOptions::default() };
     let mut renderer = Renderer::new(&options)?;

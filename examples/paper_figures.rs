@@ -24,7 +24,7 @@ use gbshade::bench::charts::{draw_curves_rgb, Curves};
 use gbshade::montage::{self, Tile};
 use gbshade::params::{NormalMode, RenderParams, Technique};
 use gbshade::passes::probe::ProbeFunction;
-use gbshade::{output, scene, supersample, Error, GpuOptions, Renderer, RunOptions};
+use gbshade::{output, scene, srgb, supersample, Error, GpuOptions, Renderer, RunOptions};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -101,7 +101,7 @@ fn fig5(model: &str, out: &Path, options: &[String]) -> Result<(), Error> {
             })
             .collect();
         let small = supersample::filter_down(&linear, frame.buffer_width, frame.buffer_height, p.supersample.max(1));
-        supersample::srgb8_from_linear(&small)
+        srgb::srgb8_from_linear(&small)
     };
     let at = |b: &[f32], i: usize| [b[4 * i], b[4 * i + 1], b[4 * i + 2]];
     let unit = |v: [f32; 3]| {

@@ -18,6 +18,7 @@ pub mod passes;
 mod renderer;
 pub mod scene;
 pub mod shader_constants;
+pub mod srgb;
 pub mod supersample;
 
 pub use error::{Error, Result};

@@ -283,10 +283,10 @@ impl Renderer {
 
     /// Makes sure `gpu_mesh` has the mesh's own curvature per vertex (scene::mesh_curvature)
     /// as the mesh and blend estimators read it for `params`: smoothed along the surface
-    /// over the radius scene::mesh_curvature::smoothing_radius gives. Computed on first use
+    /// over the radius RenderParams::mesh_smoothing_radius gives. Computed on first use
     /// and again when the radius changes; values a caller set are kept.
     fn ensure_mesh_curvature(&self, gpu_mesh: &GpuMesh, params: &RenderParams) -> Result<()> {
-        let radius = mesh_curvature::smoothing_radius(&gpu_mesh.bounds, params);
+        let radius = params.mesh_smoothing_radius(&gpu_mesh.bounds);
         let raw = match gpu_mesh.curvature.take() {
             Some(c) if c.radius == radius || c.radius.is_nan() => {
                 gpu_mesh.curvature.replace(Some(c));
@@ -428,7 +428,7 @@ impl Renderer {
                 None => floats(&targets.color_linear)?,
             };
             let small = crate::supersample::filter_down(&full, params.width, params.height, n);
-            color = crate::supersample::srgb8_from_linear(&small);
+            color = crate::srgb::srgb8_from_linear(&small);
             color_linear = Some(small);
         }
         Ok(RenderOutput {

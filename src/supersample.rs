@@ -1,8 +1,6 @@
 //! `--supersample N`: the frame renders at N times the width and height
 //! (RenderParams::supersampled) and its linear colour is filtered down here, on the host,
-//! to the requested size, then encoded to 8-bit sRGB as the colour target would.
-
-use crate::output::srgb_encode;
+//! to the requested size, then encoded to 8-bit sRGB as the colour target would (crate::srgb).
 
 /// Box-filters linear RGBA (`width` x `height`, both multiples of `n`) down by `n` each
 /// way: each output pixel is the mean of its n x n block in linear light, the colour
@@ -37,19 +35,10 @@ pub fn filter_down(linear: &[f32], width: u32, height: u32, n: u32) -> Vec<f32> 
     out
 }
 
-/// 8-bit RGBA from linear RGBA: colour sRGB-encoded, alpha stored linearly, each rounded
-/// to the nearest code (as the RGBA8 sRGB colour target stores them).
-pub fn srgb8_from_linear(linear: &[f32]) -> Vec<u8> {
-    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
-    linear
-        .chunks_exact(4)
-        .flat_map(|p| [q(srgb_encode(p[0])), q(srgb_encode(p[1])), q(srgb_encode(p[2])), q(p[3])])
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::srgb::srgb8_from_linear;
 
     #[test]
     fn blocks_average_in_linear_light_weighted_by_alpha() {

@@ -5,9 +5,9 @@
 
 mod common;
 
-use gbshade::output::srgb8_to_linear;
 use gbshade::params::{RenderParams, Style};
 use gbshade::scene::builtin;
+use gbshade::srgb::srgb8_to_linear;
 
 fn lightness(rgb: [f32; 3]) -> f32 {
     let y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];

@@ -6,7 +6,7 @@ mod common;
 use common::{assert_exit, gbshade, stderr};
 use gbshade::bench::lod::curvature_diff;
 use gbshade::params::RenderParams;
-use gbshade::scene::lod::{self, Lod, View};
+use gbshade::scene::lod::{self, Lod};
 use gbshade::scene::{builtin, Mesh};
 
 /// A dense unit sphere: 256 x 256 segments (130 560 triangles once the poles' empty ones
@@ -29,7 +29,7 @@ const SIGN_FLIPS: f64 = 0.005;
 fn auto_on_a_dense_mesh_reduces_it_and_keeps_the_curvature() {
     let full = dense_sphere();
     let params = small_view();
-    let (simplified, report) = lod::apply(&full, Lod::Auto, &[View::of(&params)]).unwrap();
+    let (simplified, report) = lod::apply(&full, Lod::Auto, &[params.lod_view()]).unwrap();
     assert_eq!(report.triangles_before, full.triangle_count());
     assert_eq!(report.triangles_after, simplified.triangle_count());
     assert!(
@@ -71,7 +71,7 @@ fn auto_leaves_a_mesh_that_is_already_coarse_for_the_image_unchanged() {
     // pixels.
     let coarse = builtin::sphere(1.0, 24, 12);
     let params = RenderParams { width: 1024, height: 768, ..Default::default() };
-    let (same, report) = lod::apply(&coarse, Lod::Auto, &[View::of(&params)]).unwrap();
+    let (same, report) = lod::apply(&coarse, Lod::Auto, &[params.lod_view()]).unwrap();
     assert_eq!(report.triangles_after, report.triangles_before);
     assert_eq!(same.indices, coarse.indices);
     assert_eq!(same.positions, coarse.positions);
@@ -86,8 +86,8 @@ fn the_bound_follows_the_pixel_not_the_model_units() {
     let unit = dense_sphere();
     let mut big = unit.clone();
     big.positions.iter_mut().for_each(|p| *p *= 1000.0);
-    let (a, ra) = lod::apply(&unit, Lod::Auto, &[View::of(&params)]).unwrap();
-    let (b, rb) = lod::apply(&big, Lod::Auto, &[View::of(&params)]).unwrap();
+    let (a, ra) = lod::apply(&unit, Lod::Auto, &[params.lod_view()]).unwrap();
+    let (b, rb) = lod::apply(&big, Lod::Auto, &[params.lod_view()]).unwrap();
     let (na, nb) = (a.triangle_count() as f64, b.triangle_count() as f64);
     // Not exactly: the simplifier's float rounding differs at the two scales (measured 1855
     // and 1752); a bound in view units would keep all or almost none.
@@ -95,11 +95,11 @@ fn the_bound_follows_the_pixel_not_the_model_units() {
     assert!((rb.pixel_size / ra.pixel_size - 1000.0).abs() < 1.0, "{} vs {}", ra.pixel_size, rb.pixel_size);
     // A larger image resolves more: more triangles kept.
     let large = RenderParams { width: 800, height: 600, ..Default::default() };
-    let (c, _) = lod::apply(&unit, Lod::Auto, &[View::of(&large)]).unwrap();
+    let (c, _) = lod::apply(&unit, Lod::Auto, &[large.lod_view()]).unwrap();
     assert!(c.triangle_count() as f64 > na * 2.0, "{} at 800x600, {na} at 200x150", c.triangle_count());
     // Orthographic: exactly the camera's pixel.
     let ortho = common::ortho_params(200, 150);
-    let (_, ro) = lod::apply(&unit, Lod::Auto, &[View::of(&ortho)]).unwrap();
+    let (_, ro) = lod::apply(&unit, Lod::Auto, &[ortho.lod_view()]).unwrap();
     let camera = gbshade::scene::Camera::framing(&unit.bounds(), &ortho.camera, 200, 150);
     assert_eq!(Some(ro.pixel_size), camera.view_units_per_pixel);
 }

@@ -6,7 +6,7 @@
 mod common;
 
 use common::gbshade;
-use gbshade::output;
+use gbshade::srgb;
 use image::AnimationDecoder;
 use std::path::Path;
 
@@ -24,12 +24,12 @@ fn the_stop_gap_linear_colour_round_trips_every_8_bit_code() {
     // Until the frame reads back its colour before the 8-bit encode, the float outputs
     // decode the sRGB bytes: each code must come back as exactly itself at 16 bits.
     let codes: Vec<u8> = (0..=255u8).flat_map(|c| [c, 255 - c, c / 2, c]).collect();
-    let sixteen = output::srgb16_from_linear(&output::linear_from_srgb8(&codes));
+    let sixteen = srgb::srgb16_from_linear(&srgb::linear_from_srgb8(&codes));
     for (c8, c16) in codes.iter().zip(&sixteen) {
         assert_eq!(*c16, *c8 as u16 * 257, "code {c8}");
     }
     // And the encoding is the sRGB curve: linear 0.5 encodes to 0.73536, 48192 of 65535.
-    assert_eq!(output::srgb16_from_linear(&[0.5, 0.0, 1.0, 0.5])[..], [48192, 0, 65535, 32768]);
+    assert_eq!(srgb::srgb16_from_linear(&[0.5, 0.0, 1.0, 0.5])[..], [48192, 0, 65535, 32768]);
 }
 
 #[test]
@@ -55,7 +55,7 @@ fn sixteen_bit_png_and_exr_agree_with_the_8_bit_image() {
             let from16 = p16.0[c] as f32 / 257.0;
             worst = worst.max((from16 - p8.0[c] as f32).abs());
             assert!((from16 - p8.0[c] as f32).abs() <= 1.0, "16-bit {p16:?} vs 8-bit {p8:?}");
-            let encoded = if c == 3 { pf.0[c] } else { output::srgb_encode(pf.0[c]) };
+            let encoded = if c == 3 { pf.0[c] } else { srgb::srgb_encode(pf.0[c]) };
             assert!((encoded * 255.0 - p8.0[c] as f32).abs() <= 1.0, "EXR {pf:?} vs 8-bit {p8:?}");
         }
         covered += (p8.0[3] == 255) as u32;
@@ -68,7 +68,7 @@ fn sixteen_bit_png_and_exr_agree_with_the_8_bit_image() {
     let between = float
         .pixels()
         .filter(|p| p.0[3] == 1.0)
-        .filter(|p| (0..3).any(|c| ((output::srgb_encode(p.0[c]) * 255.0).fract() - 0.5).abs() < 0.45))
+        .filter(|p| (0..3).any(|c| ((srgb::srgb_encode(p.0[c]) * 255.0).fract() - 0.5).abs() < 0.45))
         .count();
     assert!(between * 2 > covered as usize, "{between} of {covered} covered pixels between 8-bit codes");
     let corner = float.get_pixel(0, 0).0;

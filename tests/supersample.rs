@@ -5,9 +5,9 @@
 
 mod common;
 
-use gbshade::output::srgb8_to_linear;
 use gbshade::params::RenderParams;
 use gbshade::scene::{builtin, CameraParams, Projection};
+use gbshade::srgb::srgb8_to_linear;
 
 fn at(params: &RenderParams, n: u32) -> RenderParams {
     RenderParams { supersample: n, ..params.clone() }

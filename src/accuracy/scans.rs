@@ -15,8 +15,8 @@
 use super::truth::distance_to_uncovered;
 use crate::error::Result;
 use crate::params::{value_name, Estimator, RenderParams};
+use crate::renderer::{Renderer, RunOptions};
 use crate::scene::{self, mesh_curvature, Limits, Projection};
-use crate::{Renderer, RunOptions};
 
 /// The scans compared by default, each a label and a path (tools/fetch-models).
 pub const SCANS: &[(&str, &str)] =

@@ -14,9 +14,9 @@ use super::stats::{self, Estimate, Evaluation, Measures};
 use super::truth::{self, Truth};
 use crate::error::Result;
 use crate::params::{Estimator, NormalMode, PassLayout, RenderParams, Style, Technique};
+use crate::renderer::{Renderer, RunOptions};
 use crate::scene::lod::{self, Lod, View as LodView};
 use crate::scene::{Camera, CameraParams, Projection};
-use crate::{Renderer, RunOptions};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -475,7 +475,7 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
             costs.render += started.elapsed().as_secs_f64();
             let started = clock();
             let curvature = out.curvature.as_deref().ok_or_else(|| {
-                crate::Error::Device(format!("estimator {}: the curvature pass did not run", est.name))
+                crate::error::Error::Device(format!("estimator {}: the curvature pass did not run", est.name))
             })?;
             let normal_depth = out.normal_depth.as_deref().expect("read back");
             let height = job.size.1;

@@ -3,7 +3,7 @@
 //! that the dejavu crate embeds, so no system font is needed; encoded by our own PNG
 //! writer).
 
-use super::Record;
+use super::{LodRecord, Record};
 use crate::error::{Error, Result};
 use plotters::coord::ranged1d::SegmentValue;
 use plotters::coord::Shift;
@@ -286,11 +286,11 @@ where
 /// full mesh, one point per (model, size, level of detail); colour by model, marker by
 /// size, each point labelled with its level, the points of one model and size joined in
 /// order of triangle count.
-pub fn lod_chart(stem: &Path, records: &[super::lod::LodRecord]) -> Result<Vec<PathBuf>> {
+pub fn lod_chart(stem: &Path, records: &[LodRecord]) -> Result<Vec<PathBuf>> {
     Ok(svg_and_png!(stem, (1100, 700), |root| draw_lod(&root, records)))
 }
 
-fn draw_lod<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, records: &[super::lod::LodRecord]) -> DrawResult
+fn draw_lod<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, records: &[LodRecord]) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -330,7 +330,7 @@ where
     for (mi, model) in models.iter().enumerate() {
         let color = COLORS[mi % COLORS.len()];
         for (si, &(w, h)) in sizes.iter().enumerate() {
-            let mut pts: Vec<&super::lod::LodRecord> =
+            let mut pts: Vec<&LodRecord> =
                 records.iter().filter(|r| r.model == *model && (r.width, r.height) == (w, h)).collect();
             // Joined from the fewest triangles to the most (the full mesh).
             pts.sort_by_key(|r| r.triangles);

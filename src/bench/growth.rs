@@ -2,12 +2,13 @@
 //! at several levels of detail, simplified with meshoptimizer), with the pixel count, and
 //! with the curvature kernel size; Geometry-based Shading, Blinn-Phong, one light.
 
-use super::table1::ModelSpec;
+use super::models::ModelSpec;
 use super::{charts, measure, progress, records_csv, write_text, LoadedModel, Record};
 use crate::error::{Error, Result};
 use crate::params::{Limits, RenderParams, Technique};
+use crate::renderer::{Renderer, RunOptions};
+use crate::scene;
 use crate::scene::Mesh;
-use crate::{scene, Renderer, RunOptions};
 use std::path::{Path, PathBuf};
 
 /// The image sizes of the pixel-count sweep.
@@ -38,7 +39,7 @@ impl GrowthSweep {
     /// The full sweep: the Armadillo stand-in (345 944 triangles) down to 1/32 in six levels;
     /// the real elephant at five sizes and at every kernel from 3 to 15.
     pub fn full(models: Option<&[ModelSpec]>, frames: u32, warmup: u32) -> GrowthSweep {
-        let default = super::table1::default_models();
+        let default = super::models::default_models();
         let (lod_model, model) = match models {
             Some([only]) => (only.clone(), only.clone()),
             Some([first, second, ..]) => (first.clone(), second.clone()),
@@ -59,7 +60,7 @@ impl GrowthSweep {
     /// The reduced sweep: the real elephant for all three, five levels of detail, kernels
     /// 3, 7, 11, 15.
     pub fn quick(models: Option<&[ModelSpec]>, frames: u32, warmup: u32) -> GrowthSweep {
-        let elephant = super::table1::default_models()[0].clone();
+        let elephant = super::models::default_models()[0].clone();
         let (lod_model, model) = match models {
             Some([only]) => (only.clone(), only.clone()),
             Some([first, second, ..]) => (first.clone(), second.clone()),
@@ -115,7 +116,7 @@ pub fn simplify(mesh: &Mesh, fraction: f32) -> Mesh {
 
 /// Runs the three sweeps with one progress bar.
 pub fn run(renderer: &mut Renderer, sweep: &GrowthSweep) -> Result<GrowthResults> {
-    super::table1::check_models(&[sweep.lod_model.clone(), sweep.model.clone()])?;
+    super::models::check_models(&[sweep.lod_model.clone(), sweep.model.clone()])?;
     let bar = progress(sweep.cell_count(), "growth");
     let limits = Limits::default();
     let mut results = GrowthResults::default();

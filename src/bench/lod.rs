@@ -3,14 +3,14 @@
 //! at its bound and at half and twice it) and to a few triangle budgets; per cell the
 //! G-buffer and frame GPU times and the curvature's difference from the full mesh's image.
 
-use super::table1::ModelSpec;
-use super::{charts, progress, write_text, Spread, GBUFFER_PASS};
+use super::models::ModelSpec;
+use super::{charts, progress, write_text, LodRecord, Spread, GBUFFER_PASS};
 use crate::error::{Error, Result};
 use crate::params::RenderParams;
-use crate::scene::lod::{self, Lod, View};
+use crate::renderer::{RenderOutput, Renderer, RunOptions};
+use crate::scene;
+use crate::scene::lod::{self, Lod};
 use crate::scene::Mesh;
-use crate::{scene, RenderOutput, Renderer, RunOptions};
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The real scans of the sweep: label and path.
@@ -86,45 +86,6 @@ impl LodSweep {
     }
 }
 
-/// One cell: a model at one size and level of detail.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct LodRecord {
-    /// The model's label.
-    pub model: String,
-    /// Image width, pixels.
-    pub width: u32,
-    /// Image height, pixels.
-    pub height: u32,
-    /// off, auto, auto@Xpx or a budget.
-    pub lod: String,
-    /// Triangles as loaded.
-    pub triangles_full: usize,
-    /// Triangles drawn.
-    pub triangles: usize,
-    /// The error bound given to the simplifier, pixels (auto only).
-    pub bound_px: Option<f32>,
-    /// The simplifier's error for its result, pixels.
-    pub error_px: f32,
-    /// Milliseconds the simplification took on the CPU (once per mesh; 0 for off).
-    pub simplify_ms: f64,
-    /// G-buffer pass GPU ms over the measured frames.
-    pub gbuffer_ms: Spread,
-    /// Frame GPU ms over the measured frames.
-    pub frame_ms: Spread,
-    /// Pixels covered in both images.
-    pub covered_both: usize,
-    /// Pixels covered in one image and not the other, as a fraction of those covered in
-    /// either.
-    pub coverage_mismatch: f64,
-    /// Mean |k_lod - k_full| over the pixels covered in both.
-    pub k_mean_abs_diff: f64,
-    /// 95th percentile of |k_lod - k_full| over the same pixels.
-    pub k_p95_abs_diff: f64,
-    /// Among the pixels covered in both with |k_full| > SIGN_THRESHOLD, the fraction
-    /// whose sign of k differs.
-    pub k_sign_flips: f64,
-}
-
 /// The curvature difference of `lod` against `full` (same size, same camera framing).
 pub struct CurvatureDiff {
     /// Pixels covered in both.
@@ -182,7 +143,7 @@ fn gbuffer_ms(out: &RenderOutput) -> Spread {
 
 /// Runs the sweep with one progress bar.
 pub fn run(renderer: &mut Renderer, sweep: &LodSweep) -> Result<Vec<LodRecord>> {
-    super::table1::check_models(&sweep.models)?;
+    super::models::check_models(&sweep.models)?;
     let bar = progress(sweep.cell_count(), "lod");
     let limits = crate::params::Limits::default();
     let mut records = Vec::new();
@@ -214,7 +175,7 @@ pub fn run(renderer: &mut Renderer, sweep: &LodSweep) -> Result<Vec<LodRecord>> 
                     Case::Off => (None, None, 0.0),
                     Case::Auto(pixels) => {
                         let t = std::time::Instant::now();
-                        let (mesh, report) = lod::apply_with_pixels(&full, Lod::Auto, &[View::of(&params)], pixels)?;
+                        let (mesh, report) = lod::apply_with_pixels(&full, Lod::Auto, &[params.lod_view()], pixels)?;
                         (Some(mesh), Some(report), t.elapsed().as_secs_f64() * 1e3)
                     }
                     Case::Budget(n) => match budgets.iter().find(|b| b.0 == n) {

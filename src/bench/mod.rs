@@ -9,6 +9,7 @@
 pub mod charts;
 pub mod growth;
 pub mod lod;
+pub mod models;
 pub mod peer;
 pub mod probes;
 pub mod samples;
@@ -17,8 +18,8 @@ pub mod table1;
 use crate::error::{Error, Result};
 use crate::params::{RenderParams, Technique};
 use crate::passes::GpuMesh;
+use crate::renderer::{Renderer, RunOptions};
 use crate::scene::Mesh;
-use crate::{Renderer, RunOptions};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -118,6 +119,46 @@ pub struct Record {
     pub device: String,
     /// The driver's own description (for Mesa: its version and LLVM's).
     pub driver: String,
+}
+
+/// One cell of the level-of-detail sweep (bench::lod): a model at one size and level of
+/// detail.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct LodRecord {
+    /// The model's label.
+    pub model: String,
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// off, auto, auto@Xpx or a budget.
+    pub lod: String,
+    /// Triangles as loaded.
+    pub triangles_full: usize,
+    /// Triangles drawn.
+    pub triangles: usize,
+    /// The error bound given to the simplifier, pixels (auto only).
+    pub bound_px: Option<f32>,
+    /// The simplifier's error for its result, pixels.
+    pub error_px: f32,
+    /// Milliseconds the simplification took on the CPU (once per mesh; 0 for off).
+    pub simplify_ms: f64,
+    /// G-buffer pass GPU ms over the measured frames.
+    pub gbuffer_ms: Spread,
+    /// Frame GPU ms over the measured frames.
+    pub frame_ms: Spread,
+    /// Pixels covered in both images.
+    pub covered_both: usize,
+    /// Pixels covered in one image and not the other, as a fraction of those covered in
+    /// either.
+    pub coverage_mismatch: f64,
+    /// Mean |k_lod - k_full| over the pixels covered in both.
+    pub k_mean_abs_diff: f64,
+    /// 95th percentile of |k_lod - k_full| over the same pixels.
+    pub k_p95_abs_diff: f64,
+    /// Among the pixels covered in both with |k_full| > SIGN_THRESHOLD, the fraction
+    /// whose sign of k differs.
+    pub k_sign_flips: f64,
 }
 
 impl Record {

@@ -9,11 +9,13 @@
 //! network for its first install, a failure of its own), the bench says why and goes on
 //! without the peer section.
 
-use super::table1::Sweep;
+use super::models::ModelSpec;
 use super::Record;
 use crate::error::Result;
-use crate::params::{Limits, RenderParams, Technique};
-use crate::{output, scene, Renderer, RunOptions};
+use crate::output;
+use crate::params::{Limits, PassLayout, RenderParams, Technique};
+use crate::renderer::{Renderer, RunOptions};
+use crate::scene;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -138,22 +140,22 @@ pub enum PeerOutcome {
 
 /// For each model and size of `sweep`: renders the GBS cell at PEER_KERNEL once with its
 /// buffers read back, writes DIR/peer/MODEL-WxH/{normal.exr, gbshade.png}, and runs the
-/// peer on it (`sweep.run.frames` timed runs after `sweep.run.warmup`). GPU and file
+/// peer on it (`cells.run.frames` timed runs after `cells.run.warmup`). GPU and file
 /// errors are errors; the peer's own failures end the peer runs with `Unavailable`.
-pub fn run(renderer: &mut Renderer, sweep: &Sweep, command: &Path, dir: &Path) -> Result<PeerOutcome> {
+pub fn run(renderer: &mut Renderer, cells: &PeerCells, command: &Path, dir: &Path) -> Result<PeerOutcome> {
     let mut records = Vec::new();
     let root = dir.join("peer");
     output::prepare_dir(&root, true)?;
-    for spec in &sweep.models {
+    for spec in &cells.models {
         let mesh = scene::load_model_with_limits(&spec.path, &Limits::default())?;
         let gpu_mesh = renderer.upload(&mesh)?;
         drop(mesh);
-        for &(width, height) in &sweep.sizes {
+        for &(width, height) in &cells.sizes {
             let mut params = super::paper_estimator(RenderParams {
                 width,
                 height,
                 technique: Technique::Gbs,
-                passes: sweep.passes,
+                passes: cells.passes,
                 ..Default::default()
             });
             params.enhancement.kernel = PEER_KERNEL;
@@ -167,7 +169,7 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep, command: &Path, dir: &Path) -
             output::write_png(&cell_dir.join("gbshade.png"), width, height, &out.color)?;
             let image = cell_dir.join("peer.png");
             eprintln!("peer: {} {width}x{height}", spec.label);
-            match run_peer(command, &gbuffer, &image, sweep.run.frames, sweep.run.warmup) {
+            match run_peer(command, &gbuffer, &image, cells.run.frames, cells.run.warmup) {
                 Ok(report) => records.push(PeerRecord {
                     model: spec.label.clone(),
                     model_path: spec.path.clone(),
@@ -185,6 +187,20 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep, command: &Path, dir: &Path) -
 
 fn file_safe(label: &str) -> String {
     label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
+
+/// Where the peer runs: the models and sizes of a Table 1 sweep, its pass layout and its
+/// warm-up and measured frames (the sweep's own values: bench::table1 is above this module).
+#[derive(Clone, Debug)]
+pub struct PeerCells {
+    /// The models.
+    pub models: Vec<ModelSpec>,
+    /// The image sizes, width x height in pixels.
+    pub sizes: Vec<(u32, u32)>,
+    /// The pass layout of gbshade's cell.
+    pub passes: PassLayout,
+    /// Warm-up and measured runs of the peer.
+    pub run: RunOptions,
 }
 
 /// What table1.json says about the peer records.

@@ -33,7 +33,7 @@ use super::Spread;
 use crate::error::Result;
 use crate::params::RenderParams;
 use crate::passes::GpuMesh;
-use crate::{Renderer, RunOptions};
+use crate::renderer::{Renderer, RunOptions};
 
 /// The floor of one cell (see the module's EXTENSION POINT 1): the fastest of the shapes
 /// passes/floor.rs tries.

@@ -3,7 +3,7 @@
 
 use super::Spread;
 use crate::error::{Error, Result};
-use crate::RenderOutput;
+use crate::renderer::RenderOutput;
 use std::path::Path;
 
 /// The output format, from the file's extension.

@@ -4,7 +4,7 @@
 //! (their triangle counts are what they measure); `--lod` measures the simplification.
 
 use clap::Args;
-use gbshade::bench::{growth, lod, peer, table1};
+use gbshade::bench::{growth, lod, models, peer, table1};
 use gbshade::{output, Error, GpuOptions, Renderer};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -69,16 +69,16 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         return Err(Error::usage("bench: --peer compares with the Table 1 cells: add --table1"));
     }
     let (frames, warmup) = (args.frames, args.warmup);
-    let overrides: Option<Vec<table1::ModelSpec>> =
-        (!args.model.is_empty()).then(|| args.model.iter().map(|p| table1::spec_for_path(p)).collect());
+    let overrides: Option<Vec<models::ModelSpec>> =
+        (!args.model.is_empty()).then(|| args.model.iter().map(|p| models::spec_for_path(p)).collect());
 
     let table1_sweep = args.table1.then(|| {
         let models = overrides.clone().unwrap_or_else(|| {
             if args.quick {
-                let (label, path) = table1::QUICK_MODEL;
-                vec![table1::ModelSpec { label: label.into(), path: path.into() }]
+                let (label, path) = models::QUICK_MODEL;
+                vec![models::ModelSpec { label: label.into(), path: path.into() }]
             } else {
-                table1::default_models()
+                models::default_models()
             }
         });
         let mut sweep = if args.quick {
@@ -106,13 +106,13 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     let lod_sweep = args.lod.then(|| lod::LodSweep::new(overrides.clone(), frames, warmup));
     // Everything that can fail without the GPU fails first.
     if let Some(s) = &lod_sweep {
-        table1::check_models(&s.models)?;
+        models::check_models(&s.models)?;
     }
     if let Some(s) = &table1_sweep {
-        table1::check_models(&s.models)?;
+        models::check_models(&s.models)?;
     }
     if let Some(s) = &growth_sweep {
-        table1::check_models(&[s.lod_model.clone(), s.model.clone()])?;
+        models::check_models(&[s.lod_model.clone(), s.model.clone()])?;
     }
     output::prepare_dir(&args.out, true)?;
 
@@ -131,7 +131,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         let mut peers = Vec::new();
         if args.peer {
             let command = args.peer_command.clone().unwrap_or_else(peer::default_command);
-            match peer::run(&mut renderer, sweep, &command, &args.out)? {
+            match peer::run(&mut renderer, &sweep.peer_cells(), &command, &args.out)? {
                 peer::PeerOutcome::Ran(records) => peers = records,
                 peer::PeerOutcome::Unavailable(why) => eprintln!(
                     "gbshade: warning: the peer could not run, so table1.md has no peer section and table1.json no \

@@ -114,7 +114,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             "--variant {label:?}: --lod differs from the first variant's; the variants share one mesh, give --lod once"
         )));
     }
-    let views: Vec<scene::lod::View> = variants.iter().map(|(_, p)| scene::lod::View::of(p)).collect();
+    let views: Vec<scene::lod::View> = variants.iter().map(|(_, p)| p.lod_view()).collect();
     let (mesh, lod_report) = scene::load_for_views(&model, &limits, lod, &views)?;
     if lod != scene::lod::Lod::Off && !quiet {
         eprintln!("{model}: {}", lod_report.line());

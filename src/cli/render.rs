@@ -7,7 +7,7 @@ use super::progress::Progress;
 use clap::Args;
 use gbshade::output::{self, ImageKind};
 use gbshade::params::{self, RenderParams};
-use gbshade::{scene, Error, GpuOptions, RenderOutput, Renderer, RunOptions};
+use gbshade::{scene, srgb, Error, GpuOptions, RenderOutput, Renderer, RunOptions};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -255,7 +255,7 @@ pub fn view_yaw(start: f32, k: u32, views: u32) -> f32 {
 fn linear_color(out: &RenderOutput) -> Vec<f32> {
     match &out.color_linear {
         Some(linear) => linear.clone(),
-        None => output::linear_from_srgb8(&out.color),
+        None => srgb::linear_from_srgb8(&out.color),
     }
 }
 
@@ -313,7 +313,7 @@ pub fn run(
     for (model, target) in models.iter().zip(&targets) {
         progress.doing(model);
         // Every view of a turntable has the same pixel size (the camera orbits at one distance).
-        let (mesh, lod) = scene::load_for_views(model, &limits, params.lod, &[scene::lod::View::of(&params)])?;
+        let (mesh, lod) = scene::load_for_views(model, &limits, params.lod, &[params.lod_view()])?;
         if params.lod != scene::lod::Lod::Off {
             progress.note(&format!("{model}: {}", lod.line()));
         }
@@ -394,7 +394,7 @@ fn write_image(path: &Path, kind: ImageKind, params: &RenderParams, out: &Render
     let (w, h) = (out.width, out.height);
     match kind {
         ImageKind::Png8 => output::write_png(path, w, h, &out.color),
-        ImageKind::Png16 => output::write_png16(path, w, h, &output::srgb16_from_linear(&linear_color(out))),
+        ImageKind::Png16 => output::write_png16(path, w, h, &srgb::srgb16_from_linear(&linear_color(out))),
         ImageKind::Exr => match output::raw_view(params.style.style, out) {
             // A study view's raw values are the passes' own, at their resolution.
             Some(raw) => output::write_exr(path, out.buffer_width, out.buffer_height, &raw),

@@ -1,6 +1,6 @@
 //! Buffers and images with their memory from gpu-allocator, freed on drop.
 
-use super::sync::Use;
+use super::access::Use;
 use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;

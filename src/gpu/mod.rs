@@ -1,5 +1,6 @@
 //! The Vulkan backend: everything that talks to ash, in small modules with one job each.
 
+pub mod access;
 pub mod commands;
 pub mod context;
 pub mod descriptors;

@@ -20,7 +20,7 @@ include!(concat!(env!("OUT_DIR"), "/shaders/embedded.rs"));
 
 /// What build.rs reflected from every compiled shader (src/gpu/reflect.rs).
 pub mod table {
-    use super::super::reflect::{Binding, BindingKind, Block, ShaderInfo};
+    use crate::gpu::reflect::{Binding, BindingKind, Block, ShaderInfo};
     use std::borrow::Cow;
     include!(concat!(env!("OUT_DIR"), "/shaders/reflection.rs"));
 }

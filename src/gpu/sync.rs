@@ -4,113 +4,14 @@
 //! transition that needs no barrier (a read after a read in the same layout, or the first
 //! use after a discard) emits nothing, so a skipped pass costs nothing either.
 
-use super::{Buffer, Gpu, Image};
+pub use super::access::{
+    covers, Use, COLOR_ATTACHMENT, COMPUTE_READ, COMPUTE_WRITE, DEPTH_ATTACHMENT, FRAGMENT_READ, FRAGMENT_WRITE,
+    HOST_READ, INDEX_READ, SHADER_READ, STORAGE, TRANSFER_READ, TRANSFER_WRITE, VERTEX_READ,
+};
+use super::access::{Access, Layout, Stage};
+use super::context::Gpu;
+use super::memory::{Buffer, Image};
 use ash::vk;
-
-type Stage = vk::PipelineStageFlags2;
-type Access = vk::AccessFlags2;
-type Layout = vk::ImageLayout;
-
-/// One way a pass uses a resource: the stage, the access and (images) the layout it needs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Use {
-    /// The pipeline stages.
-    pub stage: Stage,
-    /// The memory accesses.
-    pub access: Access,
-    /// The image layout (images only).
-    pub layout: Layout,
-}
-
-const WRITES: Access = Access::from_raw(
-    Access::SHADER_STORAGE_WRITE.as_raw()
-        | Access::SHADER_WRITE.as_raw()
-        | Access::COLOR_ATTACHMENT_WRITE.as_raw()
-        | Access::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw()
-        | Access::TRANSFER_WRITE.as_raw()
-        | Access::HOST_WRITE.as_raw()
-        | Access::MEMORY_WRITE.as_raw(),
-);
-
-impl Use {
-    /// No access since creation or since a discard: the next use needs no barrier for it.
-    pub const NOTHING: Use = Use { stage: Stage::NONE, access: Access::NONE, layout: Layout::UNDEFINED };
-
-    /// True when the use writes.
-    pub fn writes(&self) -> bool {
-        self.access.intersects(WRITES)
-    }
-}
-
-/// Whether a resource in state `current` is ready for `next` without another barrier: the
-/// same layout, and every stage and access of `next` already in `current`'s scope.
-pub fn covers(current: &Use, next: &Use) -> bool {
-    next.layout == current.layout && current.stage.contains(next.stage) && current.access.contains(next.access)
-}
-
-/// A colour attachment, read and written.
-pub const COLOR_ATTACHMENT: Use = Use {
-    stage: Stage::COLOR_ATTACHMENT_OUTPUT,
-    access: Access::from_raw(Access::COLOR_ATTACHMENT_WRITE.as_raw() | Access::COLOR_ATTACHMENT_READ.as_raw()),
-    layout: Layout::COLOR_ATTACHMENT_OPTIMAL,
-};
-
-/// A depth attachment, tested and written.
-pub const DEPTH_ATTACHMENT: Use = Use {
-    stage: Stage::from_raw(Stage::EARLY_FRAGMENT_TESTS.as_raw() | Stage::LATE_FRAGMENT_TESTS.as_raw()),
-    access: Access::from_raw(
-        Access::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw() | Access::DEPTH_STENCIL_ATTACHMENT_READ.as_raw(),
-    ),
-    layout: Layout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-};
-
-/// Read as a storage image by a compute shader.
-pub const COMPUTE_READ: Use =
-    Use { stage: Stage::COMPUTE_SHADER, access: Access::SHADER_STORAGE_READ, layout: Layout::GENERAL };
-
-/// Written as a storage image by a compute shader.
-pub const COMPUTE_WRITE: Use =
-    Use { stage: Stage::COMPUTE_SHADER, access: Access::SHADER_STORAGE_WRITE, layout: Layout::GENERAL };
-
-/// Read as a storage image by a fragment shader.
-pub const FRAGMENT_READ: Use =
-    Use { stage: Stage::FRAGMENT_SHADER, access: Access::SHADER_STORAGE_READ, layout: Layout::GENERAL };
-
-/// Written as a storage image by a fragment shader.
-pub const FRAGMENT_WRITE: Use =
-    Use { stage: Stage::FRAGMENT_SHADER, access: Access::SHADER_STORAGE_WRITE, layout: Layout::GENERAL };
-
-/// Read as a storage image by compute and fragment shaders alike.
-pub const SHADER_READ: Use = Use {
-    stage: Stage::from_raw(Stage::COMPUTE_SHADER.as_raw() | Stage::FRAGMENT_SHADER.as_raw()),
-    access: Access::SHADER_STORAGE_READ,
-    layout: Layout::GENERAL,
-};
-
-/// Any storage-image use, by compute or fragment shaders: where a discarded storage image
-/// goes at the start of a frame, whichever pass touches it first (or none).
-pub const STORAGE: Use = Use {
-    stage: Stage::from_raw(Stage::COMPUTE_SHADER.as_raw() | Stage::FRAGMENT_SHADER.as_raw()),
-    access: Access::from_raw(Access::SHADER_STORAGE_READ.as_raw() | Access::SHADER_STORAGE_WRITE.as_raw()),
-    layout: Layout::GENERAL,
-};
-
-/// Read by vkCmdCopyImageToBuffer.
-pub const TRANSFER_READ: Use =
-    Use { stage: Stage::COPY, access: Access::TRANSFER_READ, layout: Layout::TRANSFER_SRC_OPTIMAL };
-
-/// Written by a copy.
-pub const TRANSFER_WRITE: Use = Use { stage: Stage::COPY, access: Access::TRANSFER_WRITE, layout: Layout::UNDEFINED };
-
-/// Read by the host after the fence (readback buffers).
-pub const HOST_READ: Use = Use { stage: Stage::HOST, access: Access::HOST_READ, layout: Layout::UNDEFINED };
-
-/// Read as vertex attributes.
-pub const VERTEX_READ: Use =
-    Use { stage: Stage::VERTEX_ATTRIBUTE_INPUT, access: Access::VERTEX_ATTRIBUTE_READ, layout: Layout::UNDEFINED };
-
-/// Read as indices.
-pub const INDEX_READ: Use = Use { stage: Stage::INDEX_INPUT, access: Access::INDEX_READ, layout: Layout::UNDEFINED };
 
 /// One barrier that was recorded: the resource's name and its uses before and after.
 #[derive(Clone, Debug)]

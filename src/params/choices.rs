@@ -126,6 +126,17 @@ impl Estimator {
         self as u32
     }
 
+    /// The share of the derivative kernel's footprint the mesh's own curvature is smoothed
+    /// over along the surface (scene::mesh_curvature::smoothing_radius): the whole of it for
+    /// blend, which reads the channel at the pixel; half for mesh, whose pass averages the
+    /// other half on screen.
+    pub fn mesh_smoothing_share(self) -> f32 {
+        match self {
+            Estimator::Blend => 1.0,
+            _ => 0.5,
+        }
+    }
+
     /// Computed by the separable pair curvature_h, curvature_v (which the fused layout
     /// can fold into the shading pass).
     pub fn separable(self) -> bool {

@@ -294,6 +294,25 @@ impl Default for RenderParams {
 }
 
 impl RenderParams {
+    /// What the level of detail needs of this render's view (scene::lod::View).
+    pub fn lod_view(&self) -> crate::scene::lod::View {
+        crate::scene::lod::View { camera: self.camera, width: self.width, height: self.height }
+    }
+
+    /// The radius the mesh and blend estimators smooth the mesh's own curvature over, for a
+    /// mesh with `bounds` (scene::mesh_curvature::smoothing_radius at this render's view,
+    /// kernel and estimator).
+    pub fn mesh_smoothing_radius(&self, bounds: &crate::scene::BoundingSphere) -> f32 {
+        crate::scene::mesh_curvature::smoothing_radius(
+            bounds,
+            &self.camera,
+            self.width,
+            self.height,
+            self.enhancement.kernel,
+            self.enhancement.estimator.mesh_smoothing_share(),
+        )
+    }
+
     /// The normal mode the enhancement pass runs with: --normal-mode for GBS, sharpen for
     /// normal enhancement only, none for the techniques that do not enhance normals.
     pub fn effective_normal_mode(&self) -> NormalMode {

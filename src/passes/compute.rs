@@ -168,10 +168,9 @@ impl ComputePass {
         extent: vk::Extent2D,
         spec: Specialization,
     ) -> Result<()> {
-        let pipeline = self
-            .pipelines
-            .get(&spec.only(self.declared))
-            .ok_or_else(|| crate::Error::Device(format!("{}: no pipeline for {spec:?} (prepare it)", self.name)))?;
+        let pipeline = self.pipelines.get(&spec.only(self.declared)).ok_or_else(|| {
+            crate::error::Error::Device(format!("{}: no pipeline for {spec:?} (prepare it)", self.name))
+        })?;
         assert_eq!(images.len(), self.slots.len(), "{}: one image per slot", self.name);
         let bound: Vec<_> = self
             .slots

@@ -177,7 +177,7 @@ impl GBufferPass {
         let gpu = rec.gpu;
         let curvature = mesh.curvature.borrow();
         if mesh_curvature.is_some() && curvature.is_none() {
-            return Err(crate::Error::Device("the mesh's curvature was not uploaded before the frame".into()));
+            return Err(crate::error::Error::Device("the mesh's curvature was not uploaded before the frame".into()));
         }
         rec.pass(Self::NAME, "render pass", &bound, |cmd| {
             pipeline::begin_render_pass(gpu, cmd, render_pass, framebuffer, normal_depth.extent, &clear);

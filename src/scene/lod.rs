@@ -93,11 +93,6 @@ pub struct View {
 }
 
 impl View {
-    /// The view of `params`.
-    pub fn of(params: &crate::params::RenderParams) -> View {
-        View { camera: params.camera, width: params.width, height: params.height }
-    }
-
     /// One pixel in view units at the nearest point of `bounds` (framed by this camera).
     pub fn pixel_size(&self, bounds: &BoundingSphere) -> f32 {
         let camera = Camera::framing(bounds, &self.camera, self.width, self.height);

@@ -9,9 +9,8 @@
 //! get no curvature of their own: the Laplacian there is not the mean curvature. They, and
 //! vertices whose triangles have no area, take the mean of their neighbours' values.
 
+use super::camera::{Camera, CameraParams};
 use super::mesh::{BoundingSphere, Mesh};
-use super::Camera;
-use crate::params::RenderParams;
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
 
@@ -160,19 +159,21 @@ pub fn smooth_over(mesh: &Mesh, values: &[f32], radius: f32) -> Vec<f32> {
     weld.iter().map(|&w| value[w] as f32).collect()
 }
 
-/// The radius `--estimator mesh` (and blend) smooths the mesh's curvature over for a
-/// render with `params` of a mesh with `bounds`, in world units at the depth of the
-/// model's centre: half the kernel's footprint of (r / 2 + 1/2) pixels for mesh (whose
-/// pass averages the other half on screen), the whole of it for blend (which reads the
-/// channel at the pixel).
-pub fn smoothing_radius(bounds: &BoundingSphere, params: &RenderParams) -> f32 {
-    let camera = Camera::framing(bounds, &params.camera, params.width, params.height);
+/// The radius the mesh's curvature is smoothed over for a render of a mesh with `bounds`
+/// by `camera` at `width` x `height`, in world units at the depth of the model's centre:
+/// `share` of the derivative kernel's footprint of (kernel / 2 + 1/2) pixels (the
+/// estimator decides the share: params::Estimator::mesh_smoothing_share).
+pub fn smoothing_radius(
+    bounds: &BoundingSphere,
+    camera: &CameraParams,
+    width: u32,
+    height: u32,
+    kernel: u32,
+    share: f32,
+) -> f32 {
+    let camera = Camera::framing(bounds, camera, width, height);
     let depth = -camera.view.transform_point3(Vec3::from(bounds.center)).z;
-    let footprint = (params.enhancement.kernel as f32 / 2.0 + 0.5) * camera.pixel_size(depth, params.height);
-    match params.enhancement.estimator {
-        crate::params::Estimator::Blend => footprint,
-        _ => 0.5 * footprint,
-    }
+    share * (kernel as f32 / 2.0 + 0.5) * camera.pixel_size(depth, height)
 }
 
 /// The most averaging sweeps `smooth_over` runs.

@@ -331,7 +331,7 @@ impl<'a, T: Iterator<Item = &'a [u8]>> Body<'a, T> {
 /// for a per-vertex scalar, which it can colour by): positions, normals, quality, faces.
 /// The real-scan comparison writes the mesh's own curvature this way for other tools
 /// (tools/check-mesh-curvature compares it with libigl's).
-pub fn write_with_quality(path: &Path, mesh: &Mesh, quality: &[f32]) -> crate::Result<()> {
+pub fn write_with_quality(path: &Path, mesh: &Mesh, quality: &[f32]) -> crate::error::Result<()> {
     assert_eq!(quality.len(), mesh.positions.len(), "one quality per vertex");
     let header = format!(
         "ply\nformat binary_little_endian 1.0\ncomment written by gbshade: quality = k1 + k2 per world unit (negative convex)\n\
@@ -352,7 +352,7 @@ pub fn write_with_quality(path: &Path, mesh: &Mesh, quality: &[f32]) -> crate::R
             bytes.extend_from_slice(&i.to_le_bytes());
         }
     }
-    std::fs::write(path, bytes).map_err(|e| crate::Error::io(path, e))
+    std::fs::write(path, bytes).map_err(|e| crate::error::Error::io(path, e))
 }
 
 #[cfg(test)]

@@ -104,7 +104,7 @@ pub fn color_at(out: &RenderOutput, i: u32, j: u32) -> [u8; 4] {
 
 /// The sRGB transfer function, as the RGBA8_SRGB target encodes linear values.
 pub fn srgb_encode(linear: f32) -> f32 {
-    gbshade::output::srgb_encode(linear)
+    gbshade::srgb::srgb_encode(linear)
 }
 
 /// A finished command's standard error, as text.
