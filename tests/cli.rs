@@ -327,11 +327,11 @@ fn devices_lists_the_test_device_and_help_explains_options() {
     }
 }
 
-/// README's frame listing ("GBS at the defaults") is what `--print-frame` prints at the
+/// docs/frame.md's frame listing ("GBS at the defaults") is what `--print-frame` prints at the
 /// defaults, line for line: a pass, image or barrier added to the frame without the
 /// listing following fails here (the blend estimator's mesh_curvature attachment once did).
 #[test]
-fn readme_frame_listing_is_what_print_frame_prints() {
+fn the_documented_frame_listing_is_what_print_frame_prints() {
     let dir = common::output_dir("cli_print_frame");
     let png = dir.join("frame.png");
     let device = common::test_device();
@@ -339,12 +339,12 @@ fn readme_frame_listing_is_what_print_frame_prints() {
         gbshade(&["render", "--size", "64x48", "--print-frame", "--out", png.to_str().unwrap(), "--device", &device]);
     assert_exit(&out, 0, "wrote ");
     let printed = String::from_utf8(out.stdout).unwrap();
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let start = readme.find("GBS at the defaults").expect("README's frame listing");
-    let block = &readme[start..];
+    let page = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/frame.md")).unwrap();
+    let start = page.find("GBS at the defaults").expect("docs/frame.md's frame listing");
+    let block = &page[start..];
     let block = &block[block.find("```text\n").unwrap() + "```text\n".len()..];
     let block = &block[..block.find("```").unwrap()];
     let listed: Vec<&str> = block.lines().filter(|l| !l.trim().is_empty()).collect();
     let printed: Vec<&str> = printed.lines().filter(|l| !l.trim().is_empty() && !l.starts_with("wrote ")).collect();
-    assert_eq!(listed, printed, "README's frame listing differs from --print-frame's");
+    assert_eq!(listed, printed, "docs/frame.md's frame listing differs from --print-frame's");
 }

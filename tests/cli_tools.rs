@@ -199,7 +199,7 @@ fn completions_and_man_pages_come_from_the_clap_definitions() {
 
 #[test]
 fn the_embedding_example_renders_and_reports() {
-    // cargo test builds the examples; this runs the one the README shows.
+    // cargo test builds the examples; this runs the one docs/usage.md shows.
     let exe = std::env::current_exe().unwrap();
     let example = exe.parent().unwrap().parent().unwrap().join("examples").join("embed");
     let dir = common::output_dir("cli_tools/example");
