@@ -128,7 +128,10 @@ pub struct View {
 }
 
 const fn ortho(name: &'static str, yaw: f32, pitch: f32) -> View {
-    View { name, camera: CameraParams { projection: Projection::Ortho, yaw, pitch, zoom: 1.0, fov_y: 35.0 } }
+    View {
+        name,
+        camera: CameraParams { projection: Projection::Ortho, yaw, pitch, zoom: 1.0, fov_y: 35.0, pan: [0.0; 2] },
+    }
 }
 
 /// Straight on: along -z.
@@ -292,8 +295,14 @@ impl Plan {
         for scene in [index("sphere"), index("torus")] {
             for &fov_y in fovs {
                 for &zoom in zooms {
-                    let camera =
-                        CameraParams { projection: Projection::Perspective, yaw: 0.0, pitch: 0.0, zoom, fov_y };
+                    let camera = CameraParams {
+                        projection: Projection::Perspective,
+                        yaw: 0.0,
+                        pitch: 0.0,
+                        zoom,
+                        fov_y,
+                        pan: [0.0; 2],
+                    };
                     let view = View { name: "front-perspective", camera };
                     for e in estimators.clone() {
                         jobs.push(job(

@@ -18,6 +18,9 @@ pub trait Kind {
     fn given(&self, matches: &clap::ArgMatches, flag: &'static str) -> Option<Self::Value> {
         matches.get_one::<Self::Value>(flag).cloned()
     }
+    /// The value as the command line writes it: parsing the text gives the value back
+    /// exactly (numbers print as the shortest text that reads back to the same f32).
+    fn text(&self, value: &Self::Value) -> String;
 }
 
 fn option(flag: &'static str, value_name: Option<&'static str>, help: String) -> clap::Arg {
@@ -37,6 +40,9 @@ impl Kind for Number {
         option(flag, value_name, format!("{help}, {} to {}. [default: {default}]", self.0, self.1))
             .value_parser(parse_finite)
             .allow_negative_numbers(true)
+    }
+    fn text(&self, value: &f32) -> String {
+        value.to_string()
     }
 }
 
@@ -67,6 +73,9 @@ impl Kind for Whole {
             .value_parser(whole_parser(flag, move |n, v| check_whole(n, v, min.into(), max.into())))
             .allow_negative_numbers(true)
     }
+    fn text(&self, value: &u32) -> String {
+        value.to_string()
+    }
 }
 
 /// An odd whole number in [min, max] (filter sizes).
@@ -82,6 +91,9 @@ impl Kind for Odd {
         option(flag, value_name, format!("{help}; odd, {min} to {max}. [default: {default}]"))
             .value_parser(whole_parser(flag, move |n, v| check_odd(n, v, min.into(), max.into())))
             .allow_negative_numbers(true)
+    }
+    fn text(&self, value: &u32) -> String {
+        value.to_string()
     }
 }
 
@@ -100,6 +112,9 @@ impl Kind for Color {
             .value_parser(parse_vec3)
             .allow_hyphen_values(true)
     }
+    fn text(&self, value: &[f32; 3]) -> String {
+        value.map(|c| c.to_string()).join(",")
+    }
 }
 
 /// true or false.
@@ -112,6 +127,9 @@ impl Kind for Switch {
     }
     fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &bool) -> clap::Arg {
         option(flag, value_name, format!("{help}. [default: {default}]")).value_parser(clap::value_parser!(bool))
+    }
+    fn text(&self, value: &bool) -> String {
+        value.to_string()
     }
 }
 
@@ -133,6 +151,9 @@ impl<T: clap::ValueEnum + Clone + Send + Sync + 'static> Kind for Choice<T> {
         let name = default.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default();
         option(flag, value_name, format!("{help}. [default: {name}]"))
             .value_parser(clap::builder::EnumValueParser::<T>::new())
+    }
+    fn text(&self, value: &T) -> String {
+        value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
     }
 }
 
@@ -158,4 +179,38 @@ impl Kind for LodKind {
             .value_parser(|text: &str| crate::scene::lod::parse(text))
             .allow_negative_numbers(true)
     }
+    fn text(&self, value: &Self::Value) -> String {
+        value.to_string()
+    }
+}
+
+/// Two finite numbers "X,Y", each in [min, max] (the camera's pan).
+pub struct Pair(pub f32, pub f32);
+
+impl Kind for Pair {
+    type Value = [f32; 2];
+    fn check(&self, name: &str, value: &[f32; 2]) -> Result<()> {
+        check_range(name, value[0], self.0, self.1)?;
+        check_range(name, value[1], self.0, self.1)
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &[f32; 2]) -> clap::Arg {
+        let d = default.map(|c| c.to_string()).join(",");
+        option(flag, value_name, format!("{help}, each {} to {}. [default: {d}]", self.0, self.1))
+            .value_parser(parse_pair)
+            .allow_hyphen_values(true)
+    }
+    fn text(&self, value: &[f32; 2]) -> String {
+        value.map(|c| c.to_string()).join(",")
+    }
+}
+
+fn parse_pair(text: &str) -> std::result::Result<[f32; 2], String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    let [x, y] = parts.as_slice() else {
+        return Err(format!("{text:?} is not two numbers X,Y"));
+    };
+    let number = |p: &str| -> std::result::Result<f32, String> {
+        p.trim().parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{p:?} is not a finite number"))
+    };
+    Ok([number(x)?, number(y)?])
 }

@@ -8,7 +8,7 @@
 //! their own (src/cli/args.rs), and the load limits (scene::Limits). The camera's defaults
 //! are the scene's own (scene::CameraParams::default), named here rather than repeated.
 
-use super::kind::{Choice, Color, Kind, LodKind, Number, Odd, Switch, Whole};
+use super::kind::{Choice, Color, Kind, LodKind, Number, Odd, Pair, Switch, Whole};
 use super::{
     Estimator, GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, MAX_KERNEL,
     MAX_SIGMA, MAX_SUPERSAMPLE, MAX_TOON_LEVELS,
@@ -68,6 +68,21 @@ macro_rules! parameters {
             given
         }
 
+        /// Every parameter whose value in `p` differs from its default, as (flag, value)
+        /// in the command line's syntax: the table printed back as flags (`gbshade view`'s
+        /// "copy as command"); `apply` of them gives `p`'s values back exactly.
+        pub fn flags(p: &RenderParams) -> Vec<(&'static str, String)> {
+            let defaults = RenderParams::default();
+            let mut out = Vec::new();
+            $(
+                let (value, default) = ($kind.text(&p.$($field).+), $kind.text(&defaults.$($field).+));
+                if value != default {
+                    out.push((concat!("--", $flag), value));
+                }
+            )*
+            out
+        }
+
         /// Sets the parameters given in `matches` (from `args`) and returns their flags.
         pub fn apply(p: &mut RenderParams, matches: &clap::ArgMatches) -> Vec<&'static str> {
             let mut given = Vec::new();
@@ -92,6 +107,10 @@ parameters! {
     "pitch" <"DEG"> => camera.pitch: Number(-89.0, 89.0), default CameraParams::default().pitch, read by Reads::Always;
     /// Magnification; 1 fits the model with a margin.
     "zoom" => camera.zoom: Number(0.01, 100.0), default CameraParams::default().zoom, read by Reads::Always;
+    /// Moves the point the camera looks at and orbits around: X along the view's right
+    /// and Y along its up, in bounding-sphere radii (0,0 is the model's centre; the
+    /// viewer's right or middle drag sets it).
+    "pan" <"X,Y"> => camera.pan: Pair(-100.0, 100.0), default CameraParams::default().pan, read by Reads::Always;
     /// Vertical field of view of the perspective camera, degrees.
     "fov" <"DEG"> => camera.fov_y: Number(1.0, 150.0), default CameraParams::default().fov_y, read by Reads::Perspective;
 

@@ -30,11 +30,21 @@ pub struct CameraParams {
     pub zoom: f32,
     /// Vertical field of view of the perspective camera, degrees.
     pub fov_y: f32,
+    /// The target the camera looks at and orbits, moved from the bounding sphere's centre
+    /// along the view's right (x) and up (y) axes, in bounding-sphere radii.
+    pub pan: [f32; 2],
 }
 
 impl Default for CameraParams {
     fn default() -> Self {
-        CameraParams { projection: Projection::Perspective, yaw: 0.0, pitch: 0.0, zoom: 1.0, fov_y: 35.0 }
+        CameraParams {
+            projection: Projection::Perspective,
+            yaw: 0.0,
+            pitch: 0.0,
+            zoom: 1.0,
+            fov_y: 35.0,
+            pan: [0.0; 2],
+        }
     }
 }
 
@@ -88,6 +98,14 @@ fn mat4_columns<S: serde::Serializer>(m: &Mat4, s: S) -> Result<S::Ok, S::Error>
     serde::Serialize::serialize(&m.to_cols_array_2d(), s)
 }
 
+/// The view's right and up axes (as look_at_rh with +y up makes them) weighted by `pan`.
+/// `direction` points from the target toward the eye and is never vertical (|pitch| < 90).
+pub fn panned(direction: Vec3, pan: [f32; 2]) -> Vec3 {
+    let right = Vec3::Y.cross(direction).normalize();
+    let up = direction.cross(right);
+    right * pan[0] + up * pan[1]
+}
+
 /// Room around the bounding sphere at zoom 1.
 const MARGIN: f32 = 1.1;
 
@@ -102,6 +120,9 @@ impl Camera {
         let aspect = width as f32 / height as f32;
         let (yaw, pitch) = (params.yaw.to_radians(), params.pitch.to_radians());
         let direction = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+        // The pan moves the target across the view (perpendicular to `direction`), so the
+        // sphere's depth range, and with it near and far, stays the same.
+        let center = center + panned(direction, params.pan) * r;
         match params.projection {
             Projection::Perspective => {
                 let half_y = (params.fov_y * 0.5).to_radians();
