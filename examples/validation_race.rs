@@ -31,7 +31,12 @@ fn main() {
         }
     };
     let seconds: u64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(60);
-    let options = GpuOptions { device: std::env::var("GBSHADE_DEVICE").ok(), validation, print_validation: true };
+    let options = GpuOptions {
+        device: std::env::var("GBSHADE_DEVICE").ok(),
+        validation,
+        print_validation: true,
+        ..GpuOptions::default()
+    };
     let stop = Arc::new(AtomicBool::new(false));
     let calls = Arc::new(AtomicU64::new(0));
     let created = Arc::new(AtomicU64::new(0));

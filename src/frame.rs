@@ -16,6 +16,8 @@
 //!          enhanced, mesh_curvature ─► [mesh_curvature] ─► curvature ─► [shade] as staged
 //!  --estimator blend: as hessian, and [gbuffer] also ─► mesh_curvature, which the column
 //!          sums (curvature_v or curvature_v+shade) mix in at grazing angles and edges
+//!  gbshade view: color ─► [present] blit ─► the window's swapchain image (the viewer's
+//!          step: timed in a scope of its own, never counted in the technique's frame)
 //!  color (+ the float buffers when asked) ─► copies to host-visible readback buffers
 //! ```
 //!
@@ -326,6 +328,8 @@ pub struct FrameInputs<'a> {
     pub read_linear_color: bool,
     /// The shading pipeline for this frame's style, technique and layout (ShadePass::prepare).
     pub shading: vk::Pipeline,
+    /// The window's acquired swapchain image, when the frame is shown (`gbshade view`).
+    pub present: Option<&'a Image>,
 }
 
 /// Records one whole frame.
@@ -415,6 +419,18 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
         passes.shade.record(rec, inputs.shading, &t.shade_framebuffer, globals, &images, color)?;
     }
 
+    // The viewer's step: the colour image to the window's image, its old contents
+    // discarded (the acquire's semaphore, waited for before this, orders it after the
+    // presentation engine's read), then handed to the present.
+    if let Some(window) = inputs.present {
+        rec.discard(&[(window, sync::BLIT_WRITE)]);
+        rec.to(&[(color, sync::BLIT_READ), (window, sync::BLIT_WRITE)]);
+        let bound = [(Slot::read("color"), color, sync::BLIT_READ), (Slot::write("window"), window, sync::BLIT_WRITE)];
+        let gpu = rec.gpu;
+        rec.viewer_pass("present", "blit", &bound, |cmd| blit(gpu, cmd, color, window))?;
+        rec.to(&[(window, sync::PRESENT)]);
+    }
+
     // Readback (not a pass of the technique, so outside the timing scopes).
     let mut copies = vec![&t.color];
     if inputs.read_buffers {
@@ -447,6 +463,31 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
 /// The name of a target (they are named after `TARGETS`, which are 'static).
 fn image_name(image: &Image) -> &'static str {
     TARGETS.iter().find(|t| t.name == image.name).map(|t| t.name).unwrap_or("image")
+}
+
+/// Blits the whole of `from` (TRANSFER_SRC_OPTIMAL) onto the whole of `to`
+/// (TRANSFER_DST_OPTIMAL): the codes as they are where both are sRGB and the same size
+/// (nearest); filtered where the sizes differ (`--supersample`, approximated on screen).
+fn blit(gpu: &Gpu, cmd: vk::CommandBuffer, from: &Image, to: &Image) {
+    let corner = |e: vk::Extent2D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: 1 };
+    let layers = vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1);
+    let region = vk::ImageBlit::default()
+        .src_subresource(layers)
+        .src_offsets([vk::Offset3D::default(), corner(from.extent)])
+        .dst_subresource(layers)
+        .dst_offsets([vk::Offset3D::default(), corner(to.extent)]);
+    let filter = if from.extent == to.extent { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+    unsafe {
+        gpu.device.cmd_blit_image(
+            cmd,
+            from.raw,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            to.raw,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            &[region],
+            filter,
+        )
+    };
 }
 
 /// Copies the whole of `image` (in TRANSFER_SRC_OPTIMAL) into `buffer`, tightly packed.

@@ -177,8 +177,15 @@ impl Renderer {
         let targets = self.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
         let shading = self.passes.prepare(&self.gpu, params, &plan)?;
-        let inputs =
-            FrameInputs { mesh, globals: self.globals, plan, read_buffers: false, read_linear_color: false, shading };
+        let inputs = FrameInputs {
+            mesh,
+            globals: self.globals,
+            plan,
+            read_buffers: false,
+            read_linear_color: false,
+            shading,
+            present: None,
+        };
         let mut out = Vec::new();
         for name in names {
             let cmd = self.commands.begin()?;
@@ -327,14 +334,34 @@ impl Renderer {
         upload::device_local(&self.gpu, &[upload])?.pop().ok_or(Error::Device("upload".into()))
     }
 
-    /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
-    /// the statistics of the measured frames. Under `--supersample N` the passes run on
-    /// `params.supersampled()` and the colour is filtered down on the host (not timed).
-    pub fn render(&mut self, mesh: &GpuMesh, outer: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
+    /// Renders one frame of `mesh` into the window's swapchain image `window` as well
+    /// (frame.rs's present step): the submission waits for `acquired` (the acquire's
+    /// semaphore) and signals `rendered` (the present's), and this returns once the GPU is
+    /// done. The frame's GPU times (the present's apart, FrameTimes::viewer) and listing.
+    pub fn render_to_window(
+        &mut self,
+        mesh: &GpuMesh,
+        params: &RenderParams,
+        window: &crate::gpu::Image,
+        acquired: vk::Semaphore,
+        rendered: vk::Semaphore,
+    ) -> Result<(FrameTimes, FrameListing)> {
+        let (_, _, listing) = self.record_frame(mesh, params, false, Some(window))?;
+        let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
+        self.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
+        Ok((self.timer.read()?, listing))
+    }
+
+    /// Validates `outer`, (re)makes the targets for its size, writes the uniforms and
+    /// records its frame (presenting into `window` when given) into the command buffer.
+    fn record_frame(
+        &mut self,
+        mesh: &GpuMesh,
+        outer: &RenderParams,
+        read_buffers: bool,
+        window: Option<&crate::gpu::Image>,
+    ) -> Result<(Camera, FramePlan, FrameListing)> {
         outer.validate()?;
-        if run.frames == 0 {
-            return Err(Error::usage("--frames must be at least 1"));
-        }
         let n = outer.supersample.max(1);
         let params = &outer.supersampled()?;
         let limit = self.gpu.properties.max_image_dimension_2d;
@@ -353,7 +380,7 @@ impl Renderer {
 
         let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
         let mut uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
-        if run.read_buffers {
+        if read_buffers {
             uniforms.mode.y |= crate::shader_constants::FLAG_STORE_FOR_READBACK;
         }
         if n > 1 {
@@ -373,15 +400,31 @@ impl Renderer {
             mesh,
             globals: self.globals,
             plan,
-            read_buffers: run.read_buffers,
+            read_buffers,
             read_linear_color: n > 1,
             shading,
+            present: window,
         };
         let cmd = self.commands.begin()?;
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
         let listing = rec.finish();
         self.commands.end()?;
+        Ok((camera, plan, listing))
+    }
+
+    /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
+    /// the statistics of the measured frames. Under `--supersample N` the passes run on
+    /// `params.supersampled()` and the colour is filtered down on the host (not timed).
+    pub fn render(&mut self, mesh: &GpuMesh, outer: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
+        outer.validate()?;
+        if run.frames == 0 {
+            return Err(Error::usage("--frames must be at least 1"));
+        }
+        let n = outer.supersample.max(1);
+        let params = &outer.supersampled()?;
+        let (camera, plan, listing) = self.record_frame(mesh, outer, run.read_buffers, None)?;
+        let targets = self.targets.as_ref().unwrap();
 
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
         let mut wall_ms = Vec::with_capacity(run.frames as usize);

@@ -59,8 +59,29 @@ impl Commands {
 
     /// Submits the recorded buffer and waits for it, at most `FENCE_TIMEOUT_S`.
     pub fn submit_and_wait(&self, what: &'static str) -> Result<()> {
+        self.submit_and_wait_on(what, None, None)
+    }
+
+    /// As `submit_and_wait`, the submission first waiting for `wait` (a semaphore and the
+    /// stages that wait for it) and signalling `signal` when done: a frame presented to a
+    /// window waits for its swapchain image and signals the present (gpu/swapchain.rs).
+    pub fn submit_and_wait_on(
+        &self,
+        what: &'static str,
+        wait: Option<(vk::Semaphore, vk::PipelineStageFlags2)>,
+        signal: Option<vk::Semaphore>,
+    ) -> Result<()> {
         let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(self.cmd)];
-        let submit = [vk::SubmitInfo2::default().command_buffer_infos(&buffers)];
+        let waits: Vec<_> =
+            wait.iter().map(|&(s, stage)| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(stage)).collect();
+        let signals: Vec<_> = signal
+            .iter()
+            .map(|&s| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS))
+            .collect();
+        let submit = [vk::SubmitInfo2::default()
+            .command_buffer_infos(&buffers)
+            .wait_semaphore_infos(&waits)
+            .signal_semaphore_infos(&signals)];
         let fences = [self.fence.raw()];
         unsafe {
             self.gpu.device.reset_fences(&fences).vk("vkResetFences")?;

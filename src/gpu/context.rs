@@ -31,6 +31,10 @@ pub struct GpuOptions {
     /// Print each validation message to standard error as it arrives (they are collected
     /// either way: `Gpu::validation_messages`).
     pub print_validation: bool,
+    /// The instance extensions a window's surface needs (`gbshade view`:
+    /// ash_window::enumerate_required_extensions); empty for headless rendering, which then
+    /// needs no display. When given, the device must also have VK_KHR_swapchain.
+    pub window_extensions: Vec<&'static CStr>,
 }
 
 impl GpuOptions {
@@ -40,7 +44,7 @@ impl GpuOptions {
     pub fn from_env(device: Option<String>) -> Self {
         let validation = std::env::var("GBSHADE_VALIDATION").map(|v| !v.is_empty() && v != "0").unwrap_or(false);
         let print_validation = std::env::var_os("GBSHADE_QUIET_VALIDATION").is_none();
-        GpuOptions { device, validation, print_validation }
+        GpuOptions { device, validation, print_validation, window_extensions: Vec::new() }
     }
 }
 
@@ -113,9 +117,19 @@ pub struct Gpu {
     pub properties: DeviceProperties,
     /// The memory allocator (dropped before the device).
     pub allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// VK_KHR_surface and VK_KHR_swapchain, when a window was asked for (GpuOptions::window_extensions).
+    pub presentation: Option<Presentation>,
     /// Also the messenger's user data: the Arc keeps the log where the pointer says until
     /// the messenger is destroyed in `drop`.
     validation: Option<Arc<ValidationLog>>,
+}
+
+/// The loaders a window's swapchain needs (gpu/swapchain.rs).
+pub struct Presentation {
+    /// VK_KHR_surface.
+    pub surface: ash::khr::surface::Instance,
+    /// VK_KHR_swapchain.
+    pub swapchain: ash::khr::swapchain::Device,
 }
 
 unsafe extern "system" fn validation_callback(
@@ -143,14 +157,20 @@ fn load_entry() -> Result<ash::Entry> {
         .map_err(|e| Error::NoDriver(format!("cannot load the Vulkan loader (libvulkan.so.1): {e}")))
 }
 
-fn create_instance(entry: &ash::Entry, validation: bool, debug_utils: bool) -> Result<ash::Instance> {
+fn create_instance(
+    entry: &ash::Entry,
+    validation: bool,
+    debug_utils: bool,
+    window: &[&'static CStr],
+) -> Result<ash::Instance> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"gbshade")
         .application_version(1)
         .engine_name(c"gbshade")
         .api_version(vk::API_VERSION_1_3);
     let layers = if validation { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
-    let extensions = if debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+    let mut extensions = if debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+    extensions.extend(window.iter().map(|e| e.as_ptr()));
     let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
     let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
     let mut info = vk::InstanceCreateInfo::default()
@@ -165,6 +185,10 @@ fn create_instance(entry: &ash::Entry, validation: bool, debug_utils: bool) -> R
         vk::Result::ERROR_LAYER_NOT_PRESENT => Error::NoDriver(
             "validation was requested but VK_LAYER_KHRONOS_validation is not installed (apt-get install vulkan-validationlayers)".into(),
         ),
+        vk::Result::ERROR_EXTENSION_NOT_PRESENT if !window.is_empty() => Error::Device(format!(
+            "the Vulkan loader cannot make window surfaces (needs {}); gbshade render works without them",
+            window.iter().map(|e| e.to_string_lossy()).collect::<Vec<_>>().join(", ")
+        )),
         other => Error::Vulkan { call: "vkCreateInstance", result: other },
     })
 }
@@ -271,7 +295,7 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
 /// Lists the Vulkan devices this machine has, usable or not.
 pub fn list_devices() -> Result<Vec<DeviceInfo>> {
     let entry = load_entry()?;
-    let instance = create_instance(&entry, false, false)?;
+    let instance = create_instance(&entry, false, false, &[])?;
     let result = candidates(&instance).map(|c| c.into_iter().map(|c| c.info).collect());
     unsafe { instance.destroy_instance(None) };
     result
@@ -335,7 +359,8 @@ impl Gpu {
             ));
         }
         let debug_utils = has_instance_extension(&entry, ash::ext::debug_utils::NAME);
-        let instance = create_instance(&entry, options.validation, debug_utils)?;
+        let window = &options.window_extensions;
+        let instance = create_instance(&entry, options.validation, debug_utils, window)?;
         // From here on, `partial` destroys what exists if a later step fails.
         let mut partial = PartialGpu { _log: None, instance: Some(instance.clone()), messenger: None, device: None };
 
@@ -377,7 +402,19 @@ impl Gpu {
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default().synchronization2(true).maintenance4(true);
         // Push descriptors: each dispatch binds its images by slot (gpu/descriptors.rs), so no
         // descriptor set per combination of images is kept.
-        let extensions = [ash::khr::push_descriptor::NAME.as_ptr()];
+        let mut extensions = vec![ash::khr::push_descriptor::NAME.as_ptr()];
+        if !window.is_empty() {
+            let has_swapchain = unsafe { instance.enumerate_device_extension_properties(physical_device) }
+                .map(|exts| exts.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::swapchain::NAME)))
+                .unwrap_or(false);
+            if !has_swapchain {
+                return Err(Error::Device(format!(
+                    "{} cannot present to a window (no VK_KHR_swapchain); gbshade render works without one",
+                    chosen.info.name
+                )));
+            }
+            extensions.push(ash::khr::swapchain::NAME.as_ptr());
+        }
         // Fragment stores: the fused shading pass stores k for the read-back.
         let features = vk::PhysicalDeviceFeatures::default().fragment_stores_and_atomics(true);
         let info = vk::DeviceCreateInfo::default()
@@ -401,6 +438,10 @@ impl Gpu {
 
         let debug = debug_utils.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
         let push_descriptor = ash::khr::push_descriptor::Device::new(&instance, &device);
+        let presentation = (!window.is_empty()).then(|| Presentation {
+            surface: ash::khr::surface::Instance::new(&entry, &instance),
+            swapchain: ash::khr::swapchain::Device::new(&instance, &device),
+        });
         std::mem::forget(partial);
         let gpu = Gpu {
             _entry: entry,
@@ -421,10 +462,25 @@ impl Gpu {
                 max_compute_work_group_invocations: props.limits.max_compute_work_group_invocations,
             },
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            presentation,
             validation,
         };
         gpu.set_name(gpu.queue, "queue");
         Ok(Arc::new(gpu))
+    }
+
+    /// A surface for a window (gpu/swapchain.rs destroys it), on a Gpu opened with
+    /// GpuOptions::window_extensions.
+    pub fn create_surface(
+        &self,
+        display: raw_window_handle::RawDisplayHandle,
+        window: raw_window_handle::RawWindowHandle,
+    ) -> Result<vk::SurfaceKHR> {
+        if self.presentation.is_none() {
+            return Err(Error::Device("this device was opened without window surfaces".into()));
+        }
+        unsafe { ash_window::create_surface(&self._entry, &self.instance, display, window, None) }
+            .vk("vkCreate*SurfaceKHR")
     }
 
     /// The validation messages so far (empty when validation is off).

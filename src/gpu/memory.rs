@@ -147,6 +147,8 @@ pub struct Image {
     /// How the image was last used in recorded commands, layout included (gpu/sync.rs).
     pub state: Cell<Use>,
     allocation: Option<Allocation>,
+    /// Created here (destroyed on drop), not borrowed.
+    owned: bool,
 }
 
 impl Image {
@@ -182,6 +184,7 @@ impl Image {
             name: name.into(),
             state: Cell::new(Use::NOTHING),
             allocation: None,
+            owned: true,
         };
         gpu.set_name(raw, name);
         let requirements = unsafe { gpu.device.get_image_memory_requirements(raw) };
@@ -200,6 +203,25 @@ impl Image {
         Ok(image)
     }
 
+    /// An image someone else owns (a swapchain's): tracked like ours (its `state`), named,
+    /// with no view, and not destroyed on drop.
+    pub fn borrowed(gpu: &Arc<Gpu>, raw: vk::Image, format: vk::Format, extent: vk::Extent2D, name: &str) -> Image {
+        gpu.set_name(raw, name);
+        Image {
+            gpu: gpu.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            _view: None,
+            format,
+            extent,
+            aspect: vk::ImageAspectFlags::COLOR,
+            name: name.into(),
+            state: Cell::new(Use::NOTHING),
+            allocation: None,
+            owned: false,
+        }
+    }
+
     /// The whole of one mip level and layer.
     pub fn range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
         vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1)
@@ -209,7 +231,10 @@ impl Image {
 impl Drop for Image {
     fn drop(&mut self) {
         self._view = None;
-        unsafe { self.gpu.device.destroy_image(self.raw, None) };
+        // A borrowed image (Image::borrowed) is its owner's to destroy.
+        if self.owned {
+            unsafe { self.gpu.device.destroy_image(self.raw, None) };
+        }
         if let Some(allocation) = self.allocation.take() {
             let _ = self.gpu.allocator.lock().unwrap().free(allocation);
         }

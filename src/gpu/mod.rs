@@ -10,6 +10,7 @@ pub mod pipeline;
 pub mod recorder;
 pub mod reflect;
 pub mod shaders;
+pub mod swapchain;
 pub mod sync;
 pub mod timing;
 pub mod upload;

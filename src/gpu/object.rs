@@ -36,6 +36,7 @@ device_object! {
     vk::Fence => destroy_fence,
     vk::QueryPool => destroy_query_pool,
     vk::ImageView => destroy_image_view,
+    vk::Semaphore => destroy_semaphore,
 }
 
 /// A Vulkan object destroyed on drop, named for debugging.

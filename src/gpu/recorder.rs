@@ -194,6 +194,30 @@ impl<'a> Recorder<'a> {
         bound: &[(Slot, &Image, Use)],
         record: impl FnOnce(vk::CommandBuffer) -> R,
     ) -> Result<Option<R>> {
+        self.pass_of(name, kind, false, bound, record)
+    }
+
+    /// Records a step of the viewer's after the frame (the present), timed in a scope of
+    /// its own that the frame's time does not count (GpuTimer::viewer_scope) and listed
+    /// like a pass.
+    pub fn viewer_pass<R>(
+        &mut self,
+        name: &'static str,
+        kind: &'static str,
+        bound: &[(Slot, &Image, Use)],
+        record: impl FnOnce(vk::CommandBuffer) -> R,
+    ) -> Result<Option<R>> {
+        self.pass_of(name, kind, true, bound, record)
+    }
+
+    fn pass_of<R>(
+        &mut self,
+        name: &'static str,
+        kind: &'static str,
+        viewer: bool,
+        bound: &[(Slot, &Image, Use)],
+        record: impl FnOnce(vk::CommandBuffer) -> R,
+    ) -> Result<Option<R>> {
         for (slot, image, expected) in bound {
             if !sync::covers(&image.state.get(), expected) {
                 return Err(Error::Device(format!(
@@ -212,7 +236,10 @@ impl<'a> Recorder<'a> {
             None => {}
         }
         self.list(name, kind, true, bound);
-        Ok(Some(self.timer.scope(cmd, name, || record(cmd))))
+        Ok(Some(match viewer {
+            false => self.timer.scope(cmd, name, || record(cmd)),
+            true => self.timer.viewer_scope(cmd, name, || record(cmd)),
+        }))
     }
 
     /// Records an untimed step (the readback copies) and lists it.

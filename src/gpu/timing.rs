@@ -13,6 +13,8 @@ pub struct GpuTimer {
     pool: Owned<vk::QueryPool>,
     capacity: u32,
     scopes: Vec<&'static str>,
+    /// Which scopes are the viewer's (`viewer_scope`): timed, but not the technique's frame.
+    viewer: Vec<bool>,
     ns_per_tick: f64,
     valid_mask: u64,
 }
@@ -25,6 +27,10 @@ pub struct FrameTimes {
     pub passes: Vec<PassTime>,
     /// The whole frame, milliseconds.
     pub frame_ms: f64,
+    /// The viewer's own steps after the frame (`gbshade view`'s present), each from the
+    /// previous step's end to its own: never counted in `passes` or `frame_ms`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub viewer: Vec<PassTime>,
 }
 
 /// One pass's GPU time in one frame.
@@ -50,6 +56,7 @@ impl GpuTimer {
             pool: Owned::new(gpu, pool, "timestamps"),
             capacity: max_scopes,
             scopes: Vec::new(),
+            viewer: Vec::new(),
             ns_per_tick: gpu.properties.timestamp_period as f64,
             valid_mask: if valid_bits >= 64 { u64::MAX } else { (1u64 << valid_bits) - 1 },
         })
@@ -58,6 +65,7 @@ impl GpuTimer {
     /// Resets every query; recorded at the start of the frame, outside any render pass.
     pub fn reset(&mut self, cmd: vk::CommandBuffer) {
         self.scopes.clear();
+        self.viewer.clear();
         unsafe { self.gpu.device.cmd_reset_query_pool(cmd, self.pool.raw(), 0, 2 * self.capacity) };
     }
 
@@ -65,9 +73,26 @@ impl GpuTimer {
     /// ALL_COMMANDS on both ends: each is written once all earlier work is done (see
     /// `read` for which of them the times come from).
     pub fn scope<R>(&mut self, cmd: vk::CommandBuffer, name: &'static str, record: impl FnOnce() -> R) -> R {
+        self.scope_of(cmd, name, false, record)
+    }
+
+    /// A scope of the viewer's (after every scope of the frame): timed and labelled like
+    /// the passes, reported apart from them (FrameTimes::viewer).
+    pub fn viewer_scope<R>(&mut self, cmd: vk::CommandBuffer, name: &'static str, record: impl FnOnce() -> R) -> R {
+        self.scope_of(cmd, name, true, record)
+    }
+
+    fn scope_of<R>(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        name: &'static str,
+        viewer: bool,
+        record: impl FnOnce() -> R,
+    ) -> R {
         assert!((self.scopes.len() as u32) < self.capacity, "more timed passes than the query pool holds");
         let index = 2 * self.scopes.len() as u32;
         self.scopes.push(name);
+        self.viewer.push(viewer);
         let stage = vk::PipelineStageFlags2::ALL_COMMANDS;
         let label = CString::new(name).unwrap_or_default();
         unsafe {
@@ -90,7 +115,7 @@ impl GpuTimer {
     pub fn read(&self) -> Result<FrameTimes> {
         let mut ticks = vec![0u64; 2 * self.scopes.len()];
         if ticks.is_empty() {
-            return Ok(FrameTimes { passes: Vec::new(), frame_ms: 0.0 });
+            return Ok(FrameTimes { passes: Vec::new(), frame_ms: 0.0, viewer: Vec::new() });
         }
         unsafe {
             self.gpu.device.get_query_pool_results(
@@ -111,16 +136,18 @@ impl GpuTimer {
         // compute dispatch late (at its next flush, after the dispatch ran), which made
         // a 50 ms curvature pass read 0.05 ms and hid its cost between the scopes. So the
         // barrier before a pass counts toward it, and the passes tile the frame exactly.
-        let passes = self
-            .scopes
-            .iter()
-            .enumerate()
-            .map(|(i, &name)| {
-                let start = if i == 0 { ticks[0] } else { ticks[2 * i - 1] };
-                PassTime { name, ms: ms(start, ticks[2 * i + 1]) }
-            })
-            .collect();
-        Ok(FrameTimes { passes, frame_ms: ms(ticks[0], ticks[ticks.len() - 1]) })
+        let times = self.scopes.iter().enumerate().map(|(i, &name)| {
+            let start = if i == 0 { ticks[0] } else { ticks[2 * i - 1] };
+            (self.viewer[i], PassTime { name, ms: ms(start, ticks[2 * i + 1]) })
+        });
+        let (viewer, passes): (Vec<_>, Vec<_>) = times.partition(|(viewer, _)| *viewer);
+        // The frame ends with its last pass; the viewer's steps come after it.
+        let last = self.viewer.iter().rposition(|v| !v).map(|i| ticks[2 * i + 1]).unwrap_or(ticks[0]);
+        Ok(FrameTimes {
+            passes: passes.into_iter().map(|(_, p)| p).collect(),
+            frame_ms: ms(ticks[0], last),
+            viewer: viewer.into_iter().map(|(_, p)| p).collect(),
+        })
     }
 }
 

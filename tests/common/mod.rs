@@ -48,7 +48,8 @@ static VALIDATED_RENDERER: Mutex<()> = Mutex::new(());
 pub fn renderer() -> TestRenderer {
     // A test that panicked while holding its turn poisons the lock; the turn is still free.
     let turn = VALIDATED_RENDERER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    let options = GpuOptions { device: Some(test_device()), validation: true, print_validation: false };
+    let options =
+        GpuOptions { device: Some(test_device()), validation: true, print_validation: false, ..GpuOptions::default() };
     let renderer = Renderer::new(&options).unwrap_or_else(|e| {
         panic!(
             "the tests need a Vulkan device named {:?} with validation layers: {e}\n\
