@@ -30,6 +30,10 @@ struct Cli {
 enum Command {
     /// Render models to images: PNG (8 or 16 bits), EXR, or a turntable as APNG or GIF.
     Render(cli::render::RenderArgs),
+    /// Show a model live in a window: the same frame as render, with orbit (left drag), pan
+    /// (right or middle drag, shift+left), zoom (wheel), R reset, O orthographic/perspective,
+    /// 1-9 style, C print the render command, S screenshot, Q or Esc quit.
+    View(cli::view::ViewArgs),
     /// Render one scene with several techniques or parameter sets into a labelled montage
     /// (each variant timed over 5 frames after 2 warm-up frames unless --frames/--warmup say).
     Compare(cli::compare::CompareArgs),
@@ -98,6 +102,7 @@ fn main() -> ExitCode {
             }
             cli::render::command(args, cli.quiet)
         }
+        Command::View(args) => cli::view::command(args, cli.quiet),
         Command::Compare(mut args) => {
             timed_defaults(&mut args.scene, &sub);
             cli::compare::run(args, cli.quiet)

@@ -7,3 +7,4 @@ pub mod bench;
 pub mod compare;
 pub mod progress;
 pub mod render;
+pub mod view;

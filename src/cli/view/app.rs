@@ -1,0 +1,442 @@
+//! The viewer's event loop (winit 0.30): one window, its swapchain, and the state the
+//! input changes. A frame is drawn only when something changed (input, a resize, a script
+//! step); a minimized or zero-sized window draws nothing and the loop sleeps in the event
+//! wait.
+
+use super::command_line;
+use super::controls;
+use super::script::{Line, Step};
+use gbshade::gpu::swapchain::{Acquired, PresentMode, Swapchain};
+use gbshade::gpu::{GpuOptions, Stats};
+use gbshade::params::{table, Limits, RenderParams, Style};
+use gbshade::passes::GpuMesh;
+use gbshade::scene::CameraParams;
+use gbshade::{output, scene, Error, Renderer, RunOptions};
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle, RawWindowHandle};
+use std::collections::VecDeque;
+use std::io::Write;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+use winit::application::ApplicationHandler;
+use winit::dpi::{PhysicalPosition, PhysicalSize};
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{Key, ModifiersState, NamedKey};
+use winit::window::{Window, WindowId};
+
+/// What `gbshade view` was started with.
+pub struct Options {
+    pub model: String,
+    pub params: RenderParams,
+    pub limits: Limits,
+    pub device: Option<String>,
+    pub present_mode: PresentMode,
+    pub script: Vec<Line>,
+    pub print_frame: bool,
+    pub quiet: bool,
+}
+
+/// Set by the SIGINT handler; the event loop looks at it at least every `INTERRUPT_POLL`.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+const INTERRUPT_POLL: Duration = Duration::from_millis(250);
+
+extern "C" fn on_interrupt(_: libc::c_int) {
+    INTERRUPTED.store(true, Ordering::SeqCst);
+}
+
+/// Ctrl-C ends the loop like closing the window (everything freed, the leak report run)
+/// instead of killing the process mid-frame.
+fn catch_interrupt() {
+    // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
+    unsafe { libc::signal(libc::SIGINT, on_interrupt as *const () as libc::sighandler_t) };
+}
+
+/// The window and its swapchain (dropped before the renderer; the surface before the window).
+struct Live {
+    swapchain: Swapchain,
+    window: Window,
+}
+
+struct App {
+    // Field order is drop order: the window's objects, the mesh, then the renderer.
+    live: Option<Live>,
+    mesh: GpuMesh,
+    renderer: Renderer,
+    options: Options,
+    params: RenderParams,
+    start_camera: CameraParams,
+    script: VecDeque<Line>,
+    waiting_frames: u32,
+    waiting_size: Option<(u32, u32)>,
+    recreate: bool,
+    drag: Option<(MouseButton, PhysicalPosition<f64>)>,
+    cursor: PhysicalPosition<f64>,
+    modifiers: ModifiersState,
+    frames: u64,
+    first_frame: Option<Instant>,
+    last_frame: Option<Instant>,
+    frame_ms: Vec<f64>,
+    present_ms: Vec<f64>,
+    screenshots: u32,
+    error: Option<Error>,
+}
+
+/// Runs the viewer until the window closes, the script quits or Ctrl-C.
+pub fn run(options: Options) -> Result<(), Error> {
+    let event_loop = EventLoop::new().map_err(|e| {
+        Error::Device(format!("gbshade view cannot open the display: {e} (this build draws through X11)"))
+    })?;
+    let display = event_loop.display_handle().map_err(|e| Error::Device(format!("the display: {e}")))?.as_raw();
+    let extensions = ash_window::enumerate_required_extensions(display)
+        .map_err(|e| Error::Device(format!("no Vulkan surface for this display: {e}")))?;
+    // SAFETY: ash-window's extension names are static, NUL-terminated strings.
+    let window_extensions = extensions.iter().map(|&p| unsafe { std::ffi::CStr::from_ptr(p) }).collect();
+    let renderer = Renderer::new(&GpuOptions { window_extensions, ..GpuOptions::from_env(options.device.clone()) })?;
+    let params = options.params.clone();
+    let (mesh, lod) = scene::load_for_views(&options.model, &options.limits, params.lod, &[params.lod_view()])?;
+    if params.lod != scene::lod::Lod::Off && !options.quiet {
+        eprintln!("{}: {}", options.model, lod.line());
+    }
+    let n = params.supersample.max(1);
+    renderer.check_memory(&mesh, params.width * n, params.height * n, &options.limits)?;
+    let mesh = renderer.upload(&mesh)?;
+    catch_interrupt();
+    let mut app = App {
+        live: None,
+        mesh,
+        renderer,
+        start_camera: params.camera,
+        params,
+        script: options.script.iter().cloned().collect(),
+        options,
+        waiting_frames: 0,
+        waiting_size: None,
+        recreate: false,
+        drag: None,
+        cursor: PhysicalPosition::new(0.0, 0.0),
+        modifiers: ModifiersState::empty(),
+        frames: 0,
+        first_frame: None,
+        last_frame: None,
+        frame_ms: Vec::new(),
+        present_ms: Vec::new(),
+        screenshots: 0,
+        error: None,
+    };
+    event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + INTERRUPT_POLL));
+    let ran = event_loop.run_app(&mut app);
+    app.live = None;
+    if let Some(e) = app.error.take() {
+        return Err(e);
+    }
+    ran.map_err(|e| Error::Device(format!("the window's event loop: {e}")))?;
+    if !app.options.quiet {
+        eprintln!("{}", app.summary());
+    }
+    app.renderer.check_validation()
+}
+
+impl App {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, e: Error) {
+        self.error.get_or_insert(e);
+        event_loop.exit();
+    }
+
+    fn redraw(&self) {
+        if let Some(live) = &self.live {
+            live.window.request_redraw();
+        }
+    }
+
+    /// The viewer's frame rate and GPU times since the first frame shown.
+    fn summary(&self) -> String {
+        let seconds = match (self.first_frame, self.last_frame) {
+            (Some(a), Some(b)) => (b - a).as_secs_f64(),
+            _ => 0.0,
+        };
+        let fps = if seconds > 0.0 { (self.frames.saturating_sub(1)) as f64 / seconds } else { 0.0 };
+        format!(
+            "gbshade: view: {} frame(s) shown, {fps:.1} per second; GPU median: frame {:.3} ms, present {:.3} ms",
+            self.frames,
+            Stats::of(&self.frame_ms).median,
+            Stats::of(&self.present_ms).median
+        )
+    }
+
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
+        let size = PhysicalSize::new(self.params.width, self.params.height);
+        let attributes = Window::default_attributes().with_title("gbshade view").with_inner_size(size);
+        let window = event_loop.create_window(attributes).map_err(|e| Error::Device(format!("a window: {e}")))?;
+        let display = window.display_handle().map_err(|e| Error::Device(format!("the display: {e}")))?.as_raw();
+        let handle = window.window_handle().map_err(|e| Error::Device(format!("the window: {e}")))?.as_raw();
+        let surface = self.renderer.gpu().create_surface(display, handle)?;
+        let inner = window.inner_size();
+        let extent = ash::vk::Extent2D { width: inner.width.max(1), height: inner.height.max(1) };
+        let (swapchain, warning) = Swapchain::new(self.renderer.gpu(), surface, extent, self.options.present_mode)?;
+        if let Some(w) = warning {
+            super::warn(&w);
+        }
+        self.live = Some(Live { swapchain, window });
+        self.redraw();
+        Ok(())
+    }
+
+    /// Draws and presents one frame; nothing when the window has no area.
+    fn draw(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
+        let Some(live) = &mut self.live else { return Ok(()) };
+        let size = live.window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            return Ok(()); // minimized: wait for the next event
+        }
+        let wanted = ash::vk::Extent2D { width: size.width, height: size.height };
+        if self.recreate || live.swapchain.extent != wanted {
+            live.swapchain.recreate(wanted)?;
+            self.recreate = false;
+        }
+        let (index, suboptimal) = match live.swapchain.acquire()? {
+            Acquired::Image(i, s) => (i, s),
+            Acquired::OutOfDate => {
+                self.recreate = true;
+                live.window.request_redraw();
+                return Ok(());
+            }
+        };
+        let sc = &live.swapchain;
+        self.params.width = sc.extent.width;
+        self.params.height = sc.extent.height;
+        let started = Instant::now();
+        let (image, acquired, rendered) =
+            (&sc.images[index as usize], sc.acquired_semaphore(), sc.rendered_semaphore(index));
+        let (times, listing) = self.renderer.render_to_window(&self.mesh, &self.params, image, acquired, rendered)?;
+        if sc.present(index)? || suboptimal {
+            self.recreate = true;
+        }
+        self.first_frame.get_or_insert(started);
+        self.last_frame = Some(Instant::now());
+        self.frames += 1;
+        self.frame_ms.push(times.frame_ms);
+        self.present_ms.extend(times.viewer.iter().map(|p| p.ms));
+        if self.frames == 1 {
+            if self.options.print_frame {
+                print!("{listing}");
+            }
+            if !self.options.quiet {
+                let id = match live.window.window_handle().map(|h| h.as_raw()) {
+                    Ok(RawWindowHandle::Xlib(h)) => h.window as u64,
+                    Ok(RawWindowHandle::Xcb(h)) => h.window.get() as u64,
+                    _ => 0,
+                };
+                eprintln!(
+                    "gbshade: view: window 0x{id:x} shows {} at {}x{}",
+                    self.options.model, size.width, size.height
+                );
+            }
+        }
+        if self.waiting_frames > 0 {
+            self.waiting_frames -= 1;
+            if self.waiting_frames > 0 {
+                live.window.request_redraw();
+            }
+        }
+        self.advance(event_loop)
+    }
+
+    /// Runs the script's next steps until one waits (frames or a resize) or it ends.
+    fn advance(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
+        let mut changed = false;
+        while self.waiting_frames == 0 && self.waiting_size.is_none() {
+            let Some((line, step)) = self.script.pop_front() else { break };
+            let at = |e: Error| Error::usage(format!("script line {line}: {e}"));
+            match step {
+                Step::Set(flag, value) => {
+                    set(&mut self.params, &flag, &value).map_err(at)?;
+                    changed = true;
+                }
+                Step::Orbit(dx, dy) => {
+                    controls::orbit(&mut self.params.camera, dx, dy);
+                    changed = true;
+                }
+                Step::Pan(dx, dy) => {
+                    controls::pan(&mut self.params.camera, dx, dy);
+                    changed = true;
+                }
+                Step::Zoom(f) => {
+                    controls::zoom(&mut self.params.camera, f);
+                    changed = true;
+                }
+                Step::Resize(w, h) => {
+                    let Some(live) = &self.live else { continue };
+                    if live.window.inner_size() != PhysicalSize::new(w, h) {
+                        let _ = live.window.request_inner_size(PhysicalSize::new(w, h));
+                        self.waiting_size = Some((w, h));
+                    }
+                }
+                Step::Screenshot(path) => self.screenshot(Path::new(&path)).map_err(at)?,
+                Step::Wait(n) => {
+                    self.waiting_frames = n;
+                    changed |= n > 0;
+                }
+                Step::PrintCommand => self.print_command(),
+                Step::Quit => {
+                    event_loop.exit();
+                    return Ok(());
+                }
+            }
+        }
+        if changed {
+            self.redraw();
+        }
+        Ok(())
+    }
+
+    fn print_command(&self) {
+        let mut out = std::io::stdout();
+        let _ = writeln!(out, "{}", command_line::render_command(&self.options.model, &self.params));
+        let _ = out.flush();
+    }
+
+    /// Renders the current view as `gbshade render` would and writes its PNG and, beside
+    /// it, its frame.json (PATH with the extension .frame.json).
+    fn screenshot(&mut self, path: &Path) -> Result<(), Error> {
+        let run = RunOptions { read_buffers: true, ..RunOptions::default() };
+        let out = self.renderer.render(&self.mesh, &self.params, &run)?;
+        output::prepare_dir(&output::parent_dir(path), false)?;
+        output::write_png(path, out.width, out.height, &out.color)?;
+        let json = path.with_extension("frame.json");
+        let report = output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name());
+        output::write_json(&json, &report)?;
+        if !self.options.quiet {
+            eprintln!("gbshade: view: wrote {} and {}", path.display(), json.display());
+        }
+        Ok(())
+    }
+
+    fn key(&mut self, event_loop: &ActiveEventLoop, key: &Key) -> Result<(), Error> {
+        let camera = &mut self.params.camera;
+        match key.as_ref() {
+            Key::Named(NamedKey::Escape) => event_loop.exit(),
+            Key::Character(c) => match c.to_lowercase().as_str() {
+                "q" => event_loop.exit(),
+                "r" => *camera = self.start_camera,
+                "o" => controls::toggle_projection(camera),
+                "c" => return Ok(self.print_command()),
+                "s" => {
+                    let path = loop {
+                        let candidate = format!("gbshade-view-{:03}.png", self.screenshots);
+                        self.screenshots += 1;
+                        if !Path::new(&candidate).exists() {
+                            break candidate;
+                        }
+                    };
+                    return self.screenshot(Path::new(&path));
+                }
+                digit => {
+                    // 1 to 9: the styles in the order --style lists them.
+                    let styles = <Style as clap::ValueEnum>::value_variants();
+                    match digit.parse::<usize>().ok().and_then(|d| d.checked_sub(1)).and_then(|i| styles.get(i)) {
+                        Some(style) => self.params.style.style = *style,
+                        None => return Ok(()),
+                    }
+                }
+            },
+            _ => return Ok(()),
+        }
+        self.redraw();
+        Ok(())
+    }
+
+    fn moved(&mut self, position: PhysicalPosition<f64>) {
+        let (dx, dy) = ((position.x - self.cursor.x) as f32, (position.y - self.cursor.y) as f32);
+        self.cursor = position;
+        let Some((button, _)) = self.drag else { return };
+        let camera = &mut self.params.camera;
+        match button {
+            MouseButton::Left if !self.modifiers.shift_key() => {
+                controls::orbit(camera, dx * controls::ORBIT_DEGREES_PER_PIXEL, dy * controls::ORBIT_DEGREES_PER_PIXEL)
+            }
+            _ => controls::pan_pixels(camera, dx, dy, self.params.height),
+        }
+        self.redraw();
+    }
+}
+
+/// `set FLAG VALUE`: one parameter of the table, parsed and checked as on the command line.
+fn set(params: &mut RenderParams, flag: &str, value: &str) -> Result<(), Error> {
+    let command = clap::Command::new("set").no_binary_name(true).args(table::args());
+    let matches = command.try_get_matches_from([format!("--{flag}"), value.to_string()]).map_err(|e| {
+        Error::usage(e.render().to_string().lines().next().unwrap_or("").trim_start_matches("error: ").to_string())
+    })?;
+    let mut next = params.clone();
+    table::apply(&mut next, &matches);
+    next.validate()?;
+    *params = next;
+    Ok(())
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.live.is_none() {
+            if let Err(e) = self.open(event_loop) {
+                self.fail(event_loop, e);
+            }
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            event_loop.exit();
+        }
+        event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + INTERRUPT_POLL));
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        let result = match event {
+            WindowEvent::CloseRequested => {
+                event_loop.exit();
+                Ok(())
+            }
+            WindowEvent::Resized(size) => {
+                if size.width > 0 && size.height > 0 {
+                    if self.waiting_size == Some((size.width, size.height)) {
+                        self.waiting_size = None;
+                    }
+                    self.redraw();
+                }
+                Ok(())
+            }
+            WindowEvent::RedrawRequested => self.draw(event_loop),
+            WindowEvent::ModifiersChanged(m) => {
+                self.modifiers = m.state();
+                Ok(())
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                self.drag = match state {
+                    ElementState::Pressed => Some((button, self.cursor)),
+                    ElementState::Released => None,
+                };
+                Ok(())
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                self.moved(position);
+                Ok(())
+            }
+            WindowEvent::MouseWheel { delta, .. } => {
+                let lines = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 50.0,
+                };
+                controls::zoom(&mut self.params.camera, controls::ZOOM_PER_LINE.powf(lines));
+                self.redraw();
+                Ok(())
+            }
+            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
+                self.key(event_loop, &event.logical_key)
+            }
+            _ => Ok(()),
+        };
+        if let Err(e) = result {
+            self.fail(event_loop, e);
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! `gbshade view`: the frame, live, in a window. Above the renderer: one `Renderer` on a
+//! `Gpu` opened with the window's surface extensions, the same frame as `render` plus its
+//! present step (frame.rs), a swapchain (gpu/swapchain.rs), and the event loop and camera
+//! controls here. The state the viewer changes is a `RenderParams` (camera included), so
+//! "copy as command" and the screenshots are `gbshade render` of that state.
+//!
+//! Not in this slice: the parameter panel (egui), the live timing graph, the buffer
+//! inspector and probe. The panel is meant as one more viewer step after the shading,
+//! drawn into the swapchain image after the present blit, timed as a viewer scope.
+
+mod app;
+pub mod command_line;
+pub mod controls;
+pub mod script;
+
+use super::args::{warn, ParamArgs, SceneArgs};
+use clap::Args;
+use gbshade::gpu::swapchain::PresentMode;
+use gbshade::params;
+use gbshade::Error;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct ViewArgs {
+    /// The model to show (or --model); the first one given. [default: builtin:relief]
+    #[arg(value_name = "MODEL")]
+    pub models: Vec<String>,
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub technique: ParamArgs,
+    /// How frames reach the screen: fifo (waits for the display, never tears), mailbox or
+    /// immediate; one the window lacks falls back to fifo with a warning.
+    #[arg(long, value_name = "MODE", default_value = "fifo")]
+    pub present_mode: PresentMode,
+    /// Run the commands of FILE, one a line (set FLAG VALUE, orbit DX DY, pan DX DY, zoom
+    /// F, resize W H, screenshot PATH, wait N, print-command, quit), then keep the window
+    /// open unless it quits.
+    #[arg(long, value_name = "FILE")]
+    pub script: Option<PathBuf>,
+    /// Print the first shown frame as recorded, its present step included.
+    #[arg(long)]
+    pub print_frame: bool,
+}
+
+/// The message when there is no display to open a window on.
+pub const NO_DISPLAY: &str = "gbshade view needs a display: set DISPLAY or WAYLAND_DISPLAY, or run it under xvfb-run";
+
+/// `gbshade view`.
+pub fn command(args: ViewArgs, quiet: bool) -> Result<(), Error> {
+    let script = args.script.as_deref().map(script::read).transpose()?.unwrap_or_default();
+    let set = |name: &str| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+    if !set("DISPLAY") && !set("WAYLAND_DISPLAY") {
+        return Err(Error::Device(NO_DISPLAY.into()));
+    }
+    let mut params = args.scene.params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
+    args.technique.apply(&mut params);
+    params.validate()?;
+    for (flag, why) in args.technique.ignored(&params) {
+        warn(&format!("{flag} has no effect: {why}"));
+    }
+    let model = match (args.scene.model.as_slice(), args.models.as_slice()) {
+        ([], []) => args.scene.single_model()?,
+        ([one, ..], _) | ([], [one, ..]) => one.clone(),
+    };
+    if args.scene.model.len() + args.models.len() > 1 {
+        warn(&format!("gbshade view shows one model; showing {model}"));
+    }
+    let limits = args.scene.limits()?;
+    let options = app::Options {
+        model,
+        params,
+        limits,
+        device: args.scene.device.clone(),
+        present_mode: args.present_mode,
+        script,
+        print_frame: args.print_frame,
+        quiet,
+    };
+    app::run(options)
+}
