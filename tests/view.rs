@@ -1,0 +1,354 @@
+//! `gbshade view` in a real window under a real X server: the tests start Xvfb on a free
+//! display themselves (tools/setup-debian installs it, with xdotool for input and x11-apps
+//! for xwd, the X server's own window capture), and fail, never skip, without them. Every
+//! run has validation and synchronization validation on (GBSHADE_VALIDATION=1): the viewer
+//! exits 1 on any message, so exit 0 means none. Every wait has a generous timeout that
+//! only catches a hang.
+
+mod common;
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+const SETUP: &str = "run tools/setup-debian (it installs xvfb, xdotool and x11-apps)";
+/// Long enough for a validated lavapipe start and a few frames on a loaded 2-core machine.
+const HANG: Duration = Duration::from_secs(180);
+
+/// An X server on a display of its own, killed when dropped (a failing test included).
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+impl Xvfb {
+    fn start() -> Xvfb {
+        for n in 70..170u32 {
+            if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+                continue;
+            }
+            let display = format!(":{n}");
+            let child = Command::new("Xvfb")
+                .args([&display, "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn();
+            let mut child = match child {
+                Ok(c) => c,
+                Err(e) => panic!("cannot start Xvfb ({e}): {SETUP}"),
+            };
+            let socket = format!("/tmp/.X11-unix/X{n}");
+            let started = Instant::now();
+            while started.elapsed() < Duration::from_secs(20) {
+                if let Ok(Some(_)) = child.try_wait() {
+                    break; // another server took the display first: try the next
+                }
+                if Path::new(&socket).exists() {
+                    return Xvfb { child, display };
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+        panic!("no free X display for Xvfb in :70 to :169");
+    }
+
+    fn command(&self, program: &str) -> Command {
+        let mut c = Command::new(program);
+        c.env("DISPLAY", &self.display);
+        c
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A running `gbshade view`: its standard output and error as lines, as they come.
+struct Viewer {
+    child: Child,
+    stdout: mpsc::Receiver<String>,
+    stderr: mpsc::Receiver<String>,
+    err_text: std::sync::Arc<std::sync::Mutex<String>>,
+}
+
+fn lines(
+    stream: impl Read + Send + 'static,
+    keep: Option<std::sync::Arc<std::sync::Mutex<String>>>,
+) -> mpsc::Receiver<String> {
+    let (send, receive) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stream).lines().map_while(Result::ok) {
+            if let Some(k) = &keep {
+                k.lock().unwrap().push_str(&format!("{line}\n"));
+            }
+            let _ = send.send(line);
+        }
+    });
+    receive
+}
+
+impl Viewer {
+    fn start(x: &Xvfb, args: &[&str]) -> Viewer {
+        let mut child = x
+            .command(env!("CARGO_BIN_EXE_gbshade"))
+            .arg("view")
+            .args(args)
+            .args(["--device", &common::test_device()])
+            .env("GBSHADE_VALIDATION", "1")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start gbshade view");
+        let err_text = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+        let stdout = lines(child.stdout.take().unwrap(), None);
+        let stderr = lines(child.stderr.take().unwrap(), Some(err_text.clone()));
+        Viewer { child, stdout, stderr, err_text }
+    }
+
+    /// The window's X id, once the first frame is shown.
+    fn window(&self) -> String {
+        let deadline = Instant::now() + HANG;
+        while let Ok(line) = self.stderr.recv_timeout(deadline.saturating_duration_since(Instant::now())) {
+            if let Some(rest) = line.strip_prefix("gbshade: view: window ") {
+                return rest.split_whitespace().next().unwrap().to_string();
+            }
+        }
+        panic!("the viewer showed no window; stderr:\n{}", self.err_text.lock().unwrap());
+    }
+
+    fn next_stdout(&self) -> String {
+        self.stdout
+            .recv_timeout(HANG)
+            .unwrap_or_else(|_| panic!("no output; stderr:\n{}", self.err_text.lock().unwrap()))
+    }
+
+    /// Waits for the viewer to end and returns its standard error.
+    fn finish(mut self) -> (Option<i32>, String) {
+        let deadline = Instant::now() + HANG;
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                std::thread::sleep(Duration::from_millis(200)); // the reader threads drain
+                return (status.code(), self.err_text.lock().unwrap().clone());
+            }
+            if Instant::now() > deadline {
+                let _ = self.child.kill();
+                panic!("the viewer did not end; stderr:\n{}", self.err_text.lock().unwrap());
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Viewer {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// The viewer ended cleanly: exit 0 (so no validation message), nothing leaked.
+fn assert_clean((code, stderr): &(Option<i32>, String)) {
+    assert_eq!(*code, Some(0), "stderr:\n{stderr}");
+    assert!(!stderr.contains("leaked") && !stderr.contains("validation:"), "stderr:\n{stderr}");
+}
+
+/// RGB rows of an image file.
+fn png_rgb(path: &Path) -> (u32, u32, Vec<u8>) {
+    let image = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8();
+    (image.width(), image.height(), image.into_raw())
+}
+
+/// `gbshade render` of the words a viewer printed (its `gbshade render` command), to `out`.
+fn render_printed(command: &str, out: &Path) -> (u32, u32, Vec<u8>) {
+    let words: Vec<&str> = command.split_whitespace().collect();
+    assert_eq!(&words[..2], ["gbshade", "render"], "{command}");
+    let result = Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(&words[1..])
+        .args(["--device", &common::test_device(), "--out"])
+        .arg(out)
+        .env("GBSHADE_VALIDATION", "1")
+        .output()
+        .unwrap();
+    assert!(result.status.success(), "{command}: {}", common::stderr(&result));
+    png_rgb(out)
+}
+
+/// The window as the X server holds it (xwd, ZPixmap at 24 or 32 bits per pixel), RGB rows.
+fn capture(x: &Xvfb, window: &str) -> (u32, u32, Vec<u8>) {
+    let out =
+        x.command("xwd").args(["-silent", "-id", window]).output().unwrap_or_else(|e| panic!("xwd: {e}: {SETUP}"));
+    assert!(out.status.success(), "xwd: {}", String::from_utf8_lossy(&out.stderr));
+    let d = out.stdout;
+    let field = |i: usize| u32::from_be_bytes(d[4 * i..4 * i + 4].try_into().unwrap());
+    let (header, width, height, byte_order) = (field(0) as usize, field(4), field(5), field(7));
+    let (bits, line, ncolors) = (field(11) as usize, field(12) as usize, field(19) as usize);
+    let masks = [field(14), field(15), field(16)];
+    assert!(bits == 32 || bits == 24, "xwd: {bits} bits per pixel");
+    let pixels = &d[header + 12 * ncolors..];
+    let mut rgb = Vec::with_capacity((width * height * 3) as usize);
+    for j in 0..height as usize {
+        for i in 0..width as usize {
+            let at = j * line + i * bits / 8;
+            let mut b = [0u8; 4];
+            b[..bits / 8].copy_from_slice(&pixels[at..at + bits / 8]);
+            let v = if byte_order == 0 { u32::from_le_bytes(b) } else { u32::from_be_bytes(b) >> (32 - bits) };
+            for m in masks {
+                rgb.push(((v & m) >> m.trailing_zeros()) as u8);
+            }
+        }
+    }
+    (width, height, rgb)
+}
+
+/// The largest channel difference of two images of one size (None when the sizes differ).
+fn max_difference(a: &(u32, u32, Vec<u8>), b: &(u32, u32, Vec<u8>)) -> Option<u8> {
+    ((a.0, a.1) == (b.0, b.1)).then(|| a.2.iter().zip(&b.2).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0))
+}
+
+fn xdotool(x: &Xvfb, args: &[&str]) {
+    let out = x.command("xdotool").args(args).output().unwrap_or_else(|e| panic!("xdotool: {e}: {SETUP}"));
+    assert!(out.status.success(), "xdotool {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// Captures the window until it matches `expected` within 1/255 (a frame may still be on
+/// its way), for at most a generous while; returns the last difference.
+fn window_matches(x: &Xvfb, window: &str, expected: &(u32, u32, Vec<u8>)) -> Option<u8> {
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        let diff = max_difference(&capture(x, window), expected);
+        if diff.is_some_and(|d| d <= 1) || Instant::now() > deadline {
+            return diff;
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = common::output_dir(name);
+    for entry in std::fs::read_dir(&d).unwrap().flatten() {
+        let _ = std::fs::remove_file(entry.path());
+    }
+    d
+}
+
+#[test]
+fn a_scripted_screenshot_is_the_render_of_the_printed_command() {
+    let x = Xvfb::start();
+    let out = dir("view-script");
+    let script = out.join("script.txt");
+    let shot = out.join("shot.png");
+    std::fs::write(
+        &script,
+        format!(
+            "# a view no flag gave\nset style toon\nset kernel 7\norbit 40 -20\npan 0.25 -0.1\nzoom 1.4\nwait 2\nprint-command\nscreenshot {}\nquit\n",
+            shot.display()
+        ),
+    )
+    .unwrap();
+    let viewer = Viewer::start(&x, &["builtin:torus", "--size", "200x150", "--script", script.to_str().unwrap()]);
+    let command = viewer.next_stdout();
+    assert_clean(&viewer.finish());
+    for flag in
+        ["--style toon", "--kernel 7", "--yaw -40", "--pitch -20", "--zoom 1.4", "--pan 0.25,-0.1", "--size 200x150"]
+    {
+        assert!(command.contains(flag), "{flag} missing from {command}");
+    }
+    let expected = render_printed(&command, &out.join("render.png"));
+    let diff = max_difference(&png_rgb(&shot), &expected);
+    assert!(diff.is_some_and(|d| d <= 1), "screenshot against render: {diff:?}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("shot.frame.json")).unwrap()).unwrap();
+    assert_eq!(report["params"]["style"]["style"], "toon", "{report}");
+}
+
+#[test]
+fn the_window_shows_the_render_and_real_input_changes_it() {
+    let x = Xvfb::start();
+    let out = dir("view-window");
+    let viewer = Viewer::start(&x, &["builtin:relief", "--size", "240x180", "--style", "gooch"]);
+    let window = viewer.window();
+    // What the X server shows is `gbshade render` of the starting flags.
+    let start = render_printed("gbshade render builtin:relief --size 240x180 --style gooch", &out.join("start.png"));
+    let diff = window_matches(&x, &window, &start);
+    assert!(diff.is_some_and(|d| d <= 1), "the window against render at the start: {diff:?}");
+
+    // A drag with the left button orbits; key 1 picks the first style (phong); C prints.
+    // XTEST input (not XSendEvent, which clients may ignore), to the focused window: with
+    // no window manager, nothing focuses it but us.
+    xdotool(&x, &["windowfocus", "--sync", &window]);
+    xdotool(&x, &["mousemove", "--window", &window, "60", "90"]);
+    xdotool(&x, &["mousedown", "1"]);
+    xdotool(&x, &["mousemove", "--window", &window, "120", "110"]);
+    xdotool(&x, &["mouseup", "1"]);
+    xdotool(&x, &["key", "1"]);
+    xdotool(&x, &["key", "c"]);
+    let command = viewer.next_stdout();
+    assert!(command.contains("--yaw -30") && command.contains("--pitch 10"), "the drag did not orbit: {command}");
+    assert!(!command.contains("--style"), "key 1 did not pick phong: {command}");
+    let after = render_printed(&command, &out.join("after.png"));
+    assert!(max_difference(&after, &start).is_some_and(|d| d > 16), "the view did not change");
+    let diff = window_matches(&x, &window, &after);
+    assert!(diff.is_some_and(|d| d <= 1), "the window against render of the printed command: {diff:?}");
+    xdotool(&x, &["key", "q"]);
+    assert_clean(&viewer.finish());
+}
+
+#[test]
+fn resizing_ten_times_leaks_nothing_and_validates_clean() {
+    let x = Xvfb::start();
+    let out = dir("view-resize");
+    let script = out.join("resize.txt");
+    let sizes = [(320, 240), (200, 300), (640, 120), (97, 61), (300, 300)];
+    let mut text = String::new();
+    for k in 0..10 {
+        let (w, h) = sizes[k % sizes.len()];
+        text.push_str(&format!("resize {w} {h}\nwait 1\n"));
+    }
+    text.push_str("print-command\nquit\n");
+    std::fs::write(&script, text).unwrap();
+    let viewer = Viewer::start(&x, &["builtin:sphere", "--size", "160x120", "--script", script.to_str().unwrap()]);
+    let command = viewer.next_stdout();
+    let finished = viewer.finish();
+    assert_clean(&finished);
+    assert!(command.contains("--size 300x300"), "the last resize is the view's size: {command}");
+    let frames: u32 = finished
+        .1
+        .lines()
+        .find_map(|l| l.strip_prefix("gbshade: view: ")?.split(" frame(s)").next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no summary: {}", finished.1));
+    assert!(frames >= 11, "a frame after each resize: {frames}");
+}
+
+#[test]
+fn without_a_display_view_says_what_to_do() {
+    let out = Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(["view", "builtin:sphere"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    common::assert_exit(
+        &out,
+        1,
+        "gbshade: error: gbshade view needs a display: set DISPLAY or WAYLAND_DISPLAY, or run it under xvfb-run",
+    );
+}
+
+#[test]
+fn a_bad_script_line_is_named() {
+    let out = dir("view-bad-script");
+    let script = out.join("bad.txt");
+    std::fs::write(&script, "wait 1\n\norbit 10\n").unwrap();
+    let result = Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(["view", "--script", script.to_str().unwrap()])
+        .output()
+        .unwrap();
+    common::assert_exit(&result, 2, "line 3: orbit takes 2 argument(s), got 1");
+}
