@@ -130,24 +130,35 @@ impl GpuTimer {
             ((end & self.valid_mask).wrapping_sub(begin & self.valid_mask) & self.valid_mask) as f64 * self.ns_per_tick
                 / 1e6
         };
-        // A pass runs from the previous pass's end to its own end: the end timestamps
-        // (ALL_COMMANDS) are written once all earlier work is done, on every device. The
-        // begin timestamps are not trusted past the first: lavapipe records the begin of a
-        // compute dispatch late (at its next flush, after the dispatch ran), which made
-        // a 50 ms curvature pass read 0.05 ms and hid its cost between the scopes. So the
-        // barrier before a pass counts toward it, and the passes tile the frame exactly.
-        let times = self.scopes.iter().enumerate().map(|(i, &name)| {
-            let start = if i == 0 { ticks[0] } else { ticks[2 * i - 1] };
-            (self.viewer[i], PassTime { name, ms: ms(start, ticks[2 * i + 1]) })
-        });
-        let (viewer, passes): (Vec<_>, Vec<_>) = times.partition(|(viewer, _)| *viewer);
-        // The frame ends with its last pass; the viewer's steps come after it.
-        let last = self.viewer.iter().rposition(|v| !v).map(|i| ticks[2 * i + 1]).unwrap_or(ticks[0]);
-        Ok(FrameTimes {
-            passes: passes.into_iter().map(|(_, p)| p).collect(),
-            frame_ms: ms(ticks[0], last),
-            viewer: viewer.into_iter().map(|(_, p)| p).collect(),
-        })
+        Ok(frame_times(&self.scopes, &self.viewer, &ticks, ms))
+    }
+}
+
+/// The frame's times from its scopes' `ticks` (a begin and an end each); `viewer` marks
+/// the viewer's scopes, which come after the frame's and are reported apart.
+fn frame_times(
+    scopes: &[&'static str],
+    viewer: &[bool],
+    ticks: &[u64],
+    ms: impl Fn(u64, u64) -> f64,
+) -> FrameTimes {
+    // A pass runs from the previous pass's end to its own end: the end timestamps
+    // (ALL_COMMANDS) are written once all earlier work is done, on every device. The
+    // begin timestamps are not trusted past the first: lavapipe records the begin of a
+    // compute dispatch late (at its next flush, after the dispatch ran), which made
+    // a 50 ms curvature pass read 0.05 ms and hid its cost between the scopes. So the
+    // barrier before a pass counts toward it, and the passes tile the frame exactly.
+    let times = scopes.iter().enumerate().map(|(i, &name)| {
+        let start = if i == 0 { ticks[0] } else { ticks[2 * i - 1] };
+        (viewer[i], PassTime { name, ms: ms(start, ticks[2 * i + 1]) })
+    });
+    let (theirs, passes): (Vec<_>, Vec<_>) = times.partition(|(v, _)| *v);
+    // The frame ends with its last pass; the viewer's steps come after it.
+    let last = viewer.iter().rposition(|v| !v).map(|i| ticks[2 * i + 1]).unwrap_or(ticks[0]);
+    FrameTimes {
+        passes: passes.into_iter().map(|(_, p)| p).collect(),
+        frame_ms: ms(ticks[0], last),
+        viewer: theirs.into_iter().map(|(_, p)| p).collect(),
     }
 }
 
@@ -215,5 +226,24 @@ impl TimingReport {
         }
         out.push_str(&format!("fps (1000 / median frame ms): {:.1}\n", 1000.0 / self.frame.median.max(1e-9)));
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_viewers_scopes_are_timed_apart_and_not_counted_in_the_frame() {
+        // gbuffer 0..4, shade ..10, then the viewer's present ..13.
+        let ticks = [0, 4, 5, 10, 11, 13];
+        let t = frame_times(&["gbuffer", "shade", "present"], &[false, false, true], &ticks, |a, b| (b - a) as f64);
+        let names: Vec<_> = t.passes.iter().map(|p| (p.name, p.ms)).collect();
+        assert_eq!(names, [("gbuffer", 4.0), ("shade", 6.0)]);
+        assert_eq!(t.frame_ms, 10.0, "the frame ends with its last pass");
+        assert_eq!(t.viewer.len(), 1);
+        assert_eq!((t.viewer[0].name, t.viewer[0].ms), ("present", 3.0), "from the frame's end to the present's");
+        let plain = frame_times(&["gbuffer", "shade"], &[false, false], &ticks[..4], |a, b| (b - a) as f64);
+        assert_eq!((plain.frame_ms, plain.viewer.len()), (10.0, 0));
     }
 }

@@ -452,6 +452,11 @@ pub fn parse_direction(text: &str) -> Result<[f32; 3], String> {
     if v.length() < 1e-6 {
         return Err(format!("{text:?} has no direction (it is zero)"));
     }
+    // A direction already of unit length is kept as written: normalizing it again moves
+    // its last bits, and a printed command (`gbshade view`'s C key) must read back exactly.
+    if (v.length() - 1.0).abs() < 1e-6 {
+        return Ok(v.to_array());
+    }
     Ok(v.normalize().to_array())
 }
 

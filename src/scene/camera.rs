@@ -207,6 +207,21 @@ mod tests {
     }
 
     #[test]
+    fn pan_moves_the_target_across_the_view_and_keeps_the_depth_range() {
+        let bounds = BoundingSphere { center: [1.0, 2.0, 3.0], radius: 2.0 };
+        for projection in [Projection::Ortho, Projection::Perspective] {
+            let base = CameraParams { projection, yaw: 30.0, pitch: 20.0, ..Default::default() };
+            let still = Camera::framing(&bounds, &base, 400, 300);
+            let cam = Camera::framing(&bounds, &CameraParams { pan: [0.5, -0.25], ..base }, 400, 300);
+            // The sphere's centre sits half a radius left of the view axis and a quarter above it.
+            let c = cam.view.transform_point3(Vec3::from(bounds.center));
+            assert!((c.x + 1.0).abs() < 1e-4 && (c.y - 0.5).abs() < 1e-4, "{projection:?}: {c}");
+            let s = still.view.transform_point3(Vec3::from(bounds.center));
+            assert!((c.z - s.z).abs() < 1e-4 && cam.near == still.near && cam.far == still.far, "{projection:?}");
+        }
+    }
+
+    #[test]
     fn pixel_size_and_view_position_invert_the_projection() {
         let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
         for projection in [Projection::Ortho, Projection::Perspective] {
