@@ -65,7 +65,14 @@ fn evaluate(renderer: &mut Renderer, job: &Job) -> (Evaluation, RenderOutput, tr
 fn perspective(fov_y: f32) -> View {
     View {
         name: "front-perspective",
-        camera: CameraParams { projection: Projection::Perspective, yaw: 0.0, pitch: 0.0, zoom: 1.0, fov_y },
+        camera: CameraParams {
+            projection: Projection::Perspective,
+            yaw: 0.0,
+            pitch: 0.0,
+            zoom: 1.0,
+            fov_y,
+            pan: [0.0; 2],
+        },
     }
 }
 

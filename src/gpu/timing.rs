@@ -136,12 +136,7 @@ impl GpuTimer {
 
 /// The frame's times from its scopes' `ticks` (a begin and an end each); `viewer` marks
 /// the viewer's scopes, which come after the frame's and are reported apart.
-fn frame_times(
-    scopes: &[&'static str],
-    viewer: &[bool],
-    ticks: &[u64],
-    ms: impl Fn(u64, u64) -> f64,
-) -> FrameTimes {
+fn frame_times(scopes: &[&'static str], viewer: &[bool], ticks: &[u64], ms: impl Fn(u64, u64) -> f64) -> FrameTimes {
     // A pass runs from the previous pass's end to its own end: the end timestamps
     // (ALL_COMMANDS) are written once all earlier work is done, on every device. The
     // begin timestamps are not trusted past the first: lavapipe records the begin of a

@@ -223,7 +223,7 @@ impl App {
             }
             if !self.options.quiet {
                 let id = match live.window.window_handle().map(|h| h.as_raw()) {
-                    Ok(RawWindowHandle::Xlib(h)) => h.window as u64,
+                    Ok(RawWindowHandle::Xlib(h)) => h.window,
                     Ok(RawWindowHandle::Xcb(h)) => h.window.get() as u64,
                     _ => 0,
                 };
@@ -320,7 +320,10 @@ impl App {
                 "q" => event_loop.exit(),
                 "r" => *camera = self.start_camera,
                 "o" => controls::toggle_projection(camera),
-                "c" => return Ok(self.print_command()),
+                "c" => {
+                    self.print_command();
+                    return Ok(());
+                }
                 "s" => {
                     let path = loop {
                         let candidate = format!("gbshade-view-{:03}.png", self.screenshots);
