@@ -4,10 +4,13 @@
 //!
 //! Mutations tried and caught: the truth's pixel centres shifted by half a pixel (the
 //! ortho sphere's depth-Hessian error rises from 0.12 % / 1.6 % to 0.67 % / 4.6 %, past
-//! its bounds). Expected to be caught, not tried: a flipped sign or a dropped factor of the
-//! pixel size in the comparison; an estimator that returns NaN at grazing angles or writes
-//! curvature on background. Not caught here: a flipped row direction in Camera::pixel_ray
-//! (the sphere and torus are symmetric; the camera's unit test catches it).
+//! its bounds); the pixel size dropped from one off-diagonal term of shape-operator's
+//! symmetrized S (`0.5 * (s12 * size + s21)`: the torus's principal-curvature error goes
+//! from 0.02 % to 1,590 % while k_u + k_v stays within 0.03 %). Expected to be caught, not
+//! tried: a flipped sign or a dropped factor of the pixel size in the comparison; an
+//! estimator that returns NaN at grazing angles or writes curvature on background. Not
+//! caught here: a flipped row direction in Camera::pixel_ray (the sphere and torus are
+//! symmetric; the camera's unit test catches it).
 
 mod common;
 
@@ -119,6 +122,34 @@ fn shape_operator_under_perspective_is_within_two_percent() {
         eprintln!("shape-operator, perspective {scene} 400x300 k5: {:?}, principal {:?}", e.sum, e.principal);
         assert!(e.sum.count > 15_000, "{scene}: {} pixels", e.sum.count);
         assert!(e.sum.median < 0.02, "{scene}: median relative error {}", e.sum.median);
+    }
+    common::finish(renderer);
+}
+
+/// `shape-operator`'s k_u and k_v each (not only their sum) are the principal curvatures
+/// k1 <= k2 of the sphere, the cylinder and the torus: orthographic (front, and oblique so
+/// the cylinder's axis is not a view axis) and perspective (35 degrees), 400x300, kernel 5.
+/// The error is stats.rs's max(|k_u - k1|, |k_v - k2|) / max(|k1|, |k2|) over interior
+/// pixels. Tolerances from measurement (printed), several times the worst case seen:
+/// median 0.2 %, p95 0.5 % (measured medians 0.001 to 0.026 %, p95 0.002 to 0.077 %, the
+/// torus the largest; with one off-diagonal term of S not scaled to pixels the torus is
+/// off by thousands of percent while k_u + k_v stays right).
+#[test]
+fn shape_operator_gives_each_principal_curvature() {
+    let mut renderer = common::renderer();
+    let oblique = gbshade::accuracy::sweep::OTHER_VIEWS[0];
+    for scene in ["sphere", "cylinder", "torus"] {
+        for view in [FRONT, oblique, perspective(35.0)] {
+            let (e, _, _) = evaluate(&mut renderer, &job(scene, view, (400, 300), estimator("shape-operator"), 5));
+            let principal = e.principal.expect("shape-operator's k_u, k_v are compared with k1, k2");
+            eprintln!("shape-operator, {} {scene} 400x300 k5: principal {principal:?}, sum {:?}", view.name, e.sum);
+            assert!(principal.count > 10_000, "{scene} {}: {} pixels", view.name, principal.count);
+            assert!(
+                principal.median < 0.002 && principal.p95 < 0.005,
+                "{scene} {}: principal curvature error {principal:?}",
+                view.name
+            );
+        }
     }
     common::finish(renderer);
 }
