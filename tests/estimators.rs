@@ -11,7 +11,12 @@
 //! Mutations these catch: a dropped pixel-size factor or the perspective depth in it, a
 //! flipped sign of the divergence or of the shape operator's eigenvalues, positions without
 //! the perspective depth scale. (S = A^-1 B instead of B A^-1 is not caught, and need not
-//! be: the two are similar matrices, with the same eigenvalues.)
+//! be: the two are similar matrices, with the same eigenvalues.) And where the estimators
+//! are meant to differ from the interior, at the rim (each tried): divergence held to
+//! --nz-min like the slope estimators (`differentiable` without its divergence exemption:
+//! every pixel with n_z < nz-min gets k = 0, sign right on 0 %); blend's attenuation mixed
+//! the wrong way (`mix(h.k.w, 1.0, b)`: k off by 0.13 where the mesh's curvature takes
+//! over). tests/accuracy.rs holds shape-operator's k_u and k_v each.
 
 mod common;
 
@@ -221,5 +226,109 @@ fn blend_is_the_hessian_facing_the_camera_and_the_mesh_at_the_rim() {
     eprintln!("rim sign: blend {:.2} %, hessian {:.2} %", rim * 100.0, rim_hessian * 100.0);
     assert!(rim > 0.995 && rim_hessian < 0.97, "{rim} {rim_hessian}");
     assert!(blend.mesh_curvature.is_some(), "blend reads the mesh's curvature back");
+    common::finish(renderer);
+}
+
+/// GLSL's smoothstep.
+fn smoothstep(lo: f32, hi: f32, x: f32) -> f32 {
+    let t = ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+#[test]
+fn divergence_keeps_the_grazing_pixels_the_slope_estimators_leave_out() {
+    // -div(n_xy) divides by nothing, so --nz-min does not apply to it: pixels with
+    // n_z < nz-min (and their taps) count, and give k1 + k2 = -2 on an orthographic unit
+    // sphere up to the silhouette. At the default nz-min (0.05) those pixels (584 at
+    // 800x600) are the silhouette's last one or two, where the background cuts the
+    // footprint: there the sign is asserted (the cut filter moves the value). At nz-min 0.5
+    // (its largest value) the band is about 30 px wide (58 432 px, 54 080 of them interior):
+    // there the median relative error too. Measured (printed): sign right on 100 % of both
+    // bands; median relative error 0.007 % over the wide band's interior.
+    let mut renderer = common::renderer();
+    let mesh = builtin::sphere(1.0, 1024, 512);
+    for nz_min in [RenderParams::default().enhancement.nz_min, 0.5] {
+        let mut p = params(Estimator::Divergence, Projection::Ortho, 3);
+        p.enhancement.nz_min = nz_min;
+        let out = common::render(&mut renderer, &mesh, &p);
+        let (mut grazing, mut right, mut errors) = (0usize, 0usize, Vec::new());
+        for j in 0..out.height {
+            for i in 0..out.width {
+                let (n, depth) = common::gbuffer_at(&out, i, j);
+                if depth <= 0.0 || n.z >= nz_min {
+                    continue;
+                }
+                let [_, k_u, k_v, _] = common::curvature_at(&out, i, j);
+                let estimate = (k_u + k_v) / out.camera.pixel_size(depth, out.height);
+                grazing += 1;
+                right += usize::from(estimate < 0.0);
+                if interior(&out, i, j, 1) {
+                    errors.push(((estimate + 2.0) / 2.0).abs());
+                }
+            }
+        }
+        errors.sort_by(f32::total_cmp);
+        let median = errors.get(errors.len() / 2).copied().unwrap_or(f32::NAN);
+        let share = right as f32 / grazing.max(1) as f32;
+        eprintln!(
+            "divergence, nz-min {nz_min}: {grazing} px with n_z < nz-min, sign right on {:.2} %; median relative error {:.3} % over {} interior ones",
+            share * 100.0,
+            median * 100.0,
+            errors.len()
+        );
+        assert!(grazing > 400, "nz-min {nz_min}: only {grazing} grazing pixels");
+        assert!(share > 0.99, "nz-min {nz_min}: sign right on {share} of the pixels with n_z < nz-min");
+        if nz_min >= 0.5 {
+            assert!(errors.len() > 30_000, "{} interior grazing pixels", errors.len());
+            assert!(median < 0.01, "nz-min {nz_min}: median relative error {median}");
+        }
+    }
+    common::finish(renderer);
+}
+
+#[test]
+fn blend_takes_the_meshs_curvature_unattenuated_where_the_hessian_fails() {
+    // The tilted torus, every covered pixel: blend's weight toward the Hessian is b =
+    // smoothstep(0.3, 0.5, n'_z) smoothstep(0.6, 1, w), and k = tanh(s_k (k_u + k_v)) times
+    // mix(1, w, b): the Hessian's attenuation where the Hessian is used, none where the
+    // mesh's curvature (which has no filter to cut) takes over. Where b = 0, k_u + k_v is
+    // the mesh's k1 + k2 per pixel. Tolerances: float32 rounding of tanh and of the mix
+    // (measured worst differences are printed, about 1e-6).
+    let mut renderer = common::renderer();
+    let mesh = builtin::torus(1.0, 0.4, 512, 256);
+    let mut p = params(Estimator::Blend, Projection::Ortho, 5);
+    p.camera.pitch = 60.0;
+    let s_k = p.enhancement.curvature_scale;
+    let out = common::render(&mut renderer, &mesh, &p);
+    let mesh_sum = out.mesh_curvature.as_ref().expect("blend reads the mesh's curvature back");
+    let (mut worst_k, mut worst_sum, mut mesh_only, mut mesh_only_cut) = (0f32, 0f32, 0usize, 0usize);
+    for j in 0..out.height {
+        for i in 0..out.width {
+            let (n, depth) = common::gbuffer_at(&out, i, j);
+            if depth <= 0.0 {
+                continue;
+            }
+            let [k, k_u, k_v, w] = common::curvature_at(&out, i, j);
+            let b = smoothstep(0.3, 0.5, n.z) * smoothstep(0.6, 1.0, w);
+            let expected = (s_k * (k_u + k_v)).clamp(-10.0, 10.0).tanh() * (1.0 + (w - 1.0) * b);
+            worst_k = worst_k.max((k - expected).abs());
+            if b == 0.0 {
+                let size = out.camera.pixel_size(depth, out.height);
+                let m = mesh_sum[(j * out.width + i) as usize] * size;
+                worst_sum = worst_sum.max((k_u + k_v - m).abs() / m.abs().max(1e-3));
+                mesh_only += 1;
+                if w < 0.6 && (s_k * (k_u + k_v)).abs() > 0.05 {
+                    // Here an attenuated k would be at most 0.6 of the unattenuated one.
+                    mesh_only_cut += 1;
+                }
+            }
+        }
+    }
+    eprintln!(
+        "blend: {mesh_only} px take the mesh's curvature ({mesh_only_cut} of them with w < 0.6); worst |k - expected| {worst_k:.2e}, worst relative |k_u + k_v - mesh| {worst_sum:.2e}"
+    );
+    assert!(mesh_only > 3000 && mesh_only_cut > 500, "{mesh_only} mesh pixels, {mesh_only_cut} with w < 0.6");
+    assert!(worst_k < 1e-5, "k differs from tanh(s_k (k_u + k_v)) mix(1, w, b) by {worst_k}");
+    assert!(worst_sum < 1e-4, "k_u + k_v differs from the mesh's curvature by {worst_sum} (relative)");
     common::finish(renderer);
 }
