@@ -242,6 +242,71 @@ mod tests {
         assert!((at(major + minor) + 3.2143).abs() < 0.03, "{}", at(major + minor));
     }
 
+    /// A deterministic number in [-1, 1) for the grid point (a, b) and a salt.
+    fn jitter(a: i64, b: i64, salt: u64) -> f64 {
+        let mut x =
+            (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F) ^ salt;
+        x ^= x >> 31;
+        x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        x ^= x >> 29;
+        (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    /// The builtin torus with every grid vertex moved along the surface by up to `amount`
+    /// of a cell in each parameter (seam copies alike, since the move depends on the grid
+    /// point): the triangles are no longer symmetric, so the two angles facing an edge
+    /// differ (cot alpha != cot beta), which the regular grid hides.
+    fn irregular_torus(major: f64, minor: f64, segments: u32, tube: u32, amount: f64) -> Mesh {
+        let mut mesh = builtin::torus(major as f32, minor as f32, segments, tube);
+        let cell = (std::f64::consts::TAU / segments as f64, std::f64::consts::TAU / tube as f64);
+        for (p, n) in mesh.positions.iter_mut().zip(&mut mesh.normals) {
+            let q = p.as_dvec3();
+            let rho = q.truncate().length();
+            let (phi, theta) = (q.y.atan2(q.x), q.z.atan2(rho - major));
+            let (a, b) = ((phi / cell.0).round() as i64, (theta / cell.1).round() as i64);
+            let (a, b) = (a.rem_euclid(segments as i64), b.rem_euclid(tube as i64));
+            let phi = phi + amount * cell.0 * jitter(a, b, 1);
+            let theta = theta + amount * cell.1 * jitter(a, b, 2);
+            let ring = DVec3::new(phi.cos(), phi.sin(), 0.0);
+            let normal = ring * theta.cos() + DVec3::Z * theta.sin();
+            *p = (ring * major + normal * minor).as_vec3();
+            *n = normal.as_vec3();
+        }
+        mesh
+    }
+
+    #[test]
+    fn an_irregular_torus_needs_both_cotangents_of_each_edge() {
+        // Each edge's weight is cot alpha + cot beta, one angle from each of its two
+        // triangles; on the regular grid the two are nearly equal, so one of them counted
+        // twice passes there. Here they differ. The cotangent formula itself is less exact
+        // on an irregular mesh, so the jitter is small (a twentieth of a cell). Measured
+        // (printed): median relative error 0.71 %, p95 2.25 %; with one directed
+        // cotangent per edge (2 cot alpha) 2.5 % and 18.6 %.
+        let (major, minor) = (1.0, 0.4);
+        let mesh = irregular_torus(major, minor, 192, 96, 0.05);
+        let sums = mean_curvature_sum(&mesh);
+        let errors: Vec<f32> = mesh
+            .positions
+            .iter()
+            .zip(&sums)
+            .map(|(p, &k)| {
+                let rho = p.truncate().length() as f64;
+                let truth = -(1.0 / minor + (rho - major) / minor / rho);
+                ((k as f64 - truth) / truth).abs() as f32
+            })
+            .collect();
+        let mut sorted = errors.clone();
+        sorted.sort_by(f32::total_cmp);
+        let (median_error, p95) = (median(errors), sorted[sorted.len() * 95 / 100]);
+        eprintln!(
+            "irregular torus: relative error of k1 + k2: median {:.3} %, p95 {:.3} %",
+            median_error * 100.0,
+            p95 * 100.0
+        );
+        assert!(median_error < 0.012 && p95 < 0.04, "median relative error {median_error}, p95 {p95}");
+    }
+
     #[test]
     fn a_plane_is_flat_and_its_boundary_takes_its_neighbours_value() {
         let mesh = builtin::plane(1.0, 16);
