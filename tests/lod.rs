@@ -204,3 +204,81 @@ fn the_lod_bench_writes_its_tables_and_chart() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("lod.json")).unwrap()).unwrap();
     assert_eq!(json["records"].as_array().unwrap().len(), rows.len());
 }
+
+/// A dense unit sphere with a broad bump (0.2 high, 0.3 rad wide) whose tip is a vertex in
+/// the (1, 1, 1) direction: the unique farthest point from the bounding box's centre and
+/// an extreme on no axis, so only the radius lock keeps it. Normals are the bumped
+/// surface's own.
+fn bumped_sphere() -> Mesh {
+    let mut mesh = builtin::sphere(1.0, 256, 256);
+    let d = glam::Vec3::ONE.normalize();
+    let tip = mesh.positions.iter().copied().max_by(|a, b| a.dot(d).total_cmp(&b.dot(d))).unwrap().normalize();
+    let (height, width) = (0.2f32, 0.3f32);
+    for (p, n) in mesh.positions.iter_mut().zip(&mut mesh.normals) {
+        let radial = p.normalize();
+        let angle = radial.dot(tip).clamp(-1.0, 1.0).acos();
+        let bump = height * (-(angle / width).powi(2)).exp();
+        // r(angle) = 1 + bump: the normal tilts toward the tip by r' / r.
+        let slope = -2.0 * angle / (width * width) * bump;
+        let away = (radial * angle.cos() - tip).normalize_or_zero();
+        *p = radial * (1.0 + bump);
+        *n = (radial * (1.0 + bump) - away * slope).normalize();
+    }
+    mesh
+}
+
+/// Rows and columns of the covered pixels: (first column, last column, first row, last row).
+fn silhouette_extent(out: &gbshade::RenderOutput) -> (u32, u32, u32, u32) {
+    let mut e = (u32::MAX, 0, u32::MAX, 0);
+    for j in 0..out.height {
+        for i in 0..out.width {
+            if common::gbuffer_at(out, i, j).1 > 0.0 {
+                e = (e.0.min(i), e.1.max(i), e.2.min(j), e.3.max(j));
+            }
+        }
+    }
+    e
+}
+
+#[test]
+fn the_locked_vertices_keep_the_framing_exactly() {
+    // The bounding sphere's centre and radius, the camera that frames it and the rendered
+    // silhouette's extent are the full mesh's, bit for bit, under auto and under a triangle
+    // budget. The mesh is made so that this needs the locks: without its tip, the
+    // farthest remaining vertex is more than a rounding error closer (asserted below), and
+    // the simplifier does take the tip unless it is locked. Tried: without the radius lock
+    // auto's radius is 1.19866 against 1.19999 (1.3e-3, not a last-place difference);
+    // without the x axis' locks its centre's x is 6.1e-4 against 4.1e-6.
+    let full = bumped_sphere();
+    let bounds = full.bounds();
+    let center = glam::Vec3::from(bounds.center);
+    let mut distances: Vec<f32> = full.positions.iter().map(|p| p.distance(center)).collect();
+    distances.sort_by(|a, b| b.total_cmp(a));
+    assert!(distances[0] == bounds.radius && distances[0] - distances[1] > 1e-4, "{:?}", &distances[..3]);
+    let params = RenderParams { width: 200, height: 150, ..Default::default() };
+    let mut renderer = common::renderer();
+    let reference = common::render(&mut renderer, &full, &params);
+    for lod in [Lod::Auto, Lod::Triangles(2000)] {
+        let (simplified, report) = lod::apply(&full, lod, &[View::of(&params)]).unwrap();
+        let b = simplified.bounds();
+        eprintln!(
+            "{lod}: {} -> {} triangles; centre {:?} radius {} (full {:?} {})",
+            report.triangles_before, report.triangles_after, b.center, b.radius, bounds.center, bounds.radius
+        );
+        assert!(report.triangles_after * 4 < report.triangles_before, "{lod}: {report:?}");
+        assert_eq!((b.center, b.radius), (bounds.center, bounds.radius), "{lod}: the bounding sphere moved");
+        let out = common::render(&mut renderer, &simplified, &params);
+        assert_eq!((out.camera.view, out.camera.proj), (reference.camera.view, reference.camera.proj), "{lod}");
+        if lod == Lod::Auto {
+            // Drawn within half a pixel of the full mesh, in the same frame: the silhouette
+            // spans the same columns and rows, up to the one pixel whose centre a changed
+            // triangle beside a locked extreme vertex leaves or takes (measured: the last
+            // row, 129 against 130). A framing off by a lost lock moves it further.
+            let (a, b) = (silhouette_extent(&out), silhouette_extent(&reference));
+            let off = [a.0.abs_diff(b.0), a.1.abs_diff(b.1), a.2.abs_diff(b.2), a.3.abs_diff(b.3)];
+            eprintln!("{lod}: silhouette columns {}..={}, rows {}..={} (full {b:?})", a.0, a.1, a.2, a.3);
+            assert!(off.iter().all(|&d| d <= 1), "{lod}: silhouette {a:?}, full mesh {b:?}");
+        }
+    }
+    common::finish(renderer);
+}
