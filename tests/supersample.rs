@@ -110,3 +110,62 @@ fn supersampling_refuses_what_it_cannot_scale() {
     p.supersample = 5;
     assert!(p.validate().unwrap_err().to_string().contains("--supersample"));
 }
+
+#[test]
+fn supersampled_silhouettes_take_the_surface_colour_not_a_transparent_background() {
+    // A sphere on a transparent red background (alpha 0), N = 2. Each output pixel is its
+    // 2 x 2 block of the frame rendered at twice the size (RenderParams::supersampled, read
+    // back here as its own frame): alpha the covered share, the colour the mean of the
+    // covered samples only. The red of the background must not reach the silhouette, whose
+    // pixels would otherwise turn red by up to (1 - alpha) / alpha. Tolerance: one 8-bit
+    // code (the reference is rounded on the host, the frame's linear colour on the GPU).
+    // Mutations this catches (tried): the colour not weighted by alpha (off by 175 codes);
+    // the weighted sum divided by the sample count instead of the covered share (101).
+    let mut renderer = common::renderer();
+    let sphere = builtin::by_name("sphere").unwrap();
+    let params = RenderParams {
+        width: 96,
+        height: 96,
+        background: [1.0, 0.0, 0.0, 0.0],
+        camera: CameraParams { projection: Projection::Ortho, ..Default::default() },
+        ..Default::default()
+    };
+    let out = common::render(&mut renderer, &sphere, &at(&params, 2));
+    let inner_params = at(&params, 2).supersampled().unwrap();
+    let inner = common::render(&mut renderer, &sphere, &inner_params);
+    let linear = inner.color_linear.as_ref().expect("the linear colour read back");
+    let (w2, n) = (inner.width as usize, 2usize);
+    assert_eq!((inner.width, inner.height), (192, 192));
+    let (mut partial, mut worst) = (0usize, 0i32);
+    for y in 0..out.height as usize {
+        for x in 0..out.width as usize {
+            let (mut sum, mut covered) = ([0f32; 3], 0usize);
+            for dy in 0..n {
+                for dx in 0..n {
+                    let k = 4 * ((y * n + dy) * w2 + x * n + dx);
+                    if linear[k + 3] > 0.5 {
+                        covered += 1;
+                        for c in 0..3 {
+                            sum[c] += linear[k + c].clamp(0.0, 1.0);
+                        }
+                    }
+                }
+            }
+            let got = common::color_at(&out, x as u32, y as u32);
+            let alpha = (covered as f32 / 4.0 * 255.0).round() as i32;
+            assert_eq!(got[3] as i32, alpha, "alpha at ({x}, {y})");
+            if covered == 0 {
+                continue;
+            }
+            partial += usize::from(covered < 4);
+            for c in 0..3 {
+                let expected = (common::srgb_encode(sum[c] / covered as f32) * 255.0).round() as i32;
+                worst = worst.max((got[c] as i32 - expected).abs());
+            }
+        }
+    }
+    println!("{partial} partially covered pixels; worst colour difference {worst} codes");
+    assert!(partial > 150, "{partial} partially covered pixels");
+    assert!(worst <= 1, "the silhouette's colour is off by {worst} codes from its covered samples' mean");
+    common::finish(renderer);
+}
