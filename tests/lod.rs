@@ -259,7 +259,7 @@ fn the_locked_vertices_keep_the_framing_exactly() {
     let mut renderer = common::renderer();
     let reference = common::render(&mut renderer, &full, &params);
     for lod in [Lod::Auto, Lod::Triangles(2000)] {
-        let (simplified, report) = lod::apply(&full, lod, &[View::of(&params)]).unwrap();
+        let (simplified, report) = lod::apply(&full, lod, &[params.lod_view()]).unwrap();
         let b = simplified.bounds();
         eprintln!(
             "{lod}: {} -> {} triangles; centre {:?} radius {} (full {:?} {})",
