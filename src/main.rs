@@ -6,6 +6,7 @@ mod cli;
 use clap::parser::ValueSource;
 use clap::{ArgMatches, CommandFactory, FromArgMatches, Parser, Subcommand};
 use cli::args::SceneArgs;
+use cli::stdout;
 use gbshade::Error;
 use std::process::ExitCode;
 
@@ -79,14 +80,28 @@ fn timed_defaults(scene: &mut SceneArgs, matches: &ArgMatches) {
     }
 }
 
+/// The command line as parsed and as documented: the clap definitions, with batch's
+/// job-file keys (from the definitions the batch parser reads) in its long help.
+fn command_line() -> clap::Command {
+    Cli::command().mut_subcommand("batch", |batch| batch.after_long_help(cli::batch::keys_help()))
+}
+
 fn main() -> ExitCode {
     // Parsed in two steps to see which flags were given: the timed defaults apply only
     // where --frames and --warmup were not.
-    let parsed = Cli::command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let parsed = command_line().try_get_matches().and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
     let (cli, matches) = match parsed {
         Ok(parsed) => parsed,
         Err(e) => {
-            let _ = e.print();
+            // --help and --version go to stdout, through the one place that prints there.
+            if e.use_stderr() {
+                let _ = e.print();
+            } else {
+                stdout::print(&e.render().to_string());
+                if let Err(e) = stdout::finish() {
+                    return failure(&e);
+                }
+            }
             return ExitCode::from(e.exit_code() as u8);
         }
     };
@@ -107,36 +122,98 @@ fn main() -> ExitCode {
         Command::Accuracy(args) => cli::accuracy::run(args, cli.quiet),
         Command::Devices { json } => devices(json),
         Command::Completions { shell } => {
-            clap_complete::generate(shell, &mut Cli::command(), "gbshade", &mut std::io::stdout());
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut command_line(), "gbshade", &mut script);
+            stdout::print(&String::from_utf8_lossy(&script));
             Ok(())
         }
         Command::Man { command } => man(command.as_deref()),
     };
-    match result {
+    // The command's own failure first; else a failure to print (a full disk, not a
+    // closed reader: see cli/stdout.rs).
+    match result.and_then(|()| stdout::finish()) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("gbshade: error: {e}");
-            ExitCode::from(if e.is_usage() { 2 } else { 1 })
-        }
+        Err(e) => failure(&e),
     }
+}
+
+/// Prints `e` on stderr and returns its exit code: 2 for usage errors, 1 for the others.
+fn failure(e: &Error) -> ExitCode {
+    eprintln!("gbshade: error: {e}");
+    ExitCode::from(if e.is_usage() { 2 } else { 1 })
 }
 
 fn devices(json: bool) -> Result<(), Error> {
     let devices = gbshade::gpu::list_devices()?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&devices).map_err(|e| Error::Output(e.to_string()))?);
+        stdout::println(&serde_json::to_string_pretty(&devices).map_err(|e| Error::Output(e.to_string()))?);
         return Ok(());
     }
     for d in devices {
         let status = d.unusable.map(|u| format!("unusable: {u}")).unwrap_or_else(|| "usable".into());
-        println!("{}  [{}, Vulkan {}, {}]  {}", d.name, d.kind, d.api_version, d.driver, status);
+        stdout::println(&format!("{}  [{}, Vulkan {}, {}]  {}", d.name, d.kind, d.api_version, d.driver, status));
     }
     Ok(())
 }
 
-/// The man page of gbshade, or of one subcommand, generated from the clap definitions.
+/// Examples for the man pages: (the command they belong to, what it does, the command).
+/// The main page shows one of each command's.
+const EXAMPLES: &[(&str, &str, &str)] = &[
+    (
+        "render",
+        "Render a model with Geometry-based Shading (the default) in the toon style:",
+        "gbshade render bunny.glb --style toon --out bunny.png",
+    ),
+    (
+        "render",
+        "A turntable of 36 views as one animated PNG:",
+        "gbshade render dragon.glb --turntable 36 --size 400x300 --out dragon.apng",
+    ),
+    (
+        "render",
+        "Every model of a folder into out/ (created), with the passes' GPU times:",
+        "gbshade render 'models/*.glb' --out out/ --timings",
+    ),
+    (
+        "render",
+        "The G-buffer, enhanced normals, curvature and frame.json beside the image:",
+        "gbshade render builtin:torus --out torus.png --dump torus-buffers/",
+    ),
+    ("compare", "The four techniques side by side, each timed:", "gbshade compare --model bunny.glb --out compare.png"),
+    (
+        "compare",
+        "Two parameter sets of your own:",
+        "gbshade compare --model bunny.glb --variant 'k3: --kernel 3' --variant 'k9: --kernel 9'",
+    ),
+    (
+        "bench",
+        "The reduced Table 1 sweep and its growth charts:",
+        "gbshade bench --table1 --growth --quick --out bench/",
+    ),
+    ("accuracy", "The estimators against analytic truth, reduced sweep:", "gbshade accuracy --quick --out accuracy/"),
+    (
+        "batch",
+        "The jobs of a file, split over two machines (this is the first):",
+        "gbshade batch jobs.toml --shard 0/2",
+    ),
+    ("devices", "The Vulkan devices as JSON:", "gbshade devices --json"),
+    (
+        "completions",
+        "Completion for bash:",
+        "gbshade completions bash > ~/.local/share/bash-completion/completions/gbshade",
+    ),
+    ("man", "Install the man pages:", "gbshade man > gbshade.1; gbshade man render > gbshade-render.1"),
+];
+
+/// The EXIT STATUS section, the same for every command.
+const EXIT_STATUS: &str = "0: success (also when standard output's reader closed early, as with | head).\n\
+    1: a failure of the model, the device, a file, or standard output (a full disk); in a batch, any job failed.\n\
+    2: a usage error: an unknown option or key, a value out of its range, a malformed job file.";
+
+/// The man page of gbshade, or of one subcommand, generated from the clap definitions,
+/// with EXAMPLES and EXIT STATUS after them.
 fn man(command: Option<&str>) -> Result<(), Error> {
-    let cli = Cli::command();
+    let cli = command_line();
     let page = match command {
         None => cli,
         Some(name) => {
@@ -148,5 +225,39 @@ fn man(command: Option<&str>) -> Result<(), Error> {
             sub.clone().name(title.clone()).display_name(title).version(env!("CARGO_PKG_VERSION"))
         }
     };
-    clap_mangen::Man::new(page).render(&mut std::io::stdout()).map_err(|e| Error::io("standard output", e))
+    let mut roff = Vec::new();
+    clap_mangen::Man::new(page).render(&mut roff).map_err(|e| Error::io("the man page", e))?;
+    let mut seen = Vec::new();
+    let examples = EXAMPLES.iter().filter(|(of, _, _)| match command {
+        Some(name) => *of == name,
+        None if seen.contains(of) => false,
+        None => {
+            seen.push(*of);
+            true
+        }
+    });
+    let mut extra = String::new();
+    for (_, what, line) in examples {
+        extra += &format!(".TP\n{}\n{}\n", roff_text(what), roff_text(line));
+    }
+    if !extra.is_empty() {
+        extra = format!(".SH EXAMPLES\n{extra}");
+    }
+    extra += ".SH \"EXIT STATUS\"\n";
+    for line in EXIT_STATUS.lines() {
+        extra += &format!(".TP\n{}\n", roff_text(line.trim()).replacen(": ", "\n", 1));
+    }
+    stdout::print(&String::from_utf8_lossy(&roff));
+    stdout::print(&extra);
+    Ok(())
+}
+
+/// Text escaped for roff: backslashes and hyphens, and a leading dot or quote.
+fn roff_text(text: &str) -> String {
+    let escaped = text.replace('\\', "\\e").replace('-', "\\-");
+    if escaped.starts_with(['.', '\'']) {
+        format!("\\&{escaped}")
+    } else {
+        escaped
+    }
 }

@@ -8,29 +8,55 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// Fails unless `dir` is an existing folder a file can be written in; with `create`, a
-/// missing `dir` is made first (its parent must exist). Run before any GPU work, so a bad
-/// output path costs nothing.
-pub fn prepare_dir(dir: &Path, create: bool) -> Result<()> {
-    if !dir.exists() {
-        let parent = parent_dir(dir);
-        if !create || !parent.is_dir() {
-            return Err(Error::io(
-                dir,
-                std::io::Error::new(std::io::ErrorKind::NotFound, "the output folder does not exist"),
+/// Makes `dir` ready to take output files: the one rule of every command's output paths
+/// (images, --dump, --timings-out, bench, accuracy, batch jobs). Missing folders are
+/// created, parents included; an existing file in the way, a folder that cannot be created
+/// or one that takes no new files is an error naming the path. Run before any GPU work,
+/// so a bad output path costs nothing.
+pub fn prepare_dir(dir: &Path) -> Result<()> {
+    let refused = |path: &Path, kind: std::io::ErrorKind, why: String| Error::io(path, std::io::Error::new(kind, why));
+    // The nearest part of the path that exists must be a folder.
+    if let Some(existing) = dir.ancestors().find(|a| !a.as_os_str().is_empty() && a.exists()) {
+        if !existing.is_dir() {
+            return Err(refused(
+                existing,
+                std::io::ErrorKind::NotADirectory,
+                "a file, where an output folder is wanted".into(),
             ));
         }
-        std::fs::create_dir(dir).map_err(|e| Error::io(dir, e))?;
     }
-    if !dir.is_dir() {
-        return Err(Error::io(dir, std::io::Error::other("not a folder")));
+    if !dir.exists() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| refused(dir, e.kind(), format!("cannot create the output folder: {}", plain(&e))))?;
     }
     let probe = dir.join(format!(".gbshade-probe-{}", std::process::id()));
     File::create(&probe).map_err(|e| {
-        Error::io(dir, std::io::Error::new(e.kind(), format!("cannot write in the output folder: {e}")))
+        let why = match e.kind() {
+            // Creating a file in a folder that exists reports "no such file" on virtual file
+            // systems (/proc, /sys): say what is the matter instead.
+            std::io::ErrorKind::NotFound => {
+                "the output folder exists but takes no new files (a virtual file system?)".into()
+            }
+            _ => format!("cannot create files in the output folder: {}", plain(&e)),
+        };
+        refused(dir, e.kind(), why)
     })?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
+}
+
+/// Makes the folder of the output file `path` ready (`prepare_dir`).
+pub fn prepare_file(path: &Path) -> Result<()> {
+    prepare_dir(&parent_dir(path))
+}
+
+/// An I/O error's own words, without " (os error N)".
+fn plain(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" (os error") {
+        Some(at) => text[..at].to_string(),
+        None => text,
+    }
 }
 
 /// Checks an output PNG path before any GPU work: a `.png` name (a usage error otherwise)
@@ -39,7 +65,7 @@ pub fn prepare_png(path: &Path) -> Result<()> {
     if path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
         return Err(Error::usage(format!("--out {path:?}: the output must be a .png file")));
     }
-    prepare_dir(&parent_dir(path), false)
+    prepare_file(path)
 }
 
 /// The image file an output name asks for, by its extension (in any case).
@@ -90,7 +116,7 @@ impl ImageKind {
 /// accepts, in an existing, writable folder.
 pub fn prepare_image(path: &Path, png_depth: u8) -> Result<ImageKind> {
     let kind = ImageKind::from_path(path, png_depth)?;
-    prepare_dir(&parent_dir(path), false)?;
+    prepare_file(path)?;
     Ok(kind)
 }
 

@@ -143,7 +143,7 @@ pub enum PeerOutcome {
 pub fn run(renderer: &mut Renderer, sweep: &Sweep, command: &Path, dir: &Path) -> Result<PeerOutcome> {
     let mut records = Vec::new();
     let root = dir.join("peer");
-    output::prepare_dir(&root, true)?;
+    output::prepare_dir(&root)?;
     for spec in &sweep.models {
         let mesh = scene::load_model_with_limits(&spec.path, &Limits::default())?;
         let gpu_mesh = renderer.upload(&mesh)?;
@@ -160,7 +160,7 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep, command: &Path, dir: &Path) -
             let out = renderer.render(&gpu_mesh, &params, &RunOptions { warmup: 0, frames: 1, read_buffers: true })?;
             let cell = format!("{}-{width}x{height}", file_safe(&spec.label));
             let cell_dir = root.join(&cell);
-            output::prepare_dir(&cell_dir, true)?;
+            output::prepare_dir(&cell_dir)?;
             let gbuffer = cell_dir.join("normal.exr");
             let normal_depth = out.normal_depth.as_deref().expect("read_buffers reads the G-buffer");
             output::write_exr(&gbuffer, width, height, normal_depth)?;

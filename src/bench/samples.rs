@@ -1,8 +1,11 @@
 //! `render --timings-out FILE.json|.csv`: every measured frame's GPU pass times, GPU frame
-//! time and CPU submit-to-fence wall time, and their statistics.
+//! time and CPU submit-to-fence wall time, and their statistics, each file with what was
+//! measured (model, size, technique, estimator, kernel, pass layout, style, device, frames,
+//! gbshade's version) so that it can be read alone.
 
 use super::Spread;
 use crate::error::{Error, Result};
+use crate::params::RenderParams;
 use crate::RenderOutput;
 use std::path::Path;
 
@@ -38,9 +41,40 @@ pub struct Context<'a> {
     pub driver: &'a str,
     /// Frames rendered before the measured ones and not measured.
     pub warmup: u32,
+    /// The parameters of the frames measured.
+    pub params: &'a RenderParams,
 }
 
-/// The samples and their statistics as JSON.
+/// The command-line name of a choice (`gbs`, `blend`, `fused`, ...).
+fn name<T: clap::ValueEnum>(value: &T) -> String {
+    value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+}
+
+/// What was measured, as (column or key, value): the same in the CSV's leading columns and
+/// the JSON's keys, so either file stands alone.
+fn described(out: &RenderOutput, context: &Context) -> Vec<(&'static str, serde_json::Value)> {
+    let p = context.params;
+    vec![
+        ("model", context.model.into()),
+        ("triangles", context.triangles.into()),
+        ("width", out.width.into()),
+        ("height", out.height.into()),
+        ("technique", name(&p.technique).into()),
+        ("estimator", name(&p.enhancement.estimator).into()),
+        ("kernel", p.enhancement.kernel.into()),
+        ("passes", name(&p.passes).into()),
+        ("style", name(&p.style.style).into()),
+        ("supersample", p.supersample.into()),
+        ("device", context.device.into()),
+        ("driver", context.driver.into()),
+        ("warmup", context.warmup.into()),
+        ("frames", out.frame_times.len().into()),
+        ("gbshade_version", env!("CARGO_PKG_VERSION").into()),
+    ]
+}
+
+/// The samples and their statistics as JSON: what was measured (`described`), every
+/// parameter, each measured frame, and the statistics over them.
 pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
     let samples: Vec<serde_json::Value> = out
         .frame_times
@@ -54,15 +88,10 @@ pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
             serde_json::json!({ "frame": i, "frame_ms": f.frame_ms, "cpu_wall_ms": wall, "passes": passes })
         })
         .collect();
-    serde_json::json!({
-        "model": context.model,
-        "triangles": context.triangles,
-        "width": out.width,
-        "height": out.height,
-        "device": context.device,
-        "driver": context.driver,
-        "warmup": context.warmup,
-        "frames": out.frame_times.len(),
+    let mut top: serde_json::Map<String, serde_json::Value> =
+        described(out, context).into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+    let rest = serde_json::json!({
+        "params": context.params,
         "timing": "GPU ms from timestamps (a pass runs from the previous pass's end to its own end); cpu_wall_ms: submit to fence",
         "samples": samples,
         "stats": {
@@ -76,34 +105,36 @@ pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
             "cpu_wall_ms": Spread::of(&out.wall_ms),
             "fps": 1000.0 / out.timings.frame.median.max(1e-9),
         },
-    })
+    });
+    if let serde_json::Value::Object(rest) = rest {
+        top.extend(rest);
+    }
+    serde_json::Value::Object(top)
 }
 
-/// The samples as CSV, one row per measured frame (`frame` 0, 1, ...), then three rows of
-/// statistics whose `frame` is median, p5 and p95.
-pub fn csv(out: &RenderOutput) -> String {
-    let names: Vec<&str> = out.timings.passes.iter().map(|(n, _)| n.as_str()).collect();
-    let mut text = String::from("frame,frame_ms,cpu_wall_ms");
-    for name in &names {
-        text += &format!(",{name}_ms");
-    }
-    text.push('\n');
+/// The samples as CSV, one row per measured frame and nothing else: what was measured
+/// (model, size, technique, ... as in the JSON) in the leading columns of every row, so
+/// that the files of several runs concatenate into one table; then `frame` (0, 1, ...),
+/// the GPU frame ms, the CPU wall ms and each pass's GPU ms. Statistics are the JSON's
+/// (`stats`), or the reader's own over the rows.
+pub fn csv(out: &RenderOutput, context: &Context) -> String {
+    let described = described(out, context);
+    let mut header: Vec<String> = described.iter().map(|(k, _)| k.to_string()).collect();
+    header.extend(["frame", "frame_ms", "cpu_wall_ms"].map(String::from));
+    header.extend(out.timings.passes.iter().map(|(n, _)| format!("{n}_ms")));
+    let leading: Vec<String> = described
+        .iter()
+        .map(|(_, v)| match v {
+            serde_json::Value::String(s) => super::csv_field(s),
+            other => other.to_string(),
+        })
+        .collect();
+    let mut text = header.join(",") + "\n";
     for (i, (f, wall)) in out.frame_times.iter().zip(&out.wall_ms).enumerate() {
-        text += &format!("{i},{:.4},{:.4}", f.frame_ms, wall);
-        for p in &f.passes {
-            text += &format!(",{:.4}", p.ms);
-        }
-        text.push('\n');
-    }
-    let wall = Spread::of(&out.wall_ms);
-    let frame = Spread::from(out.timings.frame);
-    for (label, pick) in [("median", 0usize), ("p5", 1), ("p95", 2)] {
-        let at = |s: &Spread| [s.median, s.p5, s.p95][pick];
-        text += &format!("{label},{:.4},{:.4}", at(&frame), at(&wall));
-        for (_, s) in &out.timings.passes {
-            text += &format!(",{:.4}", at(&Spread::from(*s)));
-        }
-        text.push('\n');
+        let mut row = leading.clone();
+        row.extend([i.to_string(), format!("{:.4}", f.frame_ms), format!("{wall:.4}")]);
+        row.extend(f.passes.iter().map(|p| format!("{:.4}", p.ms)));
+        text += &(row.join(",") + "\n");
     }
     text
 }
@@ -112,6 +143,6 @@ pub fn csv(out: &RenderOutput) -> String {
 pub fn write(path: &Path, out: &RenderOutput, context: &Context) -> Result<()> {
     match Format::of(path)? {
         Format::Json => crate::output::write_json(path, &json(out, context)),
-        Format::Csv => super::write_text(path, &csv(out)),
+        Format::Csv => super::write_text(path, &csv(out, context)),
     }
 }

@@ -2,6 +2,7 @@
 //! truth, with the GPU time of its passes; CSV, JSON, a markdown summary and charts.
 
 use super::progress::Progress;
+use super::stdout;
 use clap::Args;
 use gbshade::accuracy::{charts, report, scans, sweep};
 use gbshade::{Error, GpuOptions, Renderer};
@@ -10,7 +11,7 @@ use std::time::Instant;
 
 #[derive(Args)]
 pub struct AccuracyArgs {
-    /// Output folder (created if missing; its parent must exist).
+    /// Output folder (created with its missing parents).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// The reduced sweep: 320x240 only, fewer views, noise levels and fields of view
@@ -36,9 +37,7 @@ pub struct AccuracyArgs {
 }
 
 pub fn run(args: AccuracyArgs, quiet: bool) -> Result<(), Error> {
-    if !args.out.is_dir() {
-        std::fs::create_dir(&args.out).map_err(|e| Error::io(&args.out, e))?;
-    }
+    gbshade::output::prepare_dir(&args.out)?;
     if args.scans {
         return run_scans(&args, quiet);
     }
@@ -102,7 +101,7 @@ fn run_scans(args: &AccuracyArgs, quiet: bool) -> Result<(), Error> {
         progress.note(&format!("wrote {}", path.display()));
     }
     if !quiet {
-        print!("{table}");
+        stdout::print(&table);
     }
     Ok(())
 }

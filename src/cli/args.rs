@@ -5,7 +5,8 @@
 
 use clap::{ArgMatches, Args, Command, FromArgMatches};
 use gbshade::checks::check_whole;
-use gbshade::params::{self, table, Limits, RenderParams};
+use gbshade::params::table::{self, heading};
+use gbshade::params::{self, Limits, RenderParams};
 use gbshade::scene::{builtin, DirectionalLight};
 
 /// What is rendered and from where: the model, image, camera, lights, frames, device.
@@ -14,22 +15,23 @@ pub struct SceneArgs {
     /// A .gltf, .glb, .obj, .ply or .stl file, or builtin:NAME (relief, sphere, torus,
     /// cylinder, plane); `render` takes several (repeat it, or list them after the options).
     /// [default: builtin:relief]
-    #[arg(long, value_name = "PATH|builtin:NAME")]
+    #[arg(help_heading = heading::INPUT, long, value_name = "PATH|builtin:NAME")]
     pub model: Vec<String>,
     /// Image size in pixels. [default: 800x600; for `compare`, 400x300 per tile]
-    #[arg(long, value_name = "WxH", value_parser = params::parse_size)]
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "WxH", value_parser = params::parse_size)]
     pub size: Option<(u32, u32)>,
     /// A directional light toward X,Y,Z in view space (x right, y up, z toward the eye),
     /// with its linear RGB colour R,G,B, each 0 to 100 (default 1,1,1, white); repeat for
     /// up to 8 lights. [default: -0.4,0.6,1]
-    #[arg(long, value_name = "X,Y,Z[:R,G,B]", value_parser = params::parse_light, allow_hyphen_values = true)]
+    #[arg(help_heading = heading::STYLE, long, value_name = "X,Y,Z[:R,G,B]", value_parser = params::parse_light, allow_hyphen_values = true)]
     pub light: Vec<DirectionalLight>,
     /// Colour where no surface is, linear RGB in [0, 1], and its alpha A in [0, 1] (0: the
     /// PNG is transparent there; surfaces stay opaque). [default: 0.18,0.18,0.18,1, middle grey]
-    #[arg(long, value_name = "R,G,B[,A]", value_parser = params::parse_background, allow_hyphen_values = true)]
+    #[arg(help_heading = heading::STYLE, long, value_name = "R,G,B[,A]", value_parser = params::parse_background, allow_hyphen_values = true)]
     pub background: Option<[f32; 4]>,
     /// Frames to render and measure (the image is the last one), 1 to 100000.
     #[arg(
+        help_heading = heading::TIMING,
         long,
         default_value_t = 1,
         value_parser = clap::value_parser!(u32).range(1..=100000),
@@ -38,6 +40,7 @@ pub struct SceneArgs {
     pub frames: u32,
     /// Frames to render before measuring, 0 to 100000.
     #[arg(
+        help_heading = heading::TIMING,
         long,
         default_value_t = 0,
         value_parser = clap::value_parser!(u32).range(0..=100000),
@@ -45,10 +48,11 @@ pub struct SceneArgs {
     )]
     pub warmup: u32,
     /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
-    #[arg(long, value_name = "NAME")]
+    #[arg(help_heading = heading::INPUT, long, value_name = "NAME")]
     pub device: Option<String>,
     /// Refuse models with more triangles than this (counted before the data is read).
     #[arg(
+        help_heading = heading::LIMITS,
         long,
         value_name = "N",
         default_value_t = Limits::default().max_triangles,
@@ -58,6 +62,7 @@ pub struct SceneArgs {
     pub max_triangles: u64,
     /// Refuse model files, external buffers and data URIs larger than this, MiB.
     #[arg(
+        help_heading = heading::LIMITS,
         long,
         value_name = "MIB",
         default_value_t = Limits::default().max_file_mib,
@@ -67,6 +72,7 @@ pub struct SceneArgs {
     pub max_model_size: u64,
     /// Refuse runs whose mesh and targets would take more GPU memory than this, MiB.
     #[arg(
+        help_heading = heading::LIMITS,
         long,
         value_name = "MIB",
         default_value_t = Limits::default().max_gpu_memory_mib,

@@ -10,6 +10,8 @@
 
 use super::progress::Progress;
 use super::render::{self, Device, RenderArgs};
+use super::stdout;
+use super::suggest;
 use clap::{ArgAction, Args, CommandFactory, Parser};
 use gbshade::Error;
 use serde_json::{Map, Value};
@@ -132,6 +134,19 @@ impl Flags {
         self.command.get_arguments().find(|a| a.get_long() == Some(key))
     }
 
+    /// Every key a job may have and its help's first line, in the help's order.
+    fn keys(&self) -> Vec<(&str, String)> {
+        self.command
+            .get_arguments()
+            .filter(|a| !a.is_hide_set())
+            .filter_map(|a| {
+                let key = a.get_long().filter(|&k| k != "help" && k != "device")?;
+                let help = a.get_help().map(|h| h.to_string()).unwrap_or_default();
+                Some((key, summary_of(&help)))
+            })
+            .collect()
+    }
+
     fn repeatable(&self, flag: &str) -> bool {
         self.arg(flag.trim_start_matches('-')).is_some_and(|a| matches!(a.get_action(), ArgAction::Append))
     }
@@ -145,9 +160,11 @@ impl Flags {
                 return Err("\"device\" is chosen once for the batch: gbshade batch --device NAME".into());
             }
             let arg = self.arg(key).ok_or_else(|| {
-                format!(
-                    "unknown key {key:?}; the keys are render's flags without the dashes (see gbshade render --help)"
-                )
+                let keys = self.keys().into_iter().map(|(key, _)| key);
+                match suggest::did_you_mean(key, keys, |k| format!("{k:?}")) {
+                    hint if !hint.is_empty() => format!("unknown key {key:?}{hint}"),
+                    _ => format!("unknown key {key:?}; the keys are render's flags without the dashes (gbshade batch --help lists them)"),
+                }
             })?;
             let flag = format!("--{key}");
             let scalar = |v: &Value| -> Result<String, String> {
@@ -205,7 +222,7 @@ pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
         let start = Instant::now();
         let result = match JobFlags::try_parse_from(&job.args) {
             Ok(flags) => render::run(&flags.render, &mut device, &progress, false),
-            Err(e) => Err(Error::usage(clap_message(&e))),
+            Err(e) => Err(Error::usage(suggest::clap_message(&e, &JobFlags::command()))),
         };
         if let Err(e) = &result {
             progress.suspend(|| eprintln!("gbshade: error: job {}: {e}", job.index));
@@ -216,7 +233,7 @@ pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
     progress.finish();
     let failed = results.iter().filter(|(_, r, _)| r.is_err()).count();
     if !quiet {
-        println!("{}", summary(&results, shard, shards, jobs.len()));
+        stdout::println(&summary(&results, shard, shards, jobs.len()));
     }
     let validation = device.finish();
     if failed > 0 {
@@ -254,9 +271,31 @@ pub fn summary(results: &[Outcome], shard: usize, shards: usize, total: usize) -
     text
 }
 
-/// The first line of a clap error, without its "error: " prefix.
-fn clap_message(e: &clap::Error) -> String {
-    e.to_string().lines().next().unwrap_or_default().trim_start_matches("error: ").to_string()
+/// A help text without its "[default: ...]", cut at a word near 90 characters.
+fn summary_of(help: &str) -> String {
+    let text = help.split(" [default:").next().unwrap_or_default().trim_end_matches('.');
+    if text.chars().count() <= 90 {
+        return text.to_string();
+    }
+    let cut: String = text.chars().take(90).collect();
+    format!("{} ...", cut.rsplit_once(' ').map(|(head, _)| head).unwrap_or(&cut))
+}
+
+/// The job-file keys for `batch --help` and its man page, generated from the definitions
+/// the job parser reads (render's flags), with the first line of each one's help.
+pub fn keys_help() -> String {
+    let flags = Flags::new();
+    let keys = flags.keys();
+    let width = keys.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    let mut text = String::from(
+        "Job-file keys (render's flags without the dashes; relative model, out and dump paths are taken from the \
+         job file's folder; a list gives a repeatable key several values, or joins a single value's parts with \
+         commas):\n",
+    );
+    for (key, help) in keys {
+        text += &format!("  {key:<width$}  {help}\n");
+    }
+    text + "\nExample:\n  [defaults]\n  size = \"400x300\"\n\n  [[job]]\n  model = \"bunny.glb\"\n  out = \"out/bunny.png\"\n  style = \"toon\"\n"
 }
 
 #[cfg(test)]

@@ -30,7 +30,7 @@ pub struct BenchArgs {
     /// elephant at five levels of detail, five sizes, kernels 3, 7, 11, 15).
     #[arg(long)]
     pub quick: bool,
-    /// Output folder (created if missing; its parent must exist).
+    /// Output folder (created with its missing parents).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Frames measured per cell.
@@ -114,7 +114,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     if let Some(s) = &growth_sweep {
         table1::check_models(&[s.lod_model.clone(), s.model.clone()])?;
     }
-    output::prepare_dir(&args.out, true)?;
+    output::prepare_dir(&args.out)?;
 
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
     eprintln!(
@@ -133,10 +133,10 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             let command = args.peer_command.clone().unwrap_or_else(peer::default_command);
             match peer::run(&mut renderer, sweep, &command, &args.out)? {
                 peer::PeerOutcome::Ran(records) => peers = records,
-                peer::PeerOutcome::Unavailable(why) => eprintln!(
-                    "gbshade: warning: the peer could not run, so table1.md has no peer section and table1.json no \
+                peer::PeerOutcome::Unavailable(why) => super::args::warn(&format!(
+                    "the peer could not run, so table1.md has no peer section and table1.json no \
                      peer records: {why}"
-                ),
+                )),
             }
         }
         let mut note = String::from(if args.quick { "Quick sweep (--quick): a reduced set of cells." } else { "" });
@@ -158,10 +158,10 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             Some(_) => None,
             None if saved.is_file() => Some(growth::read_table1(&saved)?),
             None => {
-                eprintln!(
+                super::args::warn(&format!(
                     "no Table 1 records for the per-pass chart: run with --table1 too, or first `gbshade bench --table1 --out {}`",
                     args.out.display()
-                );
+                ));
                 None
             }
         };

@@ -2,18 +2,20 @@
 //! one labelled montage, with each variant's GPU timings from the same run.
 
 use super::args::{warn, ParamArgs, SceneArgs};
-use clap::{Args, Parser};
+use super::stdout;
+use super::suggest;
+use clap::{Args, CommandFactory, Parser};
 use gbshade::montage::{self, Tile};
 use gbshade::{output, scene, Error, GpuOptions, Renderer, RunOptions};
 use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct CompareArgs {
-    #[command(flatten)]
-    pub scene: SceneArgs,
     /// Technique and style flags here are the base every variant starts from.
     #[command(flatten)]
     pub technique: ParamArgs,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     /// One tile: "LABEL: FLAGS", FLAGS being technique, style, camera, material and
     /// --light options (for example "enhanced: --technique gbs --style toon"; a variant's
     /// --light replaces the base's lights); repeat for more tiles. Without
@@ -87,8 +89,8 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             .split_once(':')
             .ok_or_else(|| Error::usage(format!("--variant {spec:?}: expected \"LABEL: FLAGS\"")))?;
         let parsed = VariantFlags::try_parse_from(flags.split_whitespace()).map_err(|e| {
-            let first = e.to_string().lines().next().unwrap_or_default().trim_start_matches("error: ").to_string();
-            Error::usage(format!("--variant {label:?}: {first}"))
+            let message = suggest::clap_message(&e, &VariantFlags::command());
+            Error::usage(format!("--variant {label:?}: {message}"))
         })?;
         let mut params = base.clone();
         parsed.technique.apply(&mut params);
@@ -127,13 +129,23 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
     let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
-    println!("{} on {}: {} triangles", model, renderer.device_name(), mesh.triangle_count());
+    // Every tile warmed before any is timed: a variant's first render builds its pipelines
+    // and (lavapipe) compiles their shaders at first dispatch, which --warmup frames inside
+    // the timed render do not hide: the first tile's G-buffer read about 3x slower, whichever
+    // variant came first.
+    let made = |renderer: &Renderer| renderer.pipeline_counts().iter().map(|(_, n)| n).sum::<usize>();
+    let untimed = RunOptions { warmup: 0, frames: 1, read_buffers: false };
+    for (_, params) in &variants {
+        renderer.render(&gpu_mesh, params, &untimed)?;
+    }
+    let mut text = format!("{} on {}: {} triangles\n", model, renderer.device_name(), mesh.triangle_count());
     let mut tiles = Vec::new();
     let mut report = Vec::new();
     for (n, (label, params)) in variants.iter().enumerate() {
         if !quiet {
             eprintln!("[{}/{}] {label}", n + 1, variants.len());
         }
+        let before = made(&renderer);
         let started = std::time::Instant::now();
         let out = renderer.render(&gpu_mesh, params, &run)?;
         let seconds = started.elapsed().as_secs_f64();
@@ -142,8 +154,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         } else {
             format!(" (passes at {}x{})", out.buffer_width, out.buffer_height)
         };
-        println!("\n{label}: {}x{}{passes_size}", out.width, out.height);
-        print!("{}", out.timings.table());
+        text += &format!("\n{label}: {}x{}{passes_size}\n{}", out.width, out.height, out.timings.table());
         report.push(serde_json::json!({
             "label": label,
             "params": params,
@@ -151,9 +162,11 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             "passes_run": out.plan,
             "timings_ms": out.timings,
             "wall_seconds": seconds,
+            "pipelines_made_while_timed": made(&renderer) - before,
         }));
         tiles.push(Tile { label: label.clone(), width: out.width, height: out.height, rgba: out.color });
     }
+    // The files first, then what is printed: a closed or full stdout cannot cost them.
     let columns = args.columns.map(|c| c as usize).unwrap_or(tiles.len().min(4));
     let (w, h, page) = montage::compose(&tiles, columns);
     output::write_png(&args.out, w, h, &page)?;
@@ -163,10 +176,13 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         "triangles": mesh.triangle_count(),
         "device": renderer.device_name(),
         "frames": { "warmup": run.warmup, "measured": run.frames },
+        "untimed_first": "every variant was rendered once, untimed, before any was timed",
         "variants": report,
+        "gbshade_version": env!("CARGO_PKG_VERSION"),
     });
     output::write_json(&json_path, &json)?;
     if !quiet {
+        stdout::print(&text);
         eprintln!("wrote {} and {}", args.out.display(), json_path.display());
     }
     renderer.check_validation()

@@ -7,3 +7,5 @@ pub mod bench;
 pub mod compare;
 pub mod progress;
 pub mod render;
+pub mod stdout;
+pub mod suggest;

@@ -4,8 +4,10 @@
 
 use super::args::{warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
+use super::stdout;
 use clap::Args;
 use gbshade::output::{self, ImageKind};
+use gbshade::params::table::heading;
 use gbshade::params::{self, RenderParams};
 use gbshade::{scene, Error, GpuOptions, RenderOutput, Renderer, RunOptions};
 use std::collections::HashMap;
@@ -18,42 +20,45 @@ pub struct RenderArgs {
     #[arg(value_name = "MODEL")]
     pub models: Vec<String>,
     #[command(flatten)]
-    pub scene: SceneArgs,
-    #[command(flatten)]
     pub technique: ParamArgs,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     /// Output: FILE.png; FILE.exr (linear colour, or a study view's raw values); FILE.apng
-    /// or FILE.gif (every --turntable view in one file); a folder ending in / (NAME.png per
-    /// model); or a pattern with {name} (the model's file stem), {index} (the model's
-    /// position, from 0) and {frame} (the view, from 000).
-    /// [default: gbshade.png, {name}.png for several models]
-    #[arg(long, value_name = "FILE|DIR/|PATTERN")]
+    /// or FILE.gif (every --turntable view in one file); a folder ending in /, or one that
+    /// exists (NAME.png per model); or a pattern with {name} (the model's file stem),
+    /// {index} (the model's position, from 0) and {frame} (the view, from 000). Missing
+    /// folders are created. [default: gbshade.png, {name}.png for several models]
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "FILE|DIR/|PATTERN")]
     pub out: Option<String>,
     /// Bits per channel of a .png: 8 (the colour target as stored) or 16 (the linear
     /// colour, sRGB-encoded to 16 bits).
-    #[arg(long, value_name = "BITS", default_value_t = 8, value_parser = parse_png_depth)]
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "BITS", default_value_t = 8, value_parser = parse_png_depth)]
     pub png_depth: u8,
     /// Render N views around the model, yaw steps of 360/N degrees from --yaw, 1 to 3600:
     /// numbered files (NAME-000.png, ...) or one .apng or .gif.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=3600))]
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=3600))]
     pub turntable: Option<u32>,
     /// Milliseconds each view shows in a .apng or .gif, 10 to 10000.
-    #[arg(long, value_name = "MS", default_value_t = 100, value_parser = clap::value_parser!(u16).range(10..=10000))]
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "MS", default_value_t = 100, value_parser = clap::value_parser!(u16).range(10..=10000))]
     pub frame_ms: u16,
-    /// Also write normal.exr, enhanced_normal.exr, curvature.exr and frame.json here (in a
-    /// folder per image, named after it, when several images are rendered).
-    #[arg(long, value_name = "DIR")]
+    /// Also write normal.exr, enhanced_normal.exr, curvature.exr and frame.json in this
+    /// folder, created if missing (in a folder per image, named after it, when several
+    /// images are rendered).
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "DIR")]
     pub dump: Option<PathBuf>,
     /// Print each pass's GPU milliseconds and the frame's (over 5 frames after 2 warm-up
     /// frames unless --frames/--warmup say).
-    #[arg(long)]
+    #[arg(help_heading = heading::TIMING, long)]
     pub timings: bool,
-    /// Write every measured frame's pass, frame and CPU wall milliseconds and their
-    /// statistics here (as --timings, 5 frames after 2 warm-up frames by default; one image).
-    #[arg(long, value_name = "FILE.json|FILE.csv")]
+    /// Write every measured frame's pass, frame and CPU wall milliseconds here, with what
+    /// was measured (model, size, technique, estimator, kernel, passes, style, device):
+    /// .csv one row per frame, .json with the statistics too (as --timings, 5 frames after
+    /// 2 warm-up frames by default; one image).
+    #[arg(help_heading = heading::TIMING, long, value_name = "FILE.json|FILE.csv")]
     pub timings_out: Option<PathBuf>,
     /// Print the frame as recorded: each pass with the images it read and wrote and the
     /// barriers before it (stage / access / layout, from -> to).
-    #[arg(long)]
+    #[arg(help_heading = heading::OUTPUT, long)]
     pub print_frame: bool,
 }
 
@@ -277,18 +282,15 @@ pub fn run(
     let models = models(args)?;
     let views = args.turntable.unwrap_or(1);
     let (kind, targets) = targets(args.out.as_deref(), &models, views, args.png_depth)?;
-    // Output locations are checked before any GPU work; a folder given as DIR/ is made.
-    if let Some(dir) = args.out.as_deref().filter(|o| o.ends_with('/')) {
-        output::prepare_dir(Path::new(dir), true)?;
-    }
+    // Output locations are checked, and missing folders made, before any GPU work.
     let mut folders: Vec<PathBuf> = targets.iter().flat_map(|t| t.paths()).map(|p| output::parent_dir(p)).collect();
     folders.sort();
     folders.dedup();
     for folder in &folders {
-        output::prepare_dir(folder, false)?;
+        output::prepare_dir(folder)?;
     }
     if let Some(dir) = &args.dump {
-        output::prepare_dir(dir, true)?;
+        output::prepare_dir(dir)?;
     }
     let images = models.len() * views as usize;
     if let Some(path) = &args.timings_out {
@@ -296,7 +298,7 @@ pub fn run(
             return Err(Error::usage("--timings-out writes the samples of one image; this run renders several"));
         }
         gbshade::bench::samples::Format::of(path)?;
-        output::prepare_dir(&output::parent_dir(path), false)?;
+        output::prepare_file(path)?;
     }
     if count_views {
         progress.set_total(images as u64);
@@ -342,12 +344,12 @@ pub fn run(
             };
             if let Some(dir) = &args.dump {
                 let dir = if images == 1 { dir.clone() } else { dir.join(&label) };
-                output::prepare_dir(&dir, true)?;
+                output::prepare_dir(&dir)?;
                 let written = write_dump(&dir, model, &view, &out, renderer.device_name())?;
                 progress.note(&format!("wrote {} in {}", written.join(", "), dir.display()));
             }
             if args.print_frame {
-                progress.suspend(|| print!("{}", out.listing));
+                progress.suspend(|| stdout::print(&out.listing.to_string()));
             }
             if args.timings {
                 let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
@@ -358,7 +360,7 @@ pub fn run(
                     out.width,
                     out.height
                 );
-                progress.suspend(|| print!("{header}\n{}", out.timings.table()));
+                progress.suspend(|| stdout::print(&format!("{header}\n{}", out.timings.table())));
             }
             if let Some(path) = &args.timings_out {
                 let driver = renderer.gpu().properties.driver.clone();
@@ -368,6 +370,7 @@ pub fn run(
                     device: renderer.device_name(),
                     driver: &driver,
                     warmup: run.warmup,
+                    params: &view,
                 };
                 gbshade::bench::samples::write(path, &out, &context)?;
                 progress.note(&format!("wrote {}", path.display()));

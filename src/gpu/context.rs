@@ -132,7 +132,7 @@ unsafe extern "system" fn validation_callback(
     };
     let line = format!("[{severity:?}] {message}");
     if log.print {
-        eprintln!("validation: {line}");
+        eprintln!("gbshade: warning: validation: {line}");
     }
     log.messages.lock().unwrap().push(line);
     vk::FALSE
@@ -473,7 +473,7 @@ impl Drop for Gpu {
             let report = allocator.lock().unwrap().generate_report();
             if !report.allocations.is_empty() {
                 let message = format!("{} GPU allocation(s) leaked at teardown", report.allocations.len());
-                eprintln!("gbshade: {message}");
+                eprintln!("gbshade: warning: {message}");
                 if let Some(log) = &self.validation {
                     log.messages.lock().unwrap().push(message);
                 }

@@ -52,8 +52,11 @@ macro_rules! parameters {
                 let help = [$($help),+].map(str::trim).join(" ");
                 let help = help.trim_end_matches('.');
                 let value_name: Option<&str> = None $(.or(Some($value_name)))?;
-                out.push($kind.arg($flag, value_name, help, &defaults.$($field).+));
+                let heading = heading::of_field(stringify!($($field).+));
+                out.push($kind.arg($flag, value_name, help, &defaults.$($field).+).help_heading(heading));
             )*
+            // Help lists the headings in the order their first options come.
+            out.sort_by_key(|a| heading::ORDER.iter().position(|&h| a.get_help_heading() == Some(h)));
             out
         }
 
@@ -194,6 +197,40 @@ parameters! {
     "gooch-beta" => style.gooch_beta: Number(0.0, 1.0), default 0.6, read by Reads::Style(Style::Gooch);
 }
 
+/// The headings `--help` and the man pages group options under: the table's rows by the
+/// part of `RenderParams` they set (`of_field`), the hand-written options by name. A
+/// command lists its table options (`args`, sorted by heading) before its own, so that
+/// the headings come in `ORDER`.
+pub mod heading {
+    /// The model and how it is loaded; the device.
+    pub const INPUT: &str = "Input";
+    /// Where the camera is and how it projects.
+    pub const CAMERA: &str = "Camera";
+    /// The enhancement technique and its passes.
+    pub const TECHNIQUE: &str = "Technique";
+    /// The look: style, material, lights, background.
+    pub const STYLE: &str = "Style";
+    /// What is written, and where.
+    pub const OUTPUT: &str = "Output";
+    /// Frames measured and the timings printed or written.
+    pub const TIMING: &str = "Timing";
+    /// Ceilings on what a model may cost.
+    pub const LIMITS: &str = "Limits";
+    /// The order `--help` lists them in.
+    pub const ORDER: [&str; 7] = [INPUT, CAMERA, TECHNIQUE, STYLE, OUTPUT, TIMING, LIMITS];
+
+    /// The heading of a table row that sets `field` (its path in `RenderParams`, as
+    /// `stringify!` writes it); a row of a part not named here (a load setting) is input.
+    pub fn of_field(field: &str) -> &'static str {
+        match field.split('.').next().unwrap_or_default().trim() {
+            "camera" => CAMERA,
+            "technique" | "passes" | "supersample" | "enhancement" | "radiance_scaling" => TECHNIQUE,
+            "style" | "material" => STYLE,
+            _ => INPUT,
+        }
+    }
+}
+
 /// The flags in `given` that a run with `p` does not read, each with the reason.
 pub fn unread(given: &[&str], p: &RenderParams) -> Vec<(&'static str, String)> {
     ROWS.iter()
@@ -213,6 +250,21 @@ mod tests {
         flags.dedup();
         assert_eq!(flags.len(), ROWS.len());
         assert_eq!(args().len(), ROWS.len());
+    }
+
+    #[test]
+    fn rows_are_grouped_by_the_part_of_the_parameters_they_set() {
+        let heading_of = |flag: &str| {
+            let arg = args().into_iter().find(|a| a.get_id() == flag).unwrap();
+            arg.get_help_heading().map(str::to_string)
+        };
+        assert_eq!(heading_of("yaw").as_deref(), Some(heading::CAMERA));
+        assert_eq!(heading_of("kernel").as_deref(), Some(heading::TECHNIQUE));
+        assert_eq!(heading_of("rs-gamma").as_deref(), Some(heading::TECHNIQUE));
+        assert_eq!(heading_of("toon-levels").as_deref(), Some(heading::STYLE));
+        assert_eq!(heading_of("shininess").as_deref(), Some(heading::STYLE));
+        assert_eq!(heading_of("lod").as_deref(), Some(heading::INPUT));
+        assert!(args().iter().all(|a| a.get_help_heading().is_some()), "every row has a heading");
     }
 
     #[test]
