@@ -1,0 +1,216 @@
+//! What the command line does with its outputs when standard output is closed early or
+//! full, and where output paths' folders are missing, in the way, or refuse files.
+
+mod common;
+
+use common::{assert_exit, gbshade, stderr};
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+/// Runs gbshade with validation on, its stdout a pipe whose reader reads `lines` lines
+/// (0: none) and then closes it, as `| head -1` does.
+fn with_closed_stdout(args: &[&str], lines: usize) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(args)
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run gbshade");
+    let mut reader = BufReader::new(child.stdout.take().unwrap());
+    for _ in 0..lines {
+        let mut line = String::new();
+        reader.read_line(&mut line).unwrap();
+    }
+    drop(reader);
+    child.wait_with_output().unwrap()
+}
+
+/// Runs gbshade with validation on and its stdout /dev/full (every write: ENOSPC).
+fn with_full_stdout(args: &[&str]) -> Output {
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
+    Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(args)
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .stdout(Stdio::from(full))
+        .stderr(Stdio::piped())
+        .output()
+        .expect("run gbshade")
+}
+
+fn no_panic(out: &Output, what: &str) {
+    assert!(!stderr(out).contains("panicked"), "{what}: {}", stderr(out));
+}
+
+/// The PNG at `path` decodes whole, at `size` when given.
+fn assert_png(path: &Path, size: Option<(u32, u32)>) {
+    let image = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8();
+    if let Some(size) = size {
+        assert_eq!(image.dimensions(), size, "{}", path.display());
+    }
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn a_closed_stdout_ends_each_command_quietly_and_its_files_are_whole() {
+    let dir = common::output_dir("cli_outputs/closed");
+    let device = common::test_device();
+    let (montage, png, csv) = (dir.join("c.png"), dir.join("r.png"), dir.join("r.csv"));
+    for f in [&montage, &montage.with_extension("json"), &png, &csv] {
+        let _ = std::fs::remove_file(f);
+    }
+    // compare ... | head -1: the montage and its JSON are written whole.
+    let compare =
+        ["compare", "--size", "32x24", "--frames", "1", "--warmup", "0", "--device", &device, "--out", s(&montage)];
+    let out = with_closed_stdout(&compare, 1);
+    assert_eq!(out.status.code(), Some(0), "compare: {}", stderr(&out));
+    no_panic(&out, "compare");
+    assert_png(&montage, None);
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(montage.with_extension("json")).unwrap()).unwrap();
+    assert_eq!(json["variants"].as_array().unwrap().len(), 4);
+
+    // render --timings --timings-out with nothing read at all.
+    let render = [
+        "render",
+        "--size",
+        "32x24",
+        "--device",
+        &device,
+        "--timings",
+        "--print-frame",
+        "--out",
+        s(&png),
+        "--timings-out",
+        s(&csv),
+    ];
+    let out = with_closed_stdout(&render, 0);
+    assert_eq!(out.status.code(), Some(0), "render: {}", stderr(&out));
+    no_panic(&out, "render");
+    assert_png(&png, Some((32, 24)));
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 1 + 5, "a header and 5 frames");
+
+    for (args, what) in [
+        (vec!["devices", "--json"], "devices"),
+        (vec!["man", "render"], "man"),
+        (vec!["completions", "bash"], "completions"),
+        (vec!["render", "--help"], "help"),
+    ] {
+        let out = with_closed_stdout(&args, 0);
+        assert_eq!(out.status.code(), Some(0), "{what}: {}", stderr(&out));
+        no_panic(&out, what);
+    }
+
+    // A batch's summary goes to the closed pipe; its images are still written.
+    let a = dir.join("batch-a.png");
+    let _ = std::fs::remove_file(&a);
+    let jobs = dir.join("jobs.toml");
+    std::fs::write(&jobs, "[[job]]\nmodel = \"builtin:sphere\"\nout = \"batch-a.png\"\nsize = \"16x12\"\n").unwrap();
+    let out = with_closed_stdout(&["batch", "--device", &device, s(&jobs)], 0);
+    assert_eq!(out.status.code(), Some(0), "batch: {}", stderr(&out));
+    no_panic(&out, "batch");
+    assert_png(&a, Some((16, 12)));
+}
+
+#[test]
+fn a_full_stdout_is_an_error_naming_it_after_the_files_are_written() {
+    let dir = common::output_dir("cli_outputs/full");
+    let device = common::test_device();
+    let png = dir.join("r.png");
+    let _ = std::fs::remove_file(&png);
+    let out = with_full_stdout(&["render", "--size", "32x24", "--device", &device, "--timings", "--out", s(&png)]);
+    assert_exit(&out, 1, "gbshade: error: standard output: No space left on device");
+    no_panic(&out, "render");
+    assert_png(&png, Some((32, 24)));
+    for args in [vec!["devices", "--json"], vec!["man"]] {
+        let out = with_full_stdout(&args);
+        assert_exit(&out, 1, "gbshade: error: standard output: No space left on device");
+        no_panic(&out, args[0]);
+    }
+    // Nothing printed, nothing to fail: -q renders to /dev/full with exit 0.
+    let out = with_full_stdout(&["render", "-q", "--size", "16x12", "--device", &device, "--out", s(&png)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}
+
+#[test]
+fn missing_output_folders_are_made_the_same_way_for_every_command() {
+    let dir = common::output_dir("cli_outputs/folders");
+    let made = dir.join("made");
+    let _ = std::fs::remove_dir_all(&made);
+    let device = common::test_device();
+    let tiny = ["--size", "16x12", "--device", &device, "-q"];
+    // render --out, --dump and --timings-out, each into folders that do not exist yet.
+    let out = gbshade(
+        &[
+            &[
+                "render",
+                "--out",
+                s(&made.join("r/deep/x.png")),
+                "--dump",
+                s(&made.join("d/deeper")),
+                "--timings-out",
+                s(&made.join("t/x.json")),
+            ][..],
+            &tiny,
+        ]
+        .concat(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_png(&made.join("r/deep/x.png"), Some((16, 12)));
+    assert!(made.join("d/deeper/frame.json").is_file() && made.join("t/x.json").is_file());
+    // compare --out.
+    let out = gbshade(
+        &[&["compare", "--variant", "a: --technique none", "--out", s(&made.join("c/m.png"))][..], &tiny].concat(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_png(&made.join("c/m.png"), None);
+    // A batch job's out, relative to the job file's folder.
+    let jobs = dir.join("jobs.toml");
+    std::fs::write(&jobs, "[[job]]\nmodel = \"builtin:sphere\"\nout = \"made/b/deep/j.png\"\nsize = \"16x12\"\n")
+        .unwrap();
+    let out = gbshade(&["batch", "--device", &device, s(&jobs)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_png(&made.join("b/deep/j.png"), Some((16, 12)));
+
+    // An existing folder named without a slash is a folder: NAME.png inside it.
+    let existing = made.join("existing");
+    std::fs::create_dir_all(&existing).unwrap();
+    let out = gbshade(&[&["render", "--model", "builtin:torus", "--out", s(&existing)][..], &tiny].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_png(&existing.join("torus.png"), Some((16, 12)));
+}
+
+#[test]
+fn output_paths_that_cannot_be_used_are_refused_naming_the_path() {
+    let dir = common::output_dir("cli_outputs/refused");
+    let file = dir.join("a_file");
+    std::fs::write(&file, b"x").unwrap();
+    let y = dir.join("y.png");
+    let _ = std::fs::remove_file(&y);
+    // A file where a folder is wanted: as --dump, and as a parent of --out (two levels up).
+    let out = gbshade(&["render", "--out", s(&y), "--dump", s(&file)]);
+    assert_exit(&out, 1, &format!("gbshade: error: {}: a file, where an output folder is wanted", file.display()));
+    assert!(!y.exists(), "nothing is written when the run fails before rendering");
+    let out = gbshade(&["render", "--out", s(&file.join("sub/x.png"))]);
+    assert_exit(&out, 1, &format!("{}: a file, where an output folder is wanted", file.display()));
+    // The same rule and message for a batch job (the job fails, the batch reports it).
+    let jobs = dir.join("jobs.toml");
+    std::fs::write(&jobs, "[[job]]\nmodel = \"builtin:sphere\"\nout = \"a_file/j.png\"\nsize = \"16x12\"\n").unwrap();
+    let out = gbshade(&["batch", s(&jobs)]);
+    assert_exit(&out, 1, &format!("job 0: {}: a file, where an output folder is wanted", file.display()));
+    // A folder that exists but takes no files: not "No such file or directory".
+    let out = gbshade(&["render", "--out", "/proc/x.png"]);
+    assert_exit(&out, 1, "gbshade: error: /proc: the output folder exists but takes no new files");
+    assert!(!stderr(&out).contains("No such file"), "{}", stderr(&out));
+    let out = gbshade(&["render", "--timings-out", "/proc/t.csv"]);
+    assert_exit(&out, 1, "/proc: the output folder exists but takes no new files");
+    // A folder that cannot be made (under /proc) names the folder.
+    let out = gbshade(&["compare", "--out", "/proc/gbshade-no/x.png"]);
+    assert_exit(&out, 1, "/proc/gbshade-no: cannot create the output folder");
+}
