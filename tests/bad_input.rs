@@ -309,27 +309,7 @@ fn limits_are_checked_before_upload() {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
-#[test]
-fn bad_output_paths_fail_before_gpu_work_and_leave_nothing() {
-    let d = dir("outputs");
-    let out = gbshade(&["render", "--out", d.join("missing/x.png").to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("the output folder does not exist"));
-    let out = gbshade(&["render", "--out", "x.png", "--dump", d.join("missing/deeper").to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("does not exist"));
-    // A file where the dump folder should be.
-    std::fs::write(d.join("a_file"), b"x").unwrap();
-    let out =
-        gbshade(&["render", "--out", d.join("y.png").to_str().unwrap(), "--dump", d.join("a_file").to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not a folder"));
-    assert!(!d.join("y.png").exists(), "nothing is written when the run fails before rendering");
-    // A read-only folder (root ignores permissions, so /proc stands in for one).
-    let out = gbshade(&["render", "--out", "/proc/x.png"]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write in the output folder"));
-}
+// Output paths (missing folders made, refused ones named): tests/cli_outputs.rs.
 
 #[test]
 fn out_of_memory_is_an_error_not_a_panic() {

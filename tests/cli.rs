@@ -202,6 +202,37 @@ fn compare_writes_a_montage_and_its_timings() {
 }
 
 #[test]
+fn compare_warms_every_variant_before_timing_any_whatever_their_order() {
+    // A variant's first render builds its pipelines; compare renders every variant once,
+    // untimed, first, so no timed render builds one, whichever variant comes first.
+    let dir = common::output_dir("cli_compare_warm");
+    let variants = ["plain: --technique none", "gbs: --technique gbs --kernel 7", "rs: --technique rs --kernel 3"];
+    for (name, order) in [("forward", [0, 1, 2]), ("backward", [2, 1, 0])] {
+        let png = dir.join(format!("{name}.png"));
+        let mut args =
+            vec!["compare", "--size", "32x24", "--frames", "1", "--warmup", "0", "--out", png.to_str().unwrap()];
+        for k in order {
+            args.extend(["--variant", variants[k]]);
+        }
+        args.push("-q");
+        let out = gbshade(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        assert_eq!(String::from_utf8_lossy(&out.stdout), "", "-q silences the timing tables too");
+        assert_eq!(stderr(&out), "", "-q: no progress, no wrote line");
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(png.with_extension("json")).unwrap()).unwrap();
+        let made: Vec<(String, u64)> = json["variants"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| (v["label"].as_str().unwrap().to_string(), v["pipelines_made_while_timed"].as_u64().unwrap()))
+            .collect();
+        assert!(made.iter().all(|(_, n)| *n == 0), "{name}: a timed render built pipelines: {made:?}");
+        assert_eq!(made.len(), 3);
+    }
+}
+
+#[test]
 fn ortho_dump_records_the_pixel_size() {
     let dir = common::output_dir("cli_ortho");
     let out = gbshade(&[
