@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::stderr;
+use common::{assert_exit, stderr};
 
 use common::gbshade;
 use std::path::Path;
@@ -141,7 +141,12 @@ fn a_malformed_job_file_renders_nothing_and_exits_2() {
     let _ = std::fs::remove_file(dir.join("x.png"));
     for (name, text, message) in [
         ("syntax.toml", "[[job]\nmodel = 1", "job file"),
-        ("key.toml", "[[job]]\nout = \"x.png\"\n\n[[job]]\nkernal = 5\n", "job 1: unknown key \"kernal\""),
+        (
+            "key.toml",
+            "[[job]]\nout = \"x.png\"\n\n[[job]]\nkernal = 5\n",
+            "job 1: unknown key \"kernal\"; did you mean \"kernel\"?",
+        ),
+        ("far.toml", "[[job]]\nzzzz = 5\n", "unknown key \"zzzz\"; the keys are render's flags"),
         ("shape.json", "{\"jobs\": []}", "unknown top-level key \"jobs\""),
     ] {
         let out = gbshade(&["batch", &write(&dir, name, text)]);
@@ -149,6 +154,16 @@ fn a_malformed_job_file_renders_nothing_and_exits_2() {
         assert!(stderr(&out).contains(message), "{name}: {}", stderr(&out));
     }
     assert!(!dir.join("x.png").exists(), "job 0 of key.toml did not render");
+    // A misspelled flag inside a compare variant gets the same suggestion as on the command
+    // line, and a job's misspelled flag value (clap's own error) too.
+    let out = gbshade(&["compare", "--variant", "a: --curvature-sacle 3"]);
+    assert_exit(
+        &out,
+        2,
+        "--variant \"a\": unexpected argument '--curvature-sacle' found; did you mean '--curvature-scale'?",
+    );
+    let out = gbshade(&["render", "--curvature-sacle", "3"]);
+    assert_exit(&out, 2, "'--curvature-scale'");
     let out = gbshade(&["batch", "--shard", "2/2", "x.toml"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("I from 0 to N-1"), "{}", stderr(&out));
@@ -191,6 +206,31 @@ fn completions_and_man_pages_come_from_the_clap_definitions() {
     assert!(
         page.contains(".TH gbshade-render") && page.contains("turntable") && page.contains("curvature\\-scale"),
         "{page}"
+    );
+    // Every page ends with examples of its own command and the exit codes.
+    for page in [vec!["man"], vec!["man", "render"], vec!["man", "batch"]] {
+        let text = stdout(&gbshade(&page));
+        let (examples, status) = (text.find(".SH EXAMPLES"), text.find(".SH \"EXIT STATUS\""));
+        assert!(examples.is_some() && status > examples, "{page:?}: no EXAMPLES then EXIT STATUS");
+        let examples = &text[examples.unwrap()..status.unwrap()];
+        let command = page.get(1).copied().unwrap_or("");
+        assert!(examples.contains(&format!("gbshade {command}")), "{page:?}: {examples}");
+        assert!(text.contains(".TP\n2\na usage error"), "{page:?}");
+    }
+    // batch's page and help list the job-file keys: the table's and render's own.
+    let batch = stdout(&gbshade(&["batch", "--help"]));
+    let keys = &batch[batch.find("Job-file keys").expect("a key list")..];
+    for key in ["  gooch-beta ", "  kernel ", "  turntable ", "  timings-out ", "  model "] {
+        assert!(keys.contains(key), "no {key:?} in:\n{keys}");
+    }
+    assert!(stdout(&gbshade(&["man", "batch"])).contains("gooch\\-beta"));
+    // render --help: the options grouped under headings, in this order.
+    let help = stdout(&gbshade(&["render", "--help"]));
+    let headings: Vec<&str> = help.lines().filter(|l| l.ends_with(':') && !l.starts_with(' ')).collect();
+    assert_eq!(
+        headings,
+        ["Arguments:", "Options:", "Input:", "Camera:", "Technique:", "Style:", "Output:", "Timing:", "Limits:"],
+        "{help}"
     );
     let out = gbshade(&["man", "rendr"]);
     assert_eq!(out.status.code(), Some(2));
