@@ -36,15 +36,38 @@ fn render_timings_default_to_warm_measured_frames_and_write_samples() {
     // Explicit flags win.
     assert!(run(&["--timings", "--frames", "2"]).contains("over 2 frame(s)"));
 
-    run(&["--timings-out", csv.to_str().unwrap()]);
+    // The CSV: one row per measured frame and nothing else, each with what was measured.
+    run(&["--timings-out", csv.to_str().unwrap(), "--kernel", "7", "--style", "toon"]);
     let text = std::fs::read_to_string(&csv).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
-    assert!(lines[0].starts_with("frame,frame_ms,cpu_wall_ms,gbuffer_ms"), "{}", lines[0]);
-    let firsts: Vec<&str> = lines[1..].iter().map(|l| l.split(',').next().unwrap()).collect();
-    assert_eq!(firsts, ["0", "1", "2", "3", "4", "median", "p5", "p95"]);
+    let rows: Vec<Vec<String>> = text.lines().map(csv_fields).collect();
+    let header = &rows[0];
+    let column =
+        |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no {name} in {header:?}"));
+    assert_eq!(&header[..4], ["model", "triangles", "width", "height"], "{header:?}");
+    let frames: Vec<&str> = rows[1..].iter().map(|r| r[column("frame")].as_str()).collect();
+    assert_eq!(frames, ["0", "1", "2", "3", "4"], "per-frame rows only, no summary rows:\n{text}");
+    for row in &rows[1..] {
+        assert_eq!(row.len(), header.len(), "every row fills every column (the device's commas quoted): {row:?}");
+        let at = |name: &str| row[column(name)].as_str();
+        assert_eq!((at("width"), at("height"), at("kernel"), at("style")), ("64", "48", "7", "toon"));
+        assert_eq!((at("technique"), at("estimator"), at("passes")), ("gbs", "blend", "fused"));
+        assert_eq!((at("warmup"), at("frames"), at("model")), ("2", "5", "builtin:relief"));
+        assert!(at("device").to_lowercase().contains(&device.to_lowercase()), "{row:?}");
+        assert_eq!(at("gbshade_version"), env!("CARGO_PKG_VERSION"));
+        assert!(at("gbuffer_ms").parse::<f64>().unwrap() > 0.0, "{row:?}");
+    }
 
-    run(&["--timings-out", json.to_str().unwrap(), "--frames", "3"]);
+    // The JSON says what it measured, then the samples and their statistics.
+    run(&["--timings-out", json.to_str().unwrap(), "--frames", "3", "--estimator", "hessian", "--passes", "staged"]);
     let value: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!((value["width"].as_u64(), value["height"].as_u64()), (Some(64), Some(48)));
+    assert_eq!((value["technique"].as_str(), value["estimator"].as_str()), (Some("gbs"), Some("hessian")));
+    assert_eq!((value["kernel"].as_u64(), value["passes"].as_str()), (Some(5), Some("staged")));
+    assert_eq!((value["style"].as_str(), value["model"].as_str()), (Some("phong"), Some("builtin:relief")));
+    assert_eq!((value["warmup"].as_u64(), value["frames"].as_u64()), (Some(2), Some(3)));
+    assert_eq!(value["gbshade_version"], env!("CARGO_PKG_VERSION"));
+    assert!(value["device"].as_str().unwrap().to_lowercase().contains(&device.to_lowercase()));
+    assert_eq!(value["params"]["enhancement"]["estimator"], "hessian");
     let samples = value["samples"].as_array().unwrap();
     assert_eq!(samples.len(), 3);
     assert_eq!(samples[0]["passes"][0]["name"], "gbuffer");
@@ -140,4 +163,22 @@ echo "{\"width\": $w, \"height\": $h, \"median_ms\": $ms, \"p5_ms\": 1, \"p95_ms
     }
     let chart = image::open(dir.join("growth-kernel.png")).unwrap();
     assert_eq!((chart.width(), chart.height()), (960, 600));
+}
+
+/// One CSV line's fields, quotes ("a, b" and "" inside) undone.
+fn csv_fields(line: &str) -> Vec<String> {
+    let (mut fields, mut field, mut quoted, mut chars) = (Vec::new(), String::new(), false, line.chars().peekable());
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                field.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(std::mem::take(&mut field)),
+            _ => field.push(c),
+        }
+    }
+    fields.push(field);
+    fields
 }
