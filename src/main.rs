@@ -39,7 +39,10 @@ enum Command {
     /// Curvature estimators against analytic ground truth: errors, sign, GPU time; CSV,
     /// JSON, markdown and charts (full sweep about 4 minutes on lavapipe, --quick 20 s).
     Accuracy(cli::accuracy::AccuracyArgs),
-    /// Render the jobs of a TOML or JSON file in one process, with a summary at the end.
+    /// Render the jobs of a TOML or JSON file in one process, with a summary at the end
+    /// (`gbshade batch --help` lists the job-file keys).
+    // The keys come from the definitions the batch parser reads.
+    #[command(after_long_help = cli::batch::keys_help())]
     Batch(cli::batch::BatchArgs),
     /// List the Vulkan devices and whether gbshade can use them.
     Devices {
@@ -80,16 +83,10 @@ fn timed_defaults(scene: &mut SceneArgs, matches: &ArgMatches) {
     }
 }
 
-/// The command line as parsed and as documented: the clap definitions, with batch's
-/// job-file keys (from the definitions the batch parser reads) in its long help.
-fn command_line() -> clap::Command {
-    Cli::command().mut_subcommand("batch", |batch| batch.after_long_help(cli::batch::keys_help()))
-}
-
 fn main() -> ExitCode {
     // Parsed in two steps to see which flags were given: the timed defaults apply only
     // where --frames and --warmup were not.
-    let parsed = command_line().try_get_matches().and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let parsed = Cli::command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
     let (cli, matches) = match parsed {
         Ok(parsed) => parsed,
         Err(e) => {
@@ -123,7 +120,7 @@ fn main() -> ExitCode {
         Command::Devices { json } => devices(json),
         Command::Completions { shell } => {
             let mut script = Vec::new();
-            clap_complete::generate(shell, &mut command_line(), "gbshade", &mut script);
+            clap_complete::generate(shell, &mut Cli::command(), "gbshade", &mut script);
             stdout::print(&String::from_utf8_lossy(&script));
             Ok(())
         }
@@ -213,7 +210,7 @@ const EXIT_STATUS: &str = "0: success (also when standard output's reader closed
 /// The man page of gbshade, or of one subcommand, generated from the clap definitions,
 /// with EXAMPLES and EXIT STATUS after them.
 fn man(command: Option<&str>) -> Result<(), Error> {
-    let cli = command_line();
+    let cli = Cli::command();
     let page = match command {
         None => cli,
         Some(name) => {
@@ -259,5 +256,35 @@ fn roff_text(text: &str) -> String {
         format!("\\&{escaped}")
     } else {
         escaped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_man_page_example_parses_and_each_command_has_one() {
+        for (command, _, line) in EXAMPLES {
+            // The command itself, before any shell redirection or second command; quoted
+            // words with spaces ('k3: --kernel 3') rejoin as one argument.
+            let mut args: Vec<String> = Vec::new();
+            let mut open = false;
+            for raw in line.split([';', '>']).next().unwrap().split_whitespace() {
+                let word = raw.trim_matches('\'');
+                match args.last_mut() {
+                    Some(last) if open => *last = format!("{last} {word}"),
+                    _ => args.push(word.to_string()),
+                }
+                open ^= raw.matches('\'').count() % 2 == 1;
+            }
+            assert_eq!(args.get(1).map(String::as_str), Some(*command), "{line}");
+            if let Err(e) = Cli::command().try_get_matches_from(&args) {
+                panic!("{line}: {e}");
+            }
+        }
+        for sub in Cli::command().get_subcommands() {
+            assert!(EXAMPLES.iter().any(|(c, _, _)| *c == sub.get_name()), "no example of {}", sub.get_name());
+        }
     }
 }
