@@ -48,7 +48,7 @@ fn main() -> Result<(), gbshade::Error> {
     eprintln!("quick sweep: {:.1} s", started.elapsed().as_secs_f64());
     if let Ok(dir) = std::env::var("GBSHADE_BENCH_OUT") {
         let dir = PathBuf::from(dir);
-        gbshade::output::prepare_dir(&dir, true)?;
+        gbshade::output::prepare_dir(&dir)?;
         for written in table1::write(&dir, &records, note.trim(), &[])? {
             eprintln!("wrote {}", written.display());
         }
