@@ -213,6 +213,8 @@ fn rims_and_grazing_angles_give_no_nan_no_halo_and_attenuated_weights() {
 /// The command refuses an output folder it cannot make, before rendering anything.
 #[test]
 fn the_command_says_why_it_cannot_write() {
-    let out = common::gbshade(&["accuracy", "--quick", "--out", "/nonexistent-parent/accuracy"]);
-    common::assert_exit(&out, 1, "/nonexistent-parent/accuracy");
+    // Missing folders are made (output::prepare_dir's one rule), so the refusal needs a
+    // folder that cannot be: one under /proc. Refused before any GPU work.
+    let out = common::gbshade(&["accuracy", "--quick", "--out", "/proc/gbshade-accuracy"]);
+    common::assert_exit(&out, 1, "/proc/gbshade-accuracy: cannot create the output folder");
 }
