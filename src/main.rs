@@ -20,7 +20,8 @@ use std::process::ExitCode;
     after_help = "Set GBSHADE_VALIDATION=1 to run with the Vulkan validation layer (synchronization validation on)."
 )]
 struct Cli {
-    /// No progress bar and no "wrote" lines, for scripts (warnings and errors still print).
+    /// No progress bar, no "wrote" lines, no batch summary and no compare tables, for scripts
+    /// (warnings and errors still print; render --timings and --print-frame still print).
     #[arg(long, short, global = true)]
     quiet: bool,
     #[command(subcommand)]
