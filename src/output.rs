@@ -265,6 +265,9 @@ pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     })
 }
 
+/// How frame.json's camera matrices map the model (its "matrices" text).
+pub const CAMERA_MATRICES: &str = "Column-major 4x4 matrices (four columns of four). A point p of the model, in the coordinates its file has, reaches clip space as projection_matrix * view * model * (p, 1): model (f64) translates by the offset the loader recentred the mesh by (minus its bounding box's centre, so that f32 keeps a model far from the origin precise), view (f32) maps the recentred mesh to view space (x right, y up, looking down -z; linear depth = -z), projection_matrix maps view space to Vulkan clip space (depth 0 at near, 1 at far; NDC y up, +1 the top row). Far from the origin apply model in f64 before view: composed in f32 the offset loses its precision";
+
 /// The contents of `frame.json`: everything needed to interpret the dumped buffers and
 /// to reproduce the frame.
 pub fn frame_report(
@@ -273,11 +276,13 @@ pub fn frame_report(
     output: &crate::RenderOutput,
     device: &str,
 ) -> serde_json::Value {
+    let mut camera = serde_json::json!(output.camera);
+    camera["matrices"] = CAMERA_MATRICES.into();
     serde_json::json!({
         "image": { "width": output.width, "height": output.height },
         "buffers_size": { "width": output.buffer_width, "height": output.buffer_height },
         "model": model,
-        "camera": output.camera,
+        "camera": camera,
         "params": params,
         "device": device,
         "passes_run": output.plan,

@@ -69,7 +69,8 @@ pub struct RenderOutput {
     /// R32F: the mesh's own k1 + k2 per view unit as the G-buffer interpolated it (no
     /// footprint average), if requested and the estimator is mesh.
     pub mesh_curvature: Option<Vec<f32>>,
-    /// The camera the frame used (at the passes' resolution).
+    /// The camera the frame used (at the passes' resolution), with the mesh's recentring
+    /// offset (`Camera::model_matrix`).
     pub camera: Camera,
     /// Which optional passes ran.
     pub plan: FramePlan,
@@ -351,7 +352,10 @@ impl Renderer {
         }
         let targets = self.targets.as_ref().unwrap();
 
-        let camera = Camera::framing(&mesh.bounds, &params.camera, params.width, params.height);
+        // The passes draw the recentred mesh; the camera also says where it lies in the
+        // model's own coordinates, so frame.json's matrices map the file's vertices.
+        let camera =
+            Camera::framing(&mesh.bounds, &params.camera, params.width, params.height).for_model_at(mesh.source.origin);
         let mut uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
         if run.read_buffers {
             uniforms.mode.y |= crate::shader_constants::FLAG_STORE_FOR_READBACK;

@@ -4,7 +4,7 @@
 //! (frame.rs) puts +y up on screen.
 
 use super::mesh::BoundingSphere;
-use glam::{DVec3, Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat4, Vec3};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
@@ -38,12 +38,20 @@ impl Default for CameraParams {
     }
 }
 
-/// A placed camera for one image size.
+/// A placed camera for one image size. A point p of the model as its file has it reaches
+/// clip space as `proj * view * model_matrix() * p`: the loaders recentre the mesh on its
+/// bounding box before f32 (Mesh::origin), and `view` maps the recentred mesh ("world").
+/// The model matrix is a translation by -`model_origin`, which f32 cannot hold precisely
+/// far from the origin: it is kept, and serialized (as `model`), in f64.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct Camera {
     /// Perspective or orthographic.
     pub projection: Projection,
-    /// World to view.
+    /// Where world's zero lies in the model's own coordinates (Mesh::origin; zero until
+    /// `for_model_at` sets it). Serialized as the model matrix, model to world, in f64.
+    #[serde(rename = "model", serialize_with = "translation_columns")]
+    pub model_origin: DVec3,
+    /// World (the recentred mesh: model coordinates minus `model_origin`) to view.
     #[serde(serialize_with = "mat4_columns")]
     pub view: Mat4,
     /// View to clip (depth 0 at `near`, 1 at `far`).
@@ -83,6 +91,30 @@ impl Camera {
     }
 }
 
+impl Camera {
+    /// This camera for a mesh whose positions are relative to `origin` in the model's
+    /// own coordinates (Mesh::origin).
+    pub fn for_model_at(self, origin: DVec3) -> Camera {
+        Camera { model_origin: origin, ..self }
+    }
+
+    /// Model (the file's coordinates) to world (the recentred mesh `view` maps), in f64.
+    pub fn model_matrix(&self) -> DMat4 {
+        DMat4::from_translation(-self.model_origin)
+    }
+
+    /// Model to view in f64: `view` after `model_matrix` (for points far from the origin,
+    /// apply this in f64 rather than composing the matrices in f32).
+    pub fn model_view(&self) -> DMat4 {
+        self.view.as_dmat4() * self.model_matrix()
+    }
+}
+
+/// The translation by -`origin` as four columns of four f64 (column-major).
+fn translation_columns<S: serde::Serializer>(origin: &DVec3, s: S) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&DMat4::from_translation(-*origin).to_cols_array_2d(), s)
+}
+
 /// Matrices as four columns of four numbers (column-major, as GLSL stores them).
 fn mat4_columns<S: serde::Serializer>(m: &Mat4, s: S) -> Result<S::Ok, S::Error> {
     serde::Serialize::serialize(&m.to_cols_array_2d(), s)
@@ -112,6 +144,7 @@ impl Camera {
                 let eye = center + direction * distance;
                 Camera {
                     projection: params.projection,
+                    model_origin: DVec3::ZERO,
                     view: Mat4::look_at_rh(eye, center, Vec3::Y),
                     proj: Mat4::perspective_rh(half_y * 2.0, aspect, near, far),
                     near,
@@ -130,6 +163,7 @@ impl Camera {
                 let eye = center + direction * distance;
                 Camera {
                     projection: params.projection,
+                    model_origin: DVec3::ZERO,
                     view: Mat4::look_at_rh(eye, center, Vec3::Y),
                     proj: Mat4::orthographic_rh(
                         -half_w,
@@ -183,6 +217,23 @@ mod tests {
         let clip = cam.proj * c.extend(1.0);
         let depth = clip.z / clip.w;
         assert!((0.0..1.0).contains(&depth));
+    }
+
+    #[test]
+    fn the_model_matrix_takes_the_files_coordinates_to_the_recentred_world_in_f64() {
+        let origin = DVec3::new(1.0e6 + 0.123456789, -2.5e6, 3.0e-3);
+        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let cam = Camera::framing(&bounds, &CameraParams::default(), 64, 48).for_model_at(origin);
+        // The file's point origin + p lands where the recentred mesh's p does.
+        let p = DVec3::new(0.25, -0.5, 0.75);
+        let through_model = cam.model_view().transform_point3(origin + p);
+        let recentred = cam.view.as_dmat4().transform_point3(p);
+        assert!((through_model - recentred).length() < 1e-9, "{through_model} against {recentred}");
+        // frame.json's `model` is that translation, each digit of the offset kept.
+        let json = serde_json::to_value(cam).unwrap();
+        let translation: Vec<f64> = json["model"][3].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        assert_eq!(translation, vec![-origin.x, -origin.y, -origin.z, 1.0]);
+        assert_eq!(json["model"][0][0], 1.0);
     }
 
     #[test]
