@@ -278,12 +278,16 @@ pub fn frame_report(
 ) -> serde_json::Value {
     let mut camera = serde_json::json!(output.camera);
     camera["matrices"] = CAMERA_MATRICES.into();
+    // The lights drawn with, the style's default ones included (RenderParams::lights is
+    // empty for those).
+    let mut params_json = serde_json::json!(params);
+    params_json["lights"] = serde_json::json!(params.lights_in_use());
     serde_json::json!({
         "image": { "width": output.width, "height": output.height },
         "buffers_size": { "width": output.buffer_width, "height": output.buffer_height },
         "model": model,
         "camera": camera,
-        "params": params,
+        "params": params_json,
         "device": device,
         "passes_run": output.plan,
         "timings_ms": output.timings,

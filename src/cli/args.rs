@@ -21,7 +21,7 @@ pub struct SceneArgs {
     pub size: Option<(u32, u32)>,
     /// A directional light toward X,Y,Z in view space (x right, y up, z toward the eye),
     /// with its linear RGB colour R,G,B, each 0 to 100 (default 1,1,1, white); repeat for
-    /// up to 8 lights. [default: -0.4,0.6,1]
+    /// up to 8 lights. [default: -0.4,0.6,1; for --style gooch -1,0.3,0.1, from the side]
     #[arg(long, value_name = "X,Y,Z[:R,G,B]", value_parser = params::parse_light, allow_hyphen_values = true)]
     pub light: Vec<DirectionalLight>,
     /// Colour where no surface is, linear RGB in [0, 1], and its alpha A in [0, 1] (0: the
@@ -104,7 +104,7 @@ impl SceneArgs {
         RenderParams {
             width,
             height,
-            lights: if self.light.is_empty() { vec![DirectionalLight::default()] } else { self.light.clone() },
+            lights: self.light.clone(), // none: the style's default (params::default_lights)
             background: self.background.unwrap_or(RenderParams::default().background),
             ..Default::default()
         }

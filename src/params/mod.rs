@@ -208,7 +208,7 @@ impl FramePlan {
             estimator: params.enhancement.estimator,
             blur_radius: params.enhancement.blur_radius(),
             half_size: params.enhancement.half_size(),
-            lights: params.lights.len().min(MAX_LIGHTS) as u32,
+            lights: params.lights_in_use().len().min(MAX_LIGHTS) as u32,
         }
     }
 }
@@ -224,7 +224,8 @@ pub struct RenderParams {
     pub height: u32,
     /// The camera.
     pub camera: CameraParams,
-    /// One to eight directional lights.
+    /// Up to eight directional lights; none given: the style's default lights
+    /// (`default_lights`, what `lights_in_use` returns).
     pub lights: Vec<DirectionalLight>,
     /// The surface colours.
     pub material: Material,
@@ -247,14 +248,14 @@ pub struct RenderParams {
 }
 
 impl Default for RenderParams {
-    /// The image size, one default light and an opaque middle-grey background (DEFAULT_BACKGROUND); every other value
+    /// The image size, the style's default lights and an opaque middle-grey background (DEFAULT_BACKGROUND); every other value
     /// from the parameter table (params/table.rs), where each default is written once.
     fn default() -> Self {
         let mut p = RenderParams {
             width: DEFAULT_WIDTH,
             height: DEFAULT_HEIGHT,
             camera: CameraParams::default(),
-            lights: vec![DirectionalLight::default()],
+            lights: Vec::new(),
             material: Material { ambient: [0.0; 3], diffuse: [0.0; 3], specular: [0.0; 3], shininess: 1.0 },
             background: [DEFAULT_BACKGROUND, DEFAULT_BACKGROUND, DEFAULT_BACKGROUND, 1.0],
             technique: Technique::Gbs,
@@ -293,7 +294,34 @@ impl Default for RenderParams {
     }
 }
 
+/// The lights a style is drawn with when none are given. Blinn-Phong, the cartoon and
+/// the buffer views keep the key light of the paper's figures, upper left in front
+/// (DirectionalLight::default): under it every one of the cartoon's bands is on screen.
+/// Gooch's tone follows n.l over its whole range, so that frontal light leaves 94 % of the
+/// dragon (and 99 % of the bunny) on the warm side of the mid tone: Gooch et al. (1998)
+/// light from the side, and so does this, from the left, a little above and in front
+/// (`GOOCH_LIGHT`), which puts 28 % to 32 % of the scans on the cool side
+/// (examples/default_looks.rs).
+pub fn default_lights(style: Style) -> Vec<DirectionalLight> {
+    match style {
+        Style::Gooch => vec![DirectionalLight::white(Vec3::from(GOOCH_LIGHT))],
+        _ => vec![DirectionalLight::default()],
+    }
+}
+
+/// Toward Gooch's default light, view space (made unit): 84 degrees from the view axis.
+pub const GOOCH_LIGHT: [f32; 3] = [-1.0, 0.3, 0.1];
+
 impl RenderParams {
+    /// The lights the frame is drawn with: those given, or the style's default.
+    pub fn lights_in_use(&self) -> Vec<DirectionalLight> {
+        if self.lights.is_empty() {
+            default_lights(self.style.style)
+        } else {
+            self.lights.clone()
+        }
+    }
+
     /// The normal mode the enhancement pass runs with: --normal-mode for GBS, sharpen for
     /// normal enhancement only, none for the techniques that do not enhance normals.
     pub fn effective_normal_mode(&self) -> NormalMode {
@@ -311,8 +339,11 @@ impl RenderParams {
                 return Err(Error::usage(format!("{name} is {side}; allowed: 1 to {MAX_IMAGE_SIDE} pixels")));
             }
         }
-        if self.lights.is_empty() || self.lights.len() > MAX_LIGHTS {
-            return Err(Error::usage(format!("{} lights given; allowed: 1 to {MAX_LIGHTS}", self.lights.len())));
+        if self.lights.len() > MAX_LIGHTS {
+            return Err(Error::usage(format!(
+                "{} lights given; allowed: 1 to {MAX_LIGHTS} (none: the style's default)",
+                self.lights.len()
+            )));
         }
         for light in &self.lights {
             let d = Vec3::from(light.direction);

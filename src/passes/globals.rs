@@ -75,7 +75,7 @@ impl FrameUniforms {
         let st = &params.style;
         let mut light_direction = [Vec4::ZERO; MAX_LIGHTS];
         let mut light_color = [Vec4::ZERO; MAX_LIGHTS];
-        for (i, light) in params.lights.iter().take(MAX_LIGHTS).enumerate() {
+        for (i, light) in params.lights_in_use().iter().take(MAX_LIGHTS).enumerate() {
             light_direction[i] = Vec3::from(light.direction).extend(0.0);
             light_color[i] = Vec3::from(light.color).extend(0.0);
         }

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod gltf;
+pub mod looks;
 
 use gbshade::params::RenderParams;
 use gbshade::scene::{CameraParams, Mesh, Projection};
