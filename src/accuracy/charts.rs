@@ -305,19 +305,16 @@ where
             .map_err(e)?;
         for (si, setting) in settings.iter().enumerate() {
             let color = COLORS[si % COLORS.len()];
-            let line: Vec<(f64, f64)> = amplitudes
-                .iter()
-                .enumerate()
-                .map(|(ai, &a)| {
-                    let errors = noise
-                        .iter()
-                        .filter(|r| r.estimator == *name && r.noise == a && r.normals.label() == *setting)
-                        .map(|r| r.evaluation.sum.median)
-                        .collect();
-                    (ai as f64, floor(median(errors)))
-                })
-                .filter(|p| p.1.is_finite())
-                .collect();
+            let line = noise_line(&amplitudes, |a| {
+                noise
+                    .iter()
+                    .filter(|r| r.estimator == *name && r.noise == a && r.normals.label() == *setting)
+                    .map(|r| r.evaluation.sum.median)
+                    .collect()
+            });
+            if line.is_empty() {
+                continue; // this estimator was not measured with this setting: no line, no legend
+            }
             chart
                 .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
                 .map_err(e)?
@@ -328,6 +325,22 @@ where
         legend(&mut chart, SeriesLabelPosition::UpperLeft, 12)?;
     }
     Ok(())
+}
+
+/// One line of the noise chart: (the amplitude's index, the median error) for each of
+/// `amplitudes` that has a measurement (`errors_at` gives the scenes' median errors there).
+/// An amplitude without one gets no point: the median of nothing is NaN, which the log
+/// axis's floor would otherwise turn into a point at the bottom of the plot.
+fn noise_line(amplitudes: &[f64], errors_at: impl Fn(f64) -> Vec<f64>) -> Vec<(f64, f64)> {
+    amplitudes
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &a)| {
+            let errors: Vec<f64> = errors_at(a).into_iter().filter(|v| v.is_finite()).collect();
+            let m = median(errors);
+            m.is_finite().then(|| (i as f64, floor(m)))
+        })
+        .collect()
 }
 
 /// The real scans' sign agreement (accuracy::scans) into `dir`/scans.{png,svg}: one line
@@ -392,4 +405,26 @@ where
     }
     legend(&mut chart, SeriesLabelPosition::LowerLeft, 13)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_lines_have_points_only_where_measured() {
+        let amplitudes = [0.0, 0.05, 0.1, 0.2];
+        // Measured at 0 and 0.2 only (0.1's one value is NaN: no pixels evaluated).
+        let line = noise_line(&amplitudes, |a| match a {
+            0.0 => vec![0.02, 0.04, 0.03],
+            0.1 => vec![f64::NAN],
+            0.2 => vec![0.5],
+            _ => vec![],
+        });
+        assert_eq!(line, vec![(0.0, 0.03), (3.0, 0.5)]);
+        // Nothing measured: no points at all (not a line along the floor).
+        assert!(noise_line(&amplitudes, |_| vec![]).is_empty());
+        // A measured error of 0 is still drawn, at the log axis's floor.
+        assert_eq!(noise_line(&[0.0], |_| vec![0.0]), vec![(0.0, 1e-6)]);
+    }
 }
