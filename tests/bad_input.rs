@@ -268,7 +268,9 @@ fn limits_are_checked_before_upload() {
     assert_eq!(code, Some(1), "{stderr}");
     assert!(stderr.contains("2 triangles exceed --max-triangles 1"), "{stderr}");
     // File and data URI sizes: a 1.5 MiB data URI over a 1 MiB limit, and the file itself.
-    let big = vec![0u8; 3 << 19];
+    // The triangle's own data first (a mesh of only zero-area triangles is refused), then zeros.
+    let mut big = triangle().1;
+    big.resize(3 << 19, 0);
     let path = variant(&d, "big_data_uri", |j| {
         j["buffers"][0]["uri"] = json!(data_uri(&big));
         j["buffers"][0]["byteLength"] = json!(big.len());
@@ -349,4 +351,38 @@ fn out_of_memory_is_an_error_not_a_panic() {
     // The buffer handle created before the failed allocation is destroyed: no validation
     // message about leaked objects.
     common::finish(renderer);
+}
+
+#[test]
+fn a_text_file_named_gltf_and_a_directory_are_named_as_such() {
+    let d = dir("not_models");
+    let path = d.join("notes.gltf");
+    std::fs::write(&path, "hello, this is not JSON\n").unwrap();
+    assert_refused(
+        &path,
+        "not a valid glTF or GLB file: it does not start with a JSON object or the binary glTF magic \"glTF\" (it looks like text)",
+    );
+    let path = d.join("noise.glb");
+    std::fs::write(&path, [0x89u8, 0, 0xff, 0xfe, 7, 0, 0, 0]).unwrap();
+    assert_refused(&path, "(it looks like binary data)");
+    let folder = d.join("models.glb");
+    std::fs::create_dir_all(&folder).unwrap();
+    let (code, stderr) = render(&folder, &[]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("is a directory; give a model file (.gltf, .glb, .obj, .ply, .stl) or builtin:NAME"),
+        "{stderr}"
+    );
+    assert!(stderr.starts_with("gbshade: error: "), "{stderr}");
+}
+
+#[test]
+fn an_ascii_stl_cut_mid_facet_is_refused_naming_the_line() {
+    let d = dir("truncated_stl");
+    let path = d.join("cut.stl");
+    let facet = "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n endloop\nendfacet\n";
+    // Upper case, as some CAD exporters write it, and cut inside the second facet's loop.
+    let text = format!("solid part\n{facet}{}", &facet[..60]).to_ascii_uppercase();
+    std::fs::write(&path, &text).unwrap();
+    assert_refused(&path, "line 12: the file ends inside a loop (begun on line 10");
 }

@@ -295,6 +295,31 @@ fn bad_morph_targets_are_refused() {
     );
     assert_refused(&edit(&|j| j["meshes"][0]["weights"] = json!([0.5, 0.5])), "2 weights for 1 morph targets");
     assert_refused(&edit(&|j| j["nodes"][0]["weights"] = json!([3e38])), "morphed position 2 is not finite");
+    // A target weighted zero (or with no weights at all, which means zero) is not read,
+    // but its accessors' types are checked all the same.
+    for weights in [Some(json!([0.0])), None] {
+        let zero = |j: &mut Value| match &weights {
+            Some(w) => j["meshes"][0]["weights"] = w.clone(),
+            None => drop(j["meshes"][0].as_object_mut().unwrap().remove("weights")),
+        };
+        assert_refused(
+            &edit(&|j| {
+                zero(j);
+                j["accessors"][3]["type"] = json!("VEC2")
+            }),
+            "morph target 0 POSITION accessor 3 is Vec2",
+        );
+        assert_refused(
+            &edit(&|j| {
+                zero(j);
+                j["accessors"][4]["componentType"] = json!(5122)
+            }),
+            "morph target 0 NORMAL accessor 4 has component type I16",
+        );
+        let mut fine = morphed_quad();
+        zero(&mut fine);
+        assert!(load(&fine).is_ok(), "{weights:?}");
+    }
 }
 
 // ---- 6: what the suite lacked -----------------------------------------------------------

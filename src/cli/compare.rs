@@ -115,9 +115,19 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         )));
     }
     let views: Vec<scene::lod::View> = variants.iter().map(|(_, p)| scene::lod::View::of(p)).collect();
-    let (mesh, lod_report) = scene::load_for_views(&model, &limits, lod, &views)?;
+    let crease = variants.first().map(|(_, p)| p.crease_angle).unwrap_or(base.crease_angle);
+    if let Some((label, _)) = variants.iter().find(|(_, p)| p.crease_angle != crease) {
+        return Err(Error::usage(format!(
+            "--variant {label:?}: --crease-angle differs from the first variant's; the variants share one mesh, give \
+             --crease-angle once"
+        )));
+    }
+    let (mesh, load) = scene::load_for_views(&model, &limits, crease, lod, &views)?;
+    if let (Some(line), false) = (load.dropped.line(), quiet) {
+        eprintln!("{model}: {line}");
+    }
     if lod != scene::lod::Lod::Off && !quiet {
-        eprintln!("{model}: {}", lod_report.line());
+        eprintln!("{model}: {}", load.lod.line());
     }
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| {

@@ -313,9 +313,13 @@ pub fn run(
     for (model, target) in models.iter().zip(&targets) {
         progress.doing(model);
         // Every view of a turntable has the same pixel size (the camera orbits at one distance).
-        let (mesh, lod) = scene::load_for_views(model, &limits, params.lod, &[scene::lod::View::of(&params)])?;
+        let (mesh, load) =
+            scene::load_for_views(model, &limits, params.crease_angle, params.lod, &[scene::lod::View::of(&params)])?;
+        if let Some(line) = load.dropped.line() {
+            progress.note(&format!("{model}: {line}"));
+        }
         if params.lod != scene::lod::Lod::Off {
-            progress.note(&format!("{model}: {}", lod.line()));
+            progress.note(&format!("{model}: {}", load.lod.line()));
         }
         let renderer = device.get()?;
         let n = params.supersample.max(1);

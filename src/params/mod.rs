@@ -244,6 +244,8 @@ pub struct RenderParams {
     pub style: StyleParams,
     /// The level of detail the mesh is drawn at (scene::lod; applied when it is loaded).
     pub lod: crate::scene::lod::Lod,
+    /// Where normals a model file lacks are split, degrees (scene::normals; at load).
+    pub crease_angle: f32,
 }
 
 impl Default for RenderParams {
@@ -287,6 +289,7 @@ impl Default for RenderParams {
                 gooch_beta: 0.0,
             },
             lod: crate::scene::lod::Lod::Off,
+            crease_angle: 0.0,
         };
         table::set_defaults(&mut p);
         p

@@ -100,6 +100,11 @@ parameters! {
     /// bounding sphere, the normals weighed); a number simplifies it to at most that many
     /// triangles (README: Level of detail says why off is the default).
     "lod" <"auto|off|TRIANGLES"> => lod: LodKind, default Lod::Off, read by Reads::Always;
+    /// Normals a model file lacks (STL always, OBJ, PLY and glTF often) are split where
+    /// faces meet at more than this angle, so flat faces stay flat; 180 never splits (every
+    /// vertex smooth), 0 splits every edge (faceted). A file's own normals are kept.
+    "crease-angle" <"DEG"> => crease_angle: Number(0.0, 180.0), default crate::scene::normals::DEFAULT_CREASE_ANGLE,
+        read by Reads::Always;
 
     /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
     /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance

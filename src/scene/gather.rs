@@ -1,9 +1,10 @@
 //! What the OBJ, PLY and STL readers share: the file read within the size limit, geometry
 //! gathered in f64 with every polygon split into a fan, then checked, given area-weighted
-//! normals when the file has none, and recentred on its bounding box before it becomes
+//! normals split at the crease angle when the file has none, and recentred on its bounding box before it becomes
 //! f32 (as the glTF loader does), so that scans far from the origin keep their detail.
 
-use super::mesh::{area_weighted_normals, unit_or_z, Mesh, MAX_COORDINATE};
+use super::mesh::{unit_or_z, Mesh, MAX_COORDINATE};
+use super::normals::split_at_crease;
 use super::Limits;
 use glam::{DVec3, Vec3};
 use std::path::Path;
@@ -24,16 +25,24 @@ pub fn read_file(path: &Path, limits: &Limits) -> LoadResult<Vec<u8>> {
 pub struct Gathered {
     /// Positions, f64, in the file's frame.
     pub positions: Vec<DVec3>,
-    /// One per position when the file has them; area-weighted normals otherwise.
+    /// One per position when the file has them; computed (split at the crease) otherwise.
     pub normals: Option<Vec<Vec3>>,
     indices: Vec<u32>,
     max_triangles: u64,
+    crease_degrees: f32,
 }
 
 impl Gathered {
-    /// Nothing gathered yet; `add_polygon` refuses to go past `limits.max_triangles`.
-    pub fn new(limits: &Limits) -> Self {
-        Gathered { positions: Vec::new(), normals: None, indices: Vec::new(), max_triangles: limits.max_triangles }
+    /// Nothing gathered yet; `add_polygon` refuses to go past `limits.max_triangles`, and
+    /// `finish` splits the normals it computes at `crease_degrees`.
+    pub fn new(limits: &Limits, crease_degrees: f32) -> Self {
+        Gathered {
+            positions: Vec::new(),
+            normals: None,
+            indices: Vec::new(),
+            max_triangles: limits.max_triangles,
+            crease_degrees,
+        }
     }
 
     /// The triangles added so far.
@@ -83,7 +92,7 @@ impl Gathered {
             ));
         }
         let positions: Vec<Vec3> = self.positions.iter().map(|&p| (p - origin).as_vec3()).collect();
-        let normals = match self.normals {
+        let (positions, normals, indices) = match self.normals {
             Some(normals) => {
                 if normals.len() != positions.len() {
                     return Err(format!("{} normals for {} vertices", normals.len(), positions.len()));
@@ -91,11 +100,11 @@ impl Gathered {
                 if let Some(i) = normals.iter().position(|n| !n.is_finite()) {
                     return Err(format!("normal {i} is not finite"));
                 }
-                normals.into_iter().map(unit_or_z).collect()
+                (positions, normals.into_iter().map(unit_or_z).collect(), self.indices)
             }
-            None => area_weighted_normals(&positions, &self.indices),
+            None => split_at_crease(&positions, &self.indices, self.crease_degrees),
         };
-        let mesh = Mesh { positions, normals, indices: self.indices, origin };
+        let mesh = Mesh { positions, normals, indices, origin };
         mesh.validate()?;
         Ok(mesh)
     }
@@ -155,7 +164,7 @@ mod tests {
     #[test]
     fn polygons_become_fans_and_the_limit_counts_their_triangles() {
         let limits = Limits { max_triangles: 3, ..Default::default() };
-        let mut g = Gathered::new(&limits);
+        let mut g = Gathered::new(&limits, 180.0);
         g.add_polygon(&[0, 1, 2, 3, 4]).unwrap();
         assert_eq!(g.indices, vec![0, 1, 2, 0, 2, 3, 0, 3, 4]);
         assert!(g.add_polygon(&[0, 1, 2]).unwrap_err().contains("--max-triangles 3"));
@@ -164,7 +173,7 @@ mod tests {
 
     #[test]
     fn far_models_are_recentred_in_f64() {
-        let mut g = Gathered::new(&Limits::default());
+        let mut g = Gathered::new(&Limits::default(), 180.0);
         let base = DVec3::new(1e7, -1e7, 3e6);
         g.positions = vec![base, base + DVec3::new(0.25, 0.0, 0.0), base + DVec3::new(0.0, 0.125, 0.0)];
         g.add_polygon(&[0, 1, 2]).unwrap();

@@ -6,7 +6,8 @@
 //! before it becomes f32, so that models far from the origin keep their detail.
 
 use super::accessor::{self, VEC3_F32};
-use super::mesh::{area_weighted_normals, unit_or_z, Mesh};
+use super::mesh::{unit_or_z, Mesh};
+use super::normals::{split_at_crease, DEFAULT_CREASE_ANGLE};
 use super::Limits;
 use base64::Engine;
 use glam::{DMat3, DMat4, DVec3, Vec3};
@@ -18,6 +19,12 @@ type LoadResult<T> = Result<T, String>;
 
 /// Loads a .gltf or .glb file within `limits`.
 pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
+    load_with_crease(path, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// `load` with the normals of primitives that have none split at `crease_degrees`
+/// (`normals::split_at_crease`).
+pub fn load_with_crease(path: &Path, limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
     let size = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
     if size > limits.max_file_bytes() {
         return Err(format!("the file is {size} bytes; --max-model-size is {} MiB", limits.max_file_mib));
@@ -28,13 +35,23 @@ pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
         Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    from_bytes(&bytes, Some(&folder), limits)
+    from_bytes_with_crease(&bytes, Some(&folder), limits, crease_degrees)
 }
 
 /// Parses glTF JSON or GLB bytes; external buffers are looked up in `folder` (none
 /// allowed when it is `None`). Models over `limits` (triangles, buffer sizes) are refused
 /// before any buffer is read.
 pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, limits: &Limits) -> LoadResult<Mesh> {
+    from_bytes_with_crease(bytes, folder, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// `from_bytes` with the normals of primitives that have none split at `crease_degrees`.
+pub fn from_bytes_with_crease(
+    bytes: &[u8],
+    folder: Option<&Path>,
+    limits: &Limits,
+    crease_degrees: f32,
+) -> LoadResult<Mesh> {
     let max_triangles = limits.max_triangles;
     let gltf = parse(bytes)?;
     let scene = gltf.default_scene().or_else(|| gltf.scenes().next()).ok_or("the file has no scene")?;
@@ -65,7 +82,7 @@ pub fn from_bytes(bytes: &[u8], folder: Option<&Path>, limits: &Limits) -> LoadR
         .collect::<LoadResult<Vec<Vec<u8>>>>()?;
 
     let mut world = World::default();
-    let reading = Reading { buffers: &buffers, max_bytes: limits.max_file_bytes() };
+    let reading = Reading { buffers: &buffers, max_bytes: limits.max_file_bytes(), crease_degrees };
     for node in scene.nodes() {
         add_node(&node, DMat4::IDENTITY, &reading, &mut world, 0)?;
     }
@@ -92,6 +109,20 @@ fn parse(bytes: &[u8]) -> LoadResult<gltf::Gltf> {
         if declared.is_none_or(|length| length < 12) {
             return Err(format!("not a valid glTF or GLB file: the GLB header declares a length of {declared:?} bytes, less than the header itself"));
         }
+    }
+    if !bytes.starts_with(b"glTF") && bytes.trim_ascii_start().first() != Some(&b'{') {
+        // The JSON parser's own message ("expected ident at line 1 column 2") says
+        // nothing about what the file is.
+        let head = &bytes[..bytes.len().min(512)];
+        let looks = match std::str::from_utf8(head) {
+            _ if bytes.is_empty() => "it is empty",
+            Ok(text) if !text.contains('\0') => "it looks like text",
+            Err(e) if e.valid_up_to() + 4 > head.len() && !head.contains(&0) => "it looks like text",
+            _ => "it looks like binary data",
+        };
+        return Err(format!(
+            "not a valid glTF or GLB file: it does not start with a JSON object or the binary glTF magic \"glTF\" ({looks})"
+        ));
     }
     let gltf::Gltf { document, blob } = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
     let root = document.into_json();
@@ -151,6 +182,8 @@ const MAX_NODE_DEPTH: usize = 64;
 struct Reading<'a> {
     buffers: &'a [Vec<u8>],
     max_bytes: u64,
+    /// Where the normals of a primitive without its own are split.
+    crease_degrees: f32,
 }
 
 impl Reading<'_> {
@@ -264,16 +297,16 @@ fn read_primitive(primitive: &gltf::Primitive, weights: &[f32], reading: &Readin
         return Err(format!("index {i} is {v}, past the {count} vertices"));
     }
     let indices = triangles(primitive.mode(), &raw)?;
-    let normals = match normals {
-        Some(normals) => normals.into_iter().map(unit_or_z).collect(),
-        None => area_weighted_normals(&positions, &indices),
+    let (positions, normals, indices) = match normals {
+        Some(normals) => (positions, normals.into_iter().map(unit_or_z).collect(), indices),
+        None => split_at_crease(&positions, &indices, reading.crease_degrees),
     };
     Ok(Mesh { positions, normals, indices, ..Default::default() })
 }
 
 /// Applies the morph targets with non-zero `weights` to `positions` and, when the file
 /// has them, `normals` (which the caller normalizes). Targets weighted zero contribute
-/// nothing and are not read. Tangent targets are ignored: gbshade reads no tangents.
+/// nothing and are not read, but their accessors' types are checked as the others are. Tangent targets are ignored: gbshade reads no tangents.
 fn morph(
     primitive: &gltf::Primitive,
     weights: &[f32],
@@ -301,8 +334,16 @@ fn morph(
         }
         Ok(deltas)
     };
-    for (k, (target, &weight)) in primitive.morph_targets().zip(weights).enumerate() {
+    for (k, target) in primitive.morph_targets().enumerate() {
+        // No weights means all zero.
+        let weight = weights.get(k).copied().unwrap_or(0.0);
         if weight == 0.0 {
+            // Not read, but a target of the wrong type is a broken file all the same
+            // (another weight, an animation, would read it).
+            let typed = [("POSITION", target.positions()), ("NORMAL", target.normals())];
+            for (semantic, accessor) in typed.iter().filter_map(|(s, a)| Some((s, a.as_ref()?))) {
+                check_type(&format!("morph target {k} {semantic}"), accessor, Dimensions::Vec3, &[DataType::F32])?;
+            }
             continue;
         }
         if let Some(a) = target.positions() {

@@ -10,7 +10,7 @@
 //! way: the two images line up pixel for pixel.
 
 use super::camera::{Camera, CameraParams};
-use super::mesh::{vertex_cache_order, BoundingSphere, Mesh};
+use super::mesh::{mean_corner_valence, vertex_cache_order, BoundingSphere, Mesh, MAX_MEAN_VALENCE};
 use crate::error::{Error, Result};
 use glam::Vec3;
 use std::fmt;
@@ -257,8 +257,20 @@ pub fn apply_with_pixels(mesh: &Mesh, lod: Lod, views: &[View], auto_pixels: f32
     let pixel = views.iter().map(|v| v.pixel_size(&bounds)).fold(f32::INFINITY, f32::min);
     let pixel = if pixel.is_finite() && pixel > 0.0 { pixel } else { bounds.radius };
     let before = mesh.triangle_count();
+    // meshoptimizer's simplifier looks edges up by a scan of their vertex's neighbours, so
+    // its cost grows with the square of the valence (a fan of 160 000 triangles around one
+    // vertex: 23 s); such a mesh is drawn as loaded (auto) or refused a budget.
+    let valence = mean_corner_valence(&mesh.indices, mesh.positions.len());
+    let too_fanned = valence > MAX_MEAN_VALENCE;
     let (simplified, bound_pixels) = match lod {
         Lod::Off => (Simplified { mesh: mesh.clone(), error: 0.0 }, None),
+        Lod::Auto if too_fanned => (Simplified { mesh: mesh.clone(), error: 0.0 }, Some(auto_pixels)),
+        Lod::Triangles(n) if too_fanned => {
+            return Err(Error::usage(format!(
+                "--lod {n}: this mesh's corners have a mean valence of {valence:.0} (a fan around one vertex), past \
+                 the {MAX_MEAN_VALENCE} up to which the simplifier's cost stays linear; give --lod off or auto"
+            )))
+        }
         Lod::Auto => (simplify(mesh, None, Some(auto_pixels * pixel)), Some(auto_pixels)),
         Lod::Triangles(0) => return Err(Error::usage("--lod 0: a triangle budget is 1 or more")),
         Lod::Triangles(n) => {

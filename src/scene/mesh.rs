@@ -118,9 +118,19 @@ pub fn unit_or_z(v: Vec3) -> Vec3 {
 /// times); with `overdraw_and_fetch` also reordered front-to-back-ish within cache-friendly
 /// clusters (threshold 1.05) and the vertices renumbered in first-use order (sequential
 /// fetches). Each triangle keeps its winding (meshoptimizer rotates, never flips, a triangle).
+///
+/// meshoptimizer's scoring optimizer revisits every triangle around each vertex in its
+/// cache after each triangle it emits, so its cost grows with the square of the valence
+/// (a fan of 160 000 triangles around one vertex: 63 s). Where the corners' mean valence
+/// passes `MAX_MEAN_VALENCE` the linear FIFO optimizer (Tipsify, cache of 16) orders the
+/// triangles instead, so the cost stays linear in the triangles whatever the valence.
 pub fn vertex_cache_order(mesh: &Mesh, overdraw_and_fetch: bool) -> Mesh {
     let vertex_count = mesh.positions.len();
-    let mut indices = meshopt::optimize_vertex_cache(&mesh.indices, vertex_count);
+    let mut indices = if mean_corner_valence(&mesh.indices, vertex_count) <= MAX_MEAN_VALENCE {
+        meshopt::optimize_vertex_cache(&mesh.indices, vertex_count)
+    } else {
+        meshopt::optimize_vertex_cache_fifo(&mesh.indices, vertex_count, 16)
+    };
     if !overdraw_and_fetch {
         return Mesh { indices, ..mesh.clone() };
     }
@@ -140,6 +150,26 @@ pub fn vertex_cache_order(mesh: &Mesh, overdraw_and_fetch: bool) -> Mesh {
         *i = remap[*i as usize];
     }
     Mesh { positions: new_positions, normals: new_normals, indices, origin: mesh.origin }
+}
+
+/// The mean valence seen from a corner above which `vertex_cache_order` uses the linear
+/// optimizer and `lod` keeps the mesh (meshoptimizer's scoring optimizer and simplifier
+/// cost about this much per triangle): a closed mesh of even triangles has 6, a UV sphere's poles raise it by
+/// 2 segments^2 / 3 T (0.7 for the builtin sphere), and a fan of T triangles around one
+/// vertex has about T / 3.
+pub const MAX_MEAN_VALENCE: f64 = 64.0;
+
+/// The mean over the corners of their vertex's valence (the triangles at it):
+/// sum(valence^2) / 3 T. Indices past `vertex_count` are not counted.
+pub fn mean_corner_valence(indices: &[u32], vertex_count: usize) -> f64 {
+    let mut valence = vec![0u64; vertex_count];
+    for &i in indices {
+        if let Some(v) = valence.get_mut(i as usize) {
+            *v += 1;
+        }
+    }
+    let squares: f64 = valence.iter().map(|&v| (v * v) as f64).sum();
+    squares / indices.len().max(1) as f64
 }
 
 /// Area-weighted vertex normals: each triangle adds its unnormalized cross product (twice

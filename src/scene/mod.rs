@@ -3,6 +3,7 @@
 mod accessor;
 pub mod builtin;
 pub mod camera;
+pub mod clean;
 pub mod gather;
 pub mod gltf_loader;
 pub mod light;
@@ -10,6 +11,7 @@ pub mod limits;
 pub mod lod;
 pub mod mesh;
 pub mod mesh_curvature;
+pub mod normals;
 pub mod obj;
 pub mod ply;
 pub mod stl;
@@ -34,37 +36,64 @@ pub fn load_model(spec: &str) -> Result<Mesh> {
     load_model_with_limits(spec, &Limits::default())
 }
 
+/// What a load did to the file's triangles, for the CLI.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct LoadReport {
+    /// Triangles dropped at load (degenerate, duplicate).
+    pub dropped: clean::Dropped,
+    /// The level of detail applied after it.
+    pub lod: lod::LodReport,
+}
+
 /// Loads `builtin:NAME` or a `.gltf`, `.glb`, `.obj`, `.ply` or `.stl` file (by its
 /// extension, in any case), refusing models over `limits`, and validates the result:
-/// nothing this returns can make the GPU read out of bounds. The triangles come in
+/// nothing this returns can make the GPU read out of bounds. Normals the file lacks are
+/// split at the default crease angle (`normals::DEFAULT_CREASE_ANGLE`). The triangles come in
 /// meshoptimizer's vertex-cache order (`mesh::vertex_cache_order`): on lavapipe that made
 /// the G-buffer pass 9 % (elephant) to 25 % (345 944-triangle Armadillo stand-in) faster
 /// at 800x600, since the stored orders shaded each vertex 1.8 to 2 times (ACMR) and the
 /// optimized one 0.7 (examples/gbuffer_bound.rs).
 pub fn load_model_with_limits(spec: &str, limits: &Limits) -> Result<Mesh> {
-    let mesh = load_model_in_stored_order(spec, limits)?;
-    Ok(mesh::vertex_cache_order(&mesh, false))
+    Ok(load_model_with_crease(spec, limits, normals::DEFAULT_CREASE_ANGLE)?.0)
+}
+
+/// `load_model_with_limits` with the normals a file lacks split at `crease_degrees`, and
+/// the triangles dropped at load.
+pub fn load_model_with_crease(spec: &str, limits: &Limits, crease_degrees: f32) -> Result<(Mesh, clean::Dropped)> {
+    let (mesh, dropped) = load_stored_order(spec, limits, crease_degrees)?;
+    Ok((mesh::vertex_cache_order(&mesh, false), dropped))
 }
 
 /// `load_model_with_limits` with the triangles in the order the file (or the builtin
 /// generator) stores them: for comparing orders.
 pub fn load_model_in_stored_order(spec: &str, limits: &Limits) -> Result<Mesh> {
-    let mesh = if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
+    Ok(load_stored_order(spec, limits, normals::DEFAULT_CREASE_ANGLE)?.0)
+}
+
+fn load_stored_order(spec: &str, limits: &Limits, crease_degrees: f32) -> Result<(Mesh, clean::Dropped)> {
+    let mut mesh = if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
         builtin::by_name(name).ok_or_else(|| {
             let names: Vec<_> = builtin::NAMES.iter().map(|(n, _)| format!("{BUILTIN_PREFIX}{n}")).collect();
             Error::usage(format!("unknown model {spec:?}; the builtin models are {}", names.join(", ")))
         })?
     } else {
         let path = Path::new(spec);
+        let expected = format!(
+            "give a model file ({}) or {BUILTIN_PREFIX}NAME",
+            EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
+        );
+        if path.is_dir() {
+            return Err(Error::usage(format!("model {spec}: is a directory; {expected}")));
+        }
         let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         let loaded = match extension.as_deref() {
-            Some("gltf" | "glb") => gltf_loader::load(path, limits),
-            Some("obj") => obj::load(path, limits),
-            Some("ply") => ply::load(path, limits),
-            Some("stl") => stl::load(path, limits),
+            Some("gltf" | "glb") => gltf_loader::load_with_crease(path, limits, crease_degrees),
+            Some("obj") => obj::load_with_crease(path, limits, crease_degrees),
+            Some("ply") => ply::load_with_crease(path, limits, crease_degrees),
+            Some("stl") => stl::load_with_crease(path, limits, crease_degrees),
             _ => {
                 return Err(Error::usage(format!(
-                    "model {spec:?}: expected a .gltf, .glb, .obj, .ply or .stl file or builtin:NAME"
+                    "model {spec:?}: expected a .gltf, .glb, .obj, .ply or .stl file or {BUILTIN_PREFIX}NAME"
                 )))
             }
         };
@@ -76,22 +105,32 @@ pub fn load_model_in_stored_order(spec: &str, limits: &Limits) -> Result<Mesh> {
             format!("{} triangles exceed --max-triangles {}", mesh.triangle_count(), limits.max_triangles),
         ));
     }
+    let before = mesh.triangle_count();
+    let dropped = clean::drop_degenerate_and_duplicate(&mut mesh);
+    if mesh.indices.is_empty() && before > 0 {
+        return Err(Error::model(
+            spec,
+            format!("every one of its {before} triangles is degenerate (zero area) or a duplicate: nothing to draw"),
+        ));
+    }
     mesh.validate().map_err(|message| Error::model(spec, message))?;
-    Ok(mesh)
+    Ok((mesh, dropped))
 }
 
-/// Loads `spec` within `limits` (as `load_model_with_limits`) and brings it to the level of
-/// detail `lod` for drawing in each of `views` (`lod::apply`): the load path of render,
+/// Loads `spec` within `limits` (as `load_model_with_crease`) and brings it to the level
+/// of detail `lod` for drawing in each of `views` (`lod::apply`): the load path of render,
 /// batch and compare, so a mesh is simplified in this one place.
 pub fn load_for_views(
     spec: &str,
     limits: &Limits,
+    crease_degrees: f32,
     lod: lod::Lod,
     views: &[lod::View],
-) -> Result<(Mesh, lod::LodReport)> {
-    let mesh = load_model_with_limits(spec, limits)?;
-    lod::apply(&mesh, lod, views).map_err(|e| match e {
+) -> Result<(Mesh, LoadReport)> {
+    let (mesh, dropped) = load_model_with_crease(spec, limits, crease_degrees)?;
+    let (mesh, lod) = lod::apply(&mesh, lod, views).map_err(|e| match e {
         Error::Model { message, .. } => Error::model(spec, message),
         other => other,
-    })
+    })?;
+    Ok((mesh, LoadReport { dropped, lod }))
 }

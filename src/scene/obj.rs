@@ -1,6 +1,8 @@
 //! Wavefront OBJ: `v` positions, `vn` normals and `f` faces (corners `v`, `v/vt`,
 //! `v//vn` or `v/vt/vn`, negative indices counting back from the latest), every object
-//! and group merged into one mesh; faces are split into fans. Texture coordinates,
+//! and group merged into one mesh; faces are split into fans. A line ending in a backslash
+//! continues on the next (as the specification says), and a UTF-8 byte-order mark at the
+//! start is read past. Texture coordinates,
 //! materials, groups, smoothing groups, lines, points and free-form geometry are read past.
 //!
 //! A small reader of our own rather than tobj: it counts the file's triangles before it
@@ -9,6 +11,7 @@
 
 use super::gather::{for_each_line, parse_finite, read_file, Gathered, LoadResult};
 use super::mesh::Mesh;
+use super::normals::DEFAULT_CREASE_ANGLE;
 use super::Limits;
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
@@ -16,7 +19,13 @@ use std::path::Path;
 
 /// Loads an OBJ file within `limits` (material libraries are not read).
 pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
-    from_bytes(&read_file(path, limits)?, limits)
+    load_with_crease(path, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// `load` with the vertex normals the file lacks split at `crease_degrees`
+/// (`normals::split_at_crease`).
+pub fn load_with_crease(path: &Path, limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
+    from_bytes_with_crease(&read_file(path, limits)?, limits, crease_degrees)
 }
 
 /// Statements that carry nothing gbshade draws; any other unknown statement is an error,
@@ -65,9 +74,51 @@ const NO_NORMAL: u32 = u32::MAX;
 
 /// Parses OBJ text.
 pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
+    from_bytes_with_crease(bytes, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// The UTF-8 byte-order mark some Windows editors write at the start of a text file.
+const BYTE_ORDER_MARK: &[u8] = b"\xEF\xBB\xBF";
+
+/// Calls `each` with every statement of OBJ text: its first line's number and its text, the
+/// lines ending in a backslash joined with the next (the OBJ specification's line
+/// continuation), as `for_each_line` does for lines.
+fn for_each_statement(bytes: &[u8], mut each: impl FnMut(usize, &str) -> LoadResult<()>) -> LoadResult<()> {
+    let mut pending: Option<(usize, String)> = None;
+    let at = |n: usize, e: String| if e.starts_with("line ") { e } else { format!("line {n}: {e}") };
+    for_each_line(bytes, |n, line| {
+        let continued = line.trim_end().strip_suffix('\\');
+        match (&mut pending, continued) {
+            (None, None) => each(n, line),
+            (None, Some(text)) => {
+                pending = Some((n, format!("{text} ")));
+                Ok(())
+            }
+            (Some((_, joined)), Some(text)) => {
+                joined.push_str(text);
+                joined.push(' ');
+                Ok(())
+            }
+            (Some(_), None) => {
+                let (start, mut joined) = pending.take().unwrap_or_default();
+                joined.push_str(line);
+                each(start, &joined).map_err(|e| at(start, e))
+            }
+        }
+    })?;
+    // The file may end on a backslash: what it continued is a statement of its own.
+    match pending {
+        Some((start, joined)) => each(start, &joined).map_err(|e| at(start, e)),
+        None => Ok(()),
+    }
+}
+
+/// `from_bytes` with the normals the file lacks split at `crease_degrees`.
+pub fn from_bytes_with_crease(bytes: &[u8], limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
+    let bytes = bytes.strip_prefix(BYTE_ORDER_MARK).unwrap_or(bytes);
     // First pass: the triangles the faces declare, before anything is allocated for them.
     let mut declared = 0u64;
-    for_each_line(bytes, |_, line| {
+    for_each_statement(bytes, |_, line| {
         let mut tokens = line.split('#').next().unwrap_or_default().split_whitespace();
         if matches!(tokens.next(), Some("f" | "fo")) {
             declared += (tokens.count() as u64).saturating_sub(2);
@@ -83,7 +134,7 @@ pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
     // Every face's corners as (position, normal) indices, 0-based, and each face's size.
     let mut corners: Vec<(u32, u32)> = Vec::new();
     let mut faces: Vec<u32> = Vec::new();
-    for_each_line(bytes, |_, line| {
+    for_each_statement(bytes, |_, line| {
         let line = line.split('#').next().unwrap_or_default();
         let mut tokens = line.split_whitespace();
         let Some(keyword) = tokens.next() else { return Ok(()) };
@@ -124,7 +175,7 @@ pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
     if let Some(&(_, n)) = corners.iter().find(|(_, n)| *n != NO_NORMAL && *n as usize >= normals.len()) {
         return Err(format!("a face names normal {}, past the {} normals", n as u64 + 1, normals.len()));
     }
-    let mut mesh = Gathered::new(limits);
+    let mut mesh = Gathered::new(limits, crease_degrees);
     let with_normals = !corners.is_empty() && corners.iter().all(|&(_, n)| n != NO_NORMAL);
     let mut polygon = Vec::new();
     if with_normals {
@@ -219,5 +270,27 @@ mod tests {
         assert!(load("v 0 0 0\nf -2 1 1\n").unwrap_err().contains("reaches back past"));
         assert!(load("v 0 nan 0\n").unwrap_err().contains("line 1: v: \"nan\" is not a finite number"));
         assert!(load("PK\u{3}\u{4}").unwrap_err().contains("unknown OBJ statement"));
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_read_past() {
+        let mesh = load("\u{feff}v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        assert_eq!(mesh.indices, vec![0, 1, 2]);
+        // Only at the start: elsewhere it is not OBJ.
+        assert!(load("v 0 0 0\n\u{feff}v 1 0 0\n").unwrap_err().contains("line 2: unknown OBJ statement"));
+    }
+
+    #[test]
+    fn a_trailing_backslash_continues_the_line() {
+        let text = "v 0 0 0\nv 1 \\\n 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 \\\n3 \\\n  4\n";
+        let mesh = load(text).unwrap();
+        assert_eq!(mesh.positions.len(), 4);
+        assert_eq!(mesh.triangle_count(), 2, "{:?}", mesh.indices);
+        assert_eq!(mesh.positions[1] - mesh.positions[0], Vec3::X);
+        // An error in a continued statement names its first line; one after it, its own.
+        assert!(load("v 0 0 0\nv 1 \\\nx 0\n").unwrap_err().starts_with("line 2: v: \"x\" is not a number"));
+        assert!(load("v 0 \\\n0 0\nbad\n").unwrap_err().starts_with("line 3: unknown OBJ statement"));
+        // A file that ends on a backslash keeps what it continued.
+        assert_eq!(load("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 \\").unwrap().triangle_count(), 1);
     }
 }

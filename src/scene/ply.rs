@@ -10,13 +10,20 @@
 
 use super::gather::{read_file, Gathered, LoadResult};
 use super::mesh::Mesh;
+use super::normals::DEFAULT_CREASE_ANGLE;
 use super::Limits;
 use glam::{DVec3, Vec3};
 use std::path::Path;
 
 /// Loads a PLY file within `limits`.
 pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
-    from_bytes(&read_file(path, limits)?, limits)
+    load_with_crease(path, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// `load` with the vertex normals the file lacks split at `crease_degrees`
+/// (`normals::split_at_crease`).
+pub fn load_with_crease(path: &Path, limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
+    from_bytes_with_crease(&read_file(path, limits)?, limits, crease_degrees)
 }
 
 /// A property's scalar type, by either of its PLY names.
@@ -83,6 +90,11 @@ enum Format {
 
 /// Parses PLY bytes.
 pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
+    from_bytes_with_crease(bytes, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// `from_bytes` with the normals the file lacks split at `crease_degrees`.
+pub fn from_bytes_with_crease(bytes: &[u8], limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
     let (format, elements, body_start) = header(bytes)?;
     let body = &bytes[body_start..];
     check_counts(format, &elements, body.len(), limits)?;
@@ -91,7 +103,7 @@ pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
         Format::Ascii => Body::Ascii(body.split(u8::is_ascii_whitespace).filter(|t| !t.is_empty())),
         Format::Little | Format::Big => Body::Binary { bytes: body, at: 0, big: format == Format::Big },
     };
-    let mut mesh = Gathered::new(limits);
+    let mut mesh = Gathered::new(limits, crease_degrees);
     let mut normals: Option<Vec<Vec3>> = None;
     let mut polygon = Vec::new();
     for element in &elements {

@@ -1,7 +1,8 @@
 //! STL, binary and ASCII. Binary is recognised by its size (84 + 50 bytes per declared
 //! triangle), since many binary files also begin with "solid"; anything else beginning
-//! with "solid" is read as ASCII (several solids are merged; a loop of more than three
-//! vertices is split into a fan).
+//! with "solid" (in any case) is read as ASCII, keywords in any case (several solids are
+//! merged; a loop of more than three vertices is split into a fan). An ASCII file that
+//! ends inside a solid, facet or loop is refused as truncated, naming the line.
 //!
 //! STL stores each triangle's corners apart and a facet normal that writers often leave
 //! zero or get wrong, so corners with bit-identical positions are welded into one vertex
@@ -14,13 +15,20 @@
 
 use super::gather::{for_each_line, parse_finite, read_file, Gathered, LoadResult, Welder};
 use super::mesh::Mesh;
+use super::normals::DEFAULT_CREASE_ANGLE;
 use super::Limits;
 use glam::DVec3;
 use std::path::Path;
 
 /// Loads an STL file within `limits`.
 pub fn load(path: &Path, limits: &Limits) -> LoadResult<Mesh> {
-    from_bytes(&read_file(path, limits)?, limits)
+    load_with_crease(path, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// `load` with the vertex normals the file lacks split at `crease_degrees`
+/// (`normals::split_at_crease`).
+pub fn load_with_crease(path: &Path, limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
+    from_bytes_with_crease(&read_file(path, limits)?, limits, crease_degrees)
 }
 
 /// The binary header: 80 bytes of anything, then the triangle count (u32, little endian).
@@ -30,13 +38,18 @@ const TRIANGLE: usize = 50;
 
 /// Parses STL bytes.
 pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
+    from_bytes_with_crease(bytes, limits, DEFAULT_CREASE_ANGLE)
+}
+
+/// `from_bytes` with the normals the file lacks split at `crease_degrees`.
+pub fn from_bytes_with_crease(bytes: &[u8], limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
     let declared = bytes.get(80..84).map(|b| u32::from_le_bytes(b.try_into().unwrap()) as u64);
     let binary_size = declared.map(|n| HEADER as u64 + TRIANGLE as u64 * n);
     if binary_size == Some(bytes.len() as u64) {
-        return binary(bytes, declared.unwrap_or(0), limits);
+        return binary(bytes, declared.unwrap_or(0), limits, crease_degrees);
     }
-    if bytes.trim_ascii_start().starts_with(b"solid") {
-        return ascii(bytes, limits);
+    if bytes.trim_ascii_start().get(..5).is_some_and(|start| start.eq_ignore_ascii_case(b"solid")) {
+        return ascii(bytes, limits, crease_degrees);
     }
     match (declared, binary_size) {
         (Some(n), Some(size)) => Err(format!(
@@ -50,11 +63,11 @@ pub fn from_bytes(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
     }
 }
 
-fn binary(bytes: &[u8], declared: u64, limits: &Limits) -> LoadResult<Mesh> {
+fn binary(bytes: &[u8], declared: u64, limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
     if declared > limits.max_triangles {
         return Err(format!("{declared} triangles exceed --max-triangles {}", limits.max_triangles));
     }
-    let mut mesh = Gathered::new(limits);
+    let mut mesh = Gathered::new(limits, crease_degrees);
     let mut welder = Welder::new();
     for (t, record) in bytes[HEADER..].chunks_exact(TRIANGLE).enumerate() {
         let mut corners = [0u32; 3];
@@ -73,47 +86,83 @@ fn binary(bytes: &[u8], declared: u64, limits: &Limits) -> LoadResult<Mesh> {
     mesh.finish()
 }
 
-fn ascii(bytes: &[u8], limits: &Limits) -> LoadResult<Mesh> {
+fn ascii(bytes: &[u8], limits: &Limits, crease_degrees: f32) -> LoadResult<Mesh> {
     // The facets, counted before their vertices are gathered.
     let mut facets = 0u64;
     for_each_line(bytes, |_, line| {
-        facets += (line.split_whitespace().next() == Some("facet")) as u64;
+        facets += line.split_whitespace().next().is_some_and(|k| k.eq_ignore_ascii_case("facet")) as u64;
         Ok(())
     })?;
     if facets > limits.max_triangles {
         return Err(format!("{facets} facets exceed --max-triangles {}", limits.max_triangles));
     }
-    let mut mesh = Gathered::new(limits);
+    let mut mesh = Gathered::new(limits, crease_degrees);
     let mut welder = Welder::new();
-    let mut loop_corners: Option<Vec<u32>> = None;
-    for_each_line(bytes, |_, line| {
+    // Where the open solid, facet and loop began (line numbers), and the loop's corners.
+    let (mut solid, mut facet, mut outer): (Option<usize>, Option<usize>, Option<usize>) = (None, None, None);
+    let mut corners: Vec<u32> = Vec::new();
+    let mut last = 0;
+    for_each_line(bytes, |n, line| {
         let mut tokens = line.split_whitespace();
-        match tokens.next() {
-            None | Some("solid" | "endsolid" | "facet" | "endfacet") => {}
-            Some("outer") => {
-                if loop_corners.is_some() {
-                    return Err("\"outer loop\" inside another loop".into());
+        // Keywords in any case: some CAD exporters write them in upper case.
+        let Some(keyword) = tokens.next().map(str::to_ascii_lowercase) else { return Ok(()) };
+        last = n;
+        match keyword.as_str() {
+            "solid" => {
+                if let Some(at) = solid {
+                    return Err(format!("\"solid\" inside the solid of line {at} (no \"endsolid\")"));
                 }
-                loop_corners = Some(Vec::new());
+                solid = Some(n);
             }
-            Some("vertex") => {
-                let corners = loop_corners.as_mut().ok_or("a vertex outside \"outer loop\"")?;
+            "endsolid" => {
+                if let Some(at) = facet {
+                    return Err(format!("\"endsolid\" inside the facet of line {at}"));
+                }
+                solid.take().ok_or("\"endsolid\" without \"solid\"")?;
+            }
+            "facet" => {
+                if let Some(at) = facet {
+                    return Err(format!("\"facet\" inside the facet of line {at} (no \"endfacet\")"));
+                }
+                facet = Some(n);
+            }
+            "endfacet" => {
+                if let Some(at) = outer {
+                    return Err(format!("\"endfacet\" inside the loop of line {at} (no \"endloop\")"));
+                }
+                facet.take().ok_or("\"endfacet\" without \"facet\"")?;
+            }
+            "outer" => {
+                if let Some(at) = outer {
+                    return Err(format!("\"outer loop\" inside the loop of line {at}"));
+                }
+                outer = Some(n);
+                corners.clear();
+            }
+            "vertex" => {
+                outer.ok_or("a vertex outside \"outer loop\"")?;
                 let mut xyz = [0.0; 3];
                 for v in &mut xyz {
                     *v = parse_finite(tokens.next().ok_or("a vertex needs three numbers")?)?;
                 }
                 corners.push(welder.index(&mut mesh.positions, DVec3::from(xyz))?);
             }
-            Some("endloop") => {
-                let corners = loop_corners.take().ok_or("\"endloop\" without \"outer loop\"")?;
+            "endloop" => {
+                outer.take().ok_or("\"endloop\" without \"outer loop\"")?;
                 mesh.add_polygon(&corners)?;
             }
-            Some(other) => return Err(format!("unknown STL keyword {:?}", other.chars().take(32).collect::<String>())),
+            _ => return Err(format!("unknown STL keyword {:?}", keyword.chars().take(32).collect::<String>())),
         }
         Ok(())
     })?;
-    if loop_corners.is_some() {
-        return Err("the file ends inside a loop".into());
+    // A file cut short (a download or a copy that stopped) ends inside a facet or a solid:
+    // refused, as a truncated binary file is, rather than drawn from the facets before it.
+    let open =
+        [(outer, "loop"), (facet, "facet"), (solid, "solid")].into_iter().find_map(|(at, what)| Some((at?, what)));
+    if let Some((at, what)) = open {
+        return Err(format!(
+            "line {last}: the file ends inside a {what} (begun on line {at}, no \"end{what}\"; truncated?)"
+        ));
     }
     mesh.finish()
 }
@@ -152,5 +201,36 @@ mod tests {
         let bytes = binary_stl(&[[[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]]);
         let e = from_bytes(&bytes[..100], &Limits::default()).unwrap_err();
         assert!(e.contains("declaring 1 triangles has 134 bytes, but the file has 100"), "{e}");
+    }
+
+    const QUAD: &str = "solid q\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\n\
+        endfacet\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid q\n";
+
+    #[test]
+    fn upper_case_ascii_is_read_as_ascii() {
+        let mesh = from_bytes(QUAD.to_ascii_uppercase().as_bytes(), &Limits::default()).unwrap();
+        assert_eq!(mesh.indices, vec![0, 1, 2, 0, 2, 3]);
+        // Mixed case too.
+        let mixed = QUAD.replace("solid", "Solid").replace("vertex", "Vertex").replace("outer loop", "OUTER LOOP");
+        assert_eq!(from_bytes(mixed.as_bytes(), &Limits::default()).unwrap().indices.len(), 6);
+    }
+
+    #[test]
+    fn an_ascii_file_cut_short_is_refused_naming_the_line() {
+        let lines: Vec<&str> = QUAD.lines().collect();
+        // Cut after each line but the last: inside the second facet's loop, between its
+        // loop and endfacet, between the facets, and before endsolid.
+        for (cut, what, begun) in [(10, "loop", 10), (14, "facet", 9), (8, "solid", 1), (15, "solid", 1)] {
+            let text = lines[..cut].join("\n") + "\n";
+            let e = from_bytes(text.as_bytes(), &Limits::default()).unwrap_err();
+            let expected = format!("line {cut}: the file ends inside a {what} (begun on line {begun}");
+            assert!(e.contains(&expected), "cut after line {cut}: {e}");
+        }
+        // Upper case, cut mid-facet, likewise.
+        let upper = QUAD.to_ascii_uppercase();
+        let text = upper.lines().take(12).collect::<Vec<_>>().join("\n");
+        assert!(from_bytes(text.as_bytes(), &Limits::default())
+            .unwrap_err()
+            .contains("line 12: the file ends inside a loop"));
     }
 }
