@@ -200,4 +200,32 @@ mod tests {
         assert_eq!(normals, area_weighted_normals(&p, &i));
         assert_eq!(split_at_crease(&p, &i, 10.0).0.len(), 4 * n as usize);
     }
+
+    #[test]
+    fn a_split_cube_keeps_a_sane_mesh_curvature() {
+        // mesh_curvature welds the split corners by position: every corner stays convex
+        // (negative) and close to its value on the unsplit cube.
+        let (p, i) = cube();
+        let mesh = |(positions, normals, indices): (Vec<Vec3>, Vec<Vec3>, Vec<u32>)| crate::scene::Mesh {
+            positions,
+            normals,
+            indices,
+            ..Default::default()
+        };
+        let split = mesh(split_at_crease(&p, &i, 40.0));
+        let smooth = mesh(split_at_crease(&p, &i, 180.0));
+        let (ks, k0) = (
+            crate::scene::mesh_curvature::mean_curvature_sum(&split),
+            crate::scene::mesh_curvature::mean_curvature_sum(&smooth),
+        );
+        for (v, position) in split.positions.iter().enumerate() {
+            let at = smooth.positions.iter().position(|q| q == position).unwrap();
+            assert!(
+                ks[v] < 0.0 && (ks[v] - k0[at]).abs() <= 0.25 * k0[at].abs(),
+                "{position:?}: {} vs {}",
+                ks[v],
+                k0[at]
+            );
+        }
+    }
 }
