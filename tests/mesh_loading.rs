@@ -56,6 +56,7 @@ fn a_million_triangle_fan_loads_and_renders_without_hanging() {
     assert_eq!(triangles, 1_000_000);
     assert_eq!(report.dropped, Default::default());
     assert_eq!(report.lod.triangles_after, 1_000_000, "auto keeps a mesh this fanned");
+    assert!(report.lod.line().contains("kept unsimplified (a mean corner valence of"), "{}", report.lod.line());
 }
 
 #[test]

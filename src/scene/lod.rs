@@ -122,6 +122,9 @@ pub struct LodReport {
     /// The error the simplifier reports for its result, pixels (position and the weighted
     /// normal deviation together); 0 when the mesh was kept.
     pub error_pixels: f32,
+    /// The corners' mean valence when it made `auto` keep the mesh unsimplified (past
+    /// `MAX_MEAN_VALENCE`, where the simplifier's cost is no longer linear); None otherwise.
+    pub kept_for_valence: Option<f64>,
 }
 
 impl LodReport {
@@ -131,7 +134,13 @@ impl LodReport {
             Some(b) => format!("error bound {b} px"),
             None => "any error".to_string(),
         };
-        if self.triangles_after == self.triangles_before {
+        if let Some(valence) = self.kept_for_valence {
+            format!(
+                "lod {}: {} triangles kept unsimplified (a mean corner valence of {valence:.0}, a fan around one \
+                 vertex: the simplifier's cost would grow with its square)",
+                self.lod, self.triangles_before
+            )
+        } else if self.triangles_after == self.triangles_before {
             format!("lod {}: {} triangles kept ({bound}; the image resolves them all)", self.lod, self.triangles_before)
         } else {
             format!(
@@ -293,6 +302,7 @@ pub fn apply_with_pixels(mesh: &Mesh, lod: Lod, views: &[View], auto_pixels: f32
         pixel_size: pixel,
         bound_pixels,
         error_pixels: simplified.error / pixel,
+        kept_for_valence: (too_fanned && lod == Lod::Auto).then_some(valence),
     };
     Ok((simplified.mesh, report))
 }
