@@ -6,6 +6,7 @@ mod cli;
 use clap::parser::ValueSource;
 use clap::{ArgMatches, CommandFactory, FromArgMatches, Parser, Subcommand};
 use cli::args::SceneArgs;
+use cli::stdout;
 use gbshade::Error;
 use std::process::ExitCode;
 
@@ -19,7 +20,8 @@ use std::process::ExitCode;
     after_help = "Set GBSHADE_VALIDATION=1 to run with the Vulkan validation layer (synchronization validation on)."
 )]
 struct Cli {
-    /// No progress bar and no "wrote" lines, for scripts (warnings and errors still print).
+    /// No progress bar, no "wrote" lines, no batch summary and no compare tables, for scripts
+    /// (warnings and errors still print; render --timings and --print-frame still print).
     #[arg(long, short, global = true)]
     quiet: bool,
     #[command(subcommand)]
@@ -42,7 +44,10 @@ enum Command {
     /// Curvature estimators against analytic ground truth: errors, sign, GPU time; CSV,
     /// JSON, markdown and charts (full sweep about 4 minutes on lavapipe, --quick 20 s).
     Accuracy(cli::accuracy::AccuracyArgs),
-    /// Render the jobs of a TOML or JSON file in one process, with a summary at the end.
+    /// Render the jobs of a TOML or JSON file in one process, with a summary at the end
+    /// (`gbshade batch --help` lists the job-file keys).
+    // The keys come from the definitions the batch parser reads.
+    #[command(after_long_help = cli::batch::keys_help())]
     Batch(cli::batch::BatchArgs),
     /// List the Vulkan devices and whether gbshade can use them.
     Devices {
@@ -90,7 +95,15 @@ fn main() -> ExitCode {
     let (cli, matches) = match parsed {
         Ok(parsed) => parsed,
         Err(e) => {
-            let _ = e.print();
+            // --help and --version go to stdout, through the one place that prints there.
+            if e.use_stderr() {
+                let _ = e.print();
+            } else {
+                stdout::print(&e.render().to_string());
+                if let Err(e) = stdout::finish() {
+                    return failure(&e);
+                }
+            }
             return ExitCode::from(e.exit_code() as u8);
         }
     };
@@ -112,34 +125,101 @@ fn main() -> ExitCode {
         Command::Accuracy(args) => cli::accuracy::run(args, cli.quiet),
         Command::Devices { json } => devices(json),
         Command::Completions { shell } => {
-            clap_complete::generate(shell, &mut Cli::command(), "gbshade", &mut std::io::stdout());
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "gbshade", &mut script);
+            stdout::print(&String::from_utf8_lossy(&script));
             Ok(())
         }
         Command::Man { command } => man(command.as_deref()),
     };
-    match result {
+    // The command's own failure first; else a failure to print (a full disk, not a
+    // closed reader: see cli/stdout.rs).
+    match result.and_then(|()| stdout::finish()) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("gbshade: error: {e}");
-            ExitCode::from(if e.is_usage() { 2 } else { 1 })
-        }
+        Err(e) => failure(&e),
     }
+}
+
+/// Prints `e` on stderr and returns its exit code: 2 for usage errors, 1 for the others.
+fn failure(e: &Error) -> ExitCode {
+    eprintln!("gbshade: error: {e}");
+    ExitCode::from(if e.is_usage() { 2 } else { 1 })
 }
 
 fn devices(json: bool) -> Result<(), Error> {
     let devices = gbshade::gpu::list_devices()?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&devices).map_err(|e| Error::Output(e.to_string()))?);
+        stdout::println(&serde_json::to_string_pretty(&devices).map_err(|e| Error::Output(e.to_string()))?);
         return Ok(());
     }
     for d in devices {
         let status = d.unusable.map(|u| format!("unusable: {u}")).unwrap_or_else(|| "usable".into());
-        println!("{}  [{}, Vulkan {}, {}]  {}", d.name, d.kind, d.api_version, d.driver, status);
+        stdout::println(&format!("{}  [{}, Vulkan {}, {}]  {}", d.name, d.kind, d.api_version, d.driver, status));
     }
     Ok(())
 }
 
-/// The man page of gbshade, or of one subcommand, generated from the clap definitions.
+/// Examples for the man pages: (the command they belong to, what it does, the command).
+/// The main page shows one of each command's.
+const EXAMPLES: &[(&str, &str, &str)] = &[
+    (
+        "render",
+        "Render a model with Geometry-based Shading (the default) in the toon style:",
+        "gbshade render bunny.glb --style toon --out bunny.png",
+    ),
+    (
+        "render",
+        "A turntable of 36 views as one animated PNG:",
+        "gbshade render dragon.glb --turntable 36 --size 400x300 --out dragon.apng",
+    ),
+    (
+        "render",
+        "Every model of a folder into out/ (created), with the passes' GPU times:",
+        "gbshade render 'models/*.glb' --out out/ --timings",
+    ),
+    (
+        "render",
+        "The G-buffer, enhanced normals, curvature and frame.json beside the image:",
+        "gbshade render builtin:torus --out torus.png --dump torus-buffers/",
+    ),
+    (
+        "view",
+        "Turn a model live in a window, starting in the toon style; C prints the render command of the view:",
+        "gbshade view bunny.glb --style toon",
+    ),
+    ("compare", "The four techniques side by side, each timed:", "gbshade compare --model bunny.glb --out compare.png"),
+    (
+        "compare",
+        "Two parameter sets of your own:",
+        "gbshade compare --model bunny.glb --variant 'k3: --kernel 3' --variant 'k9: --kernel 9'",
+    ),
+    (
+        "bench",
+        "The reduced Table 1 sweep and its growth charts:",
+        "gbshade bench --table1 --growth --quick --out bench/",
+    ),
+    ("accuracy", "The estimators against analytic truth, reduced sweep:", "gbshade accuracy --quick --out accuracy/"),
+    (
+        "batch",
+        "The jobs of a file, split over two machines (this is the first):",
+        "gbshade batch jobs.toml --shard 0/2",
+    ),
+    ("devices", "The Vulkan devices as JSON:", "gbshade devices --json"),
+    (
+        "completions",
+        "Completion for bash:",
+        "gbshade completions bash > ~/.local/share/bash-completion/completions/gbshade",
+    ),
+    ("man", "Install the man pages:", "gbshade man > gbshade.1; gbshade man render > gbshade-render.1"),
+];
+
+/// The EXIT STATUS section, the same for every command.
+const EXIT_STATUS: &str = "0: success (also when standard output's reader closed early, as with | head).\n\
+    1: a failure of the model, the device, a file, or standard output (a full disk); in a batch, any job failed.\n\
+    2: a usage error: an unknown option or key, a value out of its range, a malformed job file.";
+
+/// The man page of gbshade, or of one subcommand, generated from the clap definitions,
+/// with EXAMPLES and EXIT STATUS after them.
 fn man(command: Option<&str>) -> Result<(), Error> {
     let cli = Cli::command();
     let page = match command {
@@ -153,5 +233,69 @@ fn man(command: Option<&str>) -> Result<(), Error> {
             sub.clone().name(title.clone()).display_name(title).version(env!("CARGO_PKG_VERSION"))
         }
     };
-    clap_mangen::Man::new(page).render(&mut std::io::stdout()).map_err(|e| Error::io("standard output", e))
+    let mut roff = Vec::new();
+    clap_mangen::Man::new(page).render(&mut roff).map_err(|e| Error::io("the man page", e))?;
+    let mut seen = Vec::new();
+    let examples = EXAMPLES.iter().filter(|(of, _, _)| match command {
+        Some(name) => *of == name,
+        None if seen.contains(of) => false,
+        None => {
+            seen.push(*of);
+            true
+        }
+    });
+    let mut extra = String::new();
+    for (_, what, line) in examples {
+        extra += &format!(".TP\n{}\n{}\n", roff_text(what), roff_text(line));
+    }
+    if !extra.is_empty() {
+        extra = format!(".SH EXAMPLES\n{extra}");
+    }
+    extra += ".SH \"EXIT STATUS\"\n";
+    for line in EXIT_STATUS.lines() {
+        extra += &format!(".TP\n{}\n", roff_text(line.trim()).replacen(": ", "\n", 1));
+    }
+    stdout::print(&String::from_utf8_lossy(&roff));
+    stdout::print(&extra);
+    Ok(())
+}
+
+/// Text escaped for roff: backslashes and hyphens, and a leading dot or quote.
+fn roff_text(text: &str) -> String {
+    let escaped = text.replace('\\', "\\e").replace('-', "\\-");
+    if escaped.starts_with(['.', '\'']) {
+        format!("\\&{escaped}")
+    } else {
+        escaped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_man_page_example_parses_and_each_command_has_one() {
+        for (command, _, line) in EXAMPLES {
+            // The command itself, before any shell redirection or second command; quoted
+            // words with spaces ('k3: --kernel 3') rejoin as one argument.
+            let mut args: Vec<String> = Vec::new();
+            let mut open = false;
+            for raw in line.split([';', '>']).next().unwrap().split_whitespace() {
+                let word = raw.trim_matches('\'');
+                match args.last_mut() {
+                    Some(last) if open => *last = format!("{last} {word}"),
+                    _ => args.push(word.to_string()),
+                }
+                open ^= raw.matches('\'').count() % 2 == 1;
+            }
+            assert_eq!(args.get(1).map(String::as_str), Some(*command), "{line}");
+            if let Err(e) = Cli::command().try_get_matches_from(&args) {
+                panic!("{line}: {e}");
+            }
+        }
+        for sub in Cli::command().get_subcommands() {
+            assert!(EXAMPLES.iter().any(|(c, _, _)| *c == sub.get_name()), "no example of {}", sub.get_name());
+        }
+    }
 }

@@ -45,7 +45,10 @@ impl Xvfb {
                 if let Ok(Some(_)) = child.try_wait() {
                     break; // another server took the display first: try the next
                 }
-                if Path::new(&socket).exists() {
+                // Ours only when the lock names our server: two tests may try one display
+                // at once, and the loser must not take the winner's socket for its own.
+                let owner = std::fs::read_to_string(format!("/tmp/.X{n}-lock")).unwrap_or_default();
+                if Path::new(&socket).exists() && owner.trim().parse::<u32>().ok() == Some(child.id()) {
                     return Xvfb { child, display };
                 }
                 std::thread::sleep(Duration::from_millis(50));

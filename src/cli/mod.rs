@@ -7,4 +7,6 @@ pub mod bench;
 pub mod compare;
 pub mod progress;
 pub mod render;
+pub mod stdout;
+pub mod suggest;
 pub mod view;

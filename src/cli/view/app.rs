@@ -3,6 +3,7 @@
 //! step); a minimized or zero-sized window draws nothing and the loop sleeps in the event
 //! wait.
 
+use super::super::stdout;
 use super::command_line;
 use super::controls;
 use super::script::{Line, Step};
@@ -14,7 +15,6 @@ use gbshade::scene::CameraParams;
 use gbshade::{output, scene, Error, Renderer, RunOptions};
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle, RawWindowHandle};
 use std::collections::VecDeque;
-use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -94,9 +94,15 @@ pub fn run(options: Options) -> Result<(), Error> {
     let window_extensions = extensions.iter().map(|&p| unsafe { std::ffi::CStr::from_ptr(p) }).collect();
     let renderer = Renderer::new(&GpuOptions { window_extensions, ..GpuOptions::from_env(options.device.clone()) })?;
     let params = options.params.clone();
-    let (mesh, lod) = scene::load_for_views(&options.model, &options.limits, params.lod, &[params.lod_view()])?;
-    if params.lod != scene::lod::Lod::Off && !options.quiet {
-        eprintln!("{}: {}", options.model, lod.line());
+    let (mesh, load) =
+        scene::load_for_views(&options.model, &options.limits, params.crease_angle, params.lod, &[params.lod_view()])?;
+    if !options.quiet {
+        if let Some(line) = load.dropped.line() {
+            eprintln!("{}: {line}", options.model);
+        }
+        if params.lod != scene::lod::Lod::Off {
+            eprintln!("{}: {}", options.model, load.lod.line());
+        }
     }
     let n = params.supersample.max(1);
     renderer.check_memory(&mesh, params.width * n, params.height * n, &options.limits)?;
@@ -219,7 +225,7 @@ impl App {
         self.present_ms.extend(times.viewer.iter().map(|p| p.ms));
         if self.frames == 1 {
             if self.options.print_frame {
-                print!("{listing}");
+                stdout::print(&listing.to_string());
             }
             if !self.options.quiet {
                 let id = match live.window.window_handle().map(|h| h.as_raw()) {
@@ -291,9 +297,7 @@ impl App {
     }
 
     fn print_command(&self) {
-        let mut out = std::io::stdout();
-        let _ = writeln!(out, "{}", command_line::render_command(&self.options.model, &self.params));
-        let _ = out.flush();
+        stdout::println(&command_line::render_command(&self.options.model, &self.params));
     }
 
     /// Renders the current view as `gbshade render` would and writes its PNG and, beside
@@ -301,7 +305,7 @@ impl App {
     fn screenshot(&mut self, path: &Path) -> Result<(), Error> {
         let run = RunOptions { read_buffers: true, ..RunOptions::default() };
         let out = self.renderer.render(&self.mesh, &self.params, &run)?;
-        output::prepare_dir(&output::parent_dir(path), false)?;
+        output::prepare_dir(&output::parent_dir(path))?;
         output::write_png(path, out.width, out.height, &out.color)?;
         let json = path.with_extension("frame.json");
         let report = output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name());

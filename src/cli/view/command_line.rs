@@ -55,7 +55,7 @@ mod tests {
     use crate::cli::args::SceneArgs;
     use clap::Parser;
     use gbshade::params::{Style, Technique};
-    use gbshade::scene::Projection;
+    use gbshade::scene::{DirectionalLight, Projection};
 
     /// What `gbshade render` makes of the words.
     fn parsed(words: &[String]) -> RenderParams {
@@ -81,7 +81,7 @@ mod tests {
         p.enhancement.depth_aware_blur = false;
         p.material.diffuse = [0.1, 0.2, 1.0 / 3.0];
         p.background = [0.0, 0.5, 1.0, 0.25];
-        p.lights[0].color = [2.0, 1.0, 0.5];
+        p.lights = vec![DirectionalLight { direction: [0.6, 0.0, 0.8], color: [2.0, 1.0, 0.5] }];
         let words = render_words("models/my dragon.glb", &p);
         assert_eq!(serde_json::to_value(parsed(&words)).unwrap(), serde_json::to_value(&p).unwrap());
         assert!(render_command("models/my dragon.glb", &p).contains("'models/my dragon.glb'"));

@@ -17,6 +17,7 @@ use super::args::{warn, ParamArgs, SceneArgs};
 use clap::Args;
 use gbshade::gpu::swapchain::PresentMode;
 use gbshade::params;
+use gbshade::params::table::heading;
 use gbshade::Error;
 use std::path::PathBuf;
 
@@ -31,15 +32,15 @@ pub struct ViewArgs {
     pub technique: ParamArgs,
     /// How frames reach the screen: fifo (waits for the display, never tears), mailbox or
     /// immediate; one the window lacks falls back to fifo with a warning.
-    #[arg(long, value_name = "MODE", default_value = "fifo")]
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "MODE", default_value = "fifo")]
     pub present_mode: PresentMode,
     /// Run the commands of FILE, one a line (set FLAG VALUE, orbit DX DY, pan DX DY, zoom
     /// F, resize W H, screenshot PATH, wait N, print-command, quit), then keep the window
     /// open unless it quits.
-    #[arg(long, value_name = "FILE")]
+    #[arg(help_heading = heading::INPUT, long, value_name = "FILE")]
     pub script: Option<PathBuf>,
     /// Print the first shown frame as recorded, its present step included.
-    #[arg(long)]
+    #[arg(help_heading = heading::OUTPUT, long)]
     pub print_frame: bool,
 }
 
