@@ -255,8 +255,23 @@ fn a_scripted_screenshot_is_the_render_of_the_printed_command() {
         ),
     )
     .unwrap();
-    let viewer = Viewer::start(&x, &["builtin:torus", "--size", "200x150", "--script", script.to_str().unwrap()]);
-    let command = viewer.next_stdout();
+    let args = ["builtin:torus", "--size", "200x150", "--print-frame", "--script", script.to_str().unwrap()];
+    let viewer = Viewer::start(&x, &args);
+    // --print-frame lists the frame with its present step, numbered after the shading.
+    let mut listing = Vec::new();
+    let command = loop {
+        let line = viewer.next_stdout();
+        if line.starts_with("gbshade render") {
+            break line;
+        }
+        listing.push(line);
+    };
+    let steps: Vec<&String> = listing.iter().filter(|l| !l.trim_start().starts_with("barrier")).collect();
+    let present = steps.iter().position(|l| l.contains("present") && l.contains("blit")).expect("a present step");
+    assert!(
+        steps[present].contains("reads color; writes swapchain.") && steps[present - 1].contains("shade"),
+        "{listing:#?}"
+    );
     assert_clean(&viewer.finish());
     for flag in
         ["--style toon", "--kernel 7", "--yaw -40", "--pitch -20", "--zoom 1.4", "--pan 0.25,-0.1", "--size 200x150"]
