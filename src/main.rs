@@ -32,10 +32,6 @@ struct Cli {
 enum Command {
     /// Render models to images: PNG (8 or 16 bits), EXR, or a turntable as APNG or GIF.
     Render(cli::render::RenderArgs),
-    /// Show a model live in a window: the same frame as render, with orbit (left drag), pan
-    /// (right or middle drag, shift+left), zoom (wheel), R reset, O orthographic/perspective,
-    /// 1-9 style, C print the render command, S screenshot, Q or Esc quit.
-    View(cli::view::ViewArgs),
     /// Render one scene with several techniques or parameter sets into a labelled montage
     /// (each variant timed over 5 frames after 2 warm-up frames unless --frames/--warmup say).
     Compare(cli::compare::CompareArgs),
@@ -49,6 +45,10 @@ enum Command {
     // The keys come from the definitions the batch parser reads.
     #[command(after_long_help = cli::batch::keys_help())]
     Batch(cli::batch::BatchArgs),
+    /// Show a model live in a window: the same frame as render, with orbit (left drag), pan
+    /// (right or middle drag, shift+left), zoom (wheel), R reset, O orthographic/perspective,
+    /// 1-9 style, C print the render command, S screenshot, Q or Esc quit.
+    View(cli::view::ViewArgs),
     /// List the Vulkan devices and whether gbshade can use them.
     Devices {
         /// Print them as a JSON list (name, kind, api_version, driver, unusable).
