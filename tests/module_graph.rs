@@ -331,7 +331,7 @@ fn graph() -> Graph {
         let entry = edges.entry(m.path.clone()).or_default();
         for p in paths(&m.code, &m.children) {
             let abs = absolute(&m.path, &p);
-            if !m.path.is_empty() && abs.len() >= 1 && exports.contains_key(&(Vec::new(), abs[0].clone())) {
+            if !m.path.is_empty() && !abs.is_empty() && exports.contains_key(&(Vec::new(), abs[0].clone())) {
                 through_root.push((m.path.join("::"), p.join("::")));
             }
             let target = resolve(&abs, &known, &exports);
