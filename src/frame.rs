@@ -19,6 +19,7 @@
 //!  gbshade view: color ─► [present] blit ─► the window's swapchain image (the viewer's
 //!          step: timed in a scope of its own, never counted in the technique's frame)
 //!  color (+ the float buffers when asked) ─► copies to host-visible readback buffers
+//!          (not for a frame shown in the window: nothing on the host reads it)
 //! ```
 //!
 //! `FramePlan` says which of the middle passes run: with `--technique none` or
@@ -431,31 +432,34 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
         rec.to(&[(window, sync::PRESENT)]);
     }
 
-    // Readback (not a pass of the technique, so outside the timing scopes).
-    let mut copies = vec![&t.color];
-    if inputs.read_buffers {
-        copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction, &t.color_linear]);
-        if mesh_channel {
-            copies.push(&t.mesh_curvature);
+    // Readback (not a pass of the technique, so outside the timing scopes). A frame shown
+    // in a window is read by nobody on the host: it copies nothing.
+    if inputs.present.is_none() {
+        let mut copies = vec![&t.color];
+        if inputs.read_buffers {
+            copies.extend([&t.normal_depth, &t.enhanced, &t.blurred, &t.curvature, &t.direction, &t.color_linear]);
+            if mesh_channel {
+                copies.push(&t.mesh_curvature);
+            }
+        } else if inputs.read_linear_color {
+            copies.push(&t.color_linear);
         }
-    } else if inputs.read_linear_color {
-        copies.push(&t.color_linear);
-    }
-    let to_copy: Vec<(&Image, Use)> = copies.iter().map(|c| (&c.image, sync::TRANSFER_READ)).collect();
-    rec.to(&to_copy);
-    let buffers: Vec<&Buffer> = copies.iter().map(|c| c.readback.as_ref().expect("read back")).collect();
-    for b in &buffers {
-        sync::forget(b); // the host read the previous frame's copy before this submission
-    }
-    rec.buffers_to(&buffers.iter().map(|&b| (b, sync::TRANSFER_WRITE)).collect::<Vec<_>>());
-    let bound: Vec<_> = to_copy.iter().map(|&(image, u)| (Slot::read(image_name(image)), image, u)).collect();
-    let gpu = rec.gpu;
-    rec.untimed("readback", "copy", &bound, |cmd| {
-        for c in &copies {
-            copy_to_buffer(gpu, cmd, &c.image, c.readback.as_ref().expect("read back"));
+        let to_copy: Vec<(&Image, Use)> = copies.iter().map(|c| (&c.image, sync::TRANSFER_READ)).collect();
+        rec.to(&to_copy);
+        let buffers: Vec<&Buffer> = copies.iter().map(|c| c.readback.as_ref().expect("read back")).collect();
+        for b in &buffers {
+            sync::forget(b); // the host read the previous frame's copy before this submission
         }
-    });
-    rec.buffers_to(&buffers.iter().map(|&b| (b, sync::HOST_READ)).collect::<Vec<_>>());
+        rec.buffers_to(&buffers.iter().map(|&b| (b, sync::TRANSFER_WRITE)).collect::<Vec<_>>());
+        let bound: Vec<_> = to_copy.iter().map(|&(image, u)| (Slot::read(image_name(image)), image, u)).collect();
+        let gpu = rec.gpu;
+        rec.untimed("readback", "copy", &bound, |cmd| {
+            for c in &copies {
+                copy_to_buffer(gpu, cmd, &c.image, c.readback.as_ref().expect("read back"));
+            }
+        });
+        rec.buffers_to(&buffers.iter().map(|&b| (b, sync::HOST_READ)).collect::<Vec<_>>());
+    }
     rec.restore(&starts);
     Ok(())
 }

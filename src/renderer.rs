@@ -100,6 +100,15 @@ pub struct Renderer {
     gpu: Arc<Gpu>,
 }
 
+/// What `Renderer::record_frame` recorded: the parameters the passes run with (validated,
+/// `supersampled`), the camera, the plan and the listing.
+struct RecordedFrame {
+    params: RenderParams,
+    camera: Camera,
+    plan: FramePlan,
+    listing: FrameListing,
+}
+
 impl Renderer {
     /// Opens the device and creates the passes.
     pub fn new(options: &GpuOptions) -> Result<Renderer> {
@@ -347,7 +356,7 @@ impl Renderer {
         acquired: vk::Semaphore,
         rendered: vk::Semaphore,
     ) -> Result<(FrameTimes, FrameListing)> {
-        let (_, _, listing) = self.record_frame(mesh, params, false, Some(window))?;
+        let listing = self.record_frame(mesh, params, false, Some(window))?.listing;
         let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
         self.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
         Ok((self.timer.read()?, listing))
@@ -361,10 +370,10 @@ impl Renderer {
         outer: &RenderParams,
         read_buffers: bool,
         window: Option<&crate::gpu::Image>,
-    ) -> Result<(Camera, FramePlan, FrameListing)> {
+    ) -> Result<RecordedFrame> {
         outer.validate()?;
         let n = outer.supersample.max(1);
-        let params = &outer.supersampled()?;
+        let params = outer.supersampled()?;
         let limit = self.gpu.properties.max_image_dimension_2d;
         if params.width > limit || params.height > limit {
             return Err(Error::usage(format!(
@@ -383,7 +392,7 @@ impl Renderer {
         // model's own coordinates, so frame.json's matrices map the file's vertices.
         let camera =
             Camera::framing(&mesh.bounds, &params.camera, params.width, params.height).for_model_at(mesh.source.origin);
-        let mut uniforms = FrameUniforms::new(params, &camera, &mesh.bounds);
+        let mut uniforms = FrameUniforms::new(&params, &camera, &mesh.bounds);
         if read_buffers {
             uniforms.mode.y |= crate::shader_constants::FLAG_STORE_FOR_READBACK;
         }
@@ -393,13 +402,13 @@ impl Renderer {
         self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
         self.uniforms.flush()?;
 
-        let plan = FramePlan::for_params(params);
+        let plan = FramePlan::for_params(&params);
         if plan.draws_mesh_curvature() {
             // At the requested size and kernel: the same world footprint the supersampled
             // passes' scaled kernel covers.
             self.ensure_mesh_curvature(mesh, outer)?;
         }
-        let shading = self.passes.prepare(&self.gpu, params, &plan)?;
+        let shading = self.passes.prepare(&self.gpu, &params, &plan)?;
         let inputs = FrameInputs {
             mesh,
             globals: self.globals,
@@ -414,20 +423,18 @@ impl Renderer {
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
         let listing = rec.finish();
         self.commands.end()?;
-        Ok((camera, plan, listing))
+        Ok(RecordedFrame { params, camera, plan, listing })
     }
 
     /// Renders `run.warmup + run.frames` frames of `mesh` and returns the last image and
     /// the statistics of the measured frames. Under `--supersample N` the passes run on
     /// `params.supersampled()` and the colour is filtered down on the host (not timed).
     pub fn render(&mut self, mesh: &GpuMesh, outer: &RenderParams, run: &RunOptions) -> Result<RenderOutput> {
-        outer.validate()?;
         if run.frames == 0 {
             return Err(Error::usage("--frames must be at least 1"));
         }
         let n = outer.supersample.max(1);
-        let params = &outer.supersampled()?;
-        let (camera, plan, listing) = self.record_frame(mesh, outer, run.read_buffers, None)?;
+        let RecordedFrame { params, camera, plan, listing } = self.record_frame(mesh, outer, run.read_buffers, None)?;
         let targets = self.targets.as_ref().unwrap();
 
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);

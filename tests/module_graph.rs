@@ -2,11 +2,14 @@
 //! from the defining module rather than through the crate root's re-exports.
 //!
 //! The graph is read from the source: a module is a file under src/ (lib.rs's tree, not
-//! main.rs's), and A depends on B when A names a path `crate::...` or `super::...` that
-//! leads into B. A path through a `pub use` re-export is followed to the module that
-//! defines the item, so a facade (`crate::gpu::Gpu`, re-exported by gpu/mod.rs) counts as
-//! a dependency on gpu::context, not on gpu itself. Circles are the strongly connected
-//! components of more than one module.
+//! main.rs's), and A depends on B when A, its test module included, names a path
+//! (`crate::`, `super::`, `self::` or one of its own child modules) that leads into B. A
+//! path through a `pub use` re-export is followed to the module that defines the item, so
+//! a facade (`crate::gpu::Gpu`, re-exported by gpu/mod.rs) counts as a dependency on
+//! gpu::context, not on gpu itself. At each level of the tree, the subtrees under one
+//! module's children must not import each other in a circle (Tarjan's strongly connected
+//! components); an import between a module's own file and the modules under it is
+//! containment, not a circle.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -16,7 +19,8 @@ type ModPath = Vec<String>;
 
 struct Module {
     path: ModPath,
-    /// The source with comments, string literals and `#[cfg(test)]` blocks blanked.
+    /// The source with comments and string literals blanked (test modules included: their
+    /// imports count like any other).
     code: String,
     /// The modules it declares with `mod NAME;`.
     children: Vec<String>,
@@ -28,7 +32,7 @@ fn modules(src: &Path) -> Vec<Module> {
     let mut stack = vec![(src.join("lib.rs"), ModPath::new())];
     while let Some((file, path)) = stack.pop() {
         let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        let code = strip_test_blocks(&strip_comments_and_strings(&text));
+        let code = strip_comments_and_strings(&text);
         let dir: PathBuf = if file.file_name().is_some_and(|n| n == "lib.rs" || n == "mod.rs") {
             file.parent().unwrap().to_path_buf()
         } else {
@@ -111,43 +115,6 @@ fn strip_comments_and_strings(text: &str) -> String {
             i += 1;
         }
     }
-    out
-}
-
-/// The code with every `#[cfg(test)]` item's braced block removed: a test module is a
-/// child module that nothing imports, so its imports make no circle.
-fn strip_test_blocks(code: &str) -> String {
-    let mut out = String::with_capacity(code.len());
-    let mut rest = code;
-    while let Some(at) = rest.find("#[cfg(test)]") {
-        out.push_str(&rest[..at]);
-        let after = &rest[at..];
-        let Some(open) = after.find('{') else { break };
-        // A `#[cfg(test)] use ...;` or field ends at ';' before any brace.
-        if let Some(semi) = after.find(';') {
-            if semi < open {
-                rest = &after[semi + 1..];
-                continue;
-            }
-        }
-        let mut depth = 0;
-        let mut end = after.len();
-        for (i, c) in after[open..].char_indices() {
-            match c {
-                '{' => depth += 1,
-                '}' => {
-                    depth -= 1;
-                    if depth == 0 {
-                        end = open + i + 1;
-                        break;
-                    }
-                }
-                _ => {}
-            }
-        }
-        rest = &after[end..];
-    }
-    out.push_str(rest);
     out
 }
 
@@ -476,9 +443,9 @@ fn internal_modules_import_from_the_defining_module() {
 /// reading nothing.
 #[test]
 fn the_reader_sees_paths_re_exports_and_circles() {
-    let code = strip_test_blocks(&strip_comments_and_strings(
-        "use crate::a::{b::C, d}; // crate::x::y\nlet s = \"crate::q::r\"; super::e::f(); x::y::z(); kid::g();\n#[cfg(test)]\nmod tests { use crate::t::u; }",
-    ));
+    let code = strip_comments_and_strings(
+        "use crate::a::{b::C, d}; // crate::x::y\nlet s = \"crate::q::r\"; super::e::f(); x::y::z(); kid::g();",
+    );
     assert_eq!(
         paths(&code, &["kid".to_string()]),
         vec![

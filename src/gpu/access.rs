@@ -99,14 +99,9 @@ pub const TRANSFER_READ: Use =
 /// Written by a copy.
 pub const TRANSFER_WRITE: Use = Use { stage: Stage::COPY, access: Access::TRANSFER_WRITE, layout: Layout::UNDEFINED };
 
-/// Read by vkCmdBlitImage (the colour image on its way to a window), and then by the
-/// readback's copy in the same layout: the barrier into this layout makes its transition
-/// visible to both stages, since the copy's read then needs no barrier of its own.
-pub const BLIT_READ: Use = Use {
-    stage: Stage::from_raw(Stage::BLIT.as_raw() | Stage::COPY.as_raw()),
-    access: Access::TRANSFER_READ,
-    layout: Layout::TRANSFER_SRC_OPTIMAL,
-};
+/// Read by vkCmdBlitImage (the colour image on its way to a window).
+pub const BLIT_READ: Use =
+    Use { stage: Stage::BLIT, access: Access::TRANSFER_READ, layout: Layout::TRANSFER_SRC_OPTIMAL };
 
 /// Written by vkCmdBlitImage (a swapchain image).
 pub const BLIT_WRITE: Use =

@@ -70,9 +70,11 @@ pub fn check(pass: &str, shader: Spirv, slots: &[Slot], local_size: Option<[u32;
 mod tests {
     use super::*;
     use crate::gpu::shaders;
-    use crate::passes::compute::Invocation;
 
+    /// The local sizes the row and column dispatches assume (passes::compute::Invocation),
+    /// as the plain values `check` takes.
     const ROWS: Option<[u32; 3]> = Some([8, 8, 1]);
+    const COLUMNS: Option<[u32; 3]> = Some([64, 1, 1]);
 
     #[test]
     fn a_wrong_slot_list_names_the_shader_and_binding() {
@@ -91,12 +93,11 @@ mod tests {
     #[test]
     fn a_local_size_other_than_the_dispatch_assumes_is_refused() {
         let slots = [Slot::read("normal_depth"), Slot::write("partial")];
-        let column = Some(Invocation::ColumnStrip.local_size());
-        let e = check("blur_h", shaders::BLUR_H_COMP, &slots, column).unwrap_err().to_string();
+        let e = check("blur_h", shaders::BLUR_H_COMP, &slots, COLUMNS).unwrap_err().to_string();
         assert!(e.contains("local size Some([8, 8, 1])") && e.contains("[64, 1, 1]"), "{e}");
         let vertical =
             [Slot::read("normal_depth"), Slot::read("partial"), Slot::write("enhanced"), Slot::write("blurred")];
-        check("blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, &vertical, column).unwrap();
+        check("blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, &vertical, COLUMNS).unwrap();
         assert!(check("blur_v+enhance", shaders::BLUR_V_ENHANCE_COMP, &vertical, ROWS).is_err());
     }
 }
