@@ -125,11 +125,8 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         )));
     }
     let (mesh, load) = scene::load_for_views(&model, &limits, crease, lod, &views)?;
-    if let (Some(line), false) = (load.dropped.line(), quiet) {
-        eprintln!("{model}: {line}");
-    }
-    if lod != scene::lod::Lod::Off && !quiet {
-        eprintln!("{model}: {}", load.lod.line());
+    for note in load.notes().iter().filter(|_| !quiet) {
+        eprintln!("{model}: {note}");
     }
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| {

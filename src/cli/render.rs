@@ -317,11 +317,8 @@ pub fn run(
         // Every view of a turntable has the same pixel size (the camera orbits at one distance).
         let (mesh, load) =
             scene::load_for_views(model, &limits, params.crease_angle, params.lod, &[params.lod_view()])?;
-        if let Some(line) = load.dropped.line() {
-            progress.note(&format!("{model}: {line}"));
-        }
-        if params.lod != scene::lod::Lod::Off {
-            progress.note(&format!("{model}: {}", load.lod.line()));
+        for note in load.notes() {
+            progress.note(&format!("{model}: {note}"));
         }
         let renderer = device.get()?;
         let n = params.supersample.max(1);

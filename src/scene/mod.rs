@@ -45,6 +45,15 @@ pub struct LoadReport {
     pub lod: lod::LodReport,
 }
 
+impl LoadReport {
+    /// The lines the CLI prints after a load (without the model's name): the triangles
+    /// dropped, if any, and what the level of detail did, unless it was off.
+    pub fn notes(&self) -> Vec<String> {
+        let lod_asked = self.lod.lod != lod::Lod::Off.to_string();
+        self.dropped.line().into_iter().chain(lod_asked.then(|| self.lod.line())).collect()
+    }
+}
+
 /// Loads `builtin:NAME` or a `.gltf`, `.glb`, `.obj`, `.ply` or `.stl` file (by its
 /// extension, in any case), refusing models over `limits`, and validates the result:
 /// nothing this returns can make the GPU read out of bounds. Normals the file lacks are
@@ -133,4 +142,26 @@ pub fn load_for_views(
         other => other,
     })?;
     Ok((mesh, LoadReport { dropped, lod }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_load_notes_what_it_dropped_and_what_the_level_of_detail_did_unless_off() {
+        let mesh = builtin::by_name("sphere").unwrap();
+        let view = lod::View { camera: CameraParams::default(), width: 64, height: 48 };
+        let report = |lod_asked, degenerate| LoadReport {
+            dropped: clean::Dropped { degenerate, duplicate: 0 },
+            lod: lod::apply(&mesh, lod_asked, &[view]).unwrap().1,
+        };
+        assert!(report(lod::Lod::Off, 0).notes().is_empty());
+        let off = report(lod::Lod::Off, 3).notes();
+        assert_eq!(off.len(), 1);
+        assert!(off[0].starts_with("dropped 3 degenerate"), "{off:?}");
+        let auto = report(lod::Lod::Auto, 0).notes();
+        assert_eq!(auto.len(), 1);
+        assert!(auto[0].starts_with("lod auto:"), "{auto:?}");
+    }
 }

@@ -96,13 +96,8 @@ pub fn run(options: Options) -> Result<(), Error> {
     let params = options.params.clone();
     let (mesh, load) =
         scene::load_for_views(&options.model, &options.limits, params.crease_angle, params.lod, &[params.lod_view()])?;
-    if !options.quiet {
-        if let Some(line) = load.dropped.line() {
-            eprintln!("{}: {line}", options.model);
-        }
-        if params.lod != scene::lod::Lod::Off {
-            eprintln!("{}: {}", options.model, load.lod.line());
-        }
+    for note in load.notes().iter().filter(|_| !options.quiet) {
+        eprintln!("{}: {note}", options.model);
     }
     let n = params.supersample.max(1);
     renderer.check_memory(&mesh, params.width * n, params.height * n, &options.limits)?;
