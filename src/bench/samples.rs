@@ -5,7 +5,7 @@
 
 use super::Spread;
 use crate::error::{Error, Result};
-use crate::params::RenderParams;
+use crate::params::{value_name, RenderParams};
 use crate::renderer::RenderOutput;
 use std::path::Path;
 
@@ -45,11 +45,6 @@ pub struct Context<'a> {
     pub params: &'a RenderParams,
 }
 
-/// The command-line name of a choice (`gbs`, `blend`, `fused`, ...).
-fn name<T: clap::ValueEnum>(value: &T) -> String {
-    value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
-}
-
 /// What was measured, as (column or key, value): the same in the CSV's leading columns and
 /// the JSON's keys, so either file stands alone.
 fn described(out: &RenderOutput, context: &Context) -> Vec<(&'static str, serde_json::Value)> {
@@ -59,11 +54,11 @@ fn described(out: &RenderOutput, context: &Context) -> Vec<(&'static str, serde_
         ("triangles", context.triangles.into()),
         ("width", out.width.into()),
         ("height", out.height.into()),
-        ("technique", name(&p.technique).into()),
-        ("estimator", name(&p.enhancement.estimator).into()),
+        ("technique", value_name(p.technique).into()),
+        ("estimator", value_name(p.enhancement.estimator).into()),
         ("kernel", p.enhancement.kernel.into()),
-        ("passes", name(&p.passes).into()),
-        ("style", name(&p.style.style).into()),
+        ("passes", value_name(p.passes).into()),
+        ("style", value_name(p.style.style).into()),
         ("supersample", p.supersample.into()),
         ("device", context.device.into()),
         ("driver", context.driver.into()),

@@ -153,7 +153,7 @@ impl<T: clap::ValueEnum + Clone + Send + Sync + 'static> Kind for Choice<T> {
             .value_parser(clap::builder::EnumValueParser::<T>::new())
     }
     fn text(&self, value: &T) -> String {
-        value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+        super::reads::name(value.clone())
     }
 }
 
@@ -196,21 +196,10 @@ impl Kind for Pair {
     fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &[f32; 2]) -> clap::Arg {
         let d = default.map(|c| c.to_string()).join(",");
         option(flag, value_name, format!("{help}, each {} to {}. [default: {d}]", self.0, self.1))
-            .value_parser(parse_pair)
+            .value_parser(|text: &str| super::parse_numbers::<2>(text, "two numbers X,Y"))
             .allow_hyphen_values(true)
     }
     fn text(&self, value: &[f32; 2]) -> String {
         value.map(|c| c.to_string()).join(",")
     }
-}
-
-fn parse_pair(text: &str) -> std::result::Result<[f32; 2], String> {
-    let parts: Vec<&str> = text.split(',').collect();
-    let [x, y] = parts.as_slice() else {
-        return Err(format!("{text:?} is not two numbers X,Y"));
-    };
-    let number = |p: &str| -> std::result::Result<f32, String> {
-        p.trim().parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{p:?} is not a finite number"))
-    };
-    Ok([number(x)?, number(y)?])
 }

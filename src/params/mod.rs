@@ -466,16 +466,19 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 /// Parses "X,Y,Z" into three finite numbers.
 pub fn parse_vec3(text: &str) -> Result<[f32; 3], String> {
+    parse_numbers(text, "three numbers X,Y,Z")
+}
+
+/// Parses N comma-separated finite numbers; `what` names them for the message
+/// ("three numbers X,Y,Z").
+pub fn parse_numbers<const N: usize>(text: &str, what: &str) -> Result<[f32; N], String> {
     let parts: Vec<&str> = text.split(',').collect();
-    if parts.len() != 3 {
-        return Err(format!("{text:?} is not three numbers X,Y,Z"));
+    if parts.len() != N {
+        return Err(format!("{text:?} is not {what}"));
     }
-    let mut out = [0.0f32; 3];
+    let mut out = [0.0f32; N];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = p.trim().parse().map_err(|_| format!("{p:?} is not a number"))?;
-        if !o.is_finite() {
-            return Err(format!("{p:?} is not a finite number"));
-        }
+        *o = parse_finite(p)?;
     }
     Ok(out)
 }

@@ -295,11 +295,11 @@ impl App {
         stdout::println(&command_line::render_command(&self.options.model, &self.params));
     }
 
-    /// Renders the current view as `gbshade render` would and writes its PNG and, beside
-    /// it, its frame.json (PATH with the extension .frame.json).
+    /// Renders the current view as `gbshade render` would (no float buffers read back:
+    /// neither file needs them) and writes its PNG and, beside it, its frame.json (PATH
+    /// with the extension .frame.json).
     fn screenshot(&mut self, path: &Path) -> Result<(), Error> {
-        let run = RunOptions { read_buffers: true, ..RunOptions::default() };
-        let out = self.renderer.render(&self.mesh, &self.params, &run)?;
+        let out = self.renderer.render(&self.mesh, &self.params, &RunOptions::default())?;
         output::prepare_dir(&output::parent_dir(path))?;
         output::write_png(path, out.width, out.height, &out.color)?;
         let json = path.with_extension("frame.json");
