@@ -5,7 +5,7 @@ use glam::Vec3;
 /// The most lights a frame takes (the size of the uniform array in glsl/include/frame.glsl).
 pub const MAX_LIGHTS: usize = crate::shader_constants::MAX_LIGHTS as usize;
 
-#[derive(Clone, Copy, Debug, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 /// A light at infinity.
 pub struct DirectionalLight {
     /// Unit direction toward the light, in view space (x right, y up, +z toward the eye).

@@ -10,7 +10,7 @@ pub fn render_words(model: &str, params: &RenderParams) -> Vec<String> {
     let defaults = RenderParams::default();
     let mut words = vec!["gbshade".to_string(), "render".into(), model.to_string()];
     words.extend(["--size".into(), format!("{}x{}", params.width, params.height)]);
-    if json(&params.lights) != json(&defaults.lights) {
+    if params.lights != defaults.lights {
         for light in &params.lights {
             let d = light.direction.map(|c| c.to_string()).join(",");
             let c = light.color.map(|c| c.to_string()).join(",");
@@ -24,11 +24,6 @@ pub fn render_words(model: &str, params: &RenderParams) -> Vec<String> {
         words.extend([flag.to_string(), value]);
     }
     words
-}
-
-/// Compared by serialization: the lights have no PartialEq of their own.
-fn json<T: serde::Serialize>(value: &T) -> serde_json::Value {
-    serde_json::to_value(value).unwrap_or_default()
 }
 
 /// The command as one line a POSIX shell reads back into the same words.
