@@ -43,14 +43,14 @@ fn main() -> Result<(), gbshade::Error> {
         sweep.cell_count()
     );
     let started = Instant::now();
-    let records = table1::run(&mut renderer, &sweep)?;
+    let (records, conditions) = table1::run(&mut renderer, &sweep)?;
     let note = format!("`cargo bench` (the quick sweep). {note}");
     println!("{}", table1::markdown(&records, note.trim()));
     eprintln!("quick sweep: {:.1} s", started.elapsed().as_secs_f64());
     if let Ok(dir) = std::env::var("GBSHADE_BENCH_OUT") {
         let dir = PathBuf::from(dir);
         gbshade::output::prepare_dir(&dir)?;
-        for written in table1::write(&dir, &records, note.trim(), &[])? {
+        for written in table1::write(&dir, &records, &conditions, note.trim(), &[])? {
             eprintln!("wrote {}", written.display());
         }
     }

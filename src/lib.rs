@@ -22,10 +22,11 @@ mod renderer;
 pub mod scene;
 pub mod shader_constants;
 pub mod srgb;
+pub mod stats;
 pub mod supersample;
 pub mod tiles;
 
 pub use error::{Error, Result};
 pub use gpu::{GpuOptions, TimingReport};
 pub use params::RenderParams;
-pub use renderer::{RenderOutput, Renderer, RunOptions, TileTimes};
+pub use renderer::{RenderOutput, Renderer, RunOptions, TileTimes, Variants};

@@ -111,17 +111,50 @@ pub struct TileTimes {
 /// A device with the passes ready: upload meshes, render frames.
 pub struct Renderer {
     // Field order is drop order: everything before `gpu`.
-    targets: Option<Targets>,
+    /// The frame every render call records into and submits.
+    slot: FrameSlot,
     passes: Passes,
+    /// The one-pixel probe's host-visible texels (Renderer::probe_pixel).
+    probe: Buffer,
+    globals_layout: Owned<vk::DescriptorSetLayout>,
+    gpu: Arc<Gpu>,
+}
+
+/// What one frame owns: its targets, command buffer, timestamp queries and uniforms, with
+/// the descriptor set that binds them. The renderer records and submits through one;
+/// `Renderer::prepare_variants` makes one per variant, so that variants can be submitted
+/// alternately, frame by frame, without re-recording or remaking anything.
+struct FrameSlot {
+    targets: Option<Targets>,
     timer: GpuTimer,
     commands: Commands,
     uniforms: Buffer,
-    /// The one-pixel probe's host-visible texels (Renderer::probe_pixel).
-    probe: Buffer,
     globals: vk::DescriptorSet,
     _globals_pool: Owned<vk::DescriptorPool>,
-    _globals_layout: Owned<vk::DescriptorSetLayout>,
-    gpu: Arc<Gpu>,
+}
+
+impl FrameSlot {
+    fn new(gpu: &Arc<Gpu>, globals_layout: &Owned<vk::DescriptorSetLayout>, name: &str) -> Result<FrameSlot> {
+        let uniforms = Buffer::new(
+            gpu,
+            "frame_uniforms",
+            std::mem::size_of::<FrameUniforms>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        let pool = descriptors::pool(gpu, "globals.descriptors", 1, 1)?;
+        let globals = descriptors::allocate(gpu, &pool, globals_layout, "globals")?;
+        descriptors::write(gpu, globals, &[Resource::Uniform(&uniforms)]);
+        Ok(FrameSlot {
+            targets: None,
+            // 16 scopes for the frame's passes, and --technique gradient's solver one per V-cycle.
+            timer: GpuTimer::new(gpu, 64)?,
+            commands: Commands::new(gpu, name)?,
+            uniforms,
+            globals,
+            _globals_pool: pool,
+        })
+    }
 }
 
 /// What `Renderer::record_frame` recorded: the camera, the plan and the listing.
@@ -158,13 +191,6 @@ impl Renderer {
             vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::COMPUTE,
         )?;
         let passes = Passes::new(&gpu, &globals_layout)?;
-        let uniforms = Buffer::new(
-            &gpu,
-            "frame_uniforms",
-            std::mem::size_of::<FrameUniforms>() as u64,
-            vk::BufferUsageFlags::UNIFORM_BUFFER,
-            MemoryLocation::CpuToGpu,
-        )?;
         let probe = Buffer::new(
             &gpu,
             "probe",
@@ -172,22 +198,7 @@ impl Renderer {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        let pool = descriptors::pool(&gpu, "globals.descriptors", 1, 1)?;
-        let globals = descriptors::allocate(&gpu, &pool, &globals_layout, "globals")?;
-        descriptors::write(&gpu, globals, &[Resource::Uniform(&uniforms)]);
-        Ok(Renderer {
-            targets: None,
-            passes,
-            // 16 scopes for the frame's passes, and --technique gradient's solver one per V-cycle.
-            timer: GpuTimer::new(&gpu, 64)?,
-            commands: Commands::new(&gpu, "frame")?,
-            uniforms,
-            probe,
-            globals,
-            _globals_pool: pool,
-            _globals_layout: globals_layout,
-            gpu,
-        })
+        Ok(Renderer { slot: FrameSlot::new(&gpu, &globals_layout, "frame")?, passes, probe, globals_layout, gpu })
     }
 
     /// The device's name.
@@ -218,7 +229,7 @@ impl Renderer {
         let extent = vk::Extent2D { width, height };
         crate::passes::poisson::solve(
             &self.gpu,
-            &mut self.timer,
+            &mut self.slot.timer,
             &self.passes.poisson,
             extent,
             divergence,
@@ -236,7 +247,7 @@ impl Renderer {
         frames: u32,
         warmup: u32,
     ) -> Result<crate::passes::floor::Floor> {
-        crate::passes::floor::measure(&self.gpu, &mut self.timer, vk::Extent2D { width, height }, frames, warmup)
+        crate::passes::floor::measure(&self.gpu, &mut self.slot.timer, vk::Extent2D { width, height }, frames, warmup)
     }
 
     /// Each pass of the frame `params` gives, recorded and timed by itself on the inputs a
@@ -252,12 +263,12 @@ impl Renderer {
         let params = &params.supersampled()?;
         let names: Vec<&'static str> =
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
-        let targets = self.targets.as_ref().expect("render made the targets");
+        let targets = self.slot.targets.as_ref().expect("render made the targets");
         let plan = FramePlan::for_params(params);
         let shading = self.passes.prepare(&self.gpu, params, &plan)?;
         let inputs = FrameInputs {
             mesh,
-            globals: self.globals,
+            globals: self.slot.globals,
             plan,
             read_buffers: false,
             read_linear_color: targets.needs.read_linear_color,
@@ -270,16 +281,16 @@ impl Renderer {
         };
         let mut out = Vec::new();
         for name in names {
-            let cmd = self.commands.begin()?;
-            let mut rec = Recorder::isolating(&self.gpu, cmd, &mut self.timer, name);
+            let cmd = self.slot.commands.begin()?;
+            let mut rec = Recorder::isolating(&self.gpu, cmd, &mut self.slot.timer, name);
             frame::record(&mut rec, &self.passes, targets, &inputs)?;
             rec.finish();
-            self.commands.end()?;
+            self.slot.commands.end()?;
             let mut ms = Vec::new();
             for i in 0..run.warmup + run.frames.max(1) {
-                self.commands.submit_and_wait("a pass alone")?;
+                self.slot.commands.submit_and_wait("a pass alone")?;
                 if i >= run.warmup {
-                    let times = self.timer.read()?;
+                    let times = self.slot.timer.read()?;
                     ms.extend(times.passes.iter().filter(|p| p.name == name).map(|p| p.ms));
                 }
             }
@@ -419,7 +430,7 @@ impl Renderer {
         };
         let smoothed = mesh_curvature::smooth_over(&gpu_mesh.source, &raw, radius);
         let buffer = self.upload_curvature(gpu_mesh, &smoothed)?;
-        gpu_mesh.curvature.replace(Some(MeshCurvature { buffer, raw, radius }));
+        gpu_mesh.curvature.replace(Some(MeshCurvature { buffer: std::rc::Rc::new(buffer), raw, radius }));
         Ok(())
     }
 
@@ -428,7 +439,11 @@ impl Renderer {
     /// real-scan comparison draws its smoothed ground truth through the same channel).
     pub fn set_mesh_curvature(&self, gpu_mesh: &GpuMesh, curvature: &[f32]) -> Result<()> {
         let buffer = self.upload_curvature(gpu_mesh, curvature)?;
-        gpu_mesh.curvature.replace(Some(MeshCurvature { buffer, raw: Vec::new(), radius: f32::NAN }));
+        gpu_mesh.curvature.replace(Some(MeshCurvature {
+            buffer: std::rc::Rc::new(buffer),
+            raw: Vec::new(),
+            radius: f32::NAN,
+        }));
         Ok(())
     }
 
@@ -479,8 +494,8 @@ impl Renderer {
             .record_frame(mesh, params, false, FrameUse { window: Some(window), panel, ..FrameUse::default() })?
             .listing;
         let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
-        self.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
-        Ok((self.timer.read()?, listing))
+        self.slot.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
+        Ok((self.slot.timer.read()?, listing))
     }
 
     /// Validates `outer`, (re)makes the targets for its size (or `tile`'s rectangle of
@@ -514,13 +529,13 @@ impl Renderer {
             shown: window.is_some(),
             probed: probe.is_some(),
         };
-        if self.targets.as_ref().map(|t| (t.extent, t.needs)) != Some((extent, needs)) {
+        if self.slot.targets.as_ref().map(|t| (t.extent, t.needs)) != Some((extent, needs)) {
             // Free the old targets' memory before allocating the new: a frame holds only
             // what its size and needs use.
-            self.targets = None;
-            self.targets = Some(Targets::new(&self.gpu, &self.passes, extent, needs)?);
+            self.slot.targets = None;
+            self.slot.targets = Some(Targets::new(&self.gpu, &self.passes, extent, needs)?);
         }
-        let targets = self.targets.as_ref().unwrap();
+        let targets = self.slot.targets.as_ref().unwrap();
         if let Some((x, y)) = probe.filter(|&(x, y)| x >= params.width || y >= params.height) {
             return Err(Error::usage(format!(
                 "probe pixel ({x}, {y}) is outside the {}x{} buffers",
@@ -553,8 +568,8 @@ impl Renderer {
         if plan.post_shading.is_some() {
             uniforms.mode.y |= crate::shader_constants::FLAG_POST_SHADING;
         }
-        self.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
-        self.uniforms.flush()?;
+        self.slot.uniforms.mapped_mut().copy_from_slice(bytemuck::bytes_of(&uniforms));
+        self.slot.uniforms.flush()?;
 
         if plan.draws_mesh_curvature() {
             // At the requested size and kernel: the same world footprint the supersampled
@@ -564,7 +579,7 @@ impl Renderer {
         let shading = self.passes.prepare(&self.gpu, &params, &plan)?;
         let inputs = FrameInputs {
             mesh,
-            globals: self.globals,
+            globals: self.slot.globals,
             plan,
             read_buffers,
             read_linear_color: n > 1,
@@ -578,12 +593,12 @@ impl Renderer {
             readback: readback && window.is_none(),
             gradient_anchor: params.gradient.anchor,
         };
-        let cmd = self.commands.begin()?;
-        let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);
+        let cmd = self.slot.commands.begin()?;
+        let mut rec = Recorder::new(&self.gpu, cmd, &mut self.slot.timer);
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
         let mut listing = rec.finish();
         listing.targets = targets.listed();
-        self.commands.end()?;
+        self.slot.commands.end()?;
         Ok(RecordedFrame { camera, plan, listing })
     }
 
@@ -595,9 +610,9 @@ impl Renderer {
     pub fn probe_pixel(&mut self, mesh: &GpuMesh, params: &RenderParams, x: u32, y: u32) -> Result<PixelValues> {
         let RecordedFrame { plan, .. } =
             self.record_frame(mesh, params, false, FrameUse { probe: Some((x, y)), ..FrameUse::default() })?;
-        self.commands.submit_and_wait("a probe of one pixel")?;
+        self.slot.commands.submit_and_wait("a probe of one pixel")?;
         self.probe.invalidate()?;
-        let targets = self.targets.as_ref().unwrap();
+        let targets = self.slot.targets.as_ref().unwrap();
         let bytes = self.probe.mapped();
         let slot = crate::pixel_probe::SLOT_BYTES as usize;
         let values = frame::probed_targets(targets, &plan)
@@ -620,8 +635,8 @@ impl Renderer {
         let mut gpu_ms = Vec::with_capacity(frames as usize);
         for _ in 0..frames {
             self.record_frame(mesh, params, false, FrameUse::default())?;
-            self.commands.submit_and_wait("a frame read by nobody")?;
-            gpu_ms.push(self.timer.read()?.frame_ms);
+            self.slot.commands.submit_and_wait("a frame read by nobody")?;
+            gpu_ms.push(self.slot.timer.read()?.frame_ms);
         }
         Ok((started.elapsed().as_secs_f64(), gpu_ms))
     }
@@ -741,90 +756,121 @@ impl Renderer {
         tile: Option<&Tile>,
     ) -> Result<RenderOutput> {
         let n = outer.supersample.max(1);
-        let RecordedFrame { camera, plan, listing, .. } =
+        let recorded =
             self.record_frame(mesh, outer, run.read_buffers, FrameUse { readback: true, tile, ..FrameUse::default() })?;
-        let targets = self.targets.as_ref().unwrap();
-        let (piece_width, piece_height) = (targets.extent.width, targets.extent.height);
-
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
         let mut wall_ms = Vec::with_capacity(run.frames as usize);
         for i in 0..run.warmup + run.frames {
             let submitted = std::time::Instant::now();
-            self.commands.submit_and_wait("a frame")?;
+            self.slot.commands.submit_and_wait("a frame")?;
             let waited = submitted.elapsed();
             if i >= run.warmup {
                 wall_ms.push(waited.as_secs_f64() * 1e3);
-                measured.push(self.timer.read()?);
+                measured.push(self.slot.timer.read()?);
             }
         }
 
-        fn readback(t: &frame::Target2d) -> Result<&Buffer> {
-            let buffer = t.readback.as_ref().expect("targets read back have a readback buffer");
-            buffer.invalidate()?;
-            Ok(buffer)
+        read_output(self.slot.targets.as_ref().unwrap(), recorded, n, run.read_buffers, measured, wall_ms)
+    }
+
+    /// Records each of `variants`' frames of `mesh` once, each into a frame slot of its own
+    /// (targets, command buffer, timestamp queries, uniforms), so that they can then be
+    /// submitted in any order, one frame at a time (`Variants::submit`): what an
+    /// interleaved measurement (bench::interleave) alternates. Each variant renders in one
+    /// piece; one that would need tiles is refused.
+    pub fn prepare_variants<'m>(&mut self, mesh: &'m GpuMesh, variants: &[RenderParams]) -> Result<Variants<'m>> {
+        let each: Vec<(&GpuMesh, &RenderParams)> = variants.iter().map(|p| (mesh, p)).collect();
+        self.prepare_variants_of(&each)
+    }
+
+    /// `prepare_variants` with a mesh of each variant's own (a triangle-count sweep
+    /// interleaves levels of detail).
+    pub fn prepare_variants_of<'m>(&mut self, variants: &[(&'m GpuMesh, &RenderParams)]) -> Result<Variants<'m>> {
+        let mut prepared = Vec::with_capacity(variants.len());
+        for (i, &(mesh, params)) in variants.iter().enumerate() {
+            let mesh_bytes = mesh.vertices.size + mesh.indices.size;
+            params.validate()?;
+            let (_, _, needs) = frame::FrameNeeds::for_params(params, false)?;
+            // Every slot's targets are held at once.
+            let budget = self.gpu.largest_device_heap() / variants.len().max(1) as u64;
+            if tile_for(params, &needs, mesh_bytes, budget)?.is_some() {
+                return Err(Error::usage(format!(
+                    "variant {}: an interleaved measurement renders each variant in one piece, and its {}x{} frame \
+                     needs tiles (--tile, or too large for {} variants' targets in GPU memory)",
+                    i + 1,
+                    params.width,
+                    params.height,
+                    variants.len()
+                )));
+            }
+            let mut slot = FrameSlot::new(&self.gpu, &self.globals_layout, &format!("variant{}", i + 1))?;
+            std::mem::swap(&mut self.slot, &mut slot);
+            let recorded = self.record_frame(mesh, params, false, FrameUse { readback: true, ..FrameUse::default() });
+            std::mem::swap(&mut self.slot, &mut slot);
+            // The mesh's curvature this frame draws, kept for as long as the frame is: the
+            // next variant may smooth it over another radius and replace it.
+            let curvature = mesh.curvature.borrow().as_ref().map(|c| c.buffer.clone());
+            prepared.push(PreparedVariant {
+                slot,
+                recorded: recorded?,
+                supersample: params.supersample.max(1),
+                _curvature: curvature,
+            });
         }
-        let floats = |t: &frame::Target2d| -> Result<Vec<f32>> {
-            Ok(bytemuck::cast_slice::<u8, f32>(readback(t)?.mapped()).to_vec())
-        };
-        // Under --supersample the colour is made from the linear one below.
-        let mut color = if n > 1 { Vec::new() } else { readback(&targets.color)?.mapped().to_vec() };
-        let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) =
-            (None, None, None, None, None);
-        let (mut color_linear, mut mesh_curvature, mut radiance) = (None, None, None);
-        let poisson_residuals = match (plan.post_shading, &targets.poisson) {
-            (Some(crate::params::PostShading::Gradient { cycles }), Some(levels)) => Some(levels.residuals(cycles)?),
-            _ => None,
-        };
-        if run.read_buffers {
-            normal_depth = Some(floats(&targets.normal_depth)?);
-            enhanced = if plan.enhance { Some(floats(&targets.enhanced)?) } else { normal_depth.clone() };
-            if plan.enhance {
-                blurred = Some(floats(&targets.blurred)?);
-            }
-            if plan.curvature {
-                curvature = Some(floats(&targets.curvature)?);
-                direction = Some(floats(&targets.direction)?);
-            }
-            color_linear = Some(floats(&targets.color_linear)?);
-            if plan.draws_mesh_curvature() {
-                mesh_curvature = Some(floats(&targets.mesh_curvature)?);
-            }
-            if plan.post_shading.is_some() {
-                radiance = Some(floats(&targets.radiance)?);
-            }
-        }
-        if n > 1 {
-            let full = match color_linear.take() {
-                Some(full) => full,
-                None => floats(&targets.color_linear)?,
-            };
-            let small = crate::supersample::filter_down(&full, piece_width, piece_height, n);
-            color = crate::srgb::srgb8_from_linear(&small);
-            color_linear = Some(small);
-        }
-        Ok(RenderOutput {
-            width: piece_width / n,
-            height: piece_height / n,
-            buffer_width: piece_width,
-            buffer_height: piece_height,
-            color,
-            normal_depth,
-            enhanced,
-            blurred,
-            curvature,
-            direction,
-            color_linear,
-            mesh_curvature,
-            radiance,
-            poisson_residuals,
-            camera,
-            plan,
-            listing,
-            timings: TimingReport::from_frames(&measured),
-            frame_times: measured,
-            wall_ms,
-            tiles: Vec::new(),
-        })
+        Ok(Variants { prepared, _meshes: variants.iter().map(|(m, _)| *m).collect() })
+    }
+}
+
+/// Frames of one mesh, each recorded once into its own slot (Renderer::prepare_variants),
+/// submitted one at a time in the order the caller picks. The meshes are borrowed for as
+/// long as the recorded frames draw them.
+pub struct Variants<'m> {
+    prepared: Vec<PreparedVariant>,
+    _meshes: Vec<&'m GpuMesh>,
+}
+
+struct PreparedVariant {
+    slot: FrameSlot,
+    recorded: RecordedFrame,
+    supersample: u32,
+    _curvature: Option<std::rc::Rc<Buffer>>,
+}
+
+impl Variants<'_> {
+    /// How many variants there are.
+    pub fn len(&self) -> usize {
+        self.prepared.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.prepared.is_empty()
+    }
+
+    /// Which optional passes variant `i` runs.
+    pub fn plan(&self, i: usize) -> FramePlan {
+        self.prepared[i].recorded.plan
+    }
+
+    /// Submits one frame of variant `i` and waits for it: its GPU times and the CPU's wall
+    /// milliseconds from just before the submit to the fence wait's return (as `render`'s
+    /// `wall_ms`).
+    pub fn submit(&mut self, i: usize) -> Result<(FrameTimes, f64)> {
+        let slot = &mut self.prepared[i].slot;
+        let submitted = std::time::Instant::now();
+        slot.commands.submit_and_wait("an interleaved frame")?;
+        let wall_ms = submitted.elapsed().as_secs_f64() * 1e3;
+        Ok((slot.timer.read()?, wall_ms))
+    }
+
+    /// Variant `i`'s output once its last frame is done: the image that frame left, and
+    /// `measured` and `wall_ms` (the caller's samples of it) as its times.
+    pub fn output(&self, i: usize, measured: Vec<FrameTimes>, wall_ms: Vec<f64>) -> Result<RenderOutput> {
+        let v = &self.prepared[i];
+        let recorded =
+            RecordedFrame { camera: v.recorded.camera, plan: v.recorded.plan, listing: v.recorded.listing.clone() };
+        let targets = v.slot.targets.as_ref().expect("a prepared variant has its targets");
+        read_output(targets, recorded, v.supersample, false, measured, wall_ms)
     }
 }
 
@@ -855,6 +901,87 @@ fn tile_for(params: &RenderParams, needs: &frame::FrameNeeds, other: u64, budget
             budget as f64 / (1u64 << 20) as f64
         ))),
     }
+}
+
+/// What a recorded frame left in `targets` once its last submission is done: the colour
+/// (filtered down from the passes' resolution under supersampling `n`), the float buffers
+/// with `read_buffers`, and the measured frames' times.
+fn read_output(
+    targets: &Targets,
+    recorded: RecordedFrame,
+    n: u32,
+    read_buffers: bool,
+    measured: Vec<FrameTimes>,
+    wall_ms: Vec<f64>,
+) -> Result<RenderOutput> {
+    let RecordedFrame { camera, plan, listing } = recorded;
+    let (piece_width, piece_height) = (targets.extent.width, targets.extent.height);
+    fn readback(t: &frame::Target2d) -> Result<&Buffer> {
+        let buffer = t.readback.as_ref().expect("targets read back have a readback buffer");
+        buffer.invalidate()?;
+        Ok(buffer)
+    }
+    let floats = |t: &frame::Target2d| -> Result<Vec<f32>> {
+        Ok(bytemuck::cast_slice::<u8, f32>(readback(t)?.mapped()).to_vec())
+    };
+    // Under --supersample the colour is made from the linear one below.
+    let mut color = if n > 1 { Vec::new() } else { readback(&targets.color)?.mapped().to_vec() };
+    let (mut normal_depth, mut enhanced, mut blurred, mut curvature, mut direction) = (None, None, None, None, None);
+    let (mut color_linear, mut mesh_curvature, mut radiance) = (None, None, None);
+    let poisson_residuals = match (plan.post_shading, &targets.poisson) {
+        (Some(crate::params::PostShading::Gradient { cycles }), Some(levels)) => Some(levels.residuals(cycles)?),
+        _ => None,
+    };
+    if read_buffers {
+        normal_depth = Some(floats(&targets.normal_depth)?);
+        enhanced = if plan.enhance { Some(floats(&targets.enhanced)?) } else { normal_depth.clone() };
+        if plan.enhance {
+            blurred = Some(floats(&targets.blurred)?);
+        }
+        if plan.curvature {
+            curvature = Some(floats(&targets.curvature)?);
+            direction = Some(floats(&targets.direction)?);
+        }
+        color_linear = Some(floats(&targets.color_linear)?);
+        if plan.draws_mesh_curvature() {
+            mesh_curvature = Some(floats(&targets.mesh_curvature)?);
+        }
+        if plan.post_shading.is_some() {
+            radiance = Some(floats(&targets.radiance)?);
+        }
+    }
+    if n > 1 {
+        let full = match color_linear.take() {
+            Some(full) => full,
+            None => floats(&targets.color_linear)?,
+        };
+        let small = crate::supersample::filter_down(&full, piece_width, piece_height, n);
+        color = crate::srgb::srgb8_from_linear(&small);
+        color_linear = Some(small);
+    }
+    Ok(RenderOutput {
+        width: piece_width / n,
+        height: piece_height / n,
+        buffer_width: piece_width,
+        buffer_height: piece_height,
+        color,
+        normal_depth,
+        enhanced,
+        blurred,
+        curvature,
+        direction,
+        color_linear,
+        mesh_curvature,
+        radiance,
+        poisson_residuals,
+        camera,
+        plan,
+        listing,
+        timings: TimingReport::from_frames(&measured),
+        frame_times: measured,
+        wall_ms,
+        tiles: Vec::new(),
+    })
 }
 
 fn check_formats(gpu: &Gpu) -> Result<()> {

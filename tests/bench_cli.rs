@@ -138,6 +138,23 @@ echo "{\"width\": $w, \"height\": $h, \"median_ms\": $ms, \"p5_ms\": 1, \"p95_ms
     assert!((rate - gbs["triangles"].as_f64().unwrap() / (gbuffer * 1e-3)).abs() <= 1e-6 * rate, "{gbs}");
     let original = records.iter().find(|r| r["technique"] == "none").unwrap();
     assert!(original["kernel"].is_null());
+    // The cells of a model and size are interleaved: GBS's FPS against RS's from the pairs
+    // of frames, with an interval, and the original against its own second measurement
+    // (the A/A control). Caught: the partner's index taken from the wrong cell (a GBS cell
+    // against itself reads exactly 1 with a zero-width interval).
+    for r in records.iter().filter(|r| r["technique"] == "gbs") {
+        let pair = &r["pair_ratio"];
+        assert_eq!(pair["against"], "rs", "{r}");
+        let (estimate, ci) = (pair["fps_ratio"]["estimate"].as_f64().unwrap(), &pair["fps_ratio"]["ci95"]);
+        assert!(estimate > 0.0 && ci[0].as_f64().unwrap() <= estimate && estimate <= ci[1].as_f64().unwrap(), "{r}");
+    }
+    assert_eq!(original["pair_ratio"]["against"], "itself", "{original}");
+    assert!(records.iter().all(|r| r["technique"] == "rs" || r["pair_ratio"].is_object()));
+    assert!(gbs["frame_ms"]["ci95"].as_array().is_some_and(|ci| ci.len() == 2), "{gbs}");
+    // The run's conditions, one per model and size.
+    let conditions = json["conditions"].as_array().unwrap();
+    assert_eq!(conditions.len(), 2, "{conditions:?}");
+    assert!(conditions[0]["cpus"].as_u64().unwrap() >= 1 && conditions[0]["load_before"].is_array());
     // The peer's reports, one per size, each beside the G-buffer it was given.
     let peers = json["peer"].as_array().unwrap();
     assert_eq!(peers.len(), 2, "{peers:?}");

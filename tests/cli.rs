@@ -379,3 +379,64 @@ fn the_documented_frame_listing_is_what_print_frame_prints() {
     let printed: Vec<&str> = printed.lines().filter(|l| !l.trim().is_empty() && !l.starts_with("wrote ")).collect();
     assert_eq!(listed, printed, "docs/frame.md's frame listing differs from --print-frame's");
 }
+
+/// compare measures its variants in interleaved rounds: compare.json gives every median a
+/// 95 % interval, every variant after the first its frame against the first's from the
+/// pairs, the rounds' stop reason and the run's conditions; --precision that the frames
+/// cannot reach stops at --max-seconds and says which figures were short.
+///
+/// Caught: `ratio_to_first` for the first variant too (it would read 1 against itself),
+/// the interval not serialized with the timings, the stop reason not recorded (tried each).
+#[test]
+fn compare_reports_intervals_ratios_and_conditions() {
+    let dir = common::output_dir("cli_compare_intervals");
+    let png = dir.join("pair.png");
+    let args = [
+        "compare",
+        "--size",
+        "48x36",
+        "--frames",
+        "6",
+        "--precision",
+        "0.1",
+        "--max-seconds",
+        "1",
+        "--variant",
+        "RS: --technique rs",
+        "--variant",
+        "GBS: --technique gbs",
+        "--out",
+        png.to_str().unwrap(),
+    ];
+    let out = gbshade(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(png.with_extension("json")).unwrap()).unwrap();
+    let variants = json["variants"].as_array().unwrap();
+    for v in variants {
+        let frame = &v["timings_ms"]["frame"];
+        let (lo, hi, median) =
+            (frame["ci95"][0].as_f64().unwrap(), frame["ci95"][1].as_f64().unwrap(), frame["median"].as_f64().unwrap());
+        assert!(lo <= median && median <= hi, "{frame}");
+        assert!(v["timings_ms"]["passes"][0][1]["ci95"].is_array(), "{v}");
+    }
+    assert!(variants[0]["ratio_to_first"].is_null());
+    let ratio = &variants[1]["ratio_to_first"];
+    let estimate = ratio["estimate"].as_f64().unwrap();
+    assert!(
+        ratio["ci95"][0].as_f64().unwrap() <= estimate && estimate <= ratio["ci95"][1].as_f64().unwrap(),
+        "{ratio}"
+    );
+    assert!(ratio["resolved"].is_boolean(), "{ratio}");
+    let measurement = &json["measurement"];
+    assert_eq!(measurement["stop"]["reason"], "limit", "{measurement}");
+    assert!(!measurement["stop"]["short"].as_array().unwrap().is_empty(), "{measurement}");
+    assert!(json["conditions"]["cpus"].as_u64().unwrap() >= 1 && json["conditions"]["load_after"].is_array());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("frame against \"RS\": "), "{stdout}");
+    assert!(stdout.contains("precision ±0.1 % not reached"), "{stdout}");
+    assert!(stdout.contains("conditions: load "), "{stdout}");
+    // Out of range: a usage error before any GPU work.
+    let bad = gbshade(&["compare", "--precision", "0", "--out", png.to_str().unwrap()]);
+    assert_eq!(bad.status.code(), Some(2), "{}", stderr(&bad));
+    assert!(stderr(&bad).contains("0.1 to 50"), "{}", stderr(&bad));
+}

@@ -93,3 +93,68 @@ fn passes_alone_are_the_frames_passes_and_validate() {
     }
     common::finish(renderer);
 }
+
+/// Variants prepared into frame slots of their own (Renderer::prepare_variants) and
+/// measured in interleaved rounds (bench::interleave): each variant's image equals a plain
+/// render of it, every round runs each variant once, each variant gets one frame a round,
+/// its passes tile its frame, and the run stops at the rounds asked for. Under validation.
+///
+/// Caught (tried): a variant's frame submitted from the next variant's slot (its passes
+/// list is the other's); every variant's image read from the first slot's targets (GBS's
+/// image 97/255 from a plain render); a prepared frame not keeping the mesh's curvature it
+/// draws (RS's kernel replaces it: validation reports the destroyed buffer, or the process
+/// crashes). Also: a round skipping a variant (frame counts).
+#[test]
+fn interleaved_variants_render_their_own_frames_and_alternate() {
+    use gbshade::bench::interleave::{self, Settings, Stop};
+    let mut renderer = common::renderer();
+    let mesh = renderer.upload(&builtin::by_name("torus").unwrap()).unwrap();
+    // RS at another kernel than GBS's: the mesh's curvature is smoothed over another
+    // radius for it, and replaced, after GBS's frame was recorded to draw the first.
+    let variants: Vec<RenderParams> = [(Technique::None, 5), (Technique::Gbs, 5), (Technique::Rs, 3)]
+        .into_iter()
+        .map(|(technique, kernel)| {
+            let mut p = RenderParams { width: 96, height: 72, technique, ..Default::default() };
+            p.enhancement.kernel = kernel;
+            p
+        })
+        .collect();
+    let alone: Vec<_> = variants.iter().map(|p| renderer.render(&mesh, p, &RunOptions::default()).unwrap()).collect();
+    let mut prepared = renderer.prepare_variants(&mesh, &variants).unwrap();
+    let settings = Settings { warmup: 1, frames: 7, ..Default::default() };
+    let mut seen = 0;
+    let run = interleave::measure(&mut prepared, &settings, |rounds, _| seen = rounds).unwrap();
+    assert_eq!((run.rounds(), seen, &run.stop), (7, 7, &Stop::Frames));
+    for order in &run.order {
+        let mut sorted = order.clone();
+        sorted.sort();
+        assert_eq!(sorted, [0, 1, 2], "a round runs every variant once: {order:?}");
+    }
+    for (i, params) in variants.iter().enumerate() {
+        assert_eq!(run.frames[i].len(), 7, "{:?}", params.technique);
+        let out = prepared.output(i, run.frames[i].clone(), run.wall_ms[i].clone()).unwrap();
+        let names: Vec<&str> = out.timings.passes.iter().map(|(n, _)| n.as_str()).collect();
+        let alone_names: Vec<&str> = alone[i].timings.passes.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, alone_names, "{:?}: the variant's own passes", params.technique);
+        for f in &run.frames[i] {
+            let sum: f64 = f.passes.iter().map(|p| p.ms).sum();
+            assert!((sum - f.frame_ms).abs() <= 0.01 * f.frame_ms, "{:?}: {f:?}", params.technique);
+        }
+        let worst = out.color.iter().zip(&alone[i].color).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+        assert_eq!(worst, 0, "{:?}: the interleaved image differs from a plain render", params.technique);
+    }
+    let summary = interleave::summarize(&run);
+    assert!(summary[0].ratio_to_first.is_none() && summary[1].ratio_to_first.is_some());
+    assert!(summary[1].frame.ci_exact, "7 frames give a 95 % interval");
+    // With a precision no 7 frames of lavapipe reach and a round limit: the limit stops it
+    // and names what is short.
+    let strict = Settings { warmup: 0, frames: 6, precision: Some(1e-9), max_frames: 8, ..Default::default() };
+    let run = interleave::measure(&mut prepared, &strict, |_, _| {}).unwrap();
+    match &run.stop {
+        Stop::Limit { short } => assert!(run.rounds() == 8 && !short.is_empty(), "{short:?}"),
+        other => panic!("stopped for {other:?}"),
+    }
+    drop(prepared);
+    drop(mesh);
+    common::finish(renderer);
+}

@@ -3,7 +3,7 @@
 //! with the curvature kernel size; Geometry-based Shading, Blinn-Phong, one light.
 
 use super::models::ModelSpec;
-use super::{charts, measure, progress, records_csv, write_text, LoadedModel, Record};
+use super::{charts, interleave, measure_interleaved, progress, records_csv, write_text, LoadedModel, Record};
 use crate::error::{Error, Result};
 use crate::params::{Limits, RenderParams, Technique};
 use crate::renderer::{Renderer, RunOptions};
@@ -31,8 +31,10 @@ pub struct GrowthSweep {
     pub kernels: Vec<u32>,
     /// The shading technique of every cell.
     pub technique: Technique,
-    /// Warm-up and measured frames per cell.
+    /// Warm-up and measured frames per cell, for the probes measured per cell.
     pub run: RunOptions,
+    /// How each sweep's interleaved cells are measured.
+    pub settings: interleave::Settings,
 }
 
 impl GrowthSweep {
@@ -54,6 +56,7 @@ impl GrowthSweep {
             kernels: vec![3, 5, 7, 9, 11, 13, 15],
             technique: Technique::Gbs,
             run: RunOptions { warmup, frames, read_buffers: false },
+            settings: interleave::Settings { warmup, frames, ..Default::default() },
         }
     }
 
@@ -123,6 +126,7 @@ pub fn run(renderer: &mut Renderer, sweep: &GrowthSweep) -> Result<GrowthResults
 
     bar.set_message(format!("loading {}", sweep.lod_model.path));
     let full = scene::load_model_with_limits(&sweep.lod_model.path, &limits)?;
+    let mut levels = Vec::new();
     for &fraction in &sweep.lod_fractions {
         let mesh = simplify(&full, fraction);
         if mesh.validate().is_err() || mesh.triangle_count() == 0 {
@@ -134,27 +138,30 @@ pub fn run(renderer: &mut Renderer, sweep: &GrowthSweep) -> Result<GrowthResults
         let label = format!("{} LOD {}", sweep.lod_model.label, mesh.triangle_count());
         bar.set_message(format!("{label}: {} triangles", mesh.triangle_count()));
         renderer.check_memory(&mesh, sweep.size.0, sweep.size.1, &limits)?;
-        let model = LoadedModel::upload(renderer, &sweep.lod_model.label, &sweep.lod_model.path, &mesh)?;
-        results.triangles.push(measure(renderer, &model, &sweep.params(sweep.size, None), &sweep.run)?);
-        bar.inc(1);
+        levels.push(LoadedModel::upload(renderer, &sweep.lod_model.label, &sweep.lod_model.path, &mesh)?);
     }
     drop(full);
+    // Each sweep's cells measured together in interleaved rounds, so that a change in the
+    // machine's speed does not bend a curve.
+    let cells: Vec<_> = levels.iter().map(|m| (m, sweep.params(sweep.size, None))).collect();
+    bar.set_message(format!("{}: {} levels interleaved", sweep.lod_model.label, cells.len()));
+    results.triangles = measure_interleaved(renderer, &cells, &sweep.settings, &sweep.run)?.0;
+    bar.inc(cells.len() as u64);
+    drop(levels);
 
     bar.set_message(format!("loading {}", sweep.model.path));
     let mesh = scene::load_model_with_limits(&sweep.model.path, &limits)?;
     let largest = sweep.sizes.iter().fold(sweep.size, |(w, h), &(sw, sh)| (w.max(sw), h.max(sh)));
     renderer.check_memory(&mesh, largest.0, largest.1, &limits)?;
     let model = LoadedModel::upload(renderer, &sweep.model.label, &sweep.model.path, &mesh)?;
-    for &size in &sweep.sizes {
-        bar.set_message(format!("{} {}x{}", sweep.model.label, size.0, size.1));
-        results.pixels.push(measure(renderer, &model, &sweep.params(size, None), &sweep.run)?);
-        bar.inc(1);
-    }
-    for &kernel in &sweep.kernels {
-        bar.set_message(format!("{} k={kernel}", sweep.model.label));
-        results.kernels.push(measure(renderer, &model, &sweep.params(sweep.size, Some(kernel)), &sweep.run)?);
-        bar.inc(1);
-    }
+    let cells: Vec<_> = sweep.sizes.iter().map(|&size| (&model, sweep.params(size, None))).collect();
+    bar.set_message(format!("{}: {} sizes interleaved", sweep.model.label, cells.len()));
+    results.pixels = measure_interleaved(renderer, &cells, &sweep.settings, &sweep.run)?.0;
+    bar.inc(cells.len() as u64);
+    let cells: Vec<_> = sweep.kernels.iter().map(|&k| (&model, sweep.params(sweep.size, Some(k)))).collect();
+    bar.set_message(format!("{}: {} kernels interleaved", sweep.model.label, cells.len()));
+    results.kernels = measure_interleaved(renderer, &cells, &sweep.settings, &sweep.run)?.0;
+    bar.inc(cells.len() as u64);
     bar.finish_and_clear();
     Ok(results)
 }

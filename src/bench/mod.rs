@@ -7,7 +7,9 @@
 //! CPU's submit-to-fence wall time of the same frames, and the device.
 
 pub mod charts;
+pub mod conditions;
 pub mod growth;
+pub mod interleave;
 pub mod lod;
 pub mod models;
 pub mod peer;
@@ -24,8 +26,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// Median and spread over the measured frames, milliseconds (nearest-rank percentiles, as
-/// `gpu::Stats`; this copy also deserializes, so charts can be drawn from a saved run).
+/// Median and spread over the measured frames, milliseconds (as `gpu::Stats`; this copy
+/// also deserializes, so charts can be drawn from a saved run; runs saved before the
+/// interval was kept read it as [median, median]).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Spread {
     /// The median, milliseconds.
@@ -34,19 +37,24 @@ pub struct Spread {
     pub p5: f64,
     /// The 95th percentile, milliseconds.
     pub p95: f64,
+    /// The median's 95 % confidence interval, milliseconds.
+    #[serde(default)]
+    pub ci95: [f64; 2],
+    /// Outliers by Tukey's fences.
+    #[serde(default)]
+    pub outliers: crate::stats::Outliers,
 }
 
 impl Spread {
     /// The median and percentiles of `values` (milliseconds).
     pub fn of(values: &[f64]) -> Spread {
-        let s = crate::gpu::Stats::of(values);
-        Spread { median: s.median, p5: s.p5, p95: s.p95 }
+        crate::gpu::Stats::of(values).into()
     }
 }
 
 impl From<crate::gpu::Stats> for Spread {
     fn from(s: crate::gpu::Stats) -> Spread {
-        Spread { median: s.median, p5: s.p5, p95: s.p95 }
+        Spread { median: s.median, p5: s.p5, p95: s.p95, ci95: s.ci95, outliers: s.outliers }
     }
 }
 
@@ -115,10 +123,26 @@ pub struct Record {
     /// `probes::floor`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floor_ms: Option<Spread>,
+    /// FPS against the cell it was interleaved with, from the pairs of frames of each
+    /// round (bench::interleave): GBS against RS at the same kernel, a comparison
+    /// technique against GBS, the original shading against its own second measurement
+    /// (an A/A control, which should hold 1). None for a cell measured alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pair_ratio: Option<PairRatio>,
     /// The GPU's name, as the driver reports it.
     pub device: String,
     /// The driver's own description (for Mesa: its version and LLVM's).
     pub driver: String,
+}
+
+/// A cell's FPS over another cell's, from paired frames.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PairRatio {
+    /// What the cell is compared with: "rs", "gbs", or "itself" for the A/A control.
+    pub against: String,
+    /// This cell's FPS over the other's: the median over rounds of the other's frame ms
+    /// over this cell's, with its 95 % interval.
+    pub fps_ratio: crate::stats::Ratio,
 }
 
 /// One cell of the level-of-detail sweep (bench::lod): a model at one size and level of
@@ -235,6 +259,46 @@ pub fn measure(
     run: &RunOptions,
 ) -> Result<Record> {
     let out = renderer.render(&model.gpu, params, run)?;
+    record_of(renderer, model, params, run, &out)
+}
+
+/// Measures `cells` (each a model and its parameters) together in interleaved rounds
+/// (bench::interleave) and gathers a record of each, the probes measured per cell after
+/// the rounds with `run`'s frames; also the run itself (for ratios from its pairs) and its
+/// conditions.
+pub fn measure_interleaved(
+    renderer: &mut Renderer,
+    cells: &[(&LoadedModel, RenderParams)],
+    settings: &interleave::Settings,
+    run: &RunOptions,
+) -> Result<(Vec<Record>, interleave::Run, conditions::Conditions)> {
+    let each: Vec<(&GpuMesh, &RenderParams)> = cells.iter().map(|(m, p)| (&m.gpu, p)).collect();
+    let mut prepared = renderer.prepare_variants_of(&each)?;
+    let began = conditions::Conditions::begin(renderer.gpu());
+    let measured = interleave::measure(&mut prepared, settings, |_, _| {})?;
+    let conditions = began.end(measured.seconds, measured.drift());
+    let outputs: Vec<_> = (0..cells.len())
+        .map(|i| prepared.output(i, measured.frames[i].clone(), measured.wall_ms[i].clone()))
+        .collect::<Result<_>>()?;
+    // The slots' targets go before the probes make their own.
+    drop(prepared);
+    let records = cells
+        .iter()
+        .zip(&outputs)
+        .map(|((model, params), out)| record_of(renderer, model, params, run, out))
+        .collect::<Result<_>>()?;
+    Ok((records, measured, conditions))
+}
+
+/// The record of one cell from its measured frames `out` (rendered alone, or one variant
+/// of an interleaved run), with the probes' measurements made now (`run`'s frames each).
+pub fn record_of(
+    renderer: &mut Renderer,
+    model: &LoadedModel,
+    params: &RenderParams,
+    run: &RunOptions,
+    out: &crate::renderer::RenderOutput,
+) -> Result<Record> {
     let floor_ms = probes::floor(renderer, params.width, params.height, run)?;
     let alone = probes::passes_alone(renderer, &model.gpu, params, run)?;
     let passes = out
@@ -276,6 +340,7 @@ pub fn measure(
         gbuffer_triangles_per_s: gbuffer.filter(|&ms| ms > 0.0).map(|ms| model.triangles as f64 / (ms * 1e-3)),
         cpu_wall_ms: Spread::of(&out.wall_ms),
         floor_ms,
+        pair_ratio: None,
         device: renderer.device_name().to_string(),
         driver: renderer.gpu().properties.driver.clone(),
     })
@@ -312,7 +377,8 @@ pub fn pass_order(records: &[Record]) -> Vec<&str> {
     names
 }
 
-/// The flat CSV of records: fixed columns, then each pass's median, p5, p95 (and alone
+/// The flat CSV of records: fixed columns, then each pass's median, p5, p95 and the
+/// median's 95 % interval (and alone
 /// and x-floor columns only when some record has them), passes in first-seen order; a
 /// cell that lacks a pass leaves its columns empty.
 pub fn records_csv(records: &[Record]) -> String {
@@ -333,7 +399,15 @@ pub fn records_csv(records: &[Record]) -> String {
         "frame_ms_median",
         "frame_ms_p5",
         "frame_ms_p95",
+        "frame_ms_ci95_low",
+        "frame_ms_ci95_high",
+        "frame_outliers",
         "fps",
+        "pair_ratio_against",
+        "pair_fps_ratio",
+        "pair_fps_ratio_ci95_low",
+        "pair_fps_ratio_ci95_high",
+        "pair_fps_ratio_resolved",
         "cpu_wall_ms_median",
         "cpu_wall_ms_p5",
         "cpu_wall_ms_p95",
@@ -346,7 +420,7 @@ pub fn records_csv(records: &[Record]) -> String {
         header.extend(["floor_ms_median", "floor_ms_p5", "floor_ms_p95"].map(String::from));
     }
     for name in &pass_names {
-        for stat in ["median", "p5", "p95"] {
+        for stat in ["median", "p5", "p95", "ci95_low", "ci95_high"] {
             header.push(format!("{name}_ms_{stat}"));
         }
         if has_alone {
@@ -357,7 +431,7 @@ pub fn records_csv(records: &[Record]) -> String {
         }
     }
     let mut out = header.iter().map(|h| csv_field(h)).collect::<Vec<_>>().join(",") + "\n";
-    let spread = |s: &Spread| vec![fmt(s.median), fmt(s.p5), fmt(s.p95)];
+    let spread = |s: &Spread| vec![fmt(s.median), fmt(s.p5), fmt(s.p95), fmt(s.ci95[0]), fmt(s.ci95[1])];
     for r in records {
         let mut row = vec![
             csv_field(&r.model),
@@ -372,16 +446,27 @@ pub fn records_csv(records: &[Record]) -> String {
             r.warmup.to_string(),
         ];
         row.extend(spread(&r.frame_ms));
+        row.push(r.frame_ms.outliers.total().to_string());
         row.push(format!("{:.2}", r.fps));
-        row.extend(spread(&r.cpu_wall_ms));
+        match &r.pair_ratio {
+            Some(p) => row.extend([
+                p.against.clone(),
+                format!("{:.4}", p.fps_ratio.ratio.estimate),
+                format!("{:.4}", p.fps_ratio.ratio.ci95[0]),
+                format!("{:.4}", p.fps_ratio.ratio.ci95[1]),
+                p.fps_ratio.resolved.to_string(),
+            ]),
+            None => row.extend(vec![String::new(); 5]),
+        }
+        row.extend(spread(&r.cpu_wall_ms)[..3].iter().cloned());
         row.push(r.after_gbuffer_ms.map(|s| fmt(s.median)).unwrap_or_default());
         row.push(r.gbuffer_triangles_per_s.map(|t| format!("{t:.0}")).unwrap_or_default());
         if has_floor {
-            row.extend(r.floor_ms.as_ref().map(spread).unwrap_or_else(|| vec![String::new(); 3]));
+            row.extend(r.floor_ms.as_ref().map(|f| spread(f)[..3].to_vec()).unwrap_or_else(|| vec![String::new(); 3]));
         }
         for name in &pass_names {
             let p = r.pass(name);
-            row.extend(p.map(|p| spread(&p.ms)).unwrap_or_else(|| vec![String::new(); 3]));
+            row.extend(p.map(|p| spread(&p.ms)).unwrap_or_else(|| vec![String::new(); 5]));
             if has_alone {
                 row.push(p.and_then(|p| p.alone_ms).map(|s| fmt(s.median)).unwrap_or_default());
             }

@@ -40,7 +40,7 @@ use crate::renderer::{Renderer, RunOptions};
 pub fn floor(renderer: &mut Renderer, width: u32, height: u32, run: &RunOptions) -> Result<Option<Spread>> {
     let floor = renderer.measure_floor(width, height, run.frames, run.warmup)?;
     let s = floor.ms;
-    Ok(Some(Spread { median: s.median, p5: s.p5, p95: s.p95 }))
+    Ok(Some(Spread::from(s)))
 }
 
 /// Each pass timed alone (see the module's EXTENSION POINT 2).
@@ -51,5 +51,5 @@ pub fn passes_alone(
     run: &RunOptions,
 ) -> Result<Option<Vec<(String, Spread)>>> {
     let alone = renderer.render_passes_alone(mesh, params, run)?;
-    Ok(Some(alone.into_iter().map(|(n, s)| (n, Spread { median: s.median, p5: s.p5, p95: s.p95 })).collect()))
+    Ok(Some(alone.into_iter().map(|(n, s)| (n, Spread::from(s))).collect()))
 }

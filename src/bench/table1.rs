@@ -3,9 +3,11 @@
 //! parameter at its default; written as table1.json, table1.csv and table1.md (ours and
 //! the paper's FPS side by side).
 
+use super::conditions::Conditions;
+use super::interleave;
 use super::models::{check_models, ModelSpec};
 use super::peer::{PeerCells, PeerRecord};
-use super::{measure, progress, records_csv, write_text, LoadedModel, Record};
+use super::{measure_interleaved, progress, records_csv, write_text, LoadedModel, PairRatio, Record};
 use crate::error::{Error, Result};
 use crate::params::{Limits, PassLayout, RenderParams, Technique};
 use crate::renderer::{Renderer, RunOptions};
@@ -31,8 +33,11 @@ pub struct Sweep {
     pub original: bool,
     /// The pass layout of every cell.
     pub passes: PassLayout,
-    /// Warm-up and measured frames per cell.
+    /// Warm-up and measured frames per cell, for the probes measured per cell (the floor,
+    /// each pass alone).
     pub run: RunOptions,
+    /// How each group of cells is measured: warm-up and measured rounds, precision.
+    pub settings: interleave::Settings,
 }
 
 impl Sweep {
@@ -51,6 +56,7 @@ impl Sweep {
             original: true,
             passes: RenderParams::default().passes,
             run: RunOptions { warmup, frames, read_buffers: false },
+            settings: interleave::Settings { warmup, frames, ..Default::default() },
         }
     }
 
@@ -87,8 +93,12 @@ impl Sweep {
     }
 }
 
-/// Renders every cell of `sweep`, one model at a time, with a progress bar.
-pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<Vec<Record>> {
+/// Renders every cell of `sweep`, one model at a time, with a progress bar. The cells of
+/// one model and size are measured together in interleaved rounds (bench::interleave),
+/// with the original shading twice (an A/A control): GBS's FPS against RS's at each
+/// kernel, a comparison technique's against GBS's and the control's come from the pairs of
+/// each round (Record::pair_ratio). Returns the records and each group's conditions.
+pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<(Vec<Record>, Vec<Conditions>)> {
     check_models(&sweep.models)?;
     let cells = sweep.cells();
     for params in &cells {
@@ -96,6 +106,7 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<Vec<Record>> {
     }
     let bar = progress(sweep.cell_count(), "table1");
     let mut records = Vec::new();
+    let mut conditions = Vec::new();
     for spec in &sweep.models {
         bar.set_message(format!("loading {}", spec.path));
         let mesh = scene::load_model_with_limits(&spec.path, &Limits::default())?;
@@ -103,35 +114,71 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<Vec<Record>> {
         renderer.check_memory(&mesh, w, h, &Limits::default())?;
         let model = LoadedModel::upload(renderer, &spec.label, &spec.path, &mesh)?;
         drop(mesh);
-        for params in &cells {
-            let kernel = if params.technique == Technique::None {
-                String::new()
-            } else {
-                format!(" k={}", params.enhancement.kernel)
-            };
-            bar.set_message(format!(
-                "{} {}x{} {}{kernel}",
-                spec.label,
-                params.width,
-                params.height,
-                super::technique_name(params.technique)
-            ));
-            records.push(measure(renderer, &model, params, &sweep.run)?);
-            bar.inc(1);
+        for &(width, height) in &sweep.sizes {
+            let mut group: Vec<RenderParams> =
+                cells.iter().filter(|p| (p.width, p.height) == (width, height)).cloned().collect();
+            // The control: the original again, a cell that cannot differ from itself.
+            let control = group.iter().position(|p| p.technique == Technique::None);
+            if let Some(i) = control {
+                group.push(group[i].clone());
+            }
+            bar.set_message(format!("{} {width}x{height}: {} cells interleaved", spec.label, group.len()));
+            let cells_of: Vec<(&LoadedModel, RenderParams)> = group.iter().map(|p| (&model, p.clone())).collect();
+            let (mut measured_records, measured, c) =
+                measure_interleaved(renderer, &cells_of, &sweep.settings, &sweep.run)?;
+            conditions.push(c);
+            let cells_here = group.len() - control.map_or(0, |_| 1);
+            measured_records.truncate(cells_here);
+            for (i, (params, mut record)) in group.iter().zip(measured_records).enumerate() {
+                let partner = match params.technique {
+                    Technique::None => control.map(|_| (group.len() - 1, "itself")),
+                    Technique::Gbs => find_cell(&group, Technique::Rs, params).map(|j| (j, "rs")),
+                    Technique::Rs => None,
+                    _ => find_cell(&group, Technique::Gbs, params).map(|j| (j, "gbs")),
+                };
+                record.pair_ratio = partner.map(|(j, against)| PairRatio {
+                    against: against.to_string(),
+                    // FPS ratio: the partner's frame over this cell's, pair by pair.
+                    fps_ratio: measured.ratio(i, j),
+                });
+                records.push(record);
+                bar.inc(1);
+            }
         }
     }
     bar.finish_and_clear();
-    Ok(records)
+    Ok((records, conditions))
+}
+
+/// The cell of `group` with `technique` at `like`'s kernel (or the first such cell for a
+/// technique that runs no curvature).
+fn find_cell(group: &[RenderParams], technique: Technique, like: &RenderParams) -> Option<usize> {
+    group
+        .iter()
+        .position(|p| p.technique == technique && p.enhancement.kernel == like.enhancement.kernel)
+        .or_else(|| group.iter().position(|p| p.technique == technique))
 }
 
 /// Writes table1.json, table1.csv and table1.md in `dir` and returns their paths; with
 /// peer records, table1.json lists them and table1.md compares them (super::peer).
-pub fn write(dir: &Path, records: &[Record], note: &str, peers: &[PeerRecord]) -> Result<Vec<PathBuf>> {
+pub fn write(
+    dir: &Path,
+    records: &[Record],
+    conditions: &[Conditions],
+    note: &str,
+    peers: &[PeerRecord],
+) -> Result<Vec<PathBuf>> {
     let mut json = serde_json::json!({
         "what": "gbshade bench --table1: the paper's Table 1 sweep (Blinn-Phong, one directional light, defaults otherwise)",
         "note": note,
         "timing": "GPU ms from timestamps after each pass (a pass runs from the previous pass's end to its own end); \
-                   median, p5, p95 over the measured frames; fps = 1000 / median frame ms; cpu_wall_ms: submit to fence",
+                   median with its 95 % interval (order statistics), p5, p95 over the measured frames; fps = 1000 / \
+                   median frame ms; cpu_wall_ms: submit to fence",
+        "measurement": "the cells of one model and size measured together in interleaved rounds (each round renders \
+                        every cell once, in an order drawn afresh), the original shading twice as an A/A control; \
+                        pair_ratio: FPS against the cell named, the median over rounds of the pair's frame-time \
+                        ratio, with its 95 % interval",
+        "conditions": conditions,
         "records": records,
     });
     if !peers.is_empty() {
@@ -142,7 +189,14 @@ pub fn write(dir: &Path, records: &[Record], note: &str, peers: &[PeerRecord]) -
     let text = serde_json::to_string_pretty(&json).map_err(|e| Error::Output(format!("table1.json: {e}")))?;
     write_text(&paths[0], &(text + "\n"))?;
     write_text(&paths[1], &records_csv(records))?;
-    write_text(&paths[2], &(markdown(records, note) + &super::peer::markdown(records, peers)))?;
+    let mut md = markdown(records, note);
+    if !conditions.is_empty() {
+        md += "\n## Conditions, per model and size (in order)\n\n";
+        for c in conditions {
+            md += &format!("- {}\n", c.summary().replace('\n', "\n  "));
+        }
+    }
+    write_text(&paths[2], &(md + &super::peer::markdown(records, peers)))?;
     Ok(paths.to_vec())
 }
 
@@ -237,7 +291,11 @@ pub fn markdown(records: &[Record], note: &str) -> String {
             md,
             "Ours: {} ({}), {} measured frames after {} warm-up frames per cell; FPS = 1000 / median GPU frame ms. \
              The paper: AMD FirePro W2100, i7-4790. Each cell reads ours / the paper's; GBS/RS is the ratio of the \
-             two FPS (below 1: GBS slower). The paper has no column for the original shading.",
+             two FPS (below 1: GBS slower). The paper has no column for the original shading. Where the cells of a \
+             model and size were measured together in interleaved rounds, a ratio is the median over rounds of \
+             the pair's ratio with its 95 % interval in brackets, marked (unresolved) when the interval holds 1; \
+             the A/A control is the original shading against its own second measurement in the same rounds: an \
+             interval that holds 1 says the measurement itself is unbiased.",
             r.device, r.driver, r.frames, r.warmup
         );
     }
@@ -245,7 +303,11 @@ pub fn markdown(records: &[Record], note: &str) -> String {
         let _ = writeln!(md, "\n{note}");
     }
     md.push('\n');
+    let has_control = records.iter().any(|r| r.technique == "none" && r.pair_ratio.is_some());
     let mut header = vec!["Model".to_string(), "Vertices / triangles".into(), "Size".into(), "Original".into()];
+    if has_control {
+        header.push("A/A control".into());
+    }
     for k in &kernels {
         header.extend([format!("k={k} RS"), format!("k={k} GBS"), format!("k={k} GBS/RS")]);
         header.extend(others.iter().map(|t| format!("k={k} {t} (/GBS)")));
@@ -267,21 +329,33 @@ pub fn markdown(records: &[Record], note: &str) -> String {
                 format!("{}x{}", size.0, size.1),
                 format!("{} / –", fps(find(&m.model, size, "none", None).map(|r| r.fps))),
             ];
+            if has_control {
+                let control = find(&m.model, size, "none", None).and_then(|r| r.pair_ratio.as_ref());
+                row.push(control.map(|c| c.fps_ratio.format(3)).unwrap_or_else(|| "–".into()));
+            }
             for &k in &kernels {
                 let rs = find(&m.model, size, "rs", Some(k)).map(|r| r.fps);
                 let gbs = find(&m.model, size, "gbs", Some(k)).map(|r| r.fps);
                 let p = paper_row(&m.model, size, k);
                 row.push(format!("{} / {}", fps(rs), fps(p.map(|p| p.rs_fps))));
                 row.push(format!("{} / {}", fps(gbs), fps(p.map(|p| p.gbs_fps))));
-                let ours = rs.zip(gbs).map(|(rs, gbs)| gbs / rs);
-                row.push(format!("{} / {}", ratio(ours), ratio(p.map(|p| p.gbs_fps / p.rs_fps))));
+                // From the pairs of frames when the cells were interleaved, with its interval.
+                let gbs_cell = find(&m.model, size, "gbs", Some(k));
+                let ours = match gbs_cell.and_then(|r| r.pair_ratio.as_ref()) {
+                    Some(pr) => pr.fps_ratio.format(3),
+                    None => ratio(rs.zip(gbs).map(|(rs, gbs)| gbs / rs)),
+                };
+                row.push(format!("{ours} / {}", ratio(p.map(|p| p.gbs_fps / p.rs_fps))));
                 for t in &others {
                     // A technique that runs no curvature has no kernel: its one cell a size
                     // fills every kernel's column.
                     let cell = find(&m.model, size, t, Some(k)).or_else(|| find(&m.model, size, t, None));
                     let fps_t = cell.map(|r| r.fps);
-                    let to_gbs = fps_t.zip(gbs).map(|(t, gbs)| t / gbs);
-                    row.push(format!("{} ({})", fps(fps_t), ratio(to_gbs)));
+                    let to_gbs = match cell.and_then(|r| r.pair_ratio.as_ref()) {
+                        Some(pr) => pr.fps_ratio.format(3),
+                        None => ratio(fps_t.zip(gbs).map(|(t, gbs)| t / gbs)),
+                    };
+                    row.push(format!("{} ({to_gbs})", fps(fps_t)));
                 }
             }
             let _ = writeln!(md, "| {} |", row.join(" | "));
@@ -334,7 +408,10 @@ pub fn markdown(records: &[Record], note: &str) -> String {
                 }
             });
         }
-        row.push(format!("{:.2} [{:.2}–{:.2}]", r.frame_ms.median, r.frame_ms.p5, r.frame_ms.p95));
+        row.push(format!(
+            "{:.2} [{:.2}–{:.2}] (95 % CI {:.2}–{:.2})",
+            r.frame_ms.median, r.frame_ms.p5, r.frame_ms.p95, r.frame_ms.ci95[0], r.frame_ms.ci95[1]
+        ));
         row.push(format!("{:.2}", r.cpu_wall_ms.median));
         row.push(r.gbuffer_triangles_per_s.map(|t| format!("{:.2}", t * 1e-6)).unwrap_or_else(|| "–".into()));
         if has_floor {

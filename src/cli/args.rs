@@ -174,3 +174,46 @@ fn whole<T: TryFrom<i128>>(
         })
     }
 }
+
+/// How long an interleaved measurement (compare, bench) goes on: the rounds --frames asks
+/// for, or as many as --precision needs.
+#[derive(Args, Clone, Copy, Debug)]
+pub struct MeasureArgs {
+    /// Keep measuring (after --frames rounds) until every reported 95 % interval, each
+    /// median's and each ratio's, is within ±PCT % of its estimate, or --max-seconds ends
+    /// the run; the figures that stopped short are named. 0.1 to 50.
+    #[arg(help_heading = heading::TIMING, long, value_name = "PCT", value_parser = parse_percent)]
+    pub precision: Option<f64>,
+    /// With --precision: measure for at most this many seconds, 1 to 86400.
+    #[arg(help_heading = heading::TIMING, long, value_name = "S", default_value_t = 120.0, value_parser = parse_seconds)]
+    pub max_seconds: f64,
+}
+
+impl MeasureArgs {
+    /// The interleaved measurement's settings with `warmup` and `frames` rounds.
+    pub fn settings(&self, warmup: u32, frames: u32) -> gbshade::bench::interleave::Settings {
+        gbshade::bench::interleave::Settings {
+            warmup,
+            frames,
+            precision: self.precision.map(|p| p / 100.0),
+            max_seconds: self.max_seconds,
+            ..Default::default()
+        }
+    }
+}
+
+fn parse_percent(text: &str) -> Result<f64, String> {
+    match text.trim().trim_end_matches('%').parse::<f64>() {
+        Ok(v) if (0.1..=50.0).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("{v} is out of range: a precision is 0.1 to 50 (per cent)")),
+        Err(_) => Err(format!("{text:?} is not a number of per cent")),
+    }
+}
+
+fn parse_seconds(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if (1.0..=86400.0).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("{v} is out of range: 1 to 86400 seconds")),
+        Err(_) => Err(format!("{text:?} is not a number of seconds")),
+    }
+}

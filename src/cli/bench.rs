@@ -46,7 +46,8 @@ pub struct BenchArgs {
     /// Output folder (created with its missing parents).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Frames measured per cell.
+    /// Frames measured per cell (with --table1: rounds, each cell of a model and size once a
+    /// round, interleaved).
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100000))]
     pub frames: u32,
     /// Frames rendered before measuring, per cell.
@@ -60,6 +61,9 @@ pub struct BenchArgs {
     /// Use the first Vulkan device whose name contains this (see `gbshade devices`).
     #[arg(long, value_name = "NAME")]
     pub device: Option<String>,
+    /// With --table1: how long each model and size's interleaved cells are measured.
+    #[command(flatten)]
+    pub measure: super::args::MeasureArgs,
     /// The pass layout of every Table 1 cell (see `render --help`). [default: the render default]
     #[arg(long, value_enum)]
     pub passes: Option<gbshade::params::PassLayout>,
@@ -114,6 +118,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         if let Some(passes) = args.passes {
             sweep.passes = passes;
         }
+        sweep.settings = args.measure.settings(warmup, frames);
         if !args.techniques.is_empty() {
             sweep.techniques = args.techniques.clone();
         }
@@ -125,11 +130,13 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         sweep
     });
     let growth_sweep = args.growth.then(|| {
-        if args.quick {
+        let mut sweep = if args.quick {
             growth::GrowthSweep::quick(overrides.as_deref(), frames, warmup)
         } else {
             growth::GrowthSweep::full(overrides.as_deref(), frames, warmup)
-        }
+        };
+        sweep.settings = args.measure.settings(warmup, frames);
+        sweep
     });
     let lod_sweep = args.lod.then(|| lod::LodSweep::new(overrides.clone(), frames, warmup));
     // Everything that can fail without the GPU fails first.
@@ -155,7 +162,12 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     if let Some(sweep) = &table1_sweep {
         eprintln!("table1: {} cells ({} model(s))", sweep.cell_count(), sweep.models.len());
         let t = Instant::now();
-        let records = table1::run(&mut renderer, sweep)?;
+        let (records, conditions) = table1::run(&mut renderer, sweep)?;
+        for c in &conditions {
+            for w in &c.warnings {
+                super::args::warn(w);
+            }
+        }
         let mut peers = Vec::new();
         if args.peer {
             let command = args.peer_command.clone().unwrap_or_else(peer::default_command);
@@ -171,7 +183,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         if args.peer && peers.is_empty() {
             note += " --peer was given but the peer could not run (see the bench's stderr).";
         }
-        for path in table1::write(&args.out, &records, note.trim(), &peers)? {
+        for path in table1::write(&args.out, &records, &conditions, note.trim(), &peers)? {
             eprintln!("wrote {}", path.display());
         }
         eprintln!("table1: {:.1} s", t.elapsed().as_secs_f64());

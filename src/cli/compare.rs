@@ -1,12 +1,14 @@
 //! `gbshade compare`: one scene rendered with several techniques or parameter sets into
 //! one labelled montage, with each variant's GPU timings from the same run.
 
-use super::args::{warn, ParamArgs, SceneArgs};
+use super::args::{warn, MeasureArgs, ParamArgs, SceneArgs};
 use super::stdout;
 use super::suggest;
 use clap::{Args, CommandFactory, Parser};
+use gbshade::bench::conditions::Conditions;
+use gbshade::bench::interleave;
 use gbshade::montage::{self, Tile};
-use gbshade::{lod_check, output, Error, GpuOptions, RenderParams, Renderer, RunOptions};
+use gbshade::{lod_check, output, Error, GpuOptions, RenderParams, Renderer};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -16,6 +18,8 @@ pub struct CompareArgs {
     pub technique: ParamArgs,
     #[command(flatten)]
     pub scene: SceneArgs,
+    #[command(flatten)]
+    pub measure: MeasureArgs,
     /// One tile: "LABEL: FLAGS", FLAGS being technique, style, camera, material and
     /// --light options (for example "enhanced: --technique gbs --style toon"; a variant's
     /// --light replaces the base's lights); repeat for more tiles. Without
@@ -135,44 +139,76 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     });
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
-    // Every tile warmed before any is timed: a variant's first render builds its pipelines
-    // and (lavapipe) compiles their shaders at first dispatch, which --warmup frames inside
-    // the timed render do not hide: the first tile's G-buffer read about 3x slower, whichever
-    // variant came first.
+    // Every variant recorded once into its own targets, then measured in interleaved
+    // rounds (bench::interleave): each round renders every variant once, in an order drawn
+    // afresh, so a change in the machine's speed falls on all of them, and each ratio to
+    // the first variant comes from the pairs of frames of one round. The first round is
+    // untimed: a variant's first frame compiles its shaders (lavapipe, at first dispatch).
     let made = |renderer: &Renderer| renderer.pipeline_counts().iter().map(|(_, n)| n).sum::<usize>();
-    let untimed = RunOptions { warmup: 0, frames: 1, read_buffers: false };
-    for (_, params) in &variants {
-        renderer.render(&gpu_mesh, params, &untimed)?;
+    let mut prepared = renderer.prepare_variants(&gpu_mesh, &views)?;
+    let before = made(&renderer);
+    let settings = args.measure.settings(args.scene.warmup, args.scene.frames);
+    if !quiet {
+        let until = match args.measure.precision {
+            Some(p) => format!(
+                "at least {} and until every interval is within ±{p} % (at most {} s)",
+                settings.frames, settings.max_seconds
+            ),
+            None => settings.frames.to_string(),
+        };
+        eprintln!(
+            "measuring {} variants in interleaved rounds: 1 untimed and {} warm-up round(s), then {until} measured",
+            variants.len(),
+            settings.warmup
+        );
     }
+    let conditions = Conditions::begin(renderer.gpu());
+    let run = interleave::measure(&mut prepared, &settings, |_, _| {})?;
+    let conditions = conditions.end(run.seconds, run.drift());
+    let summaries = interleave::summarize(&run);
+    let pipelines_made = made(&renderer) - before;
     let mut text = format!("{} on {}: {} triangles\n", model, renderer.device_name(), mesh.triangle_count());
     let mut tiles = Vec::new();
     let mut report = Vec::new();
-    for (n, (label, params)) in variants.iter().enumerate() {
-        if !quiet {
-            eprintln!("[{}/{}] {label}", n + 1, variants.len());
-        }
-        let before = made(&renderer);
-        let started = std::time::Instant::now();
-        let out = renderer.render(&gpu_mesh, params, &run)?;
-        let seconds = started.elapsed().as_secs_f64();
+    let first_label = variants.first().map(|(l, _)| l.clone()).unwrap_or_default();
+    for (i, ((label, params), summary)) in variants.iter().zip(&summaries).enumerate() {
+        let out = prepared.output(i, run.frames[i].clone(), run.wall_ms[i].clone())?;
         let passes_size = if (out.buffer_width, out.buffer_height) == (out.width, out.height) {
             String::new()
         } else {
             format!(" (passes at {}x{})", out.buffer_width, out.buffer_height)
         };
         text += &format!("\n{label}: {}x{}{passes_size}\n{}", out.width, out.height, out.timings.table());
+        if let Some(ratio) = &summary.ratio_to_first {
+            text += &format!(
+                "frame against {first_label:?}: {} (95 % interval over {} paired rounds)\n",
+                ratio.format(3),
+                ratio.ratio.n
+            );
+        }
         report.push(serde_json::json!({
             "label": label,
             "params": params,
             "passes_size": [out.buffer_width, out.buffer_height],
             "passes_run": out.plan,
             "timings_ms": out.timings,
-            "wall_seconds": seconds,
-            "pipelines_made_while_timed": made(&renderer) - before,
+            "ratio_to_first": summary.ratio_to_first,
+            "wall_seconds": out.wall_ms.iter().sum::<f64>() / 1e3,
+            "pipelines_made_while_timed": pipelines_made,
         }));
         tiles.push(Tile { label: label.clone(), width: out.width, height: out.height, rgba: out.color });
     }
+    if let interleave::Stop::Limit { short } = &run.stop {
+        let list: Vec<String> = short.iter().map(|(what, w)| format!("{what} ±{:.1} %", 100.0 * w)).collect();
+        text += &format!(
+            "\nprecision ±{} % not reached after {} rounds in {:.0} s: {}\n",
+            args.measure.precision.unwrap_or_default(),
+            run.rounds(),
+            run.seconds,
+            list.join(", ")
+        );
+    }
+    text += &format!("\n{}\n", conditions.summary());
     // The files first, then what is printed: a closed or full stdout cannot cost them.
     let columns = args.columns.map(|c| c as usize).unwrap_or(tiles.len().min(4));
     let (w, h, page) = montage::compose(&tiles, columns);
@@ -182,8 +218,18 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         "model": model,
         "triangles": mesh.triangle_count(),
         "device": renderer.device_name(),
-        "frames": { "warmup": run.warmup, "measured": run.frames },
+        "frames": { "warmup": settings.warmup, "measured": run.rounds() },
         "untimed_first": "every variant was rendered once, untimed, before any was timed",
+        "measurement": {
+            "method": "interleaved rounds: each round renders every variant once, in an order drawn afresh; ratios from the pairs of one round; 95 % intervals of medians from order statistics",
+            "rounds": run.rounds(),
+            "seconds": run.seconds,
+            "precision": args.measure.precision.map(|p| p / 100.0),
+            "stop": run.stop,
+            "seed": settings.seed,
+            "first_variant_block_medians_ms": run.block_medians,
+        },
+        "conditions": conditions,
         "variants": report,
         "gbshade_version": env!("CARGO_PKG_VERSION"),
     });

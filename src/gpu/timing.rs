@@ -157,7 +157,8 @@ fn frame_times(scopes: &[&'static str], viewer: &[bool], ticks: &[u64], ms: impl
     }
 }
 
-/// Median and spread of one quantity over frames, in milliseconds.
+/// Median and spread of one quantity over frames, in milliseconds, with the median's 95 %
+/// confidence interval and the outliers (crate::stats).
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct Stats {
     /// The median.
@@ -166,6 +167,11 @@ pub struct Stats {
     pub p5: f64,
     /// The 95th percentile.
     pub p95: f64,
+    /// The median's 95 % confidence interval [low, high] (stats::Estimate: with fewer than
+    /// 6 frames it is the whole range, which covers less).
+    pub ci95: [f64; 2],
+    /// Outliers by Tukey's fences.
+    pub outliers: crate::stats::Outliers,
 }
 
 impl Stats {
@@ -181,7 +187,14 @@ impl Stats {
             let rank = (q * (sorted.len() - 1) as f64).round() as usize;
             sorted[rank]
         };
-        Stats { median: at(0.5), p5: at(0.05), p95: at(0.95) }
+        let median = crate::stats::Estimate::median_of(&sorted);
+        let (median, ci95) = if sorted.is_empty() { (0.0, [0.0; 2]) } else { (median.estimate, median.ci95) };
+        Stats { median, p5: at(0.05), p95: at(0.95), ci95, outliers: crate::stats::Outliers::of(&sorted) }
+    }
+
+    /// The median's interval half-width as a fraction of the median.
+    pub fn relative_half_width(&self) -> f64 {
+        0.5 * (self.ci95[1] - self.ci95[0]) / self.median.abs().max(1e-12)
     }
 }
 
@@ -210,14 +223,33 @@ impl TimingReport {
         TimingReport { frames: frames.len(), passes, frame: Stats::of(&totals) }
     }
 
-    /// A small table: one line per pass and one for the frame.
+    /// A small table: one line per pass and one for the frame, the median with its 95 %
+    /// interval, the percentiles and the outliers; columns as wide as the longest name.
     pub fn table(&self) -> String {
+        let rows: Vec<(&str, &Stats)> =
+            self.passes.iter().map(|(n, s)| (n.as_str(), s)).chain([("frame", &self.frame)]).collect();
+        let width = rows.iter().map(|(n, _)| n.len()).max().unwrap_or(0).max(4);
         let mut out = format!(
-            "{:<14} {:>10} {:>10} {:>10}   (GPU ms over {} frame(s))\n",
-            "pass", "median", "p5", "p95", self.frames
+            "{:<width$} {:>10} {:>21} {:>10} {:>10} {:>8}   (GPU ms over {} frame(s))\n",
+            "pass", "median", "95% CI", "p5", "p95", "outliers", self.frames
         );
-        for (name, s) in self.passes.iter().map(|(n, s)| (n.as_str(), s)).chain([("frame", &self.frame)]) {
-            out.push_str(&format!("{:<14} {:>10.3} {:>10.3} {:>10.3}\n", name, s.median, s.p5, s.p95));
+        for (name, s) in rows {
+            let ci = format!("[{:.3}, {:.3}]", s.ci95[0], s.ci95[1]);
+            out.push_str(&format!(
+                "{:<width$} {:>10.3} {:>21} {:>10.3} {:>10.3} {:>8}\n",
+                name,
+                s.median,
+                ci,
+                s.p5,
+                s.p95,
+                s.outliers.total()
+            ));
+        }
+        if self.frames < crate::stats::MIN_SAMPLES_FOR_CI {
+            out.push_str(&format!(
+                "(fewer than {} frames: the interval is the whole range and covers the median less than 95 % of the time)\n",
+                crate::stats::MIN_SAMPLES_FOR_CI
+            ));
         }
         out.push_str(&format!("fps (1000 / median frame ms): {:.1}\n", 1000.0 / self.frame.median.max(1e-9)));
         out

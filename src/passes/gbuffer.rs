@@ -54,8 +54,10 @@ impl GpuMesh {
 
 /// The mesh's curvature per vertex on the GPU, and what it was made from.
 pub struct MeshCurvature {
-    /// One float per vertex: the vertex buffer of binding 1.
-    pub buffer: Buffer,
+    /// One float per vertex: the vertex buffer of binding 1; shared, so that a recorded
+    /// frame that draws it can keep it alive after a new radius replaces it
+    /// (Renderer::prepare_variants).
+    pub buffer: std::rc::Rc<Buffer>,
     /// The unsmoothed values (so another smoothing radius needs no new Laplacian).
     pub raw: Vec<f32>,
     /// The world-units radius they were smoothed over (NaN: values given by the caller).
