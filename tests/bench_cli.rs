@@ -55,6 +55,10 @@ fn render_timings_default_to_warm_measured_frames_and_write_samples() {
         assert!(at("device").to_lowercase().contains(&device.to_lowercase()), "{row:?}");
         assert_eq!(at("gbshade_version"), env!("CARGO_PKG_VERSION"));
         assert!(at("gbuffer_ms").parse::<f64>().unwrap() > 0.0, "{row:?}");
+        // The run's conditions in every row (caught: the load read after the render as
+        // before it too would still pass; the columns dropped would not).
+        assert!(at("cpus").parse::<u32>().unwrap() >= 1 && at("load_before").parse::<f64>().is_ok(), "{row:?}");
+        assert!(!at("llvmpipe_threads").is_empty(), "{row:?}");
     }
 
     // The JSON says what it measured, then the samples and their statistics.
@@ -73,6 +77,12 @@ fn render_timings_default_to_warm_measured_frames_and_write_samples() {
     assert_eq!(samples[0]["passes"][0]["name"], "gbuffer");
     assert!(samples[0]["cpu_wall_ms"].as_f64().unwrap() >= samples[0]["frame_ms"].as_f64().unwrap());
     assert!(value["stats"]["frame_ms"]["median"].as_f64().unwrap() > 0.0);
+    // Every statistic carries the median's interval; the file holds the run's conditions.
+    let ci = &value["stats"]["frame_ms"]["ci95"];
+    assert!(ci[0].as_f64().unwrap() <= value["stats"]["frame_ms"]["median"].as_f64().unwrap(), "{ci}");
+    let conditions = &value["conditions"];
+    assert!(conditions["load_before"].is_array() && conditions["load_after"].is_array(), "{conditions}");
+    assert!(conditions["warnings"].is_array() && conditions["device"].is_string(), "{conditions}");
 }
 
 #[test]

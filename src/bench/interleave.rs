@@ -155,12 +155,27 @@ pub fn measure(variants: &mut Variants, settings: &Settings, mut progress: impl 
             break;
         }
     }
-    run.block_medians = run.frames[0]
-        .chunks(DRIFT_BLOCK)
-        .filter(|c| c.len() == DRIFT_BLOCK)
-        .map(|c| Estimate::median_of(&c.iter().map(|f| f.frame_ms).collect::<Vec<_>>()).estimate)
-        .collect();
+    run.block_medians = block_medians(&run.frame_ms(0));
     Ok(run)
+}
+
+/// The median of each whole block of DRIFT_BLOCK consecutive values.
+pub fn block_medians(frame_ms: &[f64]) -> Vec<f64> {
+    frame_ms.chunks(DRIFT_BLOCK).filter(|c| c.len() == DRIFT_BLOCK).map(|c| Estimate::median_of(c).estimate).collect()
+}
+
+/// A sentence when block medians of one variant's frames (`block_medians`) moved by more
+/// than DRIFT_FACTOR: the machine's speed changed during the run.
+pub fn drift(block_medians: &[f64]) -> Option<String> {
+    let (lo, hi) = block_medians.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &m| (lo.min(m), hi.max(m)));
+    (block_medians.len() >= 2 && hi > DRIFT_FACTOR * lo).then(|| {
+        format!(
+            "the machine's speed changed during the run: the median frame over blocks of {DRIFT_BLOCK} frames \
+             ranged from {lo:.1} to {hi:.1} ms (x{:.2}); ratios from pairs of one round hold, single medians mix the \
+             speeds",
+            hi / lo
+        )
+    })
 }
 
 impl Run {
@@ -182,16 +197,7 @@ impl Run {
     /// A sentence when the machine's speed changed during the run (the first variant's
     /// median frame over blocks of DRIFT_BLOCK rounds moved by more than DRIFT_FACTOR).
     pub fn drift(&self) -> Option<String> {
-        let (lo, hi) = self.block_medians.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &m| (lo.min(m), hi.max(m)));
-        (self.block_medians.len() >= 2 && hi > DRIFT_FACTOR * lo).then(|| {
-            format!(
-                "the machine's speed changed during the run: the first variant's median frame over blocks of {} \
-                 rounds ranged from {lo:.1} to {hi:.1} ms (x{:.2}); ratios come from pairs within a round and hold, \
-                 single medians mix the speeds",
-                DRIFT_BLOCK,
-                hi / lo
-            )
-        })
+        drift(&self.block_medians)
     }
 }
 
@@ -284,11 +290,7 @@ mod tests {
             wall_ms: vec![vec![0.0; a.len()]; 2],
             seconds: 0.0,
             stop: Stop::Frames,
-            block_medians: a
-                .chunks(DRIFT_BLOCK)
-                .filter(|c| c.len() == DRIFT_BLOCK)
-                .map(|c| Estimate::median_of(c).estimate)
-                .collect(),
+            block_medians: block_medians(a),
         }
     }
 

@@ -266,7 +266,13 @@ pub fn markdown(records: &[LodRecord], device: &str, run: &RunOptions) -> String
 }
 
 /// Writes lod.csv, lod.json, lod.md and the chart (lod.png, lod.svg) into `dir`.
-pub fn write(dir: &Path, records: &[LodRecord], device: &str, run: &RunOptions) -> Result<Vec<PathBuf>> {
+pub fn write(
+    dir: &Path,
+    records: &[LodRecord],
+    conditions: &super::conditions::Conditions,
+    run: &RunOptions,
+) -> Result<Vec<PathBuf>> {
+    let device = &conditions.device;
     let csv_path = dir.join("lod.csv");
     write_text(&csv_path, &csv(records))?;
     let json_path = dir.join("lod.json");
@@ -280,6 +286,7 @@ pub fn write(dir: &Path, records: &[LodRecord], device: &str, run: &RunOptions) 
         "colour_tolerance": COLOUR_TOLERANCE,
         "max_sign_flips": AUTO_BOUND.max_sign_flips,
         "min_colour_within": AUTO_BOUND.min_colour_within,
+        "conditions": conditions,
         "records": records,
     });
     let text = serde_json::to_string_pretty(&json).map_err(|e| Error::Output(format!("lod.json: {e}")))?;

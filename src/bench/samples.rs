@@ -43,6 +43,8 @@ pub struct Context<'a> {
     pub warmup: u32,
     /// The parameters of the frames measured.
     pub params: &'a RenderParams,
+    /// What the machine was doing while they were measured.
+    pub conditions: &'a super::conditions::Conditions,
 }
 
 /// What was measured, as (column or key, value): the same in the CSV's leading columns and
@@ -65,7 +67,17 @@ fn described(out: &RenderOutput, context: &Context) -> Vec<(&'static str, serde_
         ("warmup", context.warmup.into()),
         ("frames", out.frame_times.len().into()),
         ("gbshade_version", env!("CARGO_PKG_VERSION").into()),
+        ("load_before", load(context.conditions.load_before)),
+        ("load_after", load(context.conditions.load_after)),
+        ("cpu_model", context.conditions.cpu_model.clone().unwrap_or_default().into()),
+        ("cpus", context.conditions.cpus.into()),
+        ("llvmpipe_threads", context.conditions.llvmpipe_threads.clone().into()),
     ]
+}
+
+/// The 1-minute load average, or null when it could not be read.
+fn load(l: Option<[f64; 3]>) -> serde_json::Value {
+    l.map(|l| serde_json::Value::from(l[0])).unwrap_or(serde_json::Value::Null)
 }
 
 /// The samples and their statistics as JSON: what was measured (`described`), every
@@ -87,6 +99,7 @@ pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
         described(out, context).into_iter().map(|(k, v)| (k.to_string(), v)).collect();
     let rest = serde_json::json!({
         "params": context.params,
+        "conditions": context.conditions,
         "timing": "GPU ms from timestamps (a pass runs from the previous pass's end to its own end); cpu_wall_ms: submit to fence",
         "samples": samples,
         "stats": {
@@ -138,6 +151,7 @@ pub fn csv(out: &RenderOutput, context: &Context) -> String {
         .iter()
         .map(|(_, v)| match v {
             serde_json::Value::String(s) => super::csv_field(s),
+            serde_json::Value::Null => String::new(),
             other => other.to_string(),
         })
         .collect();

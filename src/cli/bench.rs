@@ -4,6 +4,7 @@
 //! (their triangle counts are what they measure); `--lod` measures the simplification.
 
 use clap::Args;
+use gbshade::bench::conditions::Conditions;
 use gbshade::bench::{growth, lod, models, peer, table1};
 use gbshade::{output, Error, GpuOptions, Renderer};
 use std::path::PathBuf;
@@ -213,8 +214,10 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     if let Some(sweep) = &lod_sweep {
         eprintln!("lod: up to {} cells", sweep.cell_count());
         let t = Instant::now();
+        let began = Conditions::begin(renderer.gpu());
         let records = lod::run(&mut renderer, sweep)?;
-        for path in lod::write(&args.out, &records, renderer.device_name(), &sweep.run)? {
+        let conditions = began.end(t.elapsed().as_secs_f64(), None);
+        for path in lod::write(&args.out, &records, &conditions, &sweep.run)? {
             eprintln!("wrote {}", path.display());
         }
         eprintln!("lod: {:.1} s", t.elapsed().as_secs_f64());

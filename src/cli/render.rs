@@ -6,6 +6,8 @@ use super::args::{warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
 use super::stdout;
 use clap::Args;
+use gbshade::bench::conditions::Conditions;
+use gbshade::bench::interleave;
 use gbshade::output::{self, ImageKind};
 use gbshade::params::table::heading;
 use gbshade::params::{self, RenderParams};
@@ -337,7 +339,14 @@ pub fn run(
             if let Some(tile) = tile {
                 view.tile = tile;
             }
+            let timed = args.timings || args.timings_out.is_some();
+            let began = timed.then(|| Conditions::begin(renderer.gpu()));
+            let started = std::time::Instant::now();
             let out = renderer.render(&gpu_mesh, &view, &run)?;
+            let conditions = began.map(|c| {
+                let frame_ms: Vec<f64> = out.frame_times.iter().map(|f| f.frame_ms).collect();
+                c.end(started.elapsed().as_secs_f64(), interleave::drift(&interleave::block_medians(&frame_ms)))
+            });
             let label = match target {
                 Target::Files(files) => {
                     let path = &files[k as usize];
@@ -370,7 +379,8 @@ pub fn run(
                     out.width,
                     out.height
                 );
-                progress.suspend(|| stdout::print(&format!("{header}\n{}", out.timings.table())));
+                let summary = conditions.as_ref().map(|c| c.summary()).unwrap_or_default();
+                progress.suspend(|| stdout::print(&format!("{header}\n{}{summary}", out.timings.table())));
                 if let Some(residuals) = &out.poisson_residuals {
                     let cycles: Vec<String> = residuals.iter().map(|r| format!("{r:.3e}")).collect();
                     let line = format!("poisson residual (RMS, before cycle 1 then after each): {}", cycles.join(" "));
@@ -386,6 +396,7 @@ pub fn run(
                     driver: &driver,
                     warmup: run.warmup,
                     params: &view,
+                    conditions: conditions.as_ref().expect("measured with --timings-out"),
                 };
                 gbshade::bench::samples::write(path, &out, &context)?;
                 progress.note(&format!("wrote {}", path.display()));
