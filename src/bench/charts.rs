@@ -176,7 +176,7 @@ where
         .light_line_style(RGBColor(238, 238, 238))
         .x_labels(if matches!(axis, Axis::Kernel) { (x_hi - x_lo) as usize + 3 } else { 10 })
         .x_desc(axis.label())
-        .y_desc("GPU ms (median; frame: p5 to p95 bars)")
+        .y_desc("GPU ms (median; frame: p5 to p95, thick: the median's 95 % CI)")
         .x_label_formatter(&|v| match axis {
             // Only odd sizes exist; the ticks between them stay unlabelled.
             Axis::Kernel if (v - v.round()).abs() < 1e-6 && v.round() as i64 % 2 == 1 => format!("{v:.0}"),
@@ -203,11 +203,18 @@ where
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
         chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, color.filled()))).map_err(e)?;
     }
-    // The frame's spread: a vertical bar from p5 to p95 at each point.
+    // The frame's spread: a thin vertical bar from p5 to p95 at each point, and the
+    // median's 95 % interval as a thick one over it.
     chart
         .draw_series(points.iter().map(|r| {
             let x = axis.of(r);
             PathElement::new(vec![(x, r.frame_ms.p5), (x, r.frame_ms.p95)], BLACK.stroke_width(1))
+        }))
+        .map_err(e)?;
+    chart
+        .draw_series(points.iter().map(|r| {
+            let x = axis.of(r);
+            PathElement::new(vec![(x, r.frame_ms.ci95[0]), (x, r.frame_ms.ci95[1])], BLACK.stroke_width(4))
         }))
         .map_err(e)?;
     legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
