@@ -120,6 +120,10 @@ pub struct Gpu {
     pub allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     /// VK_KHR_surface and VK_KHR_swapchain, when a window was asked for (GpuOptions::window_extensions).
     pub presentation: Option<Presentation>,
+    /// VK_KHR_calibrated_timestamps or VK_EXT_calibrated_timestamps, enabled when the device
+    /// offers one with a DEVICE and a CLOCK_MONOTONIC(_RAW) domain: `Gpu::calibrate`
+    /// (gpu/calibration.rs) puts the GPU's timestamps on the CPU's clock for the trace.
+    pub calibrated_timestamps: Option<super::calibration::CalibratedTimestamps>,
     /// Also the messenger's user data: the Arc keeps the log where the pointer says until
     /// the messenger is destroyed in `drop`.
     validation: Option<Arc<ValidationLog>>,
@@ -421,6 +425,12 @@ impl Gpu {
             }
             extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
+        // Calibrated timestamps only where offered: without them the trace places each GPU
+        // frame at the end of its fence wait instead (src/trace.rs).
+        let calibrated = super::calibration::choose(&entry, &instance, physical_device);
+        if let Some((name, _)) = calibrated {
+            extensions.push(name.as_ptr());
+        }
         // Fragment stores: the fused shading pass stores k for the read-back.
         let features = vk::PhysicalDeviceFeatures::default().fragment_stores_and_atomics(true);
         let info = vk::DeviceCreateInfo::default()
@@ -448,6 +458,8 @@ impl Gpu {
             surface: ash::khr::surface::Instance::new(&entry, &instance),
             swapchain: ash::khr::swapchain::Device::new(&instance, &device),
         });
+        let calibrated_timestamps = calibrated
+            .map(|(name, domain)| super::calibration::CalibratedTimestamps::new(&instance, &device, name, domain));
         std::mem::forget(partial);
         let gpu = Gpu {
             _entry: entry,
@@ -469,6 +481,7 @@ impl Gpu {
             },
             allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             presentation,
+            calibrated_timestamps,
             validation,
         };
         gpu.set_name(gpu.queue, "queue");

@@ -1,6 +1,7 @@
 //! The Vulkan backend: everything that talks to ash, in small modules with one job each.
 
 pub mod access;
+pub mod calibration;
 pub mod commands;
 pub mod context;
 pub mod descriptors;
@@ -15,6 +16,7 @@ pub mod sync;
 pub mod timing;
 pub mod upload;
 
+pub use calibration::Calibration;
 pub use commands::Commands;
 pub use context::{list_devices, DeviceInfo, Gpu, GpuOptions, ValidationLog};
 pub use memory::{Buffer, Image, MemoryLocation};

@@ -31,6 +31,23 @@ pub struct FrameTimes {
     /// previous step's end to its own: never counted in `passes` or `frame_ms`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub viewer: Vec<PassTime>,
+    /// The device's timestamps the times come from, for a timeline (src/trace.rs); None
+    /// for times not read from one frame's timestamps (sums over tiles, tests).
+    #[serde(skip)]
+    pub ticks: Option<FrameTicks>,
+}
+
+/// A frame's timestamps in device ticks (the valid bits only), as `GpuTimer::read` took
+/// its times from them: each pass runs from the previous one's end (the first from the
+/// frame's begin) to its own end, so the passes' spans tile the frame.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameTicks {
+    /// The first scope's begin timestamp: the frame's start.
+    pub begin: u64,
+    /// Each pass's end timestamp, as `FrameTimes::passes`; the last is the frame's end.
+    pub pass_ends: Vec<u64>,
+    /// Each viewer step's end timestamp, as `FrameTimes::viewer`.
+    pub viewer_ends: Vec<u64>,
 }
 
 /// One pass's GPU time in one frame.
@@ -115,7 +132,7 @@ impl GpuTimer {
     pub fn read(&self) -> Result<FrameTimes> {
         let mut ticks = vec![0u64; 2 * self.scopes.len()];
         if ticks.is_empty() {
-            return Ok(FrameTimes { passes: Vec::new(), frame_ms: 0.0, viewer: Vec::new() });
+            return Ok(FrameTimes { passes: Vec::new(), frame_ms: 0.0, viewer: Vec::new(), ticks: None });
         }
         unsafe {
             self.gpu.device.get_query_pool_results(
@@ -126,6 +143,9 @@ impl GpuTimer {
             )
         }
         .vk("vkGetQueryPoolResults")?;
+        for t in &mut ticks {
+            *t &= self.valid_mask;
+        }
         let ms = |begin: u64, end: u64| {
             ((end & self.valid_mask).wrapping_sub(begin & self.valid_mask) & self.valid_mask) as f64 * self.ns_per_tick
                 / 1e6
@@ -150,10 +170,16 @@ fn frame_times(scopes: &[&'static str], viewer: &[bool], ticks: &[u64], ms: impl
     let (theirs, passes): (Vec<_>, Vec<_>) = times.partition(|(v, _)| *v);
     // The frame ends with its last pass; the viewer's steps come after it.
     let last = viewer.iter().rposition(|v| !v).map(|i| ticks[2 * i + 1]).unwrap_or(ticks[0]);
+    let ends = |of_viewer: bool| (0..scopes.len()).filter(move |&i| viewer[i] == of_viewer).map(|i| ticks[2 * i + 1]);
     FrameTimes {
         passes: passes.into_iter().map(|(_, p)| p).collect(),
         frame_ms: ms(ticks[0], last),
         viewer: theirs.into_iter().map(|(_, p)| p).collect(),
+        ticks: Some(FrameTicks {
+            begin: ticks[0],
+            pass_ends: ends(false).collect(),
+            viewer_ends: ends(true).collect(),
+        }),
     }
 }
 
@@ -240,5 +266,9 @@ mod tests {
         assert_eq!((t.viewer[0].name, t.viewer[0].ms), ("present", 3.0), "from the frame's end to the present's");
         let plain = frame_times(&["gbuffer", "shade"], &[false, false], &ticks[..4], |a, b| (b - a) as f64);
         assert_eq!((plain.frame_ms, plain.viewer.len()), (10.0, 0));
+        // The ticks the trace draws the passes with: from the previous pass's end (5, the
+        // shade's own begin timestamp, is not used), the viewer's apart.
+        let ticks = t.ticks.expect("read from timestamps");
+        assert_eq!(ticks, FrameTicks { begin: 0, pass_ends: vec![4, 10], viewer_ends: vec![13] });
     }
 }

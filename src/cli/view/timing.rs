@@ -185,6 +185,7 @@ mod tests {
             passes: passes.iter().map(|&(name, ms)| PassTime { name, ms }).collect(),
             frame_ms: passes.iter().map(|p| p.1).sum(),
             viewer: vec![PassTime { name: "present", ms: present }],
+            ticks: None,
         }
     }
 
