@@ -24,6 +24,7 @@ pub mod shader_constants;
 pub mod srgb;
 pub mod supersample;
 pub mod tiles;
+pub mod trace;
 
 pub use error::{Error, Result};
 pub use gpu::{GpuOptions, TimingReport};

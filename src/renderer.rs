@@ -372,6 +372,7 @@ impl Renderer {
 
     /// Uploads a validated mesh into device-local vertex and index buffers.
     pub fn upload(&self, mesh: &Mesh) -> Result<GpuMesh> {
+        let _span = crate::trace::span(crate::trace::Track::Load, "upload");
         mesh.validate().map_err(|m| Error::model("mesh", m))?;
         let vertices: Vec<[f32; 6]> =
             mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z]).collect();
@@ -480,7 +481,9 @@ impl Renderer {
             .listing;
         let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
         self.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
-        Ok((self.timer.read()?, listing))
+        let times = self.timer.read()?;
+        crate::trace::gpu_frame(&self.gpu, &times);
+        Ok((times, listing))
     }
 
     /// Validates `outer`, (re)makes the targets for its size (or `tile`'s rectangle of
@@ -494,6 +497,7 @@ impl Renderer {
         to: FrameUse,
     ) -> Result<RecordedFrame> {
         let FrameUse { window, panel, probe, readback, tile } = to;
+        let _span = crate::trace::span(crate::trace::Track::Record, "a frame");
         outer.validate()?;
         let n = outer.supersample.max(1);
         let params = outer.supersampled()?;
@@ -689,7 +693,8 @@ impl Renderer {
                 }
             }
             if summed.is_empty() {
-                summed = piece.frame_times.clone();
+                // Sums over the tiles: no one frame's timestamps (each tile's are in the trace).
+                summed = piece.frame_times.iter().map(|f| FrameTimes { ticks: None, ..f.clone() }).collect();
             } else {
                 for (sum, frame) in summed.iter_mut().zip(&piece.frame_times) {
                     sum.frame_ms += frame.frame_ms;
@@ -754,9 +759,15 @@ impl Renderer {
             let waited = submitted.elapsed();
             if i >= run.warmup {
                 wall_ms.push(waited.as_secs_f64() * 1e3);
-                measured.push(self.timer.read()?);
+                let times = self.timer.read()?;
+                crate::trace::gpu_frame(&self.gpu, &times);
+                measured.push(times);
+            } else if crate::trace::enabled() {
+                // Warm-up frames are not measured, but a trace shows every frame.
+                crate::trace::gpu_frame(&self.gpu, &self.timer.read()?);
             }
         }
+        let _span = crate::trace::span(crate::trace::Track::Readback, "read-back");
 
         fn readback(t: &frame::Target2d) -> Result<&Buffer> {
             let buffer = t.readback.as_ref().expect("targets read back have a readback buffer");

@@ -155,6 +155,29 @@ impl ParamArgs {
     }
 }
 
+/// Starts collecting the timeline `--trace` asks for (src/trace.rs), once its folder is
+/// checked (before any GPU work, like every output path); nothing without one.
+pub fn start_trace(path: Option<&std::path::Path>, process: &str) -> Result<(), gbshade::Error> {
+    if let Some(path) = path {
+        gbshade::output::prepare_file(path)?;
+        gbshade::trace::start(process);
+    }
+    Ok(())
+}
+
+/// Writes the timeline `start_trace` collected to `path`, warns when its GPU frames could
+/// not be calibrated to the CPU's clock, and says where it went unless `quiet`.
+pub fn finish_trace(path: Option<&std::path::Path>, quiet: bool) -> Result<(), gbshade::Error> {
+    let Some(path) = path else { return Ok(()) };
+    if let Some(warning) = gbshade::trace::finish(path)? {
+        warn(&warning);
+    }
+    if !quiet {
+        eprintln!("wrote {} (a trace: open it in https://ui.perfetto.dev)", path.display());
+    }
+    Ok(())
+}
+
 /// Prints one warning line on stderr.
 pub fn warn(message: &str) {
     eprintln!("gbshade: warning: {message}");

@@ -31,6 +31,10 @@ pub struct BatchArgs {
     /// Use the first Vulkan device whose name contains this, for every job.
     #[arg(long, value_name = "NAME")]
     pub device: Option<String>,
+    /// Write a timeline of every job's frames here (Chrome trace-event format, as `render
+    /// --trace`).
+    #[arg(long, value_name = "FILE.json")]
+    pub trace: Option<PathBuf>,
 }
 
 /// A job's flags parse with the render command's definitions.
@@ -140,7 +144,7 @@ impl Flags {
             .get_arguments()
             .filter(|a| !a.is_hide_set())
             .filter_map(|a| {
-                let key = a.get_long().filter(|&k| k != "help" && k != "device")?;
+                let key = a.get_long().filter(|&k| !matches!(k, "help" | "device" | "trace"))?;
                 let help = a.get_help().map(|h| h.to_string()).unwrap_or_default();
                 Some((key, summary_of(&help)))
             })
@@ -158,6 +162,9 @@ impl Flags {
         for (key, value) in keys {
             if key == "device" {
                 return Err("\"device\" is chosen once for the batch: gbshade batch --device NAME".into());
+            }
+            if key == "trace" {
+                return Err("\"trace\" is one file for the whole batch: gbshade batch --trace FILE.json".into());
             }
             let arg = self.arg(key).ok_or_else(|| {
                 let keys = self.keys().into_iter().map(|(key, _)| key);
@@ -213,6 +220,7 @@ pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
     let jobs = read_jobs(&args.file)?;
     let (shard, shards) = args.shard.unwrap_or((0, 1));
     let mine: Vec<&Job> = jobs.iter().filter(|j| j.index % shards == shard).collect();
+    super::args::start_trace(args.trace.as_deref(), "gbshade batch")?;
     let progress = Progress::new(0, quiet);
     progress.set_total(mine.len() as u64);
     let mut device = Device::new(args.device.clone());
@@ -231,6 +239,7 @@ pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
         results.push((job.index, result, start.elapsed()));
     }
     progress.finish();
+    let traced = super::args::finish_trace(args.trace.as_deref(), quiet);
     let failed = results.iter().filter(|(_, r, _)| r.is_err()).count();
     if !quiet {
         stdout::println(&summary(&results, shard, shards, jobs.len()));
@@ -239,7 +248,8 @@ pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
     if failed > 0 {
         return Err(Error::Output(format!("{failed} of {} jobs failed", results.len())));
     }
-    validation
+    validation?;
+    traced
 }
 
 /// The table printed at the end: per job, ok or the error, and its wall time.

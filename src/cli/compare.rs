@@ -28,6 +28,10 @@ pub struct CompareArgs {
     /// Output PNG; the variants' parameters and timings go to the same name with .json.
     #[arg(long, value_name = "FILE.png", default_value = "compare.png")]
     pub out: PathBuf,
+    /// Write a timeline of every variant's frames here (Chrome trace-event format, as
+    /// `render --trace`).
+    #[arg(long, value_name = "FILE.json")]
+    pub trace: Option<PathBuf>,
 }
 
 /// A variant's flags parse with the same definitions as the command line's.
@@ -106,6 +110,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     }
     warn_base_flags(&args.technique, &variants);
     output::prepare_png(&args.out)?;
+    super::args::start_trace(args.trace.as_deref(), "gbshade compare")?;
 
     let model = args.scene.single_model()?;
     // One mesh for every tile: simplified for the finest pixel of them, so every variant
@@ -192,5 +197,6 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         stdout::print(&text);
         eprintln!("wrote {} and {}", args.out.display(), json_path.display());
     }
+    super::args::finish_trace(args.trace.as_deref(), quiet)?;
     renderer.check_validation()
 }

@@ -56,6 +56,11 @@ pub struct RenderArgs {
     /// 2 warm-up frames by default; one image).
     #[arg(help_heading = heading::TIMING, long, value_name = "FILE.json|FILE.csv")]
     pub timings_out: Option<PathBuf>,
+    /// Write a timeline of the run here in the Chrome trace-event format (open it in
+    /// ui.perfetto.dev or chrome://tracing): every frame's GPU passes on the CPU's clock,
+    /// and the CPU's load, record, submit, wait, read-back and output.
+    #[arg(help_heading = heading::TIMING, long, value_name = "FILE.json")]
+    pub trace: Option<PathBuf>,
     /// Print the frame as recorded: each pass with the images it read and wrote and the
     /// barriers before it (stage / access / layout, from -> to).
     #[arg(help_heading = heading::OUTPUT, long)]
@@ -110,12 +115,16 @@ impl Device {
 
 /// `gbshade render`.
 pub fn command(args: RenderArgs, quiet: bool) -> Result<(), Error> {
+    super::args::start_trace(args.trace.as_deref(), "gbshade render")?;
     let mut device = Device::new(args.scene.device.clone());
     let progress = Progress::new(0, quiet);
     let result = run(&args, &mut device, &progress, true);
     progress.finish();
+    // The trace of a failed run is written too: it shows how far it got.
+    let traced = super::args::finish_trace(args.trace.as_deref(), quiet);
     result?;
-    device.finish()
+    device.finish()?;
+    traced
 }
 
 /// Where one model's views go.

@@ -83,9 +83,14 @@ impl Commands {
             .wait_semaphore_infos(&waits)
             .signal_semaphore_infos(&signals)];
         let fences = [self.fence.raw()];
+        // The trace's CPU spans of every submission (src/trace.rs): the submit, then the wait.
+        use crate::trace::{span, Track};
         unsafe {
+            let submitting = span(Track::Submit, what);
             self.gpu.device.reset_fences(&fences).vk("vkResetFences")?;
             self.gpu.device.queue_submit2(self.gpu.queue, &submit, self.fence.raw()).vk("vkQueueSubmit2")?;
+            drop(submitting);
+            let _waiting = span(Track::Wait, what);
             match self.gpu.device.wait_for_fences(&fences, true, FENCE_TIMEOUT_S * 1_000_000_000) {
                 Ok(()) => Ok(()),
                 Err(vk::Result::TIMEOUT) => Err(Error::Timeout { what, seconds: FENCE_TIMEOUT_S }),

@@ -65,6 +65,10 @@ pub struct ViewArgs {
     #[arg(help_heading = heading::TIMING, long, value_name = "N", default_value_t = timing::DEFAULT_FRAMES as u32,
         value_parser = clap::value_parser!(u32).range(2..=10_000))]
     pub timing_frames: u32,
+    /// Write a timeline of every frame shown here when the viewer ends (Chrome trace-event
+    /// format, as `render --trace`; the present and panel steps on the GPU track too).
+    #[arg(help_heading = heading::TIMING, long, value_name = "FILE.json")]
+    pub trace: Option<PathBuf>,
 }
 
 pub fn on_off(text: &str) -> Result<bool, String> {
@@ -112,5 +116,8 @@ pub fn command(args: ViewArgs, quiet: bool) -> Result<(), Error> {
         timing_graph: args.timing_graph,
         timing_frames: args.timing_frames as usize,
     };
-    app::run(options).map(|_| ())
+    super::args::start_trace(args.trace.as_deref(), "gbshade view")?;
+    let result = app::run(options).map(|_| ());
+    let traced = super::args::finish_trace(args.trace.as_deref(), quiet);
+    result.and(traced)
 }
