@@ -214,3 +214,144 @@ fn output_paths_that_cannot_be_used_are_refused_naming_the_path() {
     let out = gbshade(&["compare", "--out", "/proc/gbshade-no/x.png"]);
     assert_exit(&out, 1, "/proc/gbshade-no: cannot create the output folder");
 }
+
+/// The names `--timings` prints for the passes, in its table's order (between its header
+/// and the "frame" line).
+fn timings_names(stdout: &str) -> Vec<String> {
+    let lines: Vec<&str> = stdout.lines().collect();
+    let header = lines.iter().position(|l| l.starts_with("pass ")).expect("a timings table");
+    lines[header + 1..]
+        .iter()
+        .map(|l| l.split_whitespace().next().unwrap_or_default().to_string())
+        .take_while(|name| name != "frame")
+        .collect()
+}
+
+/// `render --frames 3 --trace` on lavapipe: the file is trace-event JSON whose tracks are
+/// all named; each frame's pass slices tile its GPU slice (sum within 1 %, each from the
+/// previous pass's end) and lie within that frame's submit-to-wait span on the CPU tracks,
+/// widened by the calibration's stated deviation (vkGetCalibratedTimestamps's
+/// maxDeviation: 1 ns on lavapipe); the frames follow each other; the passes carry the
+/// names `--timings` prints; the load, record, read-back and output tracks have the run's
+/// model, frame and image.
+///
+/// Mutations this catches (tried by hand, each failed this test):
+/// - a pass slice timed from its own begin timestamp (`FrameTicks` carrying each scope's
+///   begin and trace.rs `add_gpu_frame` starting each pass there; lavapipe writes a compute
+///   pass's begin late): the passes summed to 214.1 ms of a 218.1 ms frame, 1.8 % short;
+/// - the submit and wait spans on swapped tracks (commands.rs): the submissions are then
+///   numbered by the wait spans, and the third frame lay outside the span it was paired
+///   with.
+#[test]
+fn a_render_trace_puts_each_frames_passes_inside_its_submit_to_wait_span() {
+    let dir = common::output_dir("cli_outputs/trace_render");
+    let (png, trace) = (dir.join("t.png"), dir.join("t.json"));
+    let _ = std::fs::remove_file(&trace);
+    let device = common::test_device();
+    let args = [
+        "render",
+        "--size",
+        "64x48",
+        "--frames",
+        "3",
+        "--warmup",
+        "0",
+        "--timings",
+        "--device",
+        &device,
+        "--out",
+        s(&png),
+        "--trace",
+        s(&trace),
+    ];
+    let out = gbshade(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("warning"), "calibrated on lavapipe, no warning: {}", stderr(&out));
+    let t = common::trace::Trace::read(&trace);
+    eprintln!("stated deviation of the calibration: {} ns", t.deviation_us() * 1e3);
+    let frames = t.frames();
+    assert_eq!(frames.len(), 3, "one GPU frame a frame rendered");
+    let names = timings_names(&String::from_utf8_lossy(&out.stdout));
+    assert!(names.len() >= 2, "{names:?}");
+    for passes in common::trace::Trace::pass_names(&frames) {
+        assert_eq!(passes, names, "the passes as --timings names them");
+    }
+    let names_on = |track: &str| t.on(track).iter().map(|s| s.name.clone()).collect::<Vec<_>>();
+    assert!(names_on("CPU: load").contains(&"builtin:relief".to_string()), "{:?}", names_on("CPU: load"));
+    assert_eq!(names_on("CPU: record"), ["a frame"], "recorded once, submitted 3 times");
+    assert_eq!(names_on("CPU: read-back"), ["read-back"]);
+    assert_eq!(names_on("CPU: output"), ["t.png"]);
+    // The read-back follows the last frame's wait, the output the read-back.
+    let last_wait = t.on("CPU: wait (fence)").iter().map(|s| s.end).fold(0.0, f64::max);
+    assert!(t.on("CPU: read-back")[0].ts >= last_wait && t.on("CPU: output")[0].ts >= t.on("CPU: read-back")[0].end);
+}
+
+/// `compare --trace` and `batch --trace`: every variant's frames (each first rendered
+/// once untimed, then its timed frames) and every job's, in the order they ran, each
+/// holding the checks of a render's trace; a job file's "trace" key is refused (one file
+/// for the batch).
+///
+/// Mutations this catches (tried by hand, each failed this test): a pass slice timed from
+/// its own begin timestamp (as above: "shade starts where gbuffer ended" failed on the
+/// compare's frames), the submit and wait spans on swapped tracks (a frame's submission had
+/// no submit span), and the compare's trace finished before its timed loop (2 frames, the
+/// untimed ones, instead of 6). Meant to catch, not tried: a batch whose jobs each restart
+/// the trace (1 frame instead of 3).
+#[test]
+fn compare_and_batch_traces_hold_every_variants_and_jobs_frames() {
+    let dir = common::output_dir("cli_outputs/trace_compare_batch");
+    let device = common::test_device();
+    let (montage, trace) = (dir.join("c.png"), dir.join("c-trace.json"));
+    let _ = std::fs::remove_file(&trace);
+    let args = [
+        "compare",
+        "--size",
+        "32x24",
+        "--frames",
+        "2",
+        "--warmup",
+        "0",
+        "--device",
+        &device,
+        "-q",
+        "--variant",
+        "none: --technique none",
+        "--variant",
+        "RS: --technique rs",
+        "--out",
+        s(&montage),
+        "--trace",
+        s(&trace),
+    ];
+    let out = gbshade(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let t = common::trace::Trace::read(&trace);
+    let frames = t.frames();
+    let passes = common::trace::Trace::pass_names(&frames);
+    let shades: Vec<bool> = passes.iter().map(|p| p.iter().any(|n| n.starts_with("curvature"))).collect();
+    // The untimed first frame of each variant, then each variant's 2 timed frames.
+    assert_eq!(shades, [false, true, false, false, true, true], "{passes:?}");
+    let outputs: Vec<String> = t.on("CPU: output").iter().map(|s| s.name.clone()).collect();
+    assert_eq!(outputs, ["c.png", "c.json"]);
+
+    let jobs = dir.join("jobs.toml");
+    std::fs::write(
+        &jobs,
+        "[defaults]\nsize = \"32x24\"\n\n[[job]]\nmodel = \"builtin:sphere\"\nout = \"j0.png\"\n\n\
+         [[job]]\nmodel = \"builtin:torus\"\nout = \"j1.png\"\nframes = 2\n",
+    )
+    .unwrap();
+    let trace = dir.join("b-trace.json");
+    let _ = std::fs::remove_file(&trace);
+    let out = gbshade(&["batch", "-q", "--device", &device, "--trace", s(&trace), s(&jobs)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let t = common::trace::Trace::read(&trace);
+    assert_eq!(t.frames().len(), 3, "job 0's frame and job 1's two");
+    let loads: Vec<String> = t.on("CPU: load").iter().map(|s| s.name.clone()).filter(|n| n != "upload").collect();
+    assert_eq!(loads, ["builtin:sphere", "builtin:torus"]);
+    let outputs: Vec<String> = t.on("CPU: output").iter().map(|s| s.name.clone()).collect();
+    assert_eq!(outputs, ["j0.png", "j1.png"]);
+    std::fs::write(&jobs, "[[job]]\nmodel = \"builtin:sphere\"\ntrace = \"x.json\"\n").unwrap();
+    let out = gbshade(&["batch", "--device", &device, s(&jobs)]);
+    assert_exit(&out, 2, "one file for the whole batch");
+}

@@ -18,6 +18,9 @@
 //! Not caught: a pass recorded before the first or after the last scope; its cost falls
 //! outside the frame time, which stays below the wall time either way (pass_plan.rs checks
 //! which scopes a frame has).
+//!
+//! The trace (src/trace.rs, `--trace`): the GPU's frames on the CPU's clock through the
+//! calibration, each inside its own submit-to-wait span; see its test for the mutations.
 
 mod common;
 
@@ -91,5 +94,60 @@ fn passes_alone_are_the_frames_passes_and_validate() {
         assert_eq!(alone_names, frame_names, "{passes:?}");
         assert!(alone.iter().all(|(_, s)| s.median > 0.0), "{passes:?}: {alone:?}");
     }
+    common::finish(renderer);
+}
+
+/// The trace of a render on the shared renderer: lavapipe offers calibrated timestamps
+/// and gbshade enables them; each of 3 frames, and each of its passes, lies within that
+/// frame's submit-to-fence-wait span on the CPU's clock (widened by the deviation the
+/// driver states for the calibration, 1 ns on lavapipe); the passes' slices tile the
+/// frame (sum within 1 %, each from the previous one's end) and are the passes the timing
+/// report names; frames follow each other; a tiled frame gives each tile's frames.
+///
+/// Mutations this catches (tried by hand, each failed the test):
+/// - ticks mapped without the calibration's CPU time (`Calibration::to_cpu_ns` returning
+///   only the ticks since the pair times the period): the frames lay 1.5e9 us before their
+///   spans;
+/// - the calibration not enabled in src/gpu/context.rs (`choose` not called): the device
+///   check fails (and the file would say "not calibrated");
+/// - a pass slice drawn from its own begin timestamp (`FrameTicks` carrying each scope's
+///   begin and the trace starting each pass there; lavapipe writes a compute pass's begin
+///   late): the passes summed to 61.06 ms of a 62.63 ms frame, 2.5 % short.
+///
+/// Not caught here: the timestamp period (1 ns a tick on lavapipe), nor device ticks taken
+/// as CPU nanoseconds with the pair ignored (lavapipe's DEVICE domain is CLOCK_MONOTONIC);
+/// the unit tests of src/trace.rs and src/gpu/calibration.rs map a period of 2.5 and an
+/// offset pair.
+#[test]
+fn traced_frames_lie_in_their_submit_to_wait_spans_on_the_calibrated_clock() {
+    let mut renderer = common::renderer();
+    let calibrated = renderer.gpu().calibrated_timestamps.as_ref().map(|c| (c.extension, c.host_domain_name()));
+    assert!(calibrated.is_some(), "{} offers calibrated timestamps with CLOCK_MONOTONIC", renderer.device_name());
+    let pair = renderer.gpu().calibrate().expect("a calibration pair").expect("calibrated");
+    assert!(pair.max_deviation_ns.is_some(), "the driver states the pair's deviation");
+    let gpu_mesh = renderer.upload(&builtin::by_name("sphere").unwrap()).expect("upload");
+    let run = RunOptions { warmup: 0, frames: 3, read_buffers: false };
+    let params = RenderParams { width: 64, height: 48, technique: Technique::Gbs, ..Default::default() };
+    gbshade::trace::start("gbshade test");
+    let whole = renderer.render(&gpu_mesh, &params, &run);
+    // 4 tiles of 32x24 (with their halos), each rendered 3 times.
+    let tiled = renderer.render(&gpu_mesh, &RenderParams { tile: [32, 24], ..params.clone() }, &run);
+    let trace = gbshade::trace::take().expect("the trace started above");
+    let (whole, tiled) = (whole.expect("render"), tiled.expect("tiled render"));
+    let trace = common::trace::Trace::parse(trace.to_json());
+    eprintln!("calibration: {calibrated:?}, stated deviation {} ns", trace.deviation_us() * 1e3);
+    let frames = trace.frames();
+    assert_eq!(frames.len(), 3 + 3 * tiled.tiles.len(), "3 frames whole and 3 for each of {} tiles", tiled.tiles.len());
+    assert!(tiled.tiles.len() > 1, "the tiled render has tiles");
+    let names: Vec<String> = whole.timings.passes.iter().map(|(n, _)| n.clone()).collect();
+    for (i, passes) in common::trace::Trace::pass_names(&frames).iter().enumerate() {
+        assert_eq!(passes, &names, "frame {i}: the passes as the timing report names them");
+    }
+    // The trace's frames are the times the report summarizes (to the file's 1 ns).
+    for (frame, times) in frames.iter().zip(&whole.frame_times) {
+        let us = frame.slice.end - frame.slice.ts;
+        assert!((us - times.frame_ms * 1e3).abs() <= 2e-3, "{us} us against {} ms", times.frame_ms);
+    }
+    drop(gpu_mesh);
     common::finish(renderer);
 }

@@ -1020,3 +1020,40 @@ fn real_clicks_pick_a_technique_from_its_combo_box_and_a_drag_on_a_light_pad_tur
     xdotool(&x, &["key", "q"]);
     assert_clean(&viewer.finish());
 }
+
+/// `view --trace`: every frame shown is in the file, each checked as a render's (its
+/// passes tile it and lie within its own submit-to-wait span on the calibrated clock), with
+/// the viewer's `present` and `panel` steps on the GPU track after the frame, marked as
+/// the viewer's and inside the same span.
+///
+/// Mutations this catches (tried by hand, each failed this test): the trace not written
+/// when the viewer ends (no file), and `render_to_window_with` not adding its frames (the
+/// file said "no GPU frame was traced").
+#[test]
+fn a_viewer_trace_holds_every_frame_shown_with_the_viewers_steps_after_it() {
+    let x = Xvfb::start();
+    let out = dir("view-trace");
+    let (script, trace) = (out.join("trace.txt"), out.join("view-trace.json"));
+    let _ = std::fs::remove_file(&trace);
+    std::fs::write(&script, "wait 3\nquit\n").unwrap();
+    let args =
+        ["builtin:sphere", "--size", "96x72", "--script", script.to_str().unwrap(), "--trace", trace.to_str().unwrap()];
+    assert_clean(&Viewer::start(&x, &args).finish());
+    let t = common::trace::Trace::read(&trace);
+    let frames = t.frames();
+    assert!(frames.len() >= 3, "{} frames", frames.len());
+    let waits = t.on("CPU: wait (fence)");
+    for f in &frames {
+        let steps: Vec<&common::trace::Slice> = t
+            .on("GPU")
+            .into_iter()
+            .filter(|s| s.args["submission"] == f.submission && !s.args["viewer"].is_null())
+            .collect();
+        let names: Vec<&str> = steps.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names, ["present", "panel"], "frame {}", f.submission);
+        let wait = waits.iter().find(|w| w.args["submission"] == f.submission).expect("its wait");
+        let slack = t.deviation_us() + 1.5e-3;
+        assert!(steps[0].ts >= f.slice.end - 1.5e-3, "the present follows the frame");
+        assert!(steps[1].end <= wait.end + slack, "the panel's step ends before the wait does");
+    }
+}

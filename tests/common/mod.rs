@@ -5,6 +5,7 @@
 
 pub mod gltf;
 pub mod looks;
+pub mod trace;
 pub mod xvfb;
 
 use gbshade::params::RenderParams;
