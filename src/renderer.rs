@@ -383,6 +383,7 @@ impl Renderer {
 
     /// Uploads a validated mesh into device-local vertex and index buffers.
     pub fn upload(&self, mesh: &Mesh) -> Result<GpuMesh> {
+        let _span = crate::trace::span(crate::trace::Track::Load, "upload");
         mesh.validate().map_err(|m| Error::model("mesh", m))?;
         let vertices: Vec<[f32; 6]> =
             mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z]).collect();
@@ -495,7 +496,9 @@ impl Renderer {
             .listing;
         let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
         self.slot.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
-        Ok((self.slot.timer.read()?, listing))
+        let times = self.slot.timer.read()?;
+        crate::trace::gpu_frame(&self.gpu, &times);
+        Ok((times, listing))
     }
 
     /// Validates `outer`, (re)makes the targets for its size (or `tile`'s rectangle of
@@ -509,6 +512,7 @@ impl Renderer {
         to: FrameUse,
     ) -> Result<RecordedFrame> {
         let FrameUse { window, panel, probe, readback, tile } = to;
+        let _span = crate::trace::span(crate::trace::Track::Record, "a frame");
         outer.validate()?;
         let n = outer.supersample.max(1);
         let params = outer.supersampled()?;
@@ -704,7 +708,8 @@ impl Renderer {
                 }
             }
             if summed.is_empty() {
-                summed = piece.frame_times.clone();
+                // Sums over the tiles: no one frame's timestamps (each tile's are in the trace).
+                summed = piece.frame_times.iter().map(|f| FrameTimes { ticks: None, ..f.clone() }).collect();
             } else {
                 for (sum, frame) in summed.iter_mut().zip(&piece.frame_times) {
                     sum.frame_ms += frame.frame_ms;
@@ -766,10 +771,15 @@ impl Renderer {
             let waited = submitted.elapsed();
             if i >= run.warmup {
                 wall_ms.push(waited.as_secs_f64() * 1e3);
-                measured.push(self.slot.timer.read()?);
+                let times = self.slot.timer.read()?;
+                crate::trace::gpu_frame(&self.gpu, &times);
+                measured.push(times);
+            } else if crate::trace::enabled() {
+                // Warm-up frames are not measured, but a trace shows every frame.
+                crate::trace::gpu_frame(&self.gpu, &self.slot.timer.read()?);
             }
         }
-
+        let _span = crate::trace::span(crate::trace::Track::Readback, "read-back");
         read_output(self.slot.targets.as_ref().unwrap(), recorded, n, run.read_buffers, measured, wall_ms)
     }
 
@@ -817,7 +827,7 @@ impl Renderer {
                 _curvature: curvature,
             });
         }
-        Ok(Variants { prepared, _meshes: variants.iter().map(|(m, _)| *m).collect() })
+        Ok(Variants { prepared, gpu: self.gpu.clone(), _meshes: variants.iter().map(|(m, _)| *m).collect() })
     }
 }
 
@@ -826,6 +836,7 @@ impl Renderer {
 /// long as the recorded frames draw them.
 pub struct Variants<'m> {
     prepared: Vec<PreparedVariant>,
+    gpu: Arc<Gpu>,
     _meshes: Vec<&'m GpuMesh>,
 }
 
@@ -860,7 +871,9 @@ impl Variants<'_> {
         let submitted = std::time::Instant::now();
         slot.commands.submit_and_wait("an interleaved frame")?;
         let wall_ms = submitted.elapsed().as_secs_f64() * 1e3;
-        Ok((slot.timer.read()?, wall_ms))
+        let times = slot.timer.read()?;
+        crate::trace::gpu_frame(&self.gpu, &times);
+        Ok((times, wall_ms))
     }
 
     /// Variant `i`'s output once its last frame is done: the image that frame left, and

@@ -276,6 +276,7 @@ mod tests {
             passes: passes.iter().map(|&(name, ms)| crate::gpu::timing::PassTime { name, ms }).collect(),
             frame_ms: ms,
             viewer: Vec::new(),
+            ticks: None,
         }
     }
 

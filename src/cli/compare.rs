@@ -32,6 +32,10 @@ pub struct CompareArgs {
     /// Output PNG; the variants' parameters and timings go to the same name with .json.
     #[arg(long, value_name = "FILE.png", default_value = "compare.png")]
     pub out: PathBuf,
+    /// Write a timeline of every variant's frames here (Chrome trace-event format, as
+    /// `render --trace`).
+    #[arg(long, value_name = "FILE.json")]
+    pub trace: Option<PathBuf>,
 }
 
 /// A variant's flags parse with the same definitions as the command line's.
@@ -110,6 +114,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     }
     warn_base_flags(&args.technique, &variants);
     output::prepare_png(&args.out)?;
+    super::args::start_trace(args.trace.as_deref(), "gbshade compare")?;
 
     let model = args.scene.single_model()?;
     // One mesh for every tile: simplified for the finest pixel of them, so every variant
@@ -238,5 +243,6 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         stdout::print(&text);
         eprintln!("wrote {} and {}", args.out.display(), json_path.display());
     }
+    super::args::finish_trace(args.trace.as_deref(), quiet)?;
     renderer.check_validation()
 }
