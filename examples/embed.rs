@@ -30,7 +30,7 @@ fn main() -> Result<(), gbshade::Error> {
     params.validate()?;
 
     // read_buffers: also read back the G-buffer, n' and the curvature (RGBA32F each).
-    let run = RunOptions { warmup: 1, frames: 3, read_buffers: true };
+    let run = RunOptions { warmup: 1, frames: 3, read_buffers: true, stats: false };
     let frame = renderer.render(&gpu_mesh, &params, &run)?;
 
     // The image: RGBA8, sRGB-encoded, rows top to bottom.

@@ -21,7 +21,7 @@ fn gbuffer_ms(
     params: &RenderParams,
     frames: u32,
 ) -> Vec<f64> {
-    let run = RunOptions { warmup: 1, frames, read_buffers: false };
+    let run = RunOptions { warmup: 1, frames, read_buffers: false, stats: false };
     let out = renderer.render(mesh, params, &run).expect("render");
     out.frame_times.iter().map(|f| f.passes.iter().find(|p| p.name == "gbuffer").expect("gbuffer pass").ms).collect()
 }

@@ -36,7 +36,7 @@ fn main() {
         .unwrap_or((800, 600));
     let mesh = scene::load_model(model).expect("load");
     let mut renderer = Renderer::new(&GpuOptions::from_env(None)).expect("renderer");
-    let run = RunOptions { warmup: 0, frames: 1, read_buffers: true };
+    let run = RunOptions { warmup: 0, frames: 1, read_buffers: true, stats: false };
     let gbs = RenderParams { width: w, height: h, ..Default::default() };
     let none = RenderParams { technique: Technique::None, ..gbs.clone() };
     let full = renderer.upload(&mesh).unwrap();

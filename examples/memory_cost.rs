@@ -87,7 +87,7 @@ fn main() {
         let device_mib = mesh_mib + targets as f64 / (1u64 << 20) as f64;
         reset_peak();
         let start = Instant::now();
-        let run = RunOptions { warmup: 1, frames: 1, read_buffers: false };
+        let run = RunOptions { warmup: 1, frames: 1, read_buffers: false, stats: false };
         let out = renderer.render(&gpu_mesh, &params, &run).expect("render");
         let wall_s = start.elapsed().as_secs_f64();
         let host_mib = peak_resident_mib();

@@ -93,7 +93,8 @@ fn fig5(model: &str, out: &Path, options: &[String]) -> Result<(), Error> {
     let mesh = scene::load_model(model)?;
     let mut renderer = Renderer::new(&GpuOptions::from_env(None))?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    let frame = renderer.render(&gpu_mesh, &p, &RunOptions { warmup: 0, frames: 1, read_buffers: true })?;
+    let frame =
+        renderer.render(&gpu_mesh, &p, &RunOptions { warmup: 0, frames: 1, read_buffers: true, stats: false })?;
     let (n, s) = (frame.normal_depth.as_ref().unwrap(), frame.blurred.as_ref().unwrap());
     let e = frame.enhanced.as_ref().unwrap();
     let lambda = p.enhancement.sharpen;

@@ -119,7 +119,7 @@ pub fn image_diff(full: &RenderOutput, lod: &RenderOutput) -> Result<ImageDiff> 
 }
 
 /// The run of one check render: one frame, no warm-up, the buffers read back.
-const CHECK_RUN: RunOptions = RunOptions { warmup: 0, frames: 1, read_buffers: true };
+const CHECK_RUN: RunOptions = RunOptions { warmup: 0, frames: 1, read_buffers: true, stats: false };
 
 /// A view as the check renders it: at the final size without supersampling (the G-buffer
 /// and curvature at the image's own pixels, where the bound is stated).

@@ -31,11 +31,15 @@ pub struct RunOptions {
     pub frames: u32,
     /// Read the float buffers back too (G-buffer, n', curvature; for `--dump` and tests).
     pub read_buffers: bool,
+    /// Count each pass's pipeline statistics too (`--stats`: PassTime::counters,
+    /// TimingReport::counters), where the device can (DeviceProperties::pipeline_statistics;
+    /// elsewhere the frames are timed only). Off, a frame records no statistics query.
+    pub stats: bool,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { warmup: 0, frames: 1, read_buffers: false }
+        RunOptions { warmup: 0, frames: 1, read_buffers: false, stats: false }
     }
 }
 
@@ -121,6 +125,9 @@ pub struct Renderer {
     globals: vk::DescriptorSet,
     _globals_pool: Owned<vk::DescriptorPool>,
     _globals_layout: Owned<vk::DescriptorSetLayout>,
+    /// Whether the frames shown in a window (`render_to_window*`) count their passes'
+    /// pipeline statistics (`set_window_stats`, `gbshade view --stats`).
+    window_stats: bool,
     gpu: Arc<Gpu>,
 }
 
@@ -144,6 +151,8 @@ struct FrameUse<'a> {
     readback: bool,
     /// The rectangle of the whole frame this frame renders (tiled rendering).
     tile: Option<&'a Tile>,
+    /// Count the passes' pipeline statistics (RunOptions::stats).
+    stats: bool,
 }
 
 impl Renderer {
@@ -186,6 +195,7 @@ impl Renderer {
             globals,
             _globals_pool: pool,
             _globals_layout: globals_layout,
+            window_stats: false,
             gpu,
         })
     }
@@ -198,6 +208,14 @@ impl Renderer {
     /// The device, for tests and tools.
     pub fn gpu(&self) -> &Arc<Gpu> {
         &self.gpu
+    }
+
+    /// Whether the frames `render_to_window*` shows from now on count their passes'
+    /// pipeline statistics (as RunOptions::stats does for `render`). Returns whether they
+    /// will: false on a device without pipeline statistics queries.
+    pub fn set_window_stats(&mut self, on: bool) -> bool {
+        self.window_stats = on && self.gpu.properties.pipeline_statistics;
+        self.window_stats
     }
 
     /// How many pipelines each specialized pass has made so far (Passes::pipeline_counts).
@@ -248,7 +266,8 @@ impl Renderer {
         params: &RenderParams,
         run: &RunOptions,
     ) -> Result<Vec<(String, crate::gpu::Stats)>> {
-        let full = self.render(mesh, params, &RunOptions { warmup: 0, frames: 1, read_buffers: false })?;
+        let full =
+            self.render(mesh, params, &RunOptions { warmup: 0, frames: 1, read_buffers: false, stats: false })?;
         let params = &params.supersampled()?;
         let names: Vec<&'static str> =
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
@@ -476,7 +495,12 @@ impl Renderer {
         rendered: vk::Semaphore,
     ) -> Result<(FrameTimes, FrameListing)> {
         let listing = self
-            .record_frame(mesh, params, false, FrameUse { window: Some(window), panel, ..FrameUse::default() })?
+            .record_frame(
+                mesh,
+                params,
+                false,
+                FrameUse { window: Some(window), panel, stats: self.window_stats, ..FrameUse::default() },
+            )?
             .listing;
         let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
         self.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
@@ -493,7 +517,7 @@ impl Renderer {
         read_buffers: bool,
         to: FrameUse,
     ) -> Result<RecordedFrame> {
-        let FrameUse { window, panel, probe, readback, tile } = to;
+        let FrameUse { window, panel, probe, readback, tile, stats } = to;
         outer.validate()?;
         let n = outer.supersample.max(1);
         let params = outer.supersampled()?;
@@ -579,6 +603,7 @@ impl Renderer {
             gradient_anchor: params.gradient.anchor,
         };
         let cmd = self.commands.begin()?;
+        self.timer.set_counting(stats);
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.timer);
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
         let mut listing = rec.finish();
@@ -695,6 +720,10 @@ impl Renderer {
                     sum.frame_ms += frame.frame_ms;
                     for (s, p) in sum.passes.iter_mut().zip(&frame.passes) {
                         s.ms += p.ms;
+                        // --stats: the tiles' work, halos included.
+                        if let (Some(total), Some(tile)) = (s.counters.as_mut(), p.counters) {
+                            *total += tile;
+                        }
                     }
                 }
             }
@@ -741,8 +770,12 @@ impl Renderer {
         tile: Option<&Tile>,
     ) -> Result<RenderOutput> {
         let n = outer.supersample.max(1);
-        let RecordedFrame { camera, plan, listing, .. } =
-            self.record_frame(mesh, outer, run.read_buffers, FrameUse { readback: true, tile, ..FrameUse::default() })?;
+        let RecordedFrame { camera, plan, listing, .. } = self.record_frame(
+            mesh,
+            outer,
+            run.read_buffers,
+            FrameUse { readback: true, tile, stats: run.stats, ..FrameUse::default() },
+        )?;
         let targets = self.targets.as_ref().unwrap();
         let (piece_width, piece_height) = (targets.extent.width, targets.extent.height);
 

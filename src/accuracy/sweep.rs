@@ -479,7 +479,7 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
                 truths.entry(key).or_insert_with(|| truth::image(&scene.surface, &camera, job.size.0, job.size.1));
             costs.truth += started.elapsed().as_secs_f64();
             let started = clock();
-            let run = RunOptions { warmup: job.warmup, frames: job.frames, read_buffers: true };
+            let run = RunOptions { warmup: job.warmup, frames: job.frames, read_buffers: true, stats: false };
             let out = renderer.render(&gpu_mesh, &params, &run)?;
             costs.render += started.elapsed().as_secs_f64();
             let started = clock();

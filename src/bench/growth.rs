@@ -53,7 +53,7 @@ impl GrowthSweep {
             sizes: SIZES.to_vec(),
             kernels: vec![3, 5, 7, 9, 11, 13, 15],
             technique: Technique::Gbs,
-            run: RunOptions { warmup, frames, read_buffers: false },
+            run: RunOptions { warmup, frames, read_buffers: false, stats: false },
         }
     }
 

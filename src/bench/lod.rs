@@ -77,7 +77,7 @@ impl LodSweep {
             models,
             sizes: vec![(800, 600), (1024, 768)],
             cases: vec![Case::Off, Case::Auto, Case::Unchecked(lod::AUTO_PIXELS), Case::Budget(50_000)],
-            run: RunOptions { warmup, frames, read_buffers: true },
+            run: RunOptions { warmup, frames, read_buffers: true, stats: false },
         }
     }
 

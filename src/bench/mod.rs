@@ -63,6 +63,9 @@ pub struct PassRecord {
     /// Median pass time as a multiple of the cell's floor (present with `floor_ms`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub x_floor: Option<f64>,
+    /// The pass's pipeline statistics in one frame (`bench --stats`): the same every frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub counters: Option<crate::gpu::PassCounters>,
 }
 
 /// One cell of a sweep: one model, image size, kernel and technique.
@@ -246,6 +249,7 @@ pub fn measure(
             ms: (*stats).into(),
             alone_ms: alone.as_ref().and_then(|a| a.iter().find(|(n, _)| n == name).map(|(_, s)| *s)),
             x_floor: floor_ms.filter(|f| f.median > 0.0).map(|f| stats.median / f.median),
+            counters: out.timings.counters.iter().find(|(n, _)| n == name).map(|(_, c)| *c),
         })
         .collect();
     let uses_kernel = out.plan.curvature;
@@ -312,13 +316,16 @@ pub fn pass_order(records: &[Record]) -> Vec<&str> {
     names
 }
 
-/// The flat CSV of records: fixed columns, then each pass's median, p5, p95 (and alone
-/// and x-floor columns only when some record has them), passes in first-seen order; a
+/// The flat CSV of records: fixed columns, then each pass's median, p5, p95 (and alone,
+/// x-floor and, under `--stats`, the counters' columns `PASS_ia_vertices` ...
+/// `PASS_cs_invocations` only when some record has them), passes in first-seen order; a
 /// cell that lacks a pass leaves its columns empty.
 pub fn records_csv(records: &[Record]) -> String {
     let pass_names = pass_order(records);
     let has_floor = records.iter().any(|r| r.floor_ms.is_some());
     let has_alone = records.iter().any(|r| r.passes.iter().any(|p| p.alone_ms.is_some()));
+    let has_counters = records.iter().any(|r| r.passes.iter().any(|p| p.counters.is_some()));
+    let counter_columns = crate::gpu::PassCounters::COLUMNS;
     let mut header: Vec<String> = [
         "model",
         "model_path",
@@ -355,6 +362,9 @@ pub fn records_csv(records: &[Record]) -> String {
         if has_floor {
             header.push(format!("{name}_x_floor"));
         }
+        if has_counters {
+            header.extend(counter_columns.iter().map(|c| format!("{name}_{c}")));
+        }
     }
     let mut out = header.iter().map(|h| csv_field(h)).collect::<Vec<_>>().join(",") + "\n";
     let spread = |s: &Spread| vec![fmt(s.median), fmt(s.p5), fmt(s.p95)];
@@ -387,6 +397,10 @@ pub fn records_csv(records: &[Record]) -> String {
             }
             if has_floor {
                 row.push(p.and_then(|p| p.x_floor).map(|x| format!("{x:.3}")).unwrap_or_default());
+            }
+            if has_counters {
+                let values = p.and_then(|p| p.counters).map(|c| c.values().map(|v| v.to_string()));
+                row.extend(values.unwrap_or_default());
             }
         }
         out += &(row.join(",") + "\n");

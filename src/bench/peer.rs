@@ -159,7 +159,11 @@ pub fn run(renderer: &mut Renderer, cells: &PeerCells, command: &Path, dir: &Pat
                 ..Default::default()
             });
             params.enhancement.kernel = PEER_KERNEL;
-            let out = renderer.render(&gpu_mesh, &params, &RunOptions { warmup: 0, frames: 1, read_buffers: true })?;
+            let out = renderer.render(
+                &gpu_mesh,
+                &params,
+                &RunOptions { warmup: 0, frames: 1, read_buffers: true, stats: false },
+            )?;
             let cell = format!("{}-{width}x{height}", file_safe(&spec.label));
             let cell_dir = root.join(&cell);
             output::prepare_dir(&cell_dir)?;

@@ -1,7 +1,9 @@
 //! `render --timings-out FILE.json|.csv`: every measured frame's GPU pass times, GPU frame
 //! time and CPU submit-to-fence wall time, and their statistics, each file with what was
 //! measured (model, size, technique, estimator, kernel, pass layout, style, device, frames,
-//! gbshade's version) so that it can be read alone.
+//! gbshade's version) so that it can be read alone. Under `--stats`, each pass's pipeline
+//! statistics too: per frame and per pass in the JSON, a column per pass and counter in
+//! the CSV.
 
 use super::Spread;
 use crate::error::{Error, Result};
@@ -78,8 +80,14 @@ pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
         .enumerate()
         .map(|(i, (f, wall))| {
             // An array, not a map, so the passes keep the frame's order.
-            let passes: Vec<serde_json::Value> =
-                f.passes.iter().map(|p| serde_json::json!({ "name": p.name, "ms": p.ms })).collect();
+            let passes: Vec<serde_json::Value> = f
+                .passes
+                .iter()
+                .map(|p| match p.counters {
+                    Some(c) => serde_json::json!({ "name": p.name, "ms": p.ms, "counters": c }),
+                    None => serde_json::json!({ "name": p.name, "ms": p.ms }),
+                })
+                .collect();
             serde_json::json!({ "frame": i, "frame_ms": f.frame_ms, "cpu_wall_ms": wall, "passes": passes })
         })
         .collect();
@@ -94,7 +102,10 @@ pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
                 .timings
                 .passes
                 .iter()
-                .map(|(n, s)| serde_json::json!({ "name": n, "ms": Spread::from(*s) }))
+                .map(|(n, s)| match out.timings.counters.iter().find(|(c, _)| c == n) {
+                    Some((_, c)) => serde_json::json!({ "name": n, "ms": Spread::from(*s), "counters": c }),
+                    None => serde_json::json!({ "name": n, "ms": Spread::from(*s) }),
+                })
                 .collect::<Vec<_>>(),
             "frame_ms": Spread::from(out.timings.frame),
             "cpu_wall_ms": Spread::of(&out.wall_ms),
@@ -103,6 +114,13 @@ pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
     });
     if let serde_json::Value::Object(rest) = rest {
         top.extend(rest);
+    }
+    if !out.timings.counters.is_empty() {
+        top.insert(
+            "counters".into(),
+            "pipeline statistics per pass (--stats): exact counts, the same every frame; stats.passes holds the first frame's".into(),
+        );
+        top.insert("counters_differ".into(), out.timings.counters_differ.clone().into());
     }
     // A tiled frame: `samples` and `stats` are the tiles' sums; each tile's own statistics.
     if !out.tiles.is_empty() {
@@ -127,13 +145,16 @@ pub fn json(out: &RenderOutput, context: &Context) -> serde_json::Value {
 /// The samples as CSV, one row per measured frame and nothing else: what was measured
 /// (model, size, technique, ... as in the JSON) in the leading columns of every row, so
 /// that the files of several runs concatenate into one table; then `frame` (0, 1, ...),
-/// the GPU frame ms, the CPU wall ms and each pass's GPU ms. Statistics are the JSON's
-/// (`stats`), or the reader's own over the rows.
+/// the GPU frame ms, the CPU wall ms and each pass's GPU ms; under `--stats`, then each
+/// counted pass's counters (`PASS_ia_vertices`, ..., `PASS_cs_invocations`). Statistics are
+/// the JSON's (`stats`), or the reader's own over the rows.
 pub fn csv(out: &RenderOutput, context: &Context) -> String {
     let described = described(out, context);
     let mut header: Vec<String> = described.iter().map(|(k, _)| k.to_string()).collect();
     header.extend(["frame", "frame_ms", "cpu_wall_ms"].map(String::from));
     header.extend(out.timings.passes.iter().map(|(n, _)| format!("{n}_ms")));
+    let columns = crate::gpu::PassCounters::COLUMNS;
+    header.extend(out.timings.counters.iter().flat_map(|(n, _)| columns.iter().map(move |c| format!("{n}_{c}"))));
     let leading: Vec<String> = described
         .iter()
         .map(|(_, v)| match v {
@@ -146,6 +167,12 @@ pub fn csv(out: &RenderOutput, context: &Context) -> String {
         let mut row = leading.clone();
         row.extend([i.to_string(), format!("{:.4}", f.frame_ms), format!("{wall:.4}")]);
         row.extend(f.passes.iter().map(|p| format!("{:.4}", p.ms)));
+        if !out.timings.counters.is_empty() {
+            for p in f.passes.iter().filter(|p| out.timings.counters.iter().any(|(n, _)| n == p.name)) {
+                let values = p.counters.map(|c| c.values().map(|v| v.to_string())).unwrap_or_default();
+                row.extend(values);
+            }
+        }
         text += &(row.join(",") + "\n");
     }
     text

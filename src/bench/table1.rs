@@ -50,7 +50,7 @@ impl Sweep {
             techniques: vec![Technique::Rs, Technique::Gbs],
             original: true,
             passes: RenderParams::default().passes,
-            run: RunOptions { warmup, frames, read_buffers: false },
+            run: RunOptions { warmup, frames, read_buffers: false, stats: false },
         }
     }
 
@@ -371,6 +371,7 @@ fn thousands(n: u64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bench::PassRecord;
 
     #[test]
     fn the_paper_table_parses_whole() {
@@ -409,6 +410,49 @@ mod tests {
         // Without it, the paper's columns alone.
         let paper_only = markdown(&records[..3], "");
         assert!(!paper_only.contains("exaggerated"));
+    }
+
+    /// bench --stats: each pass's counters survive table1.json's round trip and become
+    /// the pass's counter columns in table1.csv, empty for a record that did not count.
+    /// Catches: the counters dropped by serde (a missing derive or skip), their columns
+    /// out of step with the header (tried: the counter values pushed before the pass's
+    /// times: the gbuffer_ms_median column read 921600, the first counter).
+    #[test]
+    fn a_pass_counters_go_to_the_json_and_the_csv() {
+        let counters = crate::gpu::PassCounters::from_results([921600, 307200, 197310, 307200, 307200, 4040208, 0]);
+        let spread = serde_json::json!({ "median": 2.0, "p5": 1.0, "p95": 3.0 });
+        let mut counted = record("gbs", Some(3), 40.0);
+        counted.passes = vec![PassRecord {
+            name: "gbuffer".into(),
+            ms: serde_json::from_value(spread).unwrap(),
+            alone_ms: None,
+            x_floor: None,
+            counters: Some(counters),
+        }];
+        let mut plain = counted.clone();
+        plain.passes[0].counters = None;
+        let json = serde_json::to_value(&counted).unwrap();
+        assert_eq!(json["passes"][0]["counters"]["input_assembly_primitives"], 307200);
+        assert!(serde_json::to_value(&plain).unwrap()["passes"][0].get("counters").is_none());
+        let back: Record = serde_json::from_value(json).unwrap();
+        assert_eq!(back.passes[0].counters, Some(counters));
+        let csv = records_csv(&[counted, plain]);
+        let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+        let at = |name: &str| rows[0].iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name}: {csv}"));
+        assert_eq!(rows[1][at("gbuffer_ms_median")], "2.0000");
+        assert_eq!(rows[1][at("gbuffer_ia_primitives")], "307200");
+        assert_eq!(rows[1][at("gbuffer_fs_invocations")], "4040208");
+        assert_eq!(rows[2][at("gbuffer_ia_primitives")], "", "a cell that did not count");
+        assert!(rows.iter().all(|r| r.len() == rows[0].len()), "{csv}");
+        assert!(!records_csv(&[plain_only()]).contains("_ia_"), "no counter columns without --stats");
+    }
+
+    /// A record of one pass that did not count.
+    fn plain_only() -> Record {
+        let mut r = record("rs", Some(3), 50.0);
+        let ms = serde_json::from_value(serde_json::json!({ "median": 2.0, "p5": 1.0, "p95": 3.0 })).unwrap();
+        r.passes = vec![PassRecord { name: "gbuffer".into(), ms, alone_ms: None, x_floor: None, counters: None }];
+        r
     }
 
     #[test]

@@ -135,13 +135,13 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     });
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false };
+    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false, stats: false };
     // Every tile warmed before any is timed: a variant's first render builds its pipelines
     // and (lavapipe) compiles their shaders at first dispatch, which --warmup frames inside
     // the timed render do not hide: the first tile's G-buffer read about 3x slower, whichever
     // variant came first.
     let made = |renderer: &Renderer| renderer.pipeline_counts().iter().map(|(_, n)| n).sum::<usize>();
-    let untimed = RunOptions { warmup: 0, frames: 1, read_buffers: false };
+    let untimed = RunOptions { warmup: 0, frames: 1, read_buffers: false, stats: false };
     for (_, params) in &variants {
         renderer.render(&gpu_mesh, params, &untimed)?;
     }

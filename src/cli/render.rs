@@ -309,6 +309,7 @@ pub fn run(
         // Float and 16-bit outputs need the float buffers: the linear colour, or a study
         // view's raw values.
         read_buffers: args.dump.is_some() || kind == ImageKind::Exr || args.png_depth == 16,
+        stats: false,
     };
 
     let mut written = Vec::new();

@@ -93,6 +93,9 @@ pub struct DeviceProperties {
     pub max_image_dimension_2d: u32,
     /// The most invocations in one workgroup.
     pub max_compute_work_group_invocations: u32,
+    /// Whether the pipelineStatisticsQuery feature is on (enabled whenever the device has
+    /// it): the timer's per-pass counters (`--stats`, gpu/timing.rs) need it.
+    pub pipeline_statistics: bool,
 }
 
 /// The instance, device, queue and allocator, shared by everything.
@@ -421,8 +424,13 @@ impl Gpu {
             }
             extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
-        // Fragment stores: the fused shading pass stores k for the read-back.
-        let features = vk::PhysicalDeviceFeatures::default().fragment_stores_and_atomics(true);
+        // Fragment stores: the fused shading pass stores k for the read-back. Pipeline
+        // statistics queries, where the device has them: the per-pass counters of --stats.
+        let available = unsafe { instance.get_physical_device_features(physical_device) };
+        let pipeline_statistics = available.pipeline_statistics_query == vk::TRUE;
+        let features = vk::PhysicalDeviceFeatures::default()
+            .fragment_stores_and_atomics(true)
+            .pipeline_statistics_query(pipeline_statistics);
         let info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_extension_names(&extensions)
@@ -466,6 +474,7 @@ impl Gpu {
                 timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
                 max_image_dimension_2d: props.limits.max_image_dimension2_d,
                 max_compute_work_group_invocations: props.limits.max_compute_work_group_invocations,
+                pipeline_statistics,
             },
             allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             presentation,

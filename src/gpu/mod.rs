@@ -19,4 +19,4 @@ pub use commands::Commands;
 pub use context::{list_devices, DeviceInfo, Gpu, GpuOptions, ValidationLog};
 pub use memory::{Buffer, Image, MemoryLocation};
 pub use object::Owned;
-pub use timing::{GpuTimer, Stats, TimingReport};
+pub use timing::{GpuTimer, PassCounters, Stats, TimingReport};

@@ -182,9 +182,9 @@ mod tests {
 
     fn frame(passes: &[(&'static str, f64)], present: f64) -> FrameTimes {
         FrameTimes {
-            passes: passes.iter().map(|&(name, ms)| PassTime { name, ms }).collect(),
+            passes: passes.iter().map(|&(name, ms)| PassTime { name, ms, counters: None }).collect(),
             frame_ms: passes.iter().map(|p| p.1).sum(),
-            viewer: vec![PassTime { name: "present", ms: present }],
+            viewer: vec![PassTime { name: "present", ms: present, counters: None }],
         }
     }
 
