@@ -214,3 +214,94 @@ fn output_paths_that_cannot_be_used_are_refused_naming_the_path() {
     let out = gbshade(&["compare", "--out", "/proc/gbshade-no/x.png"]);
     assert_exit(&out, 1, "/proc/gbshade-no: cannot create the output folder");
 }
+
+/// `render --stats` prints the pipeline statistics table and writes the counters into
+/// --timings-out: per frame and per pass in the JSON (the G-buffer's primitives are the
+/// triangles the file says were drawn), counter columns in the CSV only under --stats;
+/// `compare --stats` puts each variant's per-pass counters in its JSON.
+/// Catches: the counters left out of the samples or the statistics (a key missing), the
+/// CSV's counter columns out of step with its header, --stats not reaching RunOptions.
+/// Tried: samples.rs writing the per-pass statistics without their counters: the
+/// `stats.passes` check failed.
+#[test]
+fn render_stats_writes_the_counters_into_timings_out() {
+    let dir = common::output_dir("cli_outputs/stats");
+    let device = common::test_device();
+    let (png, json_path, csv_path) = (dir.join("r.png"), dir.join("t.json"), dir.join("t.csv"));
+    let base = ["render", "--model", "builtin:sphere", "--size", "64x48", "--device", &device, "--out", s(&png)];
+    let out = gbshade(&[&base[..], &["--stats", "--passes", "fused", "--timings-out", s(&json_path)]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let printed = String::from_utf8_lossy(&out.stdout).into_owned();
+    let table: Vec<&str> =
+        printed.lines().skip_while(|l| !l.starts_with("pass ")).take_while(|l| !l.is_empty()).collect();
+    assert!(table.len() >= 3 && table[0].contains("ia_primitives") && table[0].contains("cs_invocations"), "{printed}");
+    let widths: Vec<usize> = table.iter().map(|l| l.trim_end().len()).collect();
+    assert!(table.iter().any(|l| l.starts_with("curvature_v+shade ")), "{printed}");
+    assert!(widths[1..].iter().all(|&w| w == widths[1]), "aligned rows: {printed}");
+
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&json_path).unwrap()).unwrap();
+    let triangles = json["triangles"].as_u64().unwrap();
+    let samples = json["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 5, "the timed defaults");
+    for sample in samples {
+        for p in sample["passes"].as_array().unwrap() {
+            assert!(p["counters"].is_object(), "every pass of every frame: {p}");
+        }
+        let counts = |s: &serde_json::Value| -> Vec<serde_json::Value> {
+            s["passes"].as_array().unwrap().iter().map(|p| p["counters"].clone()).collect()
+        };
+        assert_eq!(counts(sample), counts(&samples[0]), "the same counts every frame");
+    }
+    let stats = json["stats"]["passes"].as_array().unwrap();
+    let gbuffer = stats.iter().find(|p| p["name"] == "gbuffer").unwrap();
+    assert_eq!(gbuffer["counters"]["input_assembly_primitives"].as_u64(), Some(triangles), "{gbuffer}");
+    assert!(stats.iter().all(|p| p["counters"].is_object()), "{stats:?}");
+    let shade = stats.iter().find(|p| p["name"] == "curvature_v+shade").unwrap();
+    assert!(shade["counters"]["fragment_shader_invocations"].as_u64() >= Some(64 * 48), "{shade}");
+
+    // The CSV: counter columns under --stats, and none without.
+    for (stats, columns) in [(true, 7), (false, 0)] {
+        let flags: &[&str] = if stats { &["--stats"] } else { &[] };
+        let out = gbshade(&[&base[..], flags, &["-q", "--frames", "2", "--timings-out", s(&csv_path)]].concat());
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let text = std::fs::read_to_string(&csv_path).unwrap();
+        let rows: Vec<Vec<String>> = text.lines().map(csv_fields).collect();
+        let header = &rows[0];
+        let at = |name: &str| header.iter().position(|h| h == name);
+        assert_eq!(header.iter().filter(|h| h.starts_with("gbuffer_") && !h.ends_with("_ms")).count(), columns);
+        assert!(rows.iter().all(|r| r.len() == header.len()), "{text}");
+        if stats {
+            let column = at("gbuffer_ia_primitives").expect("gbuffer_ia_primitives");
+            assert!(rows[1..].iter().all(|r| r[column] == triangles.to_string()), "{text}");
+        }
+    }
+
+    // compare --stats: each variant's counters in compare.json.
+    let montage = dir.join("c.png");
+    let args = ["compare", "--size", "32x24", "--frames", "1", "--warmup", "0", "--device", &device, "-q"];
+    let variants = ["--variant", "RS: --technique rs", "--variant", "GBS: --technique gbs", "--stats"];
+    let out = gbshade(&[&args[..], &variants, &["--out", s(&montage)]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(montage.with_extension("json")).unwrap()).unwrap();
+    for v in json["variants"].as_array().unwrap() {
+        let counters = v["counters"].as_array().unwrap_or_else(|| panic!("{v}"));
+        let passes = v["timings_ms"]["passes"].as_array().unwrap();
+        assert_eq!(counters.len(), passes.len(), "{v}");
+        assert!(counters.iter().any(|c| c["name"] == "gbuffer" && c["input_assembly_primitives"] == json["triangles"]));
+    }
+}
+
+/// A CSV line's fields (a quoted field may hold commas; the device's driver does).
+fn csv_fields(line: &str) -> Vec<String> {
+    let (mut fields, mut field, mut quoted) = (Vec::new(), String::new(), false);
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields.push(std::mem::take(&mut field)),
+            c => field.push(c),
+        }
+    }
+    fields.push(field);
+    fields
+}

@@ -446,6 +446,46 @@ fn the_live_timing_lists_the_passes_render_times_and_the_viewers_apart() {
     assert_ne!(lists[0], lists[1], "--technique none runs fewer passes");
 }
 
+/// `view --stats`: print-timings gives the last frame's pipeline statistics per pass, and
+/// for the technique's passes they are `render --stats`'s of the same state exactly (the
+/// same passes at the same size do the same work); the viewer's own steps are counted
+/// after them. Catches: the viewer's frames not counting (`set_window_stats` not reaching
+/// the recorded frame: no `counters`), counters taken from another frame or state than
+/// the one shown (tried: the viewer's frame recorded without `stats: self.window_stats`:
+/// no `counters` in the JSON).
+#[test]
+fn view_stats_prints_the_counters_render_stats_gives() {
+    let x = Xvfb::start();
+    let out = dir("view-stats");
+    let script = out.join("stats.txt");
+    std::fs::write(&script, "wait 2\nprint-timings\nquit\n").unwrap();
+    let args = ["builtin:torus", "--size", "160x120", "--stats", "--script", script.to_str().unwrap()];
+    let viewer = Viewer::start(&x, &args);
+    let state = viewer.next_stdout();
+    assert_clean(&viewer.finish());
+    let live: serde_json::Value = serde_json::from_str(&state).unwrap_or_else(|e| panic!("{e}: {state}"));
+    let path = out.join("render.json");
+    let result = Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(["render", "builtin:torus", "--size", "160x120", "--stats", "--device", &common::test_device()])
+        .arg("--out")
+        .arg(out.join("render.png"))
+        .arg("--timings-out")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(result.status.success(), "{}", common::stderr(&result));
+    let render: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let counters = live["counters"].as_array().unwrap_or_else(|| panic!("no counters: {state}"));
+    let passes = render["stats"]["passes"].as_array().unwrap();
+    assert_eq!(pass_names(&live["counters"])[passes.len()..], ["present", "panel"], "{state}");
+    for (ours, theirs) in counters.iter().zip(passes) {
+        let mut ours = ours.clone();
+        let name = ours.as_object_mut().and_then(|o| o.remove("name"));
+        assert_eq!(name.as_ref(), Some(&theirs["name"]), "the same passes in order: {state}");
+        assert_eq!(ours, theirs["counters"], "{name:?}: the viewer's counts against render's");
+    }
+}
+
 #[test]
 fn with_the_panel_shown_an_idle_window_draws_nothing() {
     let x = Xvfb::start();

@@ -160,6 +160,24 @@ pub fn warn(message: &str) {
     eprintln!("gbshade: warning: {message}");
 }
 
+/// Whether `--stats` (when `asked`) counts on `renderer`'s device: one warning naming the
+/// device when it has no pipeline statistics queries, and the run goes on with timings only.
+pub fn stats_on(renderer: &gbshade::Renderer, asked: bool) -> bool {
+    let on = asked && renderer.gpu().properties.pipeline_statistics;
+    if asked && !on {
+        warn(&no_stats(renderer.device_name()));
+    }
+    on
+}
+
+/// The warning `stats_on` gives.
+pub fn no_stats(device: &str) -> String {
+    format!(
+        "--stats: {device} has no pipeline statistics queries (Vulkan's pipelineStatisticsQuery feature); \
+         timings only"
+    )
+}
+
 /// A parser of whole numbers into the unsigned type T. A whole number that T cannot hold
 /// (a negative one, say) gets `check`'s message, the one validation gives, so that it
 /// names the allowed range rather than saying "not a whole number".

@@ -77,6 +77,11 @@ pub struct BenchArgs {
     /// The peer's command (run as COMMAND GBUFFER.exr --runs N --warmup W --out PNG).
     #[arg(long, value_name = "COMMAND", requires = "peer")]
     pub peer_command: Option<PathBuf>,
+    /// With --table1: count each cell's passes with pipeline statistics queries (as
+    /// render --stats), written as each pass's `counters` in table1.json and as counter
+    /// columns in table1.csv.
+    #[arg(long, requires = "table1")]
+    pub stats: bool,
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Error> {
@@ -152,6 +157,10 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     );
     let started = Instant::now();
     let mut table1_records = None;
+    let mut table1_sweep = table1_sweep;
+    if let Some(sweep) = table1_sweep.as_mut() {
+        sweep.run.stats = super::args::stats_on(&renderer, args.stats);
+    }
     if let Some(sweep) = &table1_sweep {
         eprintln!("table1: {} cells ({} model(s))", sweep.cell_count(), sweep.models.len());
         let t = Instant::now();

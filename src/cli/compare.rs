@@ -1,7 +1,7 @@
 //! `gbshade compare`: one scene rendered with several techniques or parameter sets into
 //! one labelled montage, with each variant's GPU timings from the same run.
 
-use super::args::{warn, ParamArgs, SceneArgs};
+use super::args::{stats_on, warn, ParamArgs, SceneArgs};
 use super::stdout;
 use super::suggest;
 use clap::{Args, CommandFactory, Parser};
@@ -28,6 +28,10 @@ pub struct CompareArgs {
     /// Output PNG; the variants' parameters and timings go to the same name with .json.
     #[arg(long, value_name = "FILE.png", default_value = "compare.png")]
     pub out: PathBuf,
+    /// Count each variant's passes with pipeline statistics queries (as render --stats):
+    /// printed as a table per variant and written to the JSON as each variant's `counters`.
+    #[arg(long)]
+    pub stats: bool,
 }
 
 /// A variant's flags parse with the same definitions as the command line's.
@@ -135,7 +139,8 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     });
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false, stats: false };
+    let stats = stats_on(&renderer, args.stats);
+    let run = RunOptions { warmup: args.scene.warmup, frames: args.scene.frames, read_buffers: false, stats };
     // Every tile warmed before any is timed: a variant's first render builds its pipelines
     // and (lavapipe) compiles their shaders at first dispatch, which --warmup frames inside
     // the timed render do not hide: the first tile's G-buffer read about 3x slower, whichever
@@ -162,6 +167,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             format!(" (passes at {}x{})", out.buffer_width, out.buffer_height)
         };
         text += &format!("\n{label}: {}x{}{passes_size}\n{}", out.width, out.height, out.timings.table());
+        text += &counters_text(&out.timings);
         report.push(serde_json::json!({
             "label": label,
             "params": params,
@@ -171,6 +177,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             "wall_seconds": seconds,
             "pipelines_made_while_timed": made(&renderer) - before,
         }));
+        add_counters(report.last_mut(), &out.timings);
         tiles.push(Tile { label: label.clone(), width: out.width, height: out.height, rgba: out.color });
     }
     // The files first, then what is printed: a closed or full stdout cannot cost them.
@@ -193,4 +200,22 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         eprintln!("wrote {} and {}", args.out.display(), json_path.display());
     }
     renderer.check_validation()
+}
+
+/// A variant's pipeline statistics table (--stats), or nothing when it did not count.
+fn counters_text(timings: &gbshade::TimingReport) -> String {
+    timings.counters_table().unwrap_or_default()
+}
+
+/// Puts a variant's per-pass counters (--stats) into its JSON record as `counters` (and
+/// `counters_differ` when some pass's counts were not the same every frame).
+fn add_counters(record: Option<&mut serde_json::Value>, timings: &gbshade::TimingReport) {
+    let Some(serde_json::Value::Object(record)) = record else { return };
+    if timings.counters.is_empty() {
+        return;
+    }
+    record.insert("counters".into(), gbshade::gpu::timing::counters_json(&timings.counters));
+    if !timings.counters_differ.is_empty() {
+        record.insert("counters_differ".into(), timings.counters_differ.clone().into());
+    }
 }

@@ -2,7 +2,7 @@
 //! PNG (8 or 16 bits), OpenEXR, animated PNG or GIF, on one device opened once. `gbshade
 //! batch` renders its jobs through the same `run`.
 
-use super::args::{warn, ParamArgs, SceneArgs};
+use super::args::{stats_on, warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
 use super::stdout;
 use clap::Args;
@@ -56,6 +56,13 @@ pub struct RenderArgs {
     /// 2 warm-up frames by default; one image).
     #[arg(help_heading = heading::TIMING, long, value_name = "FILE.json|FILE.csv")]
     pub timings_out: Option<PathBuf>,
+    /// Count each pass's work with pipeline statistics queries (input-assembly vertices and
+    /// primitives, vertex shader invocations, primitives into and out of clipping, fragment
+    /// and compute shader invocations) and print them, a line per pass; --timings-out
+    /// writes them too. Exact counts, the same every frame; a device without the queries
+    /// gets a warning and timings only.
+    #[arg(help_heading = heading::TIMING, long)]
+    pub stats: bool,
     /// Print the frame as recorded: each pass with the images it read and wrote and the
     /// barriers before it (stage / access / layout, from -> to).
     #[arg(help_heading = heading::OUTPUT, long)]
@@ -309,7 +316,7 @@ pub fn run(
         // Float and 16-bit outputs need the float buffers: the linear colour, or a study
         // view's raw values.
         read_buffers: args.dump.is_some() || kind == ImageKind::Exr || args.png_depth == 16,
-        stats: false,
+        stats: args.stats && stats_on(device.get()?, true),
     };
 
     let mut written = Vec::new();
@@ -362,21 +369,26 @@ pub fn run(
             if args.print_frame {
                 progress.suspend(|| stdout::print(&out.listing.to_string()));
             }
+            let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
+            let header = format!(
+                "{model} on {}: {} triangles, {}x{}{which}",
+                renderer.device_name(),
+                mesh.triangle_count(),
+                out.width,
+                out.height
+            );
             if args.timings {
-                let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
-                let header = format!(
-                    "{model} on {}: {} triangles, {}x{}{which}",
-                    renderer.device_name(),
-                    mesh.triangle_count(),
-                    out.width,
-                    out.height
-                );
                 progress.suspend(|| stdout::print(&format!("{header}\n{}", out.timings.table())));
                 if let Some(residuals) = &out.poisson_residuals {
                     let cycles: Vec<String> = residuals.iter().map(|r| format!("{r:.3e}")).collect();
                     let line = format!("poisson residual (RMS, before cycle 1 then after each): {}", cycles.join(" "));
                     progress.suspend(|| stdout::print(&line));
                 }
+            }
+            if let Some(table) = out.timings.counters_table() {
+                // Under --timings it follows the times, under their header.
+                let text = if args.timings { table } else { format!("{header}\n{table}") };
+                progress.suspend(|| stdout::print(&text));
             }
             if let Some(path) = &args.timings_out {
                 let driver = renderer.gpu().properties.driver.clone();

@@ -47,6 +47,8 @@ pub struct Options {
     pub timing_graph: bool,
     /// The frames the live timing covers.
     pub timing_frames: usize,
+    /// Count the passes' pipeline statistics in every frame shown (--stats).
+    pub stats: bool,
 }
 
 /// Set by the SIGINT handler; the event loop looks at it at least every `INTERRUPT_POLL`.
@@ -186,6 +188,8 @@ pub fn run_on(event_loop: EventLoop<()>, renderer: Renderer, options: Options) -
     }
     check_window_memory(&renderer, &mesh, &params, &options.limits)?;
     let mesh = renderer.upload(&mesh)?;
+    let stats = super::super::args::stats_on(&renderer, options.stats);
+    renderer.set_window_stats(stats);
     catch_interrupt();
     let inspector = Inspector::new(&params);
     let mut app = App {

@@ -79,6 +79,7 @@ pub fn run(
         panel,
         timing_graph: false,
         timing_frames: 120,
+        stats: false,
     };
     let (event_loop, mut renderer) = app::open(options.device.clone())?;
     // render first, then the viewer, then render again: the two renders' mean is what the

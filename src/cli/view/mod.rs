@@ -65,6 +65,11 @@ pub struct ViewArgs {
     #[arg(help_heading = heading::TIMING, long, value_name = "N", default_value_t = timing::DEFAULT_FRAMES as u32,
         value_parser = clap::value_parser!(u32).range(2..=10_000))]
     pub timing_frames: u32,
+    /// Count each pass's work with pipeline statistics queries (as render --stats): the
+    /// live timing shows the last frame's counters under its table, and print-timings
+    /// writes them.
+    #[arg(help_heading = heading::TIMING, long)]
+    pub stats: bool,
 }
 
 pub fn on_off(text: &str) -> Result<bool, String> {
@@ -111,6 +116,7 @@ pub fn command(args: ViewArgs, quiet: bool) -> Result<(), Error> {
         panel: args.panel,
         timing_graph: args.timing_graph,
         timing_frames: args.timing_frames as usize,
+        stats: args.stats,
     };
     app::run(options).map(|_| ())
 }

@@ -2,10 +2,12 @@
 //! (`FrameTimes`, the scopes `gbshade render --timings` reports), with the viewer's own
 //! scopes (present, panel) kept apart and never counted in the frame, the CPU's wall time
 //! of each frame, and when it was shown. The panel draws them (`ui`) as a rolling graph and
-//! a table of median and p95; `print-timings` prints the same numbers as JSON.
+//! a table of median and p95; `print-timings` prints the same numbers as JSON. Under
+//! `--stats`, the last frame's pipeline statistics per pass too (a table under the times;
+//! `counters` in the JSON): exact counts, so one frame's are the state's.
 
 use gbshade::gpu::timing::FrameTimes;
-use gbshade::gpu::Stats;
+use gbshade::gpu::{PassCounters, Stats};
 use gbshade::TimingReport;
 use std::collections::VecDeque;
 use std::time::Instant;
@@ -37,6 +39,9 @@ pub struct Summary {
     pub cpu: Stats,
     /// Frames shown per second over the history (meaningful while redrawing continuously).
     pub fps: f64,
+    /// The last frame's pipeline statistics, its passes' then the viewer's scopes' (--stats;
+    /// empty when it did not count).
+    pub counters: Vec<(String, PassCounters)>,
 }
 
 fn names(t: &FrameTimes) -> impl Iterator<Item = &'static str> + '_ {
@@ -80,7 +85,14 @@ impl History {
         let first = self.frames.front()?;
         let seconds = (last.at - first.at).as_secs_f64();
         let fps = if seconds > 0.0 { (self.frames.len() - 1) as f64 / seconds } else { 0.0 };
-        Some(Summary { frame: TimingReport::from_frames(&times), viewer, cpu, fps })
+        let counters = last
+            .times
+            .passes
+            .iter()
+            .chain(&last.times.viewer)
+            .filter_map(|p| p.counters.map(|c| (p.name.to_string(), c)))
+            .collect();
+        Some(Summary { frame: TimingReport::from_frames(&times), viewer, cpu, fps, counters })
     }
 
     /// Each pass's milliseconds over the frames held, oldest first, and the frame's.
@@ -97,12 +109,16 @@ impl Summary {
     /// The statistics as one JSON object: `frame` is `gbshade render`'s `timings_ms`
     /// (frame.json), `viewer` the viewer's own scopes apart from it.
     pub fn json(&self) -> serde_json::Value {
-        serde_json::json!({
+        let mut json = serde_json::json!({
             "timings_ms": self.frame,
             "viewer_ms": self.viewer,
             "cpu_ms": self.cpu,
             "fps": self.fps,
-        })
+        });
+        if !self.counters.is_empty() {
+            json["counters"] = gbshade::gpu::timing::counters_json(&self.counters);
+        }
+        json
     }
 }
 
@@ -172,6 +188,32 @@ pub fn ui(ui: &mut egui::Ui, history: &History) {
         row(ui, egui::RichText::new("CPU wall").italics(), &summary.cpu);
     });
     ui.label(format!("{:.1} frames shown a second; the viewer's scopes are not in the frame", summary.fps));
+    counters_ui(ui, &summary.counters);
+}
+
+/// The last frame's pipeline statistics (--stats): a row per pass, a column per counter.
+fn counters_ui(ui: &mut egui::Ui, counters: &[(String, PassCounters)]) {
+    if counters.is_empty() {
+        return;
+    }
+    ui.add_space(4.0);
+    ui.strong("pipeline statistics, last frame");
+    egui::ScrollArea::horizontal().id_salt("counters scroll").show(ui, |ui| {
+        egui::Grid::new("counters table").num_columns(1 + PassCounters::COLUMNS.len()).striped(true).show(ui, |ui| {
+            ui.strong("pass");
+            for c in PassCounters::COLUMNS {
+                ui.strong(c);
+            }
+            ui.end_row();
+            for (i, (name, c)) in counters.iter().enumerate() {
+                ui.label(egui::RichText::new(name).color(color(i)));
+                for v in c.values() {
+                    ui.monospace(v.to_string());
+                }
+                ui.end_row();
+            }
+        });
+    });
 }
 
 #[cfg(test)]
