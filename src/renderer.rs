@@ -31,11 +31,15 @@ pub struct RunOptions {
     pub frames: u32,
     /// Read the float buffers back too (G-buffer, n', curvature; for `--dump` and tests).
     pub read_buffers: bool,
+    /// Count each pass's pipeline statistics too (`--stats`: PassTime::counters,
+    /// TimingReport::counters), where the device can (DeviceProperties::pipeline_statistics;
+    /// elsewhere the frames are timed only). Off, a frame records no statistics query.
+    pub stats: bool,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { warmup: 0, frames: 1, read_buffers: false }
+        RunOptions { warmup: 0, frames: 1, read_buffers: false, stats: false }
     }
 }
 
@@ -117,6 +121,9 @@ pub struct Renderer {
     /// The one-pixel probe's host-visible texels (Renderer::probe_pixel).
     probe: Buffer,
     globals_layout: Owned<vk::DescriptorSetLayout>,
+    /// Whether the frames shown in a window (`render_to_window*`) count their passes'
+    /// pipeline statistics (`set_window_stats`, `gbshade view --stats`).
+    window_stats: bool,
     gpu: Arc<Gpu>,
 }
 
@@ -177,6 +184,8 @@ struct FrameUse<'a> {
     readback: bool,
     /// The rectangle of the whole frame this frame renders (tiled rendering).
     tile: Option<&'a Tile>,
+    /// Count the passes' pipeline statistics (RunOptions::stats).
+    stats: bool,
 }
 
 impl Renderer {
@@ -198,7 +207,14 @@ impl Renderer {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        Ok(Renderer { slot: FrameSlot::new(&gpu, &globals_layout, "frame")?, passes, probe, globals_layout, gpu })
+        Ok(Renderer {
+            slot: FrameSlot::new(&gpu, &globals_layout, "frame")?,
+            passes,
+            probe,
+            globals_layout,
+            window_stats: false,
+            gpu,
+        })
     }
 
     /// The device's name.
@@ -209,6 +225,14 @@ impl Renderer {
     /// The device, for tests and tools.
     pub fn gpu(&self) -> &Arc<Gpu> {
         &self.gpu
+    }
+
+    /// Whether the frames `render_to_window*` shows from now on count their passes'
+    /// pipeline statistics (as RunOptions::stats does for `render`). Returns whether they
+    /// will: false on a device without pipeline statistics queries.
+    pub fn set_window_stats(&mut self, on: bool) -> bool {
+        self.window_stats = on && self.gpu.properties.pipeline_statistics;
+        self.window_stats
     }
 
     /// How many pipelines each specialized pass has made so far (Passes::pipeline_counts).
@@ -259,7 +283,8 @@ impl Renderer {
         params: &RenderParams,
         run: &RunOptions,
     ) -> Result<Vec<(String, crate::gpu::Stats)>> {
-        let full = self.render(mesh, params, &RunOptions { warmup: 0, frames: 1, read_buffers: false })?;
+        let full =
+            self.render(mesh, params, &RunOptions { warmup: 0, frames: 1, read_buffers: false, stats: false })?;
         let params = &params.supersampled()?;
         let names: Vec<&'static str> =
             full.timings.passes.iter().filter_map(|(n, _)| self.passes.scope_name(n)).collect();
@@ -492,7 +517,12 @@ impl Renderer {
         rendered: vk::Semaphore,
     ) -> Result<(FrameTimes, FrameListing)> {
         let listing = self
-            .record_frame(mesh, params, false, FrameUse { window: Some(window), panel, ..FrameUse::default() })?
+            .record_frame(
+                mesh,
+                params,
+                false,
+                FrameUse { window: Some(window), panel, stats: self.window_stats, ..FrameUse::default() },
+            )?
             .listing;
         let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
         self.slot.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
@@ -511,7 +541,7 @@ impl Renderer {
         read_buffers: bool,
         to: FrameUse,
     ) -> Result<RecordedFrame> {
-        let FrameUse { window, panel, probe, readback, tile } = to;
+        let FrameUse { window, panel, probe, readback, tile, stats } = to;
         let _span = crate::trace::span(crate::trace::Track::Record, "a frame");
         outer.validate()?;
         let n = outer.supersample.max(1);
@@ -598,6 +628,7 @@ impl Renderer {
             gradient_anchor: params.gradient.anchor,
         };
         let cmd = self.slot.commands.begin()?;
+        self.slot.timer.set_counting(stats);
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.slot.timer);
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
         let mut listing = rec.finish();
@@ -715,6 +746,10 @@ impl Renderer {
                     sum.frame_ms += frame.frame_ms;
                     for (s, p) in sum.passes.iter_mut().zip(&frame.passes) {
                         s.ms += p.ms;
+                        // --stats: the tiles' work, halos included.
+                        if let (Some(total), Some(tile)) = (s.counters.as_mut(), p.counters) {
+                            *total += tile;
+                        }
                     }
                 }
             }
@@ -761,8 +796,12 @@ impl Renderer {
         tile: Option<&Tile>,
     ) -> Result<RenderOutput> {
         let n = outer.supersample.max(1);
-        let recorded =
-            self.record_frame(mesh, outer, run.read_buffers, FrameUse { readback: true, tile, ..FrameUse::default() })?;
+        let recorded = self.record_frame(
+            mesh,
+            outer,
+            run.read_buffers,
+            FrameUse { readback: true, tile, stats: run.stats, ..FrameUse::default() },
+        )?;
         let mut measured: Vec<FrameTimes> = Vec::with_capacity(run.frames as usize);
         let mut wall_ms = Vec::with_capacity(run.frames as usize);
         for i in 0..run.warmup + run.frames {
@@ -787,15 +826,25 @@ impl Renderer {
     /// (targets, command buffer, timestamp queries, uniforms), so that they can then be
     /// submitted in any order, one frame at a time (`Variants::submit`): what an
     /// interleaved measurement (bench::interleave) alternates. Each variant renders in one
-    /// piece; one that would need tiles is refused.
-    pub fn prepare_variants<'m>(&mut self, mesh: &'m GpuMesh, variants: &[RenderParams]) -> Result<Variants<'m>> {
+    /// piece; one that would need tiles is refused. With `stats`, every frame counts its
+    /// passes' pipeline statistics (`RunOptions::stats`).
+    pub fn prepare_variants<'m>(
+        &mut self,
+        mesh: &'m GpuMesh,
+        variants: &[RenderParams],
+        stats: bool,
+    ) -> Result<Variants<'m>> {
         let each: Vec<(&GpuMesh, &RenderParams)> = variants.iter().map(|p| (mesh, p)).collect();
-        self.prepare_variants_of(&each)
+        self.prepare_variants_of(&each, stats)
     }
 
     /// `prepare_variants` with a mesh of each variant's own (a triangle-count sweep
     /// interleaves levels of detail).
-    pub fn prepare_variants_of<'m>(&mut self, variants: &[(&'m GpuMesh, &RenderParams)]) -> Result<Variants<'m>> {
+    pub fn prepare_variants_of<'m>(
+        &mut self,
+        variants: &[(&'m GpuMesh, &RenderParams)],
+        stats: bool,
+    ) -> Result<Variants<'m>> {
         let mut prepared = Vec::with_capacity(variants.len());
         for (i, &(mesh, params)) in variants.iter().enumerate() {
             let mesh_bytes = mesh.vertices.size + mesh.indices.size;
@@ -815,7 +864,8 @@ impl Renderer {
             }
             let mut slot = FrameSlot::new(&self.gpu, &self.globals_layout, &format!("variant{}", i + 1))?;
             std::mem::swap(&mut self.slot, &mut slot);
-            let recorded = self.record_frame(mesh, params, false, FrameUse { readback: true, ..FrameUse::default() });
+            let recorded =
+                self.record_frame(mesh, params, false, FrameUse { readback: true, stats, ..FrameUse::default() });
             std::mem::swap(&mut self.slot, &mut slot);
             // The mesh's curvature this frame draws, kept for as long as the frame is: the
             // next variant may smooth it over another radius and replace it.

@@ -391,9 +391,12 @@ mod tests {
     /// lavapipe writes a compute pass's) is not among them.
     fn frame() -> FrameTimes {
         FrameTimes {
-            passes: vec![PassTime { name: "gbuffer", ms: 40e-6 * 2.5 }, PassTime { name: "shade", ms: 60e-6 * 2.5 }],
+            passes: vec![
+                PassTime { name: "gbuffer", ms: 40e-6 * 2.5, counters: None },
+                PassTime { name: "shade", ms: 60e-6 * 2.5, counters: None },
+            ],
             frame_ms: 100e-6 * 2.5,
-            viewer: vec![PassTime { name: "present", ms: 30e-6 * 2.5 }],
+            viewer: vec![PassTime { name: "present", ms: 30e-6 * 2.5, counters: None }],
             ticks: Some(FrameTicks { begin: 100, pass_ends: vec![140, 200], viewer_ends: vec![230] }),
         }
     }

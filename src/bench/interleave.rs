@@ -273,7 +273,10 @@ mod tests {
 
     fn frame(ms: f64, passes: &[(&'static str, f64)]) -> FrameTimes {
         FrameTimes {
-            passes: passes.iter().map(|&(name, ms)| crate::gpu::timing::PassTime { name, ms }).collect(),
+            passes: passes
+                .iter()
+                .map(|&(name, ms)| crate::gpu::timing::PassTime { name, ms, counters: None })
+                .collect(),
             frame_ms: ms,
             viewer: Vec::new(),
             ticks: None,

@@ -1,7 +1,7 @@
 //! `gbshade compare`: one scene rendered with several techniques or parameter sets into
 //! one labelled montage, with each variant's GPU timings from the same run.
 
-use super::args::{warn, MeasureArgs, ParamArgs, SceneArgs};
+use super::args::{stats_on, warn, MeasureArgs, ParamArgs, SceneArgs};
 use super::stdout;
 use super::suggest;
 use clap::{Args, CommandFactory, Parser};
@@ -36,6 +36,10 @@ pub struct CompareArgs {
     /// `render --trace`).
     #[arg(long, value_name = "FILE.json")]
     pub trace: Option<PathBuf>,
+    /// Count each variant's passes with pipeline statistics queries (as render --stats):
+    /// printed as a table per variant and written to the JSON as each variant's `counters`.
+    #[arg(long)]
+    pub stats: bool,
 }
 
 /// A variant's flags parse with the same definitions as the command line's.
@@ -149,8 +153,9 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     // afresh, so a change in the machine's speed falls on all of them, and each ratio to
     // the first variant comes from the pairs of frames of one round. The first round is
     // untimed: a variant's first frame compiles its shaders (lavapipe, at first dispatch).
+    let stats = stats_on(&renderer, args.stats);
     let made = |renderer: &Renderer| renderer.pipeline_counts().iter().map(|(_, n)| n).sum::<usize>();
-    let mut prepared = renderer.prepare_variants(&gpu_mesh, &views)?;
+    let mut prepared = renderer.prepare_variants(&gpu_mesh, &views, stats)?;
     let before = made(&renderer);
     let settings = args.measure.settings(args.scene.warmup, args.scene.frames);
     if !quiet {
@@ -184,6 +189,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             format!(" (passes at {}x{})", out.buffer_width, out.buffer_height)
         };
         text += &format!("\n{label}: {}x{}{passes_size}\n{}", out.width, out.height, out.timings.table());
+        text += &counters_text(&out.timings);
         if let Some(ratio) = &summary.ratio_to_first {
             text += &format!(
                 "frame against {first_label:?}: {} (95 % interval over {} paired rounds)\n",
@@ -201,6 +207,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             "wall_seconds": out.wall_ms.iter().sum::<f64>() / 1e3,
             "pipelines_made_while_timed": pipelines_made,
         }));
+        add_counters(report.last_mut(), &out.timings);
         tiles.push(Tile { label: label.clone(), width: out.width, height: out.height, rgba: out.color });
     }
     if let interleave::Stop::Limit { short } = &run.stop {
@@ -245,4 +252,22 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     }
     super::args::finish_trace(args.trace.as_deref(), quiet)?;
     renderer.check_validation()
+}
+
+/// A variant's pipeline statistics table (--stats), or nothing when it did not count.
+fn counters_text(timings: &gbshade::TimingReport) -> String {
+    timings.counters_table().unwrap_or_default()
+}
+
+/// Puts a variant's per-pass counters (--stats) into its JSON record as `counters` (and
+/// `counters_differ` when some pass's counts were not the same every frame).
+fn add_counters(record: Option<&mut serde_json::Value>, timings: &gbshade::TimingReport) {
+    let Some(serde_json::Value::Object(record)) = record else { return };
+    if timings.counters.is_empty() {
+        return;
+    }
+    record.insert("counters".into(), gbshade::gpu::timing::counters_json(&timings.counters));
+    if !timings.counters_differ.is_empty() {
+        record.insert("counters_differ".into(), timings.counters_differ.clone().into());
+    }
 }

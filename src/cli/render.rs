@@ -2,7 +2,7 @@
 //! PNG (8 or 16 bits), OpenEXR, animated PNG or GIF, on one device opened once. `gbshade
 //! batch` renders its jobs through the same `run`.
 
-use super::args::{warn, ParamArgs, SceneArgs};
+use super::args::{stats_on, warn, ParamArgs, SceneArgs};
 use super::progress::Progress;
 use super::stdout;
 use clap::Args;
@@ -63,6 +63,13 @@ pub struct RenderArgs {
     /// and the CPU's load, record, submit, wait, read-back and output.
     #[arg(help_heading = heading::TIMING, long, value_name = "FILE.json")]
     pub trace: Option<PathBuf>,
+    /// Count each pass's work with pipeline statistics queries (input-assembly vertices and
+    /// primitives, vertex shader invocations, primitives into and out of clipping, fragment
+    /// and compute shader invocations) and print them, a line per pass; --timings-out
+    /// writes them too. Exact counts, the same every frame; a device without the queries
+    /// gets a warning and timings only.
+    #[arg(help_heading = heading::TIMING, long)]
+    pub stats: bool,
     /// Print the frame as recorded: each pass with the images it read and wrote and the
     /// barriers before it (stage / access / layout, from -> to).
     #[arg(help_heading = heading::OUTPUT, long)]
@@ -320,6 +327,7 @@ pub fn run(
         // Float and 16-bit outputs need the float buffers: the linear colour, or a study
         // view's raw values.
         read_buffers: args.dump.is_some() || kind == ImageKind::Exr || args.png_depth == 16,
+        stats: args.stats && stats_on(device.get()?, true),
     };
 
     let mut written = Vec::new();
@@ -379,15 +387,15 @@ pub fn run(
             if args.print_frame {
                 progress.suspend(|| stdout::print(&out.listing.to_string()));
             }
+            let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
+            let header = format!(
+                "{model} on {}: {} triangles, {}x{}{which}",
+                renderer.device_name(),
+                mesh.triangle_count(),
+                out.width,
+                out.height
+            );
             if args.timings {
-                let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
-                let header = format!(
-                    "{model} on {}: {} triangles, {}x{}{which}",
-                    renderer.device_name(),
-                    mesh.triangle_count(),
-                    out.width,
-                    out.height
-                );
                 let summary = conditions.as_ref().map(|c| c.summary()).unwrap_or_default();
                 progress.suspend(|| stdout::print(&format!("{header}\n{}{summary}", out.timings.table())));
                 if let Some(residuals) = &out.poisson_residuals {
@@ -395,6 +403,11 @@ pub fn run(
                     let line = format!("poisson residual (RMS, before cycle 1 then after each): {}", cycles.join(" "));
                     progress.suspend(|| stdout::print(&line));
                 }
+            }
+            if let Some(table) = out.timings.counters_table() {
+                // Under --timings it follows the times, under their header.
+                let text = if args.timings { table } else { format!("{header}\n{table}") };
+                progress.suspend(|| stdout::print(&text));
             }
             if let Some(path) = &args.timings_out {
                 let driver = renderer.gpu().properties.driver.clone();

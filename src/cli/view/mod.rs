@@ -69,6 +69,11 @@ pub struct ViewArgs {
     /// format, as `render --trace`; the present and panel steps on the GPU track too).
     #[arg(help_heading = heading::TIMING, long, value_name = "FILE.json")]
     pub trace: Option<PathBuf>,
+    /// Count each pass's work with pipeline statistics queries (as render --stats): the
+    /// live timing shows the last frame's counters under its table, and print-timings
+    /// writes them.
+    #[arg(help_heading = heading::TIMING, long)]
+    pub stats: bool,
 }
 
 pub fn on_off(text: &str) -> Result<bool, String> {
@@ -115,6 +120,7 @@ pub fn command(args: ViewArgs, quiet: bool) -> Result<(), Error> {
         panel: args.panel,
         timing_graph: args.timing_graph,
         timing_frames: args.timing_frames as usize,
+        stats: args.stats,
     };
     super::args::start_trace(args.trace.as_deref(), "gbshade view")?;
     let result = app::run(options).map(|_| ());
