@@ -127,6 +127,37 @@ impl Estimate {
         }
     }
 
+    /// The median of `values` measured in epochs (the values up to each of `epoch_ends`,
+    /// in order), each with freshly allocated targets and command buffers: the interval is
+    /// the order statistics' over all values widened, where the epochs disagree more than
+    /// that allows, to the t interval of the epochs' medians (mean ± t(0.975, E-1) s / √E).
+    /// On this machine a pass's cost moves from one run to the next by more than the frames
+    /// of one run vary (the same pass, the same allocation, tens of seconds apart, and
+    /// another allocation), so an interval from one run's frames alone does not cover the
+    /// next run's estimate; the epochs' spread measures that variation inside the run.
+    pub fn over_epochs(values: &[f64], epoch_ends: &[usize]) -> Estimate {
+        let clean: Vec<f64> = values.iter().copied().filter(|v| !v.is_nan()).collect();
+        let mut e = Estimate::median_of(&clean);
+        let mut start = 0;
+        let medians: Vec<f64> = epoch_ends
+            .iter()
+            .filter_map(|&end| {
+                let end = end.min(values.len());
+                let epoch: Vec<f64> = values[start.min(end)..end].iter().copied().filter(|v| !v.is_nan()).collect();
+                start = end;
+                (!epoch.is_empty()).then(|| Estimate::median_of(&epoch).estimate)
+            })
+            .collect();
+        let k = medians.len();
+        if k >= 3 && e.ci_exact {
+            let mean = medians.iter().sum::<f64>() / k as f64;
+            let var = medians.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (k - 1) as f64;
+            let half = t_975(k - 1) * (var / k as f64).sqrt();
+            e.ci95 = [e.ci95[0].min(mean - half), e.ci95[1].max(mean + half)];
+        }
+        e
+    }
+
     /// The interval's half-width as a fraction of the estimate (0.02 is ±2 %).
     pub fn relative_half_width(&self) -> f64 {
         let half = 0.5 * (self.ci95[1] - self.ci95[0]);
@@ -162,9 +193,17 @@ pub struct Ratio {
 impl Ratio {
     /// b_i / a_i over the pairs (`a` and `b` the same length, pair i measured together).
     pub fn of_pairs(a: &[f64], b: &[f64]) -> Ratio {
+        Ratio::of_pairs_over_epochs(a, b, &[a.len()])
+    }
+
+    /// As `of_pairs`, the pairs measured in epochs that end at `epoch_ends` (rounds), whose
+    /// spread widens the interval (Estimate::over_epochs).
+    pub fn of_pairs_over_epochs(a: &[f64], b: &[f64], epoch_ends: &[usize]) -> Ratio {
         assert_eq!(a.len(), b.len(), "a ratio's samples come in pairs");
-        let ratios: Vec<f64> = a.iter().zip(b).filter(|(a, _)| **a > 0.0).map(|(a, b)| b / a).collect();
-        let ratio = Estimate::median_of(&ratios);
+        // A pair whose first frame took no time has no ratio; it stays in its epoch as NaN
+        // and is left out there.
+        let ratios: Vec<f64> = a.iter().zip(b).map(|(a, b)| if *a > 0.0 { b / a } else { f64::NAN }).collect();
+        let ratio = Estimate::over_epochs(&ratios, epoch_ends);
         Ratio { ratio, resolved: ratio.ci_exact && !ratio.covers(1.0) }
     }
 
@@ -200,6 +239,20 @@ pub fn median_ci_ranks(n: usize) -> (usize, usize) {
     }
     let l = l.min((n - 1) / 2);
     (l, n - 1 - l)
+}
+
+/// Student's t distribution's 97.5 % quantile for `df` degrees of freedom (two-sided 95 %).
+pub fn t_975(df: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+        2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::INFINITY,
+        1..=30 => TABLE[df - 1],
+        // The normal quantile with the first term of its expansion in 1/df.
+        _ => 1.959_964 * (1.0 + 1.0 / (4.0 * df as f64)) + 1.959_964f64.powi(3) / (4.0 * df as f64),
+    }
 }
 
 /// The values sorted, NaNs last.

@@ -329,9 +329,9 @@ fn compare_and_batch_traces_hold_every_variants_and_jobs_frames() {
     let frames = t.frames();
     let passes = common::trace::Trace::pass_names(&frames);
     let shades: Vec<bool> = passes.iter().map(|p| p.iter().any(|n| n.starts_with("curvature"))).collect();
-    // Three interleaved rounds (the untimed one, then 2 timed), each holding one frame of
-    // each variant, in the round's own order.
-    assert_eq!(shades.len(), 6, "{passes:?}");
+    // Two epochs of an untimed and a timed round (2 frames asked: an epoch each), each
+    // round holding one frame of each variant, in the round's own order.
+    assert_eq!(shades.len(), 8, "{passes:?}");
     for round in shades.chunks(2) {
         assert!(round[0] != round[1], "a round runs each variant once: {passes:?}");
     }

@@ -126,11 +126,13 @@ fn interleaved_variants_render_their_own_frames_and_alternate() {
         })
         .collect();
     let alone: Vec<_> = variants.iter().map(|p| renderer.render(&mesh, p, &RunOptions::default()).unwrap()).collect();
-    let mut prepared = renderer.prepare_variants(&mesh, &variants, false).unwrap();
-    let settings = Settings { warmup: 1, frames: 7, ..Default::default() };
+    let cells: Vec<_> = variants.iter().map(|p| (&mesh, p)).collect();
+    let settings = Settings { warmup: 1, frames: 7, epochs: 3, ..Default::default() };
     let mut seen = 0;
-    let run = interleave::measure(&mut prepared, &settings, |rounds, _| seen = rounds).unwrap();
+    let (run, prepared) =
+        interleave::measure(&mut renderer, &cells, false, &settings, |rounds, _| seen = rounds).unwrap();
     assert_eq!((run.rounds(), seen, &run.stop), (7, 7, &Stop::Frames));
+    assert_eq!(run.epoch_ends, [3, 6, 7], "7 rounds in epochs of 3");
     for order in &run.order {
         let mut sorted = order.clone();
         sorted.sort();
@@ -155,7 +157,8 @@ fn interleaved_variants_render_their_own_frames_and_alternate() {
     // With a precision no 7 frames of lavapipe reach and a round limit: the limit stops it
     // and names what is short.
     let strict = Settings { warmup: 0, frames: 6, precision: Some(1e-9), max_frames: 8, ..Default::default() };
-    let run = interleave::measure(&mut prepared, &strict, |_, _| {}).unwrap();
+    drop(prepared);
+    let (run, prepared) = interleave::measure(&mut renderer, &cells, false, &strict, |_, _| {}).unwrap();
     match &run.stop {
         Stop::Limit { short } => assert!(run.rounds() == 8 && !short.is_empty(), "{short:?}"),
         other => panic!("stopped for {other:?}"),

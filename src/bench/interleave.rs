@@ -16,7 +16,9 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::timing::FrameTimes;
-use crate::renderer::Variants;
+use crate::params::RenderParams;
+use crate::passes::GpuMesh;
+use crate::renderer::{Renderer, Variants};
 use crate::stats::{Estimate, Ratio, SplitMix64};
 use serde::Serialize;
 
@@ -37,13 +39,29 @@ pub struct Settings {
     pub max_frames: u32,
     /// The seed of the rounds' order (the same seed, the same order).
     pub seed: u64,
+    /// Epochs the measured rounds are split into, each with the variants prepared anew
+    /// (at least `frames` rounds in all; with `precision`, epochs of the same length are
+    /// added until it is reached). Fewer when `frames` is smaller.
+    pub epochs: u32,
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { warmup: 3, frames: 12, precision: None, max_seconds: 120.0, max_frames: 2000, seed: 0x6762_7368 }
+        Settings {
+            warmup: 3,
+            frames: 12,
+            precision: None,
+            max_seconds: 120.0,
+            max_frames: 2000,
+            seed: 0x6762_7368,
+            epochs: DEFAULT_EPOCHS,
+        }
     }
 }
+
+/// Epochs a run's measured rounds are split into by default: enough for a t interval of
+/// their spread (5 degrees of freedom), few enough that each holds several rounds.
+pub const DEFAULT_EPOCHS: u32 = 6;
 
 /// Measured rounds per block when looking for a speed change.
 pub const DRIFT_BLOCK: usize = 8;
@@ -60,6 +78,8 @@ pub struct Run {
     pub frames: Vec<Vec<FrameTimes>>,
     /// Per variant, the CPU wall ms of each measured round's frame.
     pub wall_ms: Vec<Vec<f64>>,
+    /// The rounds measured when each epoch ended (the last is `order.len()`).
+    pub epoch_ends: Vec<usize>,
     /// Seconds spent measuring (warm-up excluded).
     pub seconds: f64,
     /// Why measuring stopped, and which figures were short of the precision asked.
@@ -102,45 +122,77 @@ pub fn round_order(rng: &mut SplitMix64, n: usize) -> Vec<usize> {
     order
 }
 
-/// Measures `variants` in interleaved rounds as `settings` say: one untimed round, then
-/// `warmup` rounds, then the measured ones; `progress` is told after each measured round
-/// (rounds done, seconds so far).
-pub fn measure(variants: &mut Variants, settings: &Settings, mut progress: impl FnMut(usize, f64)) -> Result<Run> {
-    let n = variants.len();
+/// Measures `cells` (each a mesh and its parameters, counting pipeline statistics with
+/// `stats`) in interleaved rounds as `settings` say, in epochs: each epoch prepares the
+/// variants anew (Renderer::prepare_variants_of: targets, command buffers and timestamps
+/// allocated afresh, while the last epoch's still exist, so at other addresses) and runs
+/// one untimed round (the first epoch also compiles the shaders, and `warmup` rounds more)
+/// before its measured rounds. `progress` is told after each measured round (rounds done,
+/// seconds so far). Returns the run and the last epoch's variants, whose targets hold the
+/// last frame of each.
+pub fn measure<'m>(
+    renderer: &mut Renderer,
+    cells: &[(&'m GpuMesh, &RenderParams)],
+    stats: bool,
+    settings: &Settings,
+    mut progress: impl FnMut(usize, f64),
+) -> Result<(Run, Variants<'m>)> {
+    let n = cells.len();
     if n == 0 {
         return Err(Error::usage("nothing to measure: no variants"));
     }
     if settings.frames == 0 {
         return Err(Error::usage("--frames must be at least 1"));
     }
+    let epochs = settings.epochs.clamp(1, settings.frames);
+    let per_epoch = settings.frames.div_ceil(epochs) as usize;
     let mut rng = SplitMix64(settings.seed);
-    // One round more than `warmup`, always: a variant's first frame compiles its shaders
-    // (lavapipe compiles at first dispatch), which no measured frame should pay.
-    for _ in 0..=settings.warmup {
-        for i in round_order(&mut rng, n) {
-            variants.submit(i)?;
-        }
-    }
+    let mut variants = renderer.prepare_variants_of(cells, stats)?;
     let mut run = Run {
         order: Vec::new(),
         frames: vec![Vec::new(); n],
         wall_ms: vec![Vec::new(); n],
+        epoch_ends: Vec::new(),
         seconds: 0.0,
         stop: Stop::Frames,
         block_medians: Vec::new(),
     };
-    let started = std::time::Instant::now();
-    loop {
-        let order = round_order(&mut rng, n);
-        for &i in &order {
-            let (times, wall) = variants.submit(i)?;
-            run.frames[i].push(times);
-            run.wall_ms[i].push(wall);
+    let mut measuring = std::time::Duration::ZERO;
+    'epochs: for epoch in 0.. {
+        if epoch > 0 {
+            let fresh = renderer.prepare_variants_of(cells, stats)?;
+            variants = fresh;
         }
-        run.order.push(order);
-        run.seconds = started.elapsed().as_secs_f64();
+        // One untimed round each epoch: a variant's first frame compiles its shaders
+        // (lavapipe compiles at first dispatch) and touches its new targets' pages.
+        let untimed = if epoch == 0 { 1 + settings.warmup } else { 1 };
+        for _ in 0..untimed {
+            for i in round_order(&mut rng, n) {
+                variants.submit(i)?;
+            }
+        }
+        let started = std::time::Instant::now();
+        for _ in 0..per_epoch {
+            let order = round_order(&mut rng, n);
+            for &i in &order {
+                let (times, wall) = variants.submit(i)?;
+                run.frames[i].push(times);
+                run.wall_ms[i].push(wall);
+            }
+            run.order.push(order);
+            run.seconds = (measuring + started.elapsed()).as_secs_f64();
+            progress(run.order.len(), run.seconds);
+            let enough = run.order.len() >= settings.frames as usize;
+            if enough && settings.precision.is_some() && run.seconds >= settings.max_seconds {
+                break;
+            }
+            if enough && settings.precision.is_none() {
+                break;
+            }
+        }
+        measuring += started.elapsed();
+        run.epoch_ends.push(run.order.len());
         let rounds = run.order.len();
-        progress(rounds, run.seconds);
         if rounds < settings.frames as usize {
             continue;
         }
@@ -148,15 +200,15 @@ pub fn measure(variants: &mut Variants, settings: &Settings, mut progress: impl 
         let short = short_of(&summarize(&run), precision);
         if short.is_empty() {
             run.stop = Stop::Precision;
-            break;
+            break 'epochs;
         }
         if run.seconds >= settings.max_seconds || rounds >= settings.max_frames as usize {
             run.stop = Stop::Limit { short };
-            break;
+            break 'epochs;
         }
     }
     run.block_medians = block_medians(&run.frame_ms(0));
-    Ok(run)
+    Ok((run, variants))
 }
 
 /// The median of each whole block of DRIFT_BLOCK consecutive values.
@@ -189,9 +241,10 @@ impl Run {
         self.frames[v].iter().map(|f| f.frame_ms).collect()
     }
 
-    /// Variant `b` against variant `a` from each round's pair of frames.
+    /// Variant `b` against variant `a` from each round's pair of frames, the interval
+    /// widened by the epochs' spread (Estimate::over_epochs).
     pub fn ratio(&self, a: usize, b: usize) -> Ratio {
-        Ratio::of_pairs(&self.frame_ms(a), &self.frame_ms(b))
+        Ratio::of_pairs_over_epochs(&self.frame_ms(a), &self.frame_ms(b), &self.epoch_ends)
     }
 
     /// A sentence when the machine's speed changed during the run (the first variant's
@@ -212,11 +265,12 @@ pub fn summarize(run: &Run) -> Vec<Summary> {
                 .iter()
                 .enumerate()
                 .map(|(i, name)| {
-                    (name.to_string(), Estimate::median_of(&frames.iter().map(|f| f.passes[i].ms).collect::<Vec<_>>()))
+                    let ms: Vec<f64> = frames.iter().map(|f| f.passes[i].ms).collect();
+                    (name.to_string(), Estimate::over_epochs(&ms, &run.epoch_ends))
                 })
                 .collect();
             Summary {
-                frame: Estimate::median_of(&run.frame_ms(v)),
+                frame: Estimate::over_epochs(&run.frame_ms(v), &run.epoch_ends),
                 passes,
                 ratio_to_first: (v > 0).then(|| run.ratio(0, v)),
             }
@@ -292,6 +346,7 @@ mod tests {
             order: vec![vec![0, 1]; a.len()],
             frames,
             wall_ms: vec![vec![0.0; a.len()]; 2],
+            epoch_ends: vec![a.len()],
             seconds: 0.0,
             stop: Stop::Frames,
             block_medians: block_medians(a),

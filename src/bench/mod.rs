@@ -276,9 +276,8 @@ pub fn measure_interleaved(
     run: &RunOptions,
 ) -> Result<(Vec<Record>, interleave::Run, conditions::Conditions)> {
     let each: Vec<(&GpuMesh, &RenderParams)> = cells.iter().map(|(m, p)| (&m.gpu, p)).collect();
-    let mut prepared = renderer.prepare_variants_of(&each, run.stats)?;
     let began = conditions::Conditions::begin(renderer.gpu());
-    let measured = interleave::measure(&mut prepared, settings, |_, _| {})?;
+    let (measured, prepared) = interleave::measure(renderer, &each, run.stats, settings, |_, _| {})?;
     let conditions = began.end(measured.seconds, measured.drift());
     let outputs: Vec<_> = (0..cells.len())
         .map(|i| prepared.output(i, measured.frames[i].clone(), measured.wall_ms[i].clone()))

@@ -148,14 +148,17 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     });
     renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
     let gpu_mesh = renderer.upload(&mesh)?;
-    // Every variant recorded once into its own targets, then measured in interleaved
-    // rounds (bench::interleave): each round renders every variant once, in an order drawn
+    // Every variant recorded into its own targets, then measured in interleaved rounds
+    // (bench::interleave): each round renders every variant once, in an order drawn
     // afresh, so a change in the machine's speed falls on all of them, and each ratio to
-    // the first variant comes from the pairs of frames of one round. The first round is
-    // untimed: a variant's first frame compiles its shaders (lavapipe, at first dispatch).
+    // the first variant comes from the pairs of frames of one round; in epochs, each with
+    // the variants prepared anew, whose spread widens the intervals. Each epoch's first
+    // round is untimed: a variant's first frame compiles its shaders (lavapipe, at first
+    // dispatch) and touches its targets. Prepared once first, so that every pipeline is
+    // made before anything is timed.
     let stats = stats_on(&renderer, args.stats);
     let made = |renderer: &Renderer| renderer.pipeline_counts().iter().map(|(_, n)| n).sum::<usize>();
-    let mut prepared = renderer.prepare_variants(&gpu_mesh, &views, stats)?;
+    drop(renderer.prepare_variants(&gpu_mesh, &views, stats)?);
     let before = made(&renderer);
     let settings = args.measure.settings(args.scene.warmup, args.scene.frames);
     if !quiet {
@@ -173,7 +176,8 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
         );
     }
     let conditions = Conditions::begin(renderer.gpu());
-    let run = interleave::measure(&mut prepared, &settings, |_, _| {})?;
+    let cells: Vec<_> = views.iter().map(|p| (&gpu_mesh, p)).collect();
+    let (run, prepared) = interleave::measure(&mut renderer, &cells, stats, &settings, |_, _| {})?;
     let conditions = conditions.end(run.seconds, run.drift());
     let summaries = interleave::summarize(&run);
     let pipelines_made = made(&renderer) - before;
@@ -205,6 +209,9 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             "timings_ms": out.timings,
             "ratio_to_first": summary.ratio_to_first,
             "wall_seconds": out.wall_ms.iter().sum::<f64>() / 1e3,
+            // Round by round, so that a reader can pair them again: frame r of every variant
+            // was measured in round r (measurement.order gives each round's order).
+            "frame_ms_per_round": run.frame_ms(i),
             "pipelines_made_while_timed": pipelines_made,
         }));
         add_counters(report.last_mut(), &out.timings);
@@ -238,6 +245,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             "seconds": run.seconds,
             "precision": args.measure.precision.map(|p| p / 100.0),
             "stop": run.stop,
+            "order": run.order,
             "seed": settings.seed,
             "first_variant_block_medians_ms": run.block_medians,
         },
