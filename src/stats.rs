@@ -430,6 +430,34 @@ mod tests {
         assert_eq!(Outliers::of(&[1.0, 1.0, 1.0, 1.0, 1.0]).total(), 0);
     }
 
+    // Caught: the epochs ignored (the interval stays the frames' own, which holds neither
+    // epoch's centre), the t quantile replaced by 1.96 (half-width 0.76 of the right one),
+    // the epochs' spread divided by k instead of its root.
+    #[test]
+    fn epochs_that_disagree_widen_the_interval_to_their_t_interval() {
+        // Three epochs of 20 values each, centred on 1.00, 1.02 and 1.04, spread 0.001.
+        let mut rng = SplitMix64(9);
+        let values: Vec<f64> = (0..60).map(|i| 1.0 + 0.02 * (i / 20) as f64 + 0.001 * rng.normal()).collect();
+        let alone = Estimate::median_of(&values);
+        let e = Estimate::over_epochs(&values, &[20, 40, 60]);
+        assert_eq!(e.estimate, alone.estimate, "the same median");
+        // Epoch medians about 1.00, 1.02, 1.04: mean 1.02, s 0.02, t(0.975, 2) 4.303.
+        let half = 4.303 * 0.02 / 3f64.sqrt();
+        let got = 0.5 * (e.ci95[1] - e.ci95[0]);
+        assert!((got - half).abs() < 0.1 * half, "half-width {got} against {half}");
+        assert!(got > 3.0 * 0.5 * (alone.ci95[1] - alone.ci95[0]));
+        // Six epochs that agree (one distribution throughout) keep about the frames' own
+        // interval: never narrower, and the epochs' t interval (5 degrees of freedom) is
+        // of the same size.
+        let steady: Vec<f64> = (0..60).map(|_| 1.0 + 0.001 * rng.normal()).collect();
+        let a = Estimate::median_of(&steady);
+        let b = Estimate::over_epochs(&steady, &[10, 20, 30, 40, 50, 60]);
+        assert!(b.ci95[0] <= a.ci95[0] && b.ci95[1] >= a.ci95[1], "{a:?} {b:?}");
+        assert!((b.ci95[1] - b.ci95[0]) < 3.0 * (a.ci95[1] - a.ci95[0]), "{a:?} {b:?}");
+        assert_eq!(t_975(5), 2.571);
+        assert!((t_975(40) - 2.021).abs() < 0.002, "{}", t_975(40));
+    }
+
     #[test]
     fn the_generator_is_deterministic_and_shuffles_every_order() {
         let mut a = SplitMix64(1);
