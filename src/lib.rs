@@ -25,7 +25,7 @@ pub mod srgb;
 pub mod stats;
 pub mod supersample;
 pub mod tiles;
-pub mod trace;
+pub use gpu::trace;
 
 pub use error::{Error, Result};
 pub use gpu::{GpuOptions, TimingReport};

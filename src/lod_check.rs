@@ -251,7 +251,7 @@ pub fn load_for_views(
     lod: Lod,
     views: &[RenderParams],
 ) -> Result<(Mesh, LoadReport)> {
-    let _span = crate::trace::span(crate::trace::Track::Load, spec.to_string());
+    let _span = crate::gpu::trace::span(crate::gpu::trace::Track::Load, spec.to_string());
     let (mesh, dropped) = scene::load_model_with_crease(spec, limits, crease_degrees)?;
     let (mesh, lod) = apply(renderer, &mesh, lod, views, limits).map_err(|e| match e {
         Error::Model { message, .. } => Error::model(spec, message),

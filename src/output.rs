@@ -132,7 +132,7 @@ pub fn parent_dir(path: &Path) -> PathBuf {
 fn atomically(path: &Path, write: impl FnOnce(&mut File) -> Result<()>) -> Result<()> {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
     let tmp = parent_dir(path).join(format!(".{name}.tmp-{}", std::process::id()));
-    let _span = crate::trace::span(crate::trace::Track::Output, name.clone());
+    let _span = crate::gpu::trace::span(crate::gpu::trace::Track::Output, name.clone());
     let result = (|| {
         let mut file = File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
         write(&mut file)?;
@@ -294,16 +294,6 @@ pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
         let mut text = serde_json::to_string_pretty(value).map_err(|e| Error::Output(e.to_string()))?;
         text.push('\n');
         file.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
-    })
-}
-
-/// JSON on one line with a final newline, for files read by tools rather than people
-/// (the `--trace` timeline).
-pub fn write_json_compact(path: &Path, value: &serde_json::Value) -> Result<()> {
-    atomically(path, |file| {
-        let mut writer = BufWriter::new(file);
-        serde_json::to_writer(&mut writer, value).map_err(|e| Error::Output(e.to_string()))?;
-        writer.write_all(b"\n").and_then(|()| writer.flush()).map_err(|e| Error::io(path, e))
     })
 }
 

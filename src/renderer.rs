@@ -408,7 +408,7 @@ impl Renderer {
 
     /// Uploads a validated mesh into device-local vertex and index buffers.
     pub fn upload(&self, mesh: &Mesh) -> Result<GpuMesh> {
-        let _span = crate::trace::span(crate::trace::Track::Load, "upload");
+        let _span = crate::gpu::trace::span(crate::gpu::trace::Track::Load, "upload");
         mesh.validate().map_err(|m| Error::model("mesh", m))?;
         let vertices: Vec<[f32; 6]> =
             mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z]).collect();
@@ -527,7 +527,7 @@ impl Renderer {
         let wait = (acquired, vk::PipelineStageFlags2::ALL_TRANSFER);
         self.slot.commands.submit_and_wait_on("a frame shown in the window", Some(wait), Some(rendered))?;
         let times = self.slot.timer.read()?;
-        crate::trace::gpu_frame(&self.gpu, &times);
+        crate::gpu::trace::gpu_frame(&self.gpu, &times);
         Ok((times, listing))
     }
 
@@ -542,7 +542,7 @@ impl Renderer {
         to: FrameUse,
     ) -> Result<RecordedFrame> {
         let FrameUse { window, panel, probe, readback, tile, stats } = to;
-        let _span = crate::trace::span(crate::trace::Track::Record, "a frame");
+        let _span = crate::gpu::trace::span(crate::gpu::trace::Track::Record, "a frame");
         outer.validate()?;
         let n = outer.supersample.max(1);
         let params = outer.supersampled()?;
@@ -811,14 +811,14 @@ impl Renderer {
             if i >= run.warmup {
                 wall_ms.push(waited.as_secs_f64() * 1e3);
                 let times = self.slot.timer.read()?;
-                crate::trace::gpu_frame(&self.gpu, &times);
+                crate::gpu::trace::gpu_frame(&self.gpu, &times);
                 measured.push(times);
-            } else if crate::trace::enabled() {
+            } else if crate::gpu::trace::enabled() {
                 // Warm-up frames are not measured, but a trace shows every frame.
-                crate::trace::gpu_frame(&self.gpu, &self.slot.timer.read()?);
+                crate::gpu::trace::gpu_frame(&self.gpu, &self.slot.timer.read()?);
             }
         }
-        let _span = crate::trace::span(crate::trace::Track::Readback, "read-back");
+        let _span = crate::gpu::trace::span(crate::gpu::trace::Track::Readback, "read-back");
         read_output(self.slot.targets.as_ref().unwrap(), recorded, n, run.read_buffers, measured, wall_ms)
     }
 
@@ -922,7 +922,7 @@ impl Variants<'_> {
         slot.commands.submit_and_wait("an interleaved frame")?;
         let wall_ms = submitted.elapsed().as_secs_f64() * 1e3;
         let times = slot.timer.read()?;
-        crate::trace::gpu_frame(&self.gpu, &times);
+        crate::gpu::trace::gpu_frame(&self.gpu, &times);
         Ok((times, wall_ms))
     }
 

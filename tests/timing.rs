@@ -19,7 +19,7 @@
 //! outside the frame time, which stays below the wall time either way (pass_plan.rs checks
 //! which scopes a frame has).
 //!
-//! The trace (src/trace.rs, `--trace`): the GPU's frames on the CPU's clock through the
+//! The trace (src/gpu/trace.rs, `--trace`): the GPU's frames on the CPU's clock through the
 //! calibration, each inside its own submit-to-wait span; see its test for the mutations.
 //! The tests after the first two are `--stats`'s: each pass's pipeline statistics against
 //! the work it must do (exact counts, no thresholds); each names the mutations it caught.
@@ -187,7 +187,7 @@ fn interleaved_variants_render_their_own_frames_and_alternate() {
 ///
 /// Not caught here: the timestamp period (1 ns a tick on lavapipe), nor device ticks taken
 /// as CPU nanoseconds with the pair ignored (lavapipe's DEVICE domain is CLOCK_MONOTONIC);
-/// the unit tests of src/trace.rs and src/gpu/calibration.rs map a period of 2.5 and an
+/// the unit tests of src/gpu/trace.rs and src/gpu/calibration.rs map a period of 2.5 and an
 /// offset pair.
 #[test]
 fn traced_frames_lie_in_their_submit_to_wait_spans_on_the_calibrated_clock() {

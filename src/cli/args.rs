@@ -155,7 +155,7 @@ impl ParamArgs {
     }
 }
 
-/// Starts collecting the timeline `--trace` asks for (src/trace.rs), once its folder is
+/// Starts collecting the timeline `--trace` asks for (src/gpu/trace.rs), once its folder is
 /// checked (before any GPU work, like every output path); nothing without one.
 pub fn start_trace(path: Option<&std::path::Path>, process: &str) -> Result<(), gbshade::Error> {
     if let Some(path) = path {

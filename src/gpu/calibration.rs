@@ -1,10 +1,9 @@
 //! The GPU's timestamps on the CPU's clock: VK_KHR_calibrated_timestamps (or its EXT
 //! form) samples the device's timestamp counter and CLOCK_MONOTONIC (or
 //! CLOCK_MONOTONIC_RAW) together, and a `Calibration` maps any later timestamp tick to
-//! CLOCK_MONOTONIC nanoseconds with the timestamp period. The trace (src/trace.rs) puts
+//! CLOCK_MONOTONIC nanoseconds with the timestamp period. The trace (src/gpu/trace.rs) puts
 //! the GPU's passes beside the CPU's spans with it.
 
-use super::Gpu;
 use crate::error::{Result, VkResultExt};
 use ash::vk;
 
@@ -139,14 +138,14 @@ impl CalibratedTimestamps {
     }
 }
 
-impl Gpu {
-    /// A calibration pair taken now, or None when the device has no calibrated timestamps
-    /// (`Gpu::calibrated_timestamps`). A CLOCK_MONOTONIC_RAW pair is moved to
+impl CalibratedTimestamps {
+    /// A calibration pair taken now (`Gpu::calibrate` calls this with its device's
+    /// timestamp period and valid bits). A CLOCK_MONOTONIC_RAW pair is moved to
     /// CLOCK_MONOTONIC by reading both clocks around it (the difference is the time the
     /// kernel has slewed the clock by; the half-gap between the two reads is added to the
     /// stated deviation).
-    pub fn calibrate(&self) -> Result<Option<Calibration>> {
-        let Some(calibrated) = &self.calibrated_timestamps else { return Ok(None) };
+    pub fn calibrate(&self, timestamp_period: f32, valid_bits: u32) -> Result<Calibration> {
+        let calibrated = self;
         let info = [
             vk::CalibratedTimestampInfoKHR::default().time_domain(vk::TimeDomainKHR::DEVICE),
             vk::CalibratedTimestampInfoKHR::default().time_domain(calibrated.host_domain),
@@ -167,15 +166,14 @@ impl Gpu {
             cpu_ns = (cpu_ns as i128 + monotonic as i128 - raw as i128) as u64;
             deviation += (after - before).div_ceil(2);
         }
-        let valid_bits = self.properties.timestamp_valid_bits;
         let mask = if valid_bits >= 64 { u64::MAX } else { (1u64 << valid_bits) - 1 };
-        Ok(Some(Calibration {
+        Ok(Calibration {
             device_tick: stamps[0] & mask,
             cpu_ns,
-            ns_per_tick: self.properties.timestamp_period as f64,
+            ns_per_tick: timestamp_period as f64,
             valid_bits,
             max_deviation_ns: Some(deviation),
-        }))
+        })
     }
 }
 

@@ -83,8 +83,8 @@ impl Commands {
             .wait_semaphore_infos(&waits)
             .signal_semaphore_infos(&signals)];
         let fences = [self.fence.raw()];
-        // The trace's CPU spans of every submission (src/trace.rs): the submit, then the wait.
-        use crate::trace::{span, Track};
+        // The trace's CPU spans of every submission (src/gpu/trace.rs): the submit, then the wait.
+        use super::trace::{span, Track};
         unsafe {
             let submitting = span(Track::Submit, what);
             self.gpu.device.reset_fences(&fences).vk("vkResetFences")?;

@@ -429,7 +429,7 @@ impl Gpu {
             extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
         // Calibrated timestamps only where offered: without them the trace places each GPU
-        // frame at the end of its fence wait instead (src/trace.rs).
+        // frame at the end of its fence wait instead (src/gpu/trace.rs).
         let calibrated = super::calibration::choose(&entry, &instance, physical_device);
         if let Some((name, _)) = calibrated {
             extensions.push(name.as_ptr());
@@ -598,5 +598,15 @@ impl Drop for PartialGpu {
                 instance.destroy_instance(None);
             }
         }
+    }
+}
+
+impl Gpu {
+    /// A calibration pair taken now (gpu/calibration.rs), or None when the device has no
+    /// calibrated timestamps (`Gpu::calibrated_timestamps`).
+    pub fn calibrate(&self) -> Result<Option<super::calibration::Calibration>> {
+        let Some(calibrated) = &self.calibrated_timestamps else { return Ok(None) };
+        let p = &self.properties;
+        calibrated.calibrate(p.timestamp_period, p.timestamp_valid_bits).map(Some)
     }
 }

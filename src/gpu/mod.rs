@@ -14,6 +14,7 @@ pub mod shaders;
 pub mod swapchain;
 pub mod sync;
 pub mod timing;
+pub mod trace;
 pub mod upload;
 
 pub use calibration::Calibration;

@@ -126,7 +126,7 @@ pub struct FrameTimes {
     /// previous step's end to its own: never counted in `passes` or `frame_ms`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub viewer: Vec<PassTime>,
-    /// The device's timestamps the times come from, for a timeline (src/trace.rs); None
+    /// The device's timestamps the times come from, for a timeline (src/gpu/trace.rs); None
     /// for times not read from one frame's timestamps (sums over tiles, tests).
     #[serde(skip)]
     pub ticks: Option<FrameTicks>,

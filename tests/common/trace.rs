@@ -1,4 +1,4 @@
-//! Reads a `--trace` file (the Chrome trace-event format src/trace.rs writes) and checks
+//! Reads a `--trace` file (the Chrome trace-event format src/gpu/trace.rs writes) and checks
 //! what every trace of gbshade holds, for tests/timing.rs and tests/cli_outputs.rs.
 
 use serde_json::Value;

@@ -18,10 +18,10 @@
 //! slice runs from the previous pass's end to its own end, as its time does
 //! (gpu/timing.rs `frame_times`), so the passes' slices tile the frame's.
 
+use super::calibration::{cpu_now_ns, Calibration};
+use super::timing::FrameTimes;
+use super::Gpu;
 use crate::error::{Error, Result};
-use crate::gpu::calibration::{cpu_now_ns, Calibration};
-use crate::gpu::timing::FrameTimes;
-use crate::gpu::Gpu;
 use serde_json::{json, Value};
 use std::borrow::Cow;
 use std::path::Path;
@@ -289,9 +289,18 @@ impl Trace {
         })
     }
 
-    /// Writes the file (through a temporary file and a rename, as output.rs writes).
+    /// Writes the file through a temporary file and a rename, as output.rs writes its
+    /// files (not through it: output.rs's writes are traced, and the trace stays below
+    /// everything it traces).
     pub fn write(&self, path: &Path) -> Result<()> {
-        crate::output::write_json_compact(path, &self.to_json())
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "trace".into());
+        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        let text = serde_json::to_string(&self.to_json()).map_err(|e| Error::Output(e.to_string()))? + "\n";
+        let written = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+        written.map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            Error::io(path, e)
+        })
     }
 }
 
