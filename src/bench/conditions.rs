@@ -60,7 +60,8 @@ impl Conditions {
     pub fn end(mut self, seconds: f64, drift: Option<String>) -> Conditions {
         self.load_after = load_average();
         self.seconds = seconds;
-        self.warnings.extend(load_warning(self.load_before, self.load_after, self.cpus));
+        let own = self.llvmpipe_threads.split_whitespace().next().and_then(|n| n.parse().ok()).unwrap_or(1);
+        self.warnings.extend(load_warning(self.load_before, self.load_after, self.cpus, own));
         self.warnings.extend(drift);
         self
     }
@@ -87,14 +88,16 @@ impl Conditions {
     }
 }
 
-/// A warning when the 1-minute load average rose past the CPU count during the run, or
-/// was already past it: other work then shared the cores the device runs on.
-pub fn load_warning(before: Option<[f64; 3]>, after: Option<[f64; 3]>, cpus: usize) -> Option<String> {
+/// A warning when the 1-minute load average, before or after the run, was past what the
+/// run itself puts on the cores: the CPUs it may use, plus its own `threads` (llvmpipe's
+/// rasterizer threads count in the load while they run, and the previous run's in the
+/// average for a minute after). Beyond that, other work shared the cores.
+pub fn load_warning(before: Option<[f64; 3]>, after: Option<[f64; 3]>, cpus: usize, threads: usize) -> Option<String> {
     let worst = [before, after].iter().flatten().map(|l| l[0]).fold(f64::NAN, f64::max);
-    (worst > cpus as f64).then(|| {
+    (worst > (cpus + threads) as f64).then(|| {
         format!(
-            "the load average reached {worst:.2} on {cpus} CPUs: other work shared the cores, and the times may be \
-             slower and wider than on an idle machine"
+            "the load average reached {worst:.2} on {cpus} CPUs (this run's own {threads} rasterizer thread(s) \
+             included): other work shared the cores, and the times may be slower and wider than on an idle machine"
         )
     })
 }
@@ -133,14 +136,16 @@ mod tests {
     use super::*;
 
     // Caught: the warning from the 15-minute average (it reads 0.40 below), a comparison
-    // with the cores reversed.
+    // with the cores reversed, the run's own threads not allowed for (2.51 on 2 CPUs and
+    // 2 threads then warns).
     #[test]
     fn the_load_is_parsed_and_judged_against_the_cores() {
-        let l = parse_loadavg("2.51 1.02 0.40 3/211 4242\n").unwrap();
-        assert_eq!(l, [2.51, 1.02, 0.40]);
+        let l = parse_loadavg("4.51 1.02 0.40 3/211 4242\n").unwrap();
+        assert_eq!(l, [4.51, 1.02, 0.40]);
         assert!(parse_loadavg("nonsense").is_none());
-        assert!(load_warning(Some([0.1; 3]), Some(l), 2).unwrap().contains("2.51 on 2 CPUs"));
-        assert!(load_warning(Some([0.1; 3]), Some([1.9, 3.0, 3.0]), 2).is_none());
-        assert!(load_warning(None, None, 2).is_none());
+        assert!(load_warning(Some([0.1; 3]), Some(l), 2, 2).unwrap().contains("4.51 on 2 CPUs"));
+        assert!(load_warning(Some([4.2, 0.0, 0.0]), Some([0.1; 3]), 2, 2).is_some(), "already loaded before");
+        assert!(load_warning(Some([0.1; 3]), Some([2.51, 5.0, 5.0]), 2, 2).is_none(), "the run's own load");
+        assert!(load_warning(None, None, 2, 2).is_none());
     }
 }
