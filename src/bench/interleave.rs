@@ -158,7 +158,7 @@ pub fn measure<'m>(
         block_medians: Vec::new(),
     };
     let mut measuring = std::time::Duration::ZERO;
-    'epochs: for epoch in 0.. {
+    for epoch in 0.. {
         if epoch > 0 {
             let fresh = renderer.prepare_variants_of(cells, stats)?;
             variants = fresh;
@@ -182,11 +182,10 @@ pub fn measure<'m>(
             run.order.push(order);
             run.seconds = (measuring + started.elapsed()).as_secs_f64();
             progress(run.order.len(), run.seconds);
+            // Past the rounds asked for, an epoch ends early when no precision is asked or
+            // the time limit has come.
             let enough = run.order.len() >= settings.frames as usize;
-            if enough && settings.precision.is_some() && run.seconds >= settings.max_seconds {
-                break;
-            }
-            if enough && settings.precision.is_none() {
+            if enough && (settings.precision.is_none() || run.seconds >= settings.max_seconds) {
                 break;
             }
         }
@@ -200,11 +199,11 @@ pub fn measure<'m>(
         let short = short_of(&summarize(&run), precision);
         if short.is_empty() {
             run.stop = Stop::Precision;
-            break 'epochs;
+            break;
         }
         if run.seconds >= settings.max_seconds || rounds >= settings.max_frames as usize {
             run.stop = Stop::Limit { short };
-            break 'epochs;
+            break;
         }
     }
     run.block_medians = block_medians(&run.frame_ms(0));

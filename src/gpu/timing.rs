@@ -390,9 +390,9 @@ impl Stats {
             let rank = (q * (sorted.len() - 1) as f64).round() as usize;
             sorted[rank]
         };
-        let median = crate::stats::Estimate::median_of(&sorted);
-        let (median, ci95) = if sorted.is_empty() { (0.0, [0.0; 2]) } else { (median.estimate, median.ci95) };
-        Stats { median, p5: at(0.05), p95: at(0.95), ci95, outliers: crate::stats::Outliers::of(&sorted) }
+        let e = crate::stats::Estimate::median_of(&sorted);
+        let (median, ci95) = if sorted.is_empty() { (0.0, [0.0; 2]) } else { (e.estimate, e.ci95) };
+        Stats { median, p5: at(0.05), p95: at(0.95), ci95, outliers: e.outliers }
     }
 
     /// The median's interval half-width as a fraction of the median.
