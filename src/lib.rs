@@ -9,6 +9,7 @@ pub mod accuracy;
 pub mod bench;
 pub mod checks;
 pub mod error;
+pub mod flip;
 pub mod frame;
 pub mod gpu;
 pub mod lod_check;

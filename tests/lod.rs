@@ -4,7 +4,7 @@
 mod common;
 
 use common::{assert_exit, gbshade, stderr};
-use gbshade::lod_check::{self, image_diff, ImageBound, AUTO_BOUND};
+use gbshade::lod_check::{self, image_diff};
 use gbshade::params::{Limits, RenderParams};
 use gbshade::scene::lod::{self, Lod};
 use gbshade::scene::{builtin, Mesh};
@@ -72,68 +72,167 @@ fn dense_relief() -> Mesh {
     builtin::relief(100)
 }
 
+/// Whether `kept`'s image of `params` stays within the quarter-pixel move's change of the
+/// full mesh's, measured again here.
+fn within_quarter_pixel(renderer: &mut gbshade::Renderer, full: &Mesh, kept: &Mesh, params: &RenderParams) -> (bool, lod_check::ImageDiff, lod_check::ImageDiff) {
+    let gpu = renderer.upload(full).unwrap();
+    let reference = lod_check::reference(renderer, &gpu, &full.bounds(), params).unwrap();
+    let out = common::render(renderer, kept, params);
+    let diff = image_diff(&reference.image, &out).unwrap();
+    (diff.within(&reference.bound), diff, reference.bound)
+}
+
 #[test]
-fn checked_auto_holds_the_image_bound_that_its_unchecked_candidate_breaks() {
-    let full = dense_relief();
+fn auto_keeps_more_of_a_mesh_whose_image_the_simplification_changes() {
+    // The relief's bumps, grooves and ripples show every collapse in its shading; the dense
+    // sphere is smooth, and its coarser levels draw the same picture. So auto keeps a larger
+    // share of the relief than of the sphere, and what it keeps of each holds the bound
+    // (measured again here). Catches: a bound compared the wrong way (within when over: both
+    // at the coarsest level), a check that never passes (both as loaded) or that ignores the
+    // FLIP or the sign terms (the relief as coarse as the sphere).
     let params = small_view();
     let mut renderer = common::renderer();
-    let (candidate, _) = lod::apply(&full, Lod::Auto, &[params.lod_view()]).unwrap();
-    let (checked, report) =
-        lod_check::auto(&mut renderer, &full, std::slice::from_ref(&params), &Limits::default(), &AUTO_BOUND).unwrap();
-    let reference = common::render(&mut renderer, &full, &params);
-    let of_candidate = image_diff(&reference, &common::render(&mut renderer, &candidate, &params)).unwrap();
-    let of_checked = image_diff(&reference, &common::render(&mut renderer, &checked, &params)).unwrap();
-    let check = report.check.expect("auto checked the candidate");
-    println!(
-        "{} triangles; candidate {}: flips {:.3} %, colour within {:.2} %; checked {}: flips {:.3} %, colour within \
-         {:.2} % ({} of {} candidates over the bound)",
-        full.triangle_count(),
-        candidate.triangle_count(),
-        of_candidate.sign_flips * 100.0,
-        of_candidate.colour_within * 100.0,
-        checked.triangle_count(),
-        of_checked.sign_flips * 100.0,
-        of_checked.colour_within * 100.0,
-        check.rejected,
-        check.candidates
-    );
-    // The simplifier's candidate alone breaks the bound here, so the check has work to do.
-    assert!(!of_candidate.within(&AUTO_BOUND), "{of_candidate:?}");
-    // What auto keeps holds it, measured again here, and still drops triangles.
-    assert!(of_checked.within(&AUTO_BOUND), "{of_checked:?}");
-    assert!(checked.triangle_count() < full.triangle_count(), "{}", checked.triangle_count());
-    assert!(checked.triangle_count() > candidate.triangle_count());
-    assert_eq!(report.triangles_after, checked.triangle_count());
-    assert!(check.rejected >= 1 && check.candidates > check.rejected, "{check:?}");
-    assert_eq!(check.sign_flips, Some(of_checked.sign_flips));
-    assert_eq!(check.colour_within, Some(of_checked.colour_within));
-    assert!(report.line().contains("checked: k's sign flips on"), "{}", report.line());
+    let limits = Limits::default();
+    let mut shares = Vec::new();
+    for full in [dense_relief(), dense_sphere()] {
+        let (kept, report) = lod_check::auto(&mut renderer, &full, std::slice::from_ref(&params), &limits).unwrap();
+        let check = report.check.expect("auto rendered its check");
+        let (within, diff, bound) = within_quarter_pixel(&mut renderer, &full, &kept, &params);
+        println!("{}", report.line());
+        println!("  measured again: {diff:?}\n  bound: {bound:?}");
+        assert_eq!(report.triangles_after, kept.triangle_count());
+        assert!(kept.triangle_count() <= full.triangle_count());
+        if kept.triangle_count() < full.triangle_count() {
+            assert!(within, "the kept level breaks the bound: {diff:?} against {bound:?}");
+            let k = check.kept.expect("a level was kept");
+            assert!(k.flip_mean <= check.bound.flip_mean && k.sign_flips <= check.bound.sign_flips, "{check:?}");
+        }
+        assert!(check.bound.flip_mean > 0.0, "a quarter-pixel move changes the image: {check:?}");
+        shares.push(kept.triangle_count() as f64 / full.triangle_count() as f64);
+    }
+    let (relief, sphere) = (shares[0], shares[1]);
+    assert!(sphere < 1.0, "the smooth sphere loses triangles: {sphere}");
+    assert!(relief > sphere, "relief keeps {relief:.3} of its triangles, the sphere {sphere:.3}");
     common::finish(renderer);
 }
 
 #[test]
-fn a_bound_no_candidate_meets_keeps_the_mesh_as_loaded() {
-    // No simplified mesh changes no pixel's colour at all: every candidate fails, and the
-    // mesh is drawn as loaded, saying so.
-    let full = dense_relief();
-    let params = small_view();
-    let none_pass = ImageBound { max_sign_flips: 0.0, min_colour_within: 1.0 };
+fn a_mesh_no_level_can_simplify_within_the_bound_is_drawn_as_loaded() {
+    // 48 x 24 segments at 400x300 whose normals are tilted at random by up to 0.3 rad: each
+    // vertex's own shading covers many pixels, and every level drops vertices, so each
+    // changes far more than a quarter-pixel move does. The mesh is drawn as loaded, and the
+    // report says so. Catches the fallback to the last candidate tried instead of the
+    // loaded mesh.
+    let mut full = builtin::sphere(1.0, 48, 24);
+    let mut rng = 0x9e37_79b9_u32;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 17;
+        rng ^= rng << 5;
+        rng as f32 / u32::MAX as f32 - 0.5
+    };
+    for n in &mut full.normals {
+        *n = (*n + glam::Vec3::new(next(), next(), next()) * 0.6).normalize();
+    }
+    let params = RenderParams { width: 400, height: 300, ..Default::default() };
     let mut renderer = common::renderer();
-    let (mesh, report) =
-        lod_check::auto(&mut renderer, &full, std::slice::from_ref(&params), &Limits::default(), &none_pass).unwrap();
-    assert!(
-        mesh.indices == full.indices,
-        "{} triangles drawn, not the {} loaded",
-        mesh.triangle_count(),
-        full.triangle_count()
-    );
-    assert_eq!(report.triangles_after, full.triangle_count());
+    let (mesh, report) = lod_check::auto(&mut renderer, &full, std::slice::from_ref(&params), &Limits::default()).unwrap();
+    assert!(mesh.indices == full.indices, "{} triangles drawn, not the {} loaded", mesh.triangle_count(), full.triangle_count());
     let check = report.check.expect("checked");
-    assert_eq!((check.sign_flips, check.colour_within), (None, None));
-    assert_eq!(check.candidates, check.rejected);
-    assert_eq!(check.candidates, 1 + lod_check::BACKOFF_STEPS, "{check:?}");
-    assert!(report.line().contains("triangles kept (none of"), "{}", report.line());
+    assert_eq!(check.kept, None);
+    assert!(check.candidates >= 2 && check.candidates == check.rejected, "{check:?}");
+    assert!(report.line().contains("kept as loaded (none of"), "{}", report.line());
     common::finish(renderer);
+}
+
+/// The centroid (column, row) of the pixels whose centre ray meets the unit sphere at
+/// `bounds`' centre, seen by `camera`: the CPU reference of a render's coverage.
+fn ray_cast_centroid(camera: &gbshade::scene::Camera, centre: glam::Vec3, radius: f64, w: u32, h: u32) -> (f64, f64) {
+    let c = camera.view.transform_point3(centre).as_dvec3();
+    let (mut n, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
+    for j in 0..h {
+        for i in 0..w {
+            let (o, d) = camera.pixel_ray(i as f64 + 0.5, j as f64 + 0.5, w, h);
+            let oc = o - c;
+            let b = oc.dot(d);
+            if b * b - (oc.length_squared() - radius * radius) >= 0.0 {
+                (n, sx, sy) = (n + 1.0, sx + i as f64, sy + j as f64);
+            }
+        }
+    }
+    (sx / n, sy / n)
+}
+
+#[test]
+fn the_quarter_pixel_move_shifts_the_image_by_a_quarter_pixel() {
+    // The bound's reference is the full mesh's image with the camera moved by 1/4 px. The
+    // sphere's covered pixels move as a ray cast of the sphere through the moved camera says
+    // (their centroid within 0.01 px): 0.25 px left under the orthographic camera, 0.22 px
+    // under the perspective one (the target's plane moves 0.25 px; the silhouette's centroid
+    // less), and not vertically. Catches a move in radii or view units instead of pixels, a
+    // flipped direction, or a move along y.
+    let full = dense_sphere();
+    let bounds = full.bounds();
+    let centre = glam::Vec3::from(bounds.center);
+    let (w, h) = (240u32, 180u32);
+    let mut renderer = common::renderer();
+    let gpu = renderer.upload(&full).unwrap();
+    for params in [RenderParams { width: w, height: h, ..Default::default() }, common::ortho_params(w, h)] {
+        let centroid = |out: &gbshade::RenderOutput| {
+            let (mut n, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
+            for j in 0..out.height {
+                for i in 0..out.width {
+                    if common::gbuffer_at(out, i, j).1 > 0.0 {
+                        (n, sx, sy) = (n + 1.0, sx + i as f64, sy + j as f64);
+                    }
+                }
+            }
+            (sx / n, sy / n)
+        };
+        let run = lod_check::CHECK_RUN;
+        let still = renderer.render(&gpu, &params, &run).unwrap();
+        let camera = params.camera.moved_by_pixels(&bounds, w, h, lod_check::REFERENCE_MOVE_PIXELS, 0.0);
+        let moved = renderer.render(&gpu, &RenderParams { camera, ..params.clone() }, &run).unwrap();
+        let (a, b) = (centroid(&still), centroid(&moved));
+        let cpu_a = ray_cast_centroid(&gbshade::scene::Camera::framing(&bounds, &params.camera, w, h), centre, bounds.radius as f64, w, h);
+        let cpu_b = ray_cast_centroid(&gbshade::scene::Camera::framing(&bounds, &camera, w, h), centre, bounds.radius as f64, w, h);
+        let projection = params.camera.projection;
+        println!("{projection:?}: centroid {a:?} -> {b:?}; ray cast {cpu_a:?} -> {cpu_b:?}");
+        let (dx, cpu_dx) = (b.0 - a.0, cpu_b.0 - cpu_a.0);
+        assert!((dx - cpu_dx).abs() < 0.01, "{projection:?}: moved {dx} px, the ray cast {cpu_dx}");
+        assert!((b.1 - a.1).abs() < 0.01, "{projection:?}: y moved by {}", b.1 - a.1);
+        let expected = if projection == gbshade::scene::Projection::Ortho { -0.25 } else { -0.22 };
+        assert!((cpu_dx - expected).abs() < 0.01, "{projection:?}: the ray cast moved {cpu_dx}");
+        // And the bound auto uses is that move's change.
+        let reference = lod_check::reference(&mut renderer, &gpu, &bounds, &params).unwrap();
+        assert_eq!(reference.bound, image_diff(&still, &moved).unwrap());
+    }
+    drop(gpu);
+    common::finish(renderer);
+}
+
+#[test]
+fn the_viewer_level_follows_the_models_size_on_screen() {
+    // Drawn at the size auto chose for, the chosen share; larger, a finer level in
+    // proportion; smaller, a coarser one, but never below what the measured exponent allows.
+    // Catches the exponent applied the wrong way, a pick of the finest level below the share
+    // asked (a level too coarse), or a level kept when the zoom changes.
+    let shares = [0.125, 0.25, 0.375, 0.5, 0.625, 1.0];
+    let at = |radius: f32| lod_check::pick_level(&shares, lod_check::share_for_radius(0.375, 100.0, radius));
+    assert_eq!(at(100.0), 2);
+    assert_eq!(at(130.0), 3, "0.4875 needs 0.5");
+    assert_eq!(at(300.0), 5, "three times as large: the mesh as loaded");
+    assert_eq!(at(50.0), 2, "half as large: 0.375 * 0.5^0.4 = 0.284 needs 0.375");
+    assert_eq!(at(10.0), 1, "0.375 * 0.1^0.4 = 0.149 needs 0.25");
+    assert_eq!(at(2.0), 0);
+    let mut last = 0;
+    for r in [5.0f32, 20.0, 60.0, 100.0, 150.0, 250.0, 400.0] {
+        let i = at(r);
+        assert!(i >= last, "a larger model on screen never draws a coarser level ({r} px: {i} after {last})");
+        last = i;
+    }
+    assert_eq!(lod_check::pick_level(&shares, 2.0), 5);
+    assert_eq!(lod_check::share_for_radius(0.5, 0.0, 10.0), 1.0);
 }
 
 #[test]
@@ -247,10 +346,14 @@ fn the_cli_says_what_it_did_unless_quiet() {
     let out = gbshade(&args);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let line = stderr(&out).lines().find(|l| l.contains("lod auto")).map(str::to_string).unwrap_or_default();
-    assert!(line.contains("65024 ->") && line.contains("error bound 0.5 px"), "{}", stderr(&out));
+    assert!(line.contains("65024 ->") && line.contains("within a 0.25 px camera move: FLIP"), "{}", stderr(&out));
     let out = gbshade(&[&["-q"], &args[..]].concat());
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(!stderr(&out).contains("lod auto"), "{}", stderr(&out));
+    // auto is the default: without --lod the same line (catches a default left at off).
+    let default: Vec<&str> = args.iter().copied().filter(|a| *a != "--lod" && *a != "auto").collect();
+    let out = gbshade(&default);
+    assert!(stderr(&out).contains("lod auto: 65024 ->"), "{}", stderr(&out));
     let out = gbshade(&[
         "render",
         "--model",
@@ -290,24 +393,24 @@ fn the_lod_bench_writes_its_tables_and_chart() {
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
-    // Two sizes; off is the reference (no difference); auto's unchecked candidate draws
-    // fewer triangles; auto rendered its check and drew no more than the full mesh, within
-    // the image bound.
+    // Two sizes; off is the reference (no difference); the fixed shares draw fewer
+    // triangles; auto rendered its check, drew no more than the full mesh and holds the
+    // quarter-pixel bound; the G-buffer's speed-up over off has an interval.
     let num = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap();
     let off: Vec<_> = rows.iter().filter(|r| r[col("lod")] == "off").collect();
     assert_eq!(off.len(), 2);
-    assert!(off.iter().all(|r| num(r, "k_mean_abs_diff") == 0.0 && num(r, "colour_within") == 1.0));
-    let unchecked = format!("unchecked@{}px", lod::AUTO_PIXELS);
-    for r in rows.iter().filter(|r| r[col("lod")] == unchecked) {
+    assert!(off.iter().all(|r| num(r, "flip_mean") == 0.0 && num(r, "k_sign_flips") == 0.0 && r[col("within_bound")] == "true"));
+    for r in rows.iter().filter(|r| r[col("lod")] == "25%") {
         assert!(num(r, "triangles") < num(r, "triangles_full"), "{r:?}");
-        assert!(num(r, "gbuffer_ms_median") > 0.0);
+        assert!(num(r, "gbuffer_ms_median") > 0.0 && num(r, "gbuffer_speedup") > 0.0);
+        assert!(num(r, "gbuffer_speedup_ci_low") <= num(r, "gbuffer_speedup_ci_high"), "{r:?}");
     }
     let auto: Vec<_> = rows.iter().filter(|r| r[col("lod")] == "auto").collect();
     assert_eq!(auto.len(), 2);
     for r in auto {
         assert!(num(r, "triangles") <= num(r, "triangles_full") && num(r, "check_renders") >= 1.0, "{r:?}");
-        assert!(num(r, "k_sign_flips") <= AUTO_BOUND.max_sign_flips, "{r:?}");
-        assert!(num(r, "colour_within") >= AUTO_BOUND.min_colour_within, "{r:?}");
+        assert_eq!(r[col("within_bound")], "true", "{r:?}");
+        assert!(num(r, "bound_flip_mean") > 0.0, "{r:?}");
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("lod.json")).unwrap()).unwrap();

@@ -303,8 +303,10 @@ where
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
     root.fill(&WHITE).map_err(e)?;
-    let x_hi = records.iter().map(|r| r.frame_ms.median).fold(0.0f64, f64::max) * 1.08;
-    let y_hi = records.iter().map(|r| r.k_sign_flips * 100.0).fold(0.0f64, f64::max) * 1.1;
+    // FLIP's mean over the bound's (the quarter-pixel camera move's): at most 1 holds it.
+    let relative = |r: &LodRecord| if r.bound_flip_mean > 0.0 { r.flip_mean / r.bound_flip_mean } else { 0.0 };
+    let x_hi = records.iter().map(|r| r.gbuffer_ms.median).fold(0.0f64, f64::max) * 1.08;
+    let y_hi = records.iter().map(relative).fold(1.2f64, f64::max) * 1.1;
     let mut models: Vec<&str> = Vec::new();
     let mut sizes: Vec<(u32, u32)> = Vec::new();
     for r in records {
@@ -317,7 +319,10 @@ where
     }
     let device = "GPU";
     let mut chart = ChartBuilder::on(root)
-        .caption("Level of detail: frame time against k's sign flips from the full mesh (GBS, k=5)", ("sans-serif", 20))
+        .caption(
+            "Level of detail: G-buffer time against FLIP from the full mesh, over a 1/4 px camera move's (GBS, k=5)",
+            ("sans-serif", 20),
+        )
         .margin(16)
         .x_label_area_size(50)
         .y_label_area_size(80)
@@ -326,8 +331,8 @@ where
     chart
         .configure_mesh()
         .light_line_style(RGBColor(238, 238, 238))
-        .x_desc(format!("frame {device} ms (median)"))
-        .y_desc("sign of k flipped, % of signed pixels")
+        .x_desc(format!("G-buffer {device} ms (median)"))
+        .y_desc("FLIP mean / the 1/4 px move's (1: the bound)")
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(e)?;
@@ -338,7 +343,7 @@ where
                 records.iter().filter(|r| r.model == *model && (r.width, r.height) == (w, h)).collect();
             // Joined from the fewest triangles to the most (the full mesh).
             pts.sort_by_key(|r| r.triangles);
-            let line: Vec<(f64, f64)> = pts.iter().map(|r| (r.frame_ms.median, r.k_sign_flips * 100.0)).collect();
+            let line: Vec<(f64, f64)> = pts.iter().map(|r| (r.gbuffer_ms.median, relative(r))).collect();
             let series = chart.draw_series(LineSeries::new(line.clone(), color.mix(0.5).stroke_width(1))).map_err(e)?;
             if si == 0 {
                 series.label(model.to_string()).legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
@@ -360,6 +365,12 @@ where
             }
         }
     }
+    // The bound.
+    chart
+        .draw_series(LineSeries::new([(0.0, 1.0), (x_hi, 1.0)], RGBColor(200, 40, 40).stroke_width(1)))
+        .map_err(e)?
+        .label("the bound: a 1/4 px camera move")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RGBColor(200, 40, 40)));
     // The marker key: one entry per size, in grey.
     for (si, &(w, h)) in sizes.iter().enumerate() {
         let grey = RGBColor(90, 90, 90);

@@ -174,6 +174,10 @@ pub struct LodRecord {
     pub gbuffer_ms: Spread,
     /// Frame GPU ms over the measured frames.
     pub frame_ms: Spread,
+    /// Off's G-buffer time over this cell's, from the pairs of each interleaved round (None
+    /// for off itself).
+    #[serde(default)]
+    pub gbuffer_speedup: Option<crate::stats::Ratio>,
     /// Pixels covered in both images.
     pub covered_both: usize,
     /// Pixels covered in one image and not the other, as a fraction of those covered in
@@ -190,9 +194,31 @@ pub struct LodRecord {
     /// lod_check::COLOUR_TOLERANCE on every channel (0 in runs saved before it was kept).
     #[serde(default)]
     pub colour_within: f64,
-    /// Candidates auto's check rendered (0 for the other cases).
+    /// FLIP's mean over the final image against the full mesh's.
+    #[serde(default)]
+    pub flip_mean: f64,
+    /// FLIP's 99th percentile against the full mesh's image.
+    #[serde(default)]
+    pub flip_p99: f64,
+    /// The bound: FLIP's mean of the full mesh's image against itself with the camera moved
+    /// by lod_check::REFERENCE_MOVE_PIXELS.
+    #[serde(default)]
+    pub bound_flip_mean: f64,
+    /// The bound's FLIP 99th percentile.
+    #[serde(default)]
+    pub bound_flip_p99: f64,
+    /// The bound's share of k's sign flips.
+    #[serde(default)]
+    pub bound_sign_flips: f64,
+    /// Whether this cell's change is within the bound on all three.
+    #[serde(default)]
+    pub within_bound: bool,
+    /// Levels auto's check rendered (0 for the other cases).
     #[serde(default)]
     pub check_renders: u32,
+    /// Seconds auto's choice took (0 for the other cases).
+    #[serde(default)]
+    pub check_seconds: f64,
 }
 
 impl Record {

@@ -37,6 +37,8 @@ pub struct Context<'a> {
     pub model: &'a str,
     /// Triangles drawn.
     pub triangles: usize,
+    /// The level of detail drawn (what was asked, loaded and kept), where known.
+    pub lod: Option<&'a crate::scene::lod::LodReport>,
     /// The GPU's name.
     pub device: &'a str,
     /// The driver's own description.
@@ -56,6 +58,8 @@ fn described(out: &RenderOutput, context: &Context) -> Vec<(&'static str, serde_
     vec![
         ("model", context.model.into()),
         ("triangles", context.triangles.into()),
+        ("lod", context.lod.map(|l| l.lod.clone()).unwrap_or_default().into()),
+        ("triangles_loaded", context.lod.map(|l| l.triangles_before).unwrap_or(context.triangles).into()),
         ("width", out.width.into()),
         ("height", out.height.into()),
         ("technique", value_name(p.technique).into()),

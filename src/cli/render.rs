@@ -381,7 +381,7 @@ pub fn run(
             if let Some(dir) = &args.dump {
                 let dir = if images == 1 { dir.clone() } else { dir.join(&label) };
                 output::prepare_dir(&dir)?;
-                let written = write_dump(&dir, model, &view, &out, renderer.device_name())?;
+                let written = write_dump(&dir, model, &view, &out, renderer.device_name(), &load.lod)?;
                 progress.note(&format!("wrote {} in {}", written.join(", "), dir.display()));
             }
             if args.print_frame {
@@ -414,6 +414,7 @@ pub fn run(
                 let context = gbshade::bench::samples::Context {
                     model,
                     triangles: mesh.triangle_count(),
+                    lod: Some(&load.lod),
                     device: renderer.device_name(),
                     driver: &driver,
                     warmup: run.warmup,
@@ -462,6 +463,7 @@ fn write_dump(
     params: &RenderParams,
     out: &RenderOutput,
     device: &str,
+    lod: &gbshade::scene::lod::LodReport,
 ) -> Result<Vec<&'static str>, Error> {
     // The float buffers are the passes' own: under --supersample N, N times the image size.
     let (w, h) = (out.buffer_width, out.buffer_height);
@@ -484,7 +486,7 @@ fn write_dump(
         output::write_exr(&dir.join("curvature.exr"), w, h, curvature)?;
         written.push("curvature.exr");
     }
-    output::write_json(&dir.join("frame.json"), &output::frame_report(model, params, out, device))?;
+    output::write_json(&dir.join("frame.json"), &output::frame_report(model, params, out, device, Some(lod)))?;
     written.push("frame.json");
     Ok(written)
 }

@@ -160,13 +160,12 @@ parameters! {
     /// Vertical field of view of the perspective camera, degrees.
     "fov" <"DEG"> => camera.fov_y: Number(1.0, 150.0), default CameraParams::default().fov_y, read by Reads::Perspective;
 
-    /// Level of detail: off draws the mesh as loaded; auto simplifies it once after
-    /// loading to the error the image resolves (half a pixel at the nearest point of the
-    /// bounding sphere, the normals weighed), renders it beside the full mesh at the final
-    /// size and backs off until k's sign flips on at most 0.3 % of the signed pixels and
-    /// the colour stays within 2/255 on 99.5 % of the covered ones; a number simplifies it
-    /// to at most that many triangles (docs/performance.md says why off is the default).
-    "lod" <"auto|off|TRIANGLES"> => lod: LodKind, default Lod::Off, read by Reads::Always;
+    /// Level of detail: auto (the default) draws the coarsest of a few simplified levels
+    /// (meshoptimizer, the normals weighed) whose final image changes no more than moving the
+    /// full mesh's camera by a quarter pixel does (FLIP's mean and 99th percentile, and k's
+    /// sign), found by a few check renders at the final size; off draws the mesh as loaded;
+    /// a number simplifies it to at most that many triangles, unchecked.
+    "lod" <"auto|off|TRIANGLES"> => lod: LodKind, default Lod::Auto, read by Reads::Always;
     /// Normals a model file lacks (STL always, OBJ, PLY and glTF often) are split where
     /// faces meet at more than this angle, so flat faces stay flat; 180 never splits (every
     /// vertex smooth), 0 splits every edge (faceted). A file's own normals are kept.

@@ -203,6 +203,45 @@ impl Camera {
     }
 }
 
+impl CameraParams {
+    /// These parameters with the camera moved across the view by (`dx`, `dy`) pixels of a
+    /// `width` x `height` image framing `bounds`, measured at the depth of the target (the
+    /// sphere's centre): the image of that plane moves by `dx` pixels left and `dy` pixels
+    /// down (a camera moved right sees the scene move left). The move is a pan (`pan`, in
+    /// radii), so depth range, zoom and orientation stay as they were. `--lod auto`'s bound is
+    /// what a quarter-pixel move changes in the image.
+    pub fn moved_by_pixels(&self, bounds: &BoundingSphere, width: u32, height: u32, dx: f32, dy: f32) -> CameraParams {
+        let pixel = self.pixel_at_target(bounds, width, height);
+        let r = bounds.radius.max(f32::MIN_POSITIVE);
+        CameraParams { pan: [self.pan[0] + dx * pixel / r, self.pan[1] + dy * pixel / r], ..*self }
+    }
+
+    /// The bounding sphere's radius in pixels of a `width` x `height` image, at the depth
+    /// of the target: how large the model is drawn (the viewer picks its level of detail by
+    /// it).
+    pub fn radius_in_pixels(&self, bounds: &BoundingSphere, width: u32, height: u32) -> f32 {
+        bounds.radius / self.pixel_at_target(bounds, width, height).max(f32::MIN_POSITIVE)
+    }
+
+    /// One pixel's size in view units at the depth of the target.
+    fn pixel_at_target(&self, bounds: &BoundingSphere, width: u32, height: u32) -> f32 {
+        let camera = Camera::framing(bounds, self, width, height);
+        // The target lies on the view axis at the camera's distance (perspective); an
+        // orthographic pixel is the same at every depth.
+        match camera.view_units_per_pixel {
+            Some(s) => s,
+            None => camera.pixel_size(camera.view.transform_point3(self.target(bounds)).z.abs(), height),
+        }
+    }
+
+    /// The point the camera looks at: the bounding sphere's centre moved by `pan`.
+    fn target(&self, bounds: &BoundingSphere) -> Vec3 {
+        let (yaw, pitch) = (self.yaw.to_radians(), self.pitch.to_radians());
+        let direction = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+        Vec3::from(bounds.center) + panned(direction, self.pan) * bounds.radius
+    }
+}
+
 impl Camera {
     /// The view-space ray through the point (`x`, `y`) of a `width` x `height` image, in
     /// pixels from its top-left corner (rows grow downward; a pixel's centre is at
@@ -312,6 +351,28 @@ mod tests {
             assert!((c.x + 1.0).abs() < 1e-4 && (c.y - 0.5).abs() < 1e-4, "{projection:?}: {c}");
             let s = still.view.transform_point3(Vec3::from(bounds.center));
             assert!((c.z - s.z).abs() < 1e-4 && cam.near == still.near && cam.far == still.far, "{projection:?}");
+        }
+    }
+
+    /// A quarter-pixel move moves the image of the target's depth plane by a quarter pixel,
+    /// left for a move right and down for a move up (catches a move in radii instead of
+    /// pixels, or a flipped sign), for both projections.
+    #[test]
+    fn a_move_by_pixels_moves_the_target_plane_by_that_many_pixels() {
+        let bounds = BoundingSphere { center: [1.0, 2.0, 3.0], radius: 2.0 };
+        let (w, h) = (400u32, 300u32);
+        for projection in [Projection::Ortho, Projection::Perspective] {
+            let base = CameraParams { projection, yaw: 30.0, pitch: 20.0, zoom: 1.7, ..Default::default() };
+            let to_pixels = |params: &CameraParams, p: Vec3| {
+                let cam = Camera::framing(&bounds, params, w, h);
+                let clip = cam.proj * cam.view.transform_point3(p).extend(1.0);
+                ((clip.x / clip.w + 1.0) * 0.5 * w as f32, (1.0 - clip.y / clip.w) * 0.5 * h as f32)
+            };
+            let centre = Vec3::from(bounds.center);
+            let moved = base.moved_by_pixels(&bounds, w, h, 0.25, 0.5);
+            let (a, b) = (to_pixels(&base, centre), to_pixels(&moved, centre));
+            assert!((b.0 - a.0 + 0.25).abs() < 1e-3, "{projection:?}: x {} -> {}", a.0, b.0);
+            assert!((b.1 - a.1 - 0.5).abs() < 1e-3, "{projection:?}: y {} -> {}", a.1, b.1);
         }
     }
 

@@ -112,7 +112,8 @@ pub struct LodReport {
     /// One pixel at the nearest point of the bounding sphere, view units (the smallest
     /// over the views).
     pub pixel_size: f32,
-    /// The error bound given to the simplifier, pixels (None for a budget: any error).
+    /// The error bound given to the simplifier, pixels (None for a budget, or for `auto`,
+    /// which the image bound decides: `check`).
     pub bound_pixels: Option<f32>,
     /// The error the simplifier reports for its result, pixels (position and the weighted
     /// normal deviation together); 0 when the mesh was kept.
@@ -120,77 +121,109 @@ pub struct LodReport {
     /// The corners' mean valence when it made `auto` keep the mesh unsimplified (past
     /// `MAX_MEAN_VALENCE`, where the simplifier's cost is no longer linear); None otherwise.
     pub kept_for_valence: Option<f64>,
-    /// What the check render of `auto` measured (lod_check); None where nothing was
-    /// checked (off, a budget, or a mesh the simplifier left as it was).
+    /// Why `auto` drew the mesh as loaded, where it did for a reason other than the valence.
+    pub kept_reason: Option<String>,
+    /// What the check renders of `auto` measured (lod_check); None where nothing was
+    /// checked (off, a budget, or a mesh kept without rendering).
     pub check: Option<ImageCheck>,
+    /// Whether this choice was made earlier in the process for the same model and views
+    /// (lod_check's cache) and reused.
+    pub cached: bool,
 }
 
-/// What `auto`'s check render found: the bound it held the image to and what the kept
-/// mesh changed in it (the worst over the views).
+/// What one image changed against another of the same view: FLIP's mean over the image
+/// and its 99th percentile (crate::flip), and the share of the pixels with |k| > 0.1
+/// whose curvature sign flipped.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ImageChange {
+    /// FLIP's mean.
+    pub flip_mean: f64,
+    /// FLIP's 99th percentile.
+    pub flip_p99: f64,
+    /// Share of the signed pixels whose sign of k flipped.
+    pub sign_flips: f64,
+}
+
+/// What `auto`'s check renders found: the bound (what moving the full mesh's camera by
+/// `move_pixels` changes) and what the kept level changes, the worst over the views.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct ImageCheck {
     /// Views rendered for each candidate.
     pub views: usize,
-    /// The bound: largest share of signed pixels whose sign of k may flip.
-    pub max_sign_flips: f64,
-    /// The bound: smallest share of covered pixels whose colour stays within 2/255.
-    pub min_colour_within: f64,
-    /// The kept mesh's share of sign flips; None when no candidate passed (drawn as loaded).
-    pub sign_flips: Option<f64>,
-    /// The kept mesh's share of pixels within 2/255; None when no candidate passed.
-    pub colour_within: Option<f64>,
-    /// Candidates rendered and compared.
+    /// The camera move of the bound, pixels.
+    pub move_pixels: f32,
+    /// What that move changes in the full mesh's image.
+    pub bound: ImageChange,
+    /// What the kept level changes; None when no level held (drawn as loaded).
+    pub kept: Option<ImageChange>,
+    /// Levels rendered and compared.
     pub candidates: u32,
     /// Of those, the ones over the bound.
     pub rejected: u32,
+    /// Seconds the check took (the renders, FLIP and the simplifications).
+    pub seconds: f64,
 }
 
 impl ImageCheck {
     /// What the check adds to the report's line.
     fn text(&self) -> String {
-        match (self.sign_flips, self.colour_within) {
-            (Some(flips), Some(colour)) => format!(
-                "checked: k's sign flips on {:.2} % of signed pixels (bound {:.1} %), colour within 2/255 on {:.2} % \
-                 (bound {:.1} %); {} of {} candidates over the bound",
-                flips * 100.0,
-                self.max_sign_flips * 100.0,
-                colour * 100.0,
-                self.min_colour_within * 100.0,
+        let b = &self.bound;
+        let bound = format!(
+            "a {} px camera move: FLIP {:.4} / p99 {:.3}, k's sign {:.2} %",
+            self.move_pixels,
+            b.flip_mean,
+            b.flip_p99,
+            b.sign_flips * 100.0
+        );
+        match self.kept {
+            Some(k) => format!(
+                "FLIP {:.4} / p99 {:.3}, k's sign {:.2} %, within {bound}; {} of {} levels over it, {:.1} s",
+                k.flip_mean,
+                k.flip_p99,
+                k.sign_flips * 100.0,
                 self.rejected,
-                self.candidates
-            ),
-            _ => format!(
-                "none of {} candidates kept k's sign within {:.1} % and the colour within 2/255 on {:.1} %",
                 self.candidates,
-                self.max_sign_flips * 100.0,
-                self.min_colour_within * 100.0
+                self.seconds
+            ),
+            None => format!(
+                "none of {} levels stayed within {bound}; {:.1} s",
+                self.candidates, self.seconds
             ),
         }
     }
 }
 
 impl LodReport {
-    /// One line for the CLI: triangles before -> after and the error bound in pixels.
+    /// One line for the CLI: triangles before -> after, and what the check measured.
     pub fn line(&self) -> String {
         let bound = match self.bound_pixels {
             Some(b) => format!("error bound {b} px"),
             None => "any error".to_string(),
         };
+        let cached = if self.cached { " (chosen earlier in this run)" } else { "" };
         if let Some(valence) = self.kept_for_valence {
             format!(
                 "lod {}: {} triangles kept unsimplified (a mean corner valence of {valence:.0}, a fan around one \
                  vertex: the simplifier's cost would grow with its square)",
                 self.lod, self.triangles_before
             )
-        } else if let Some(check) = self.check.filter(|_| self.triangles_after == self.triangles_before) {
-            format!("lod {}: {} triangles kept ({})", self.lod, self.triangles_before, check.text())
         } else if self.triangles_after == self.triangles_before {
-            format!("lod {}: {} triangles kept ({bound}; the image resolves them all)", self.lod, self.triangles_before)
+            let why = match (&self.check, &self.kept_reason) {
+                (Some(c), _) => c.text(),
+                (None, Some(r)) => r.clone(),
+                (None, None) if self.lod == Lod::Auto.to_string() => "too few to simplify".into(),
+                (None, None) => format!("{bound}; the image resolves them all"),
+            };
+            format!("lod {}: {} triangles kept as loaded ({why}){cached}", self.lod, self.triangles_before)
         } else {
-            let check = self.check.map(|c| format!("; {}", c.text())).unwrap_or_default();
+            let share = 100.0 * self.triangles_after as f64 / self.triangles_before.max(1) as f64;
+            let detail = match &self.check {
+                Some(c) => c.text(),
+                None => format!("{bound}, reached {:.3} px; 1 px = {:.3e} view units", self.error_pixels, self.pixel_size),
+            };
             format!(
-                "lod {}: {} -> {} triangles ({bound}, reached {:.3} px; 1 px = {:.3e} view units{check})",
-                self.lod, self.triangles_before, self.triangles_after, self.error_pixels, self.pixel_size
+                "lod {}: {} -> {} triangles ({share:.1} %; {detail}){cached}",
+                self.lod, self.triangles_before, self.triangles_after
             )
         }
     }
@@ -359,7 +392,9 @@ pub fn apply_with_pixels(mesh: &Mesh, lod: Lod, views: &[View], auto_pixels: f32
         bound_pixels,
         error_pixels: simplified.error / pixel,
         kept_for_valence: (too_fanned && lod == Lod::Auto).then_some(valence),
+        kept_reason: None,
         check: None,
+        cached: false,
     };
     Ok((simplified.mesh, report))
 }

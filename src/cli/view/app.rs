@@ -16,9 +16,10 @@ use gbshade::gpu::swapchain::{Acquired, PresentMode, Swapchain};
 use gbshade::gpu::{GpuOptions, Stats};
 use gbshade::params::{table, Limits, RenderParams, Style};
 use gbshade::passes::GpuMesh;
+use super::levels::Levels;
 use gbshade::pixel_probe::PixelValues;
 use gbshade::scene::{CameraParams, Mesh};
-use gbshade::{lod_check, output, Error, Renderer, RunOptions};
+use gbshade::{output, Error, Renderer, RunOptions};
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle, RawWindowHandle};
 use std::collections::VecDeque;
 use std::path::Path;
@@ -78,7 +79,7 @@ struct Live {
 struct App {
     // Field order is drop order: the window's objects, the mesh, then the renderer.
     live: Option<Live>,
-    mesh: GpuMesh,
+    levels: Levels,
     renderer: Renderer,
     options: Options,
     params: RenderParams,
@@ -173,21 +174,15 @@ pub fn open(device: Option<String>) -> Result<(EventLoop<()>, Renderer), Error> 
 pub fn run_on(event_loop: EventLoop<()>, renderer: Renderer, options: Options) -> Result<Finished, Error> {
     let mut renderer = renderer;
     let params = options.params.clone();
-    // The level of detail is checked at the starting view (lod_check); zooming in later
-    // shows the mesh it kept.
-    let (mesh, load) = lod_check::load_for_views(
-        &mut renderer,
-        &options.model,
-        &options.limits,
-        params.crease_angle,
-        params.lod,
-        std::slice::from_ref(&params),
-    )?;
+    // The level of detail is checked at the starting view (lod_check); the zoom then
+    // picks among levels built once (levels.rs).
+    let limits = options.limits;
+    let (levels, load) = Levels::load(&mut renderer, &options.model, &options.limits, &params, |r, m| {
+        check_window_memory(r, m, &params, &limits)
+    })?;
     for note in load.notes().iter().filter(|_| !options.quiet) {
         eprintln!("{}: {note}", options.model);
     }
-    check_window_memory(&renderer, &mesh, &params, &options.limits)?;
-    let mesh = renderer.upload(&mesh)?;
     let stats = super::super::args::stats_on(&renderer, options.stats);
     renderer.set_window_stats(stats);
     catch_interrupt();
@@ -202,7 +197,7 @@ pub fn run_on(event_loop: EventLoop<()>, renderer: Renderer, options: Options) -
         thumbnails: None,
         waiting_input: false,
         live: None,
-        mesh,
+        levels,
         renderer,
         start_camera: params.camera,
         params,
@@ -241,8 +236,8 @@ pub fn run_on(event_loop: EventLoop<()>, renderer: Renderer, options: Options) -
         eprintln!("{}", app.summary());
     }
     app.renderer.check_validation()?;
-    let App { frame_ends, frame_ms, present_ms, panel_ms, params, mesh, renderer, .. } = app;
-    Ok(Finished { frame_ends, frame_ms, present_ms, panel_ms, params, mesh, renderer })
+    let App { frame_ends, frame_ms, present_ms, panel_ms, params, levels, renderer, .. } = app;
+    Ok(Finished { frame_ends, frame_ms, present_ms, panel_ms, params, mesh: levels.into_mesh(), renderer })
 }
 
 /// Fails unless `mesh` and a frame of `params` (its own technique, layout and
@@ -339,6 +334,9 @@ impl App {
         let sc = &live.swapchain;
         self.params.width = sc.extent.width;
         self.params.height = sc.extent.height;
+        if self.levels.select(&self.params) && !self.options.quiet {
+            eprintln!("gbshade: view: {}", self.levels.line());
+        }
         let started = Instant::now();
         if let Some(thumbnails) = &mut self.thumbnails {
             // Rendered again only when the state or the grid changed.
@@ -350,7 +348,7 @@ impl App {
                 _ => 0,
             };
             let area = (0, 0, size.width.saturating_sub(column), size.height);
-            thumbnails.update(&mut self.renderer, &self.mesh, &lighting, &command, area)?;
+            thumbnails.update(&mut self.renderer, self.levels.mesh(), &lighting, &command, area)?;
         }
         let overlay = self.show_panel || self.thumbnails.is_some();
         // The panel first: what it changed is this frame's state.
@@ -367,6 +365,7 @@ impl App {
                         std::iter::once(format!("pixel ({}, {})", p.pixel.0, p.pixel.1)).chain(p.lines()).collect()
                     }),
                     side: self.show_panel,
+                    level: self.levels.line(),
                     thumbnails: self.thumbnails.as_mut(),
                 };
                 let asked = panel.prepare(&live.window, sc.format, shown)?;
@@ -391,7 +390,7 @@ impl App {
         let (image, acquired, rendered) =
             (&sc.images[index as usize], sc.acquired_semaphore(), sc.rendered_semaphore(index));
         let (times, listing) =
-            self.renderer.render_to_window_with(&self.mesh, &self.params, image, panel, acquired, rendered)?;
+            self.renderer.render_to_window_with(self.levels.mesh(), &self.params, image, panel, acquired, rendered)?;
         if let Some(panel) = live.panel.as_mut().filter(|_| overlay) {
             panel.finish()?;
         }
@@ -561,11 +560,11 @@ impl App {
     /// neither file needs them) and writes its PNG and, beside it, its frame.json (PATH
     /// with the extension .frame.json).
     fn screenshot(&mut self, path: &Path) -> Result<(), Error> {
-        let out = self.renderer.render(&self.mesh, &self.params, &RunOptions::default())?;
+        let out = self.renderer.render(self.levels.mesh(), &self.params, &RunOptions::default())?;
         output::prepare_dir(&output::parent_dir(path))?;
         output::write_png(path, out.width, out.height, &out.color)?;
         let json = path.with_extension("frame.json");
-        let report = output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name());
+        let report = output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name(), None);
         output::write_json(&json, &report)?;
         if !self.options.quiet {
             eprintln!("gbshade: view: wrote {} and {}", path.display(), json.display());
@@ -577,7 +576,7 @@ impl App {
     /// that in the passes' buffers under `--supersample N`).
     fn probe_at(&mut self, x: u32, y: u32) -> Result<PixelValues, Error> {
         let n = self.params.supersample.max(1);
-        let probe = self.renderer.probe_pixel(&self.mesh, &self.params, x * n, y * n)?;
+        let probe = self.renderer.probe_pixel(self.levels.mesh(), &self.params, x * n, y * n)?;
         self.probe = Some(probe.clone());
         self.update_title();
         if self.show_panel {
@@ -619,7 +618,7 @@ impl App {
     fn load(&mut self, path: &str) -> bool {
         match self.try_load(path) {
             Ok(mesh) => {
-                self.mesh = mesh;
+                self.levels = mesh;
                 self.options.model = path.to_string();
                 self.load_error = None;
                 self.probe = None;
@@ -639,21 +638,14 @@ impl App {
         }
     }
 
-    fn try_load(&mut self, path: &str) -> Result<GpuMesh, Error> {
-        let p = &self.params;
-        let (mesh, load) = lod_check::load_for_views(
-            &mut self.renderer,
-            path,
-            &self.options.limits,
-            p.crease_angle,
-            p.lod,
-            std::slice::from_ref(p),
-        )?;
+    fn try_load(&mut self, path: &str) -> Result<Levels, Error> {
+        let (p, limits) = (&self.params, self.options.limits);
+        let (levels, load) =
+            Levels::load(&mut self.renderer, path, &limits, p, |r, m| check_window_memory(r, m, p, &limits))?;
         for note in load.notes().iter().filter(|_| !self.options.quiet) {
             eprintln!("{path}: {note}");
         }
-        check_window_memory(&self.renderer, &mesh, p, &self.options.limits)?;
-        self.renderer.upload(&mesh)
+        Ok(levels)
     }
 
     fn key(&mut self, event_loop: &ActiveEventLoop, key: &Key) -> Result<(), Error> {

@@ -16,6 +16,7 @@ pub mod bench;
 pub mod command_line;
 pub mod controls;
 pub mod inspector;
+mod levels;
 mod panel;
 pub mod script;
 pub mod thumbnails;

@@ -48,6 +48,8 @@ pub struct Shown<'a> {
     pub probe: Vec<String>,
     /// The column of parameters and timing is shown (F1).
     pub side: bool,
+    /// The level of detail drawn (levels.rs's line).
+    pub level: String,
     /// The inspector's thumbnails, over the rest of the window (T).
     pub thumbnails: Option<&'a mut Thumbnails>,
 }
@@ -157,7 +159,7 @@ impl Panel {
         let mut placed = Vec::new();
         let mut panel_rect = None;
         let widgets = &mut self.widgets;
-        let Shown { params, history, error, live, frames, probe, side, mut thumbnails } = shown;
+        let Shown { params, history, error, live, frames, probe, side, level, mut thumbnails } = shown;
         match thumbnails.as_deref_mut() {
             Some(t) if t.fresh => {
                 t.fresh = false;
@@ -189,6 +191,8 @@ impl Panel {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("gbshade view");
                     ui.label("F1 hides the panel; drag orbits, shift or right drag pans, wheel zooms");
+                    let r = ui.label(&level);
+                    placed.push(("level-of-detail".into(), r.rect));
                     if let Some(e) = error {
                         ui.colored_label(egui::Color32::from_rgb(255, 110, 90), e);
                     }
