@@ -95,18 +95,26 @@ impl ImageDiff {
 
 /// Compares two renders of one view (both with the G-buffer and curvature read back).
 pub fn image_diff(full: &RenderOutput, lod: &RenderOutput) -> Result<ImageDiff> {
-    let missing = || Error::Output("the LOD comparison needs the G-buffer and curvature read back".into());
+    let missing = || Error::Output("the LOD comparison needs the G-buffer read back".into());
     let (gf, gl) = (full.normal_depth.as_ref().ok_or_else(missing)?, lod.normal_depth.as_ref().ok_or_else(missing)?);
-    let (kf, kl) = (full.curvature.as_ref().ok_or_else(missing)?, lod.curvature.as_ref().ok_or_else(missing)?);
+    // A technique without the curvature pass (none, light warping's own ...) has no k to
+    // flip: its sign term is 0 on both sides, and FLIP alone bounds the image.
+    let no_k = Vec::new();
+    let (kf, kl) = match (full.curvature.as_ref(), lod.curvature.as_ref()) {
+        (Some(a), Some(b)) => (a, b),
+        _ => (&no_k, &no_k),
+    };
     if gf.len() != gl.len() || kf.len() != kl.len() || full.color.len() != lod.color.len() {
         return Err(Error::Output("the LOD comparison needs two images of one size".into()));
     }
     let (mut diffs, mut either, mut one, mut signed, mut flips) = (Vec::new(), 0usize, 0usize, 0usize, 0usize);
+    let mut both = 0usize;
     for p in 0..gf.len() / 4 {
         let (cf, cl) = (gf[4 * p + 3] > 0.0, gl[4 * p + 3] > 0.0);
         either += (cf || cl) as usize;
         one += (cf != cl) as usize;
-        if cf && cl {
+        both += (cf && cl) as usize;
+        if cf && cl && !kf.is_empty() {
             let (a, b) = (kf[4 * p], kl[4 * p]);
             diffs.push((a - b).abs() as f64);
             if a.abs() > SIGN_THRESHOLD {
@@ -137,7 +145,7 @@ pub fn image_diff(full: &RenderOutput, lod: &RenderOutput) -> Result<ImageDiff> 
         flip::summary_of_change(&full.color, &lod.color, full.width, full.height).map_err(Error::Output)?
     };
     Ok(ImageDiff {
-        covered_both: n,
+        covered_both: both,
         coverage_mismatch: share(one, either),
         mean,
         p95,
@@ -192,8 +200,13 @@ fn loosest_common(references: &[Reference]) -> ImageDiff {
 /// The simplified mesh at share `share` of `mesh`'s triangles.
 pub fn level(mesh: &Mesh, share: f64) -> lod::Simplified {
     let _span = trace::span(Track::Load, format!("lod: simplify to {:.1} %", share * 100.0));
-    let target = ((mesh.triangle_count() as f64 * share).round() as usize).max(1);
-    lod::simplify(mesh, Some(target), None)
+    lod::simplify(mesh, Some(level_budget(mesh, share) as usize), None)
+}
+
+/// The triangle budget `level` gives the simplifier for `share` of `mesh`: `--lod` with it
+/// draws the same mesh (the viewer's printed command says it).
+pub fn level_budget(mesh: &Mesh, share: f64) -> u32 {
+    ((mesh.triangle_count() as f64 * share).round() as u32).max(1)
 }
 
 /// `mesh` brought to the coarsest of `LEVELS` whose image stays within the quarter-pixel
@@ -245,7 +258,7 @@ pub fn auto(renderer: &mut Renderer, mesh: &Mesh, views: &[RenderParams], limits
     // Bisect LEVELS: `passed` is the coarsest level known to hold (LEVELS.len() is the
     // mesh as loaded), `failed` the finest known to break it (-1: none yet).
     let (mut failed, mut passed) = (-1i64, LEVELS.len() as i64);
-    let mut kept: Option<(Mesh, ImageDiff, f32)> = None;
+    let mut kept: Option<(Mesh, ImageDiff, f32, u32)> = None;
     let (mut candidates, mut rejected) = (0u32, 0u32);
     while passed - failed > 1 {
         let mid = (failed + passed) / 2;
@@ -259,7 +272,7 @@ pub fn auto(renderer: &mut Renderer, mesh: &Mesh, views: &[RenderParams], limits
         let (diff, within) = measure(renderer, &s.mesh, &references)?;
         if within {
             passed = mid;
-            kept = Some((s.mesh, diff, s.error));
+            kept = Some((s.mesh, diff, s.error, level_budget(mesh, LEVELS[mid as usize])));
         } else {
             rejected += 1;
             failed = mid;
@@ -276,8 +289,9 @@ pub fn auto(renderer: &mut Renderer, mesh: &Mesh, views: &[RenderParams], limits
         seconds: started.elapsed().as_secs_f64(),
     };
     match kept.filter(|_| passed < LEVELS.len() as i64) {
-        Some((m, diff, error)) => {
+        Some((m, diff, error, budget)) => {
             report.triangles_after = m.triangle_count();
+            report.budget = Some(budget);
             report.error_pixels = error / report.pixel_size;
             report.check = Some(check(Some(diff.change())));
             Ok((m, report))

@@ -54,6 +54,10 @@ fn render_timings_default_to_warm_measured_frames_and_write_samples() {
         assert_eq!((at("warmup"), at("frames"), at("model")), ("2", "5", "builtin:relief"));
         assert!(at("device").to_lowercase().contains(&device.to_lowercase()), "{row:?}");
         assert_eq!(at("gbshade_version"), env!("CARGO_PKG_VERSION"));
+        // The level of detail drawn: auto by default, of the relief's 307 200 triangles
+        // (caught: the column left empty, or the drawn count written as the loaded one).
+        assert_eq!((at("lod"), at("triangles_loaded")), ("auto", "307200"), "{row:?}");
+        assert!(at("triangles").parse::<u32>().unwrap() <= 307_200, "{row:?}");
         assert!(at("gbuffer_ms").parse::<f64>().unwrap() > 0.0, "{row:?}");
         // The run's conditions in every row (caught: the load read after the render as
         // before it too would still pass; the columns dropped would not).

@@ -179,6 +179,14 @@ fn compare_writes_a_montage_and_its_timings() {
     assert_eq!(variants[1]["params"]["enhancement"]["kernel"], 3);
     assert_eq!(variants[0]["params"]["technique"], "none");
     assert!(variants[2]["timings_ms"]["frame"]["median"].as_f64().unwrap() > 0.0);
+    // The level of detail drawn, checked against every variant's view (auto by default;
+    // caught: the record left out, or the check run for the first variant alone).
+    assert_eq!(json["lod"]["lod"], "auto", "{}", json["lod"]);
+    assert_eq!(json["lod"]["triangles_before"], 307_200);
+    assert_eq!(json["triangles"], json["lod"]["triangles_after"]);
+    if let Some(check) = json["lod"]["check"].as_object() {
+        assert_eq!(check["views"], 3, "{check:?}");
+    }
     // stdout: one block per variant, in order, headed by its label and size, listing the
     // passes that variant ran (the original technique skips the enhancement passes; the
     // curvature view and Gooch under GBS run all five).

@@ -248,8 +248,12 @@ fn a_render_trace_puts_each_frames_passes_inside_its_submit_to_wait_span() {
     let (png, trace) = (dir.join("t.png"), dir.join("t.json"));
     let _ = std::fs::remove_file(&trace);
     let device = common::test_device();
+    // --lod off: auto's check renders frames of its own (two references and each level it
+    // tries), which the trace shows too; this test counts the frames the render asked for.
     let args = [
         "render",
+        "--lod",
+        "off",
         "--size",
         "64x48",
         "--frames",

@@ -251,16 +251,19 @@ fn a_frame_over_the_memory_budget_renders_in_tiles_and_says_so() {
     let dir = common::output_dir("tiles-auto");
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("auto.png");
+    // --lod auto's check renders the frame whole, so under a budget that needs tiles it
+    // draws the mesh as loaded, and says why; the whole frame is compared with --lod off.
     let args = ["render", "--size", "640x480", "--max-gpu-memory", "20", "--out", out.to_str().unwrap()];
     let result = common::gbshade(&args);
     let stderr = common::stderr(&result);
     assert_eq!(result.status.code(), Some(0), "{stderr}");
     assert!(stderr.contains("does not fit the GPU's memory in one piece: rendering it in tiles of"), "{stderr}");
+    assert!(stderr.contains("307200 triangles kept as loaded (the 640x480 frame fits the GPU's memory only in"), "{stderr}");
     let image = image::open(&out).unwrap();
     assert_eq!((image.width(), image.height()), (640, 480));
     // The same frame in one piece (the default budget) is the same picture.
     let whole = dir.join("whole.png");
-    let result = common::gbshade(&["render", "--size", "640x480", "--out", whole.to_str().unwrap()]);
+    let result = common::gbshade(&["render", "--size", "640x480", "--lod", "off", "--out", whole.to_str().unwrap()]);
     assert_eq!(result.status.code(), Some(0), "{}", common::stderr(&result));
     assert!(!common::stderr(&result).contains("in tiles"), "one piece needs no tiles");
     let (a, b) = (image.to_rgba8(), image::open(&whole).unwrap().to_rgba8());

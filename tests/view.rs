@@ -1076,8 +1076,18 @@ fn a_viewer_trace_holds_every_frame_shown_with_the_viewers_steps_after_it() {
     let (script, trace) = (out.join("trace.txt"), out.join("view-trace.json"));
     let _ = std::fs::remove_file(&trace);
     std::fs::write(&script, "wait 3\nquit\n").unwrap();
-    let args =
-        ["builtin:sphere", "--size", "96x72", "--script", script.to_str().unwrap(), "--trace", trace.to_str().unwrap()];
+    // --lod off: auto's check frames (rendered at load, never shown) are in the trace too.
+    let args = [
+        "builtin:sphere",
+        "--lod",
+        "off",
+        "--size",
+        "96x72",
+        "--script",
+        script.to_str().unwrap(),
+        "--trace",
+        trace.to_str().unwrap(),
+    ];
     assert_clean(&Viewer::start(&x, &args).finish());
     let t = common::trace::Trace::read(&trace);
     let frames = t.frames();

@@ -58,10 +58,10 @@ fn described(out: &RenderOutput, context: &Context) -> Vec<(&'static str, serde_
     vec![
         ("model", context.model.into()),
         ("triangles", context.triangles.into()),
-        ("lod", context.lod.map(|l| l.lod.clone()).unwrap_or_default().into()),
-        ("triangles_loaded", context.lod.map(|l| l.triangles_before).unwrap_or(context.triangles).into()),
         ("width", out.width.into()),
         ("height", out.height.into()),
+        ("lod", context.lod.map(|l| l.lod.clone()).unwrap_or_default().into()),
+        ("triangles_loaded", context.lod.map(|l| l.triangles_before).unwrap_or(context.triangles).into()),
         ("technique", value_name(p.technique).into()),
         ("estimator", value_name(p.enhancement.estimator).into()),
         ("kernel", p.enhancement.kernel.into()),

@@ -236,6 +236,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     let json = serde_json::json!({
         "model": model,
         "triangles": mesh.triangle_count(),
+        "lod": load.lod,
         "device": renderer.device_name(),
         "frames": { "warmup": settings.warmup, "measured": run.rounds() },
         "untimed_first": "every variant was rendered once, untimed, before any was timed",

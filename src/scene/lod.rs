@@ -126,6 +126,9 @@ pub struct LodReport {
     /// What the check renders of `auto` measured (lod_check); None where nothing was
     /// checked (off, a budget, or a mesh kept without rendering).
     pub check: Option<ImageCheck>,
+    /// The triangle budget (`--lod N`) that draws the same mesh: the simplifier's target for
+    /// the level `auto` kept; None when it kept none or was not asked.
+    pub budget: Option<u32>,
     /// Whether this choice was made earlier in the process for the same model and views
     /// (lod_check's cache) and reused.
     pub cached: bool,
@@ -394,6 +397,7 @@ pub fn apply_with_pixels(mesh: &Mesh, lod: Lod, views: &[View], auto_pixels: f32
         kept_for_valence: (too_fanned && lod == Lod::Auto).then_some(valence),
         kept_reason: None,
         check: None,
+        budget: None,
         cached: false,
     };
     Ok((simplified.mesh, report))

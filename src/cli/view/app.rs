@@ -342,6 +342,7 @@ impl App {
             // Rendered again only when the state or the grid changed.
             let mut lighting = self.params.clone();
             lighting.style.style = self.inspector.lighting();
+            lighting.lod = self.levels.lod();
             let command = command_line::render_command(&self.options.model, &lighting);
             let column = match (self.show_panel, &live.panel) {
                 (true, Some(_)) => (panel::WIDTH * live.window.scale_factor() as f32).ceil() as u32,
@@ -553,7 +554,8 @@ impl App {
     }
 
     fn print_command(&self) {
-        stdout::println(&command_line::render_command(&self.options.model, &self.params));
+        let drawn = RenderParams { lod: self.levels.lod(), ..self.params.clone() };
+        stdout::println(&command_line::render_command(&self.options.model, &drawn));
     }
 
     /// Renders the current view as `gbshade render` would (no float buffers read back:

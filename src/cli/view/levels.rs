@@ -11,6 +11,7 @@
 use gbshade::lod_check;
 use gbshade::params::{Limits, RenderParams};
 use gbshade::passes::GpuMesh;
+use gbshade::scene::lod::Lod;
 use gbshade::scene::{self, BoundingSphere, LoadReport, Mesh};
 use gbshade::{Error, Renderer};
 
@@ -18,6 +19,8 @@ use gbshade::{Error, Renderer};
 struct Level {
     share: f64,
     triangles: usize,
+    /// The `--lod` that draws this level: a budget, or off for the mesh as loaded.
+    lod: Lod,
     mesh: GpuMesh,
 }
 
@@ -55,7 +58,7 @@ impl Levels {
         check(renderer, &mesh)?;
         let loaded = mesh.triangle_count();
         let bounds = mesh.bounds();
-        let auto = params.lod == scene::lod::Lod::Auto && lod.kept_for_valence.is_none() && loaded > 1;
+        let auto = params.lod == Lod::Auto && lod.kept_for_valence.is_none() && loaded > 1;
         let mut levels = Vec::new();
         let chosen = if auto {
             let share = kept.triangle_count() as f64 / loaded as f64;
@@ -63,22 +66,22 @@ impl Levels {
             for &s in lod_check::VIEWER_LEVELS.iter().filter(|&&s| (s - share).abs() > 1e-6) {
                 let m = lod_check::level(&mesh, s).mesh;
                 if m.triangle_count() < loaded {
-                    levels.push((s, m));
+                    levels.push((s, Lod::Triangles(lod_check::level_budget(&mesh, s)), m));
                 }
             }
-            if share < 1.0 {
-                levels.push((share, kept));
+            if let Some(budget) = lod.budget.filter(|_| share < 1.0) {
+                levels.push((share, Lod::Triangles(budget), kept));
             }
-            levels.push((1.0, mesh));
+            levels.push((1.0, Lod::Off, mesh));
             levels.sort_by(|a, b| a.0.total_cmp(&b.0));
             Some((share, radius))
         } else {
-            levels.push((1.0, kept));
+            levels.push((1.0, params.lod, kept));
             None
         };
         let levels = levels
             .into_iter()
-            .map(|(share, m)| Ok(Level { share, triangles: m.triangle_count(), mesh: renderer.upload(&m)? }))
+            .map(|(share, lod, m)| Ok(Level { share, triangles: m.triangle_count(), lod, mesh: renderer.upload(&m)? }))
             .collect::<Result<Vec<_>, Error>>()?;
         let mut out = Levels { levels, chosen, bounds, loaded, current: 0 };
         out.current = out.pick(params);
@@ -101,6 +104,12 @@ impl Levels {
     pub fn select(&mut self, params: &RenderParams) -> bool {
         let next = self.pick(params);
         std::mem::replace(&mut self.current, next) != next
+    }
+
+    /// The `--lod` that makes `gbshade render` draw the level drawn (a budget, or off):
+    /// "copy as command" and the thumbnails' commands print it.
+    pub fn lod(&self) -> Lod {
+        self.levels[self.current].lod
     }
 
     /// The mesh drawn.
