@@ -323,12 +323,9 @@ pub fn markdown(rows: &[Row], info: &RunInfo) -> String {
     let _ = writeln!(s, "\n## Per scene ({}x{}, kernel {kernel}, n' = n, front)\n", largest.0, largest.1);
     let _ = writeln!(s, "| scene | estimator | median | p95 | sign right | own median | own p95 | own sign | principal median | non-finite |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
-    for r in rows.iter().filter(|r| {
-        r.part == Part::Main
-            && (r.width, r.height) == largest
-            && r.kernel == 5
-            && r.normals.mode == crate::params::NormalMode::None
-    }) {
+    // The rows the heading names: reference_rows' kernel, not a kernel of its own (the
+    // quick sweep has no kernel 5, and its table was empty).
+    for r in reference_rows(rows) {
         let e = &r.evaluation;
         let _ = writeln!(
             s,
@@ -479,5 +476,64 @@ mod tests {
         assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
         assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
         assert!(median(vec![]).is_nan());
+    }
+
+    /// A main-sweep row of `scene` at 320x240 with `kernel` and n' = n.
+    fn main_row(scene: &'static str, kernel: u32) -> Row {
+        use super::super::stats::{ErrorStats, Evaluation};
+        let stats = ErrorStats { count: 10, median: 0.01, p95: 0.05 };
+        Row {
+            part: Part::Main,
+            scene,
+            density: super::super::scenes::Density::Fine,
+            triangles: 100,
+            noise: 0.0,
+            view: "front",
+            projection: crate::scene::Projection::Ortho,
+            fov: 45.0,
+            zoom: 1.0,
+            width: 320,
+            height: 240,
+            estimator: "hessian",
+            kernel,
+            normals: super::super::sweep::NormalSetting::NONE,
+            lod: crate::scene::lod::Lod::Off,
+            threshold: 0.1,
+            descriptor_ms: 1.0,
+            passes: Vec::new(),
+            evaluation: Evaluation {
+                sum: stats,
+                sign_right: 0.99,
+                principal: None,
+                own_sum: None,
+                own_principal: None,
+                own_sign_right: None,
+                interior: 10,
+                non_finite: 0,
+                coverage_mismatch: 0,
+                by_nz: Vec::new(),
+                by_distance: Vec::new(),
+            },
+        }
+    }
+
+    /// Fails if the per-scene table picks its rows by a kernel of its own (it filtered on
+    /// kernel 5, which the quick sweep, kernels 3 and 7, has none of: a header, no rows).
+    #[test]
+    fn the_per_scene_table_has_the_rows_its_heading_names_in_a_quick_sweep() {
+        let rows = vec![main_row("torus", 3), main_row("torus", 7), main_row("sine", 3)];
+        let info = RunInfo {
+            device: "test".into(),
+            quick: true,
+            seconds: 1.0,
+            margin: 2.0,
+            costs: super::super::sweep::Costs::default(),
+        };
+        let text = markdown(&rows, &info);
+        let section = text.split("## Per scene (320x240, kernel 3, n' = n, front)").nth(1).expect("the heading");
+        let table: Vec<&str> = section.split("\n## ").next().unwrap().lines().filter(|l| l.starts_with("| ")).collect();
+        // The header, then one row per scene at kernel 3.
+        assert_eq!(table.len(), 1 + 2, "{section}");
+        assert!(table[1].starts_with("| torus | hessian") && table[2].starts_with("| sine | hessian"), "{table:?}");
     }
 }

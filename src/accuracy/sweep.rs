@@ -527,6 +527,23 @@ pub fn run(renderer: &mut Renderer, plan: &Plan, mut step: impl FnMut(&str)) -> 
 
 #[cfg(test)]
 mod tests {
+    /// The number before " renders" in `text` after `marker`.
+    fn renders_after(text: &str, marker: &str) -> usize {
+        let rest =
+            &text[text.find(marker).unwrap_or_else(|| panic!("docs/estimators.md: no {marker:?}")) + marker.len()..];
+        let number: String = rest.chars().take_while(|c| c.is_ascii_digit() || *c == ',').collect();
+        number.replace(',', "").parse().unwrap_or_else(|_| panic!("no number after {marker:?}"))
+    }
+
+    /// Fails if the docs' count of renders and the sweep's drift apart (the docs said 244
+    /// quick renders where it made 250).
+    #[test]
+    fn the_docs_count_the_renders_the_sweeps_make() {
+        let docs = include_str!("../../docs/estimators.md");
+        assert_eq!(renders_after(docs, "`--quick` ("), super::Plan::new(true).jobs.len(), "--quick's renders");
+        assert_eq!(renders_after(docs, "The full sweep ("), super::Plan::new(false).jobs.len(), "the full sweep's");
+    }
+
     #[test]
     fn each_estimator_is_named_as_on_the_command_line_and_all_are_swept() {
         for spec in super::ESTIMATORS {
