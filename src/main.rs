@@ -49,6 +49,8 @@ enum Command {
     /// (right or middle drag, shift+left), zoom (wheel), R reset, O orthographic/perspective,
     /// 1-9 style, C print the render command, S screenshot, Q or Esc quit.
     View(cli::view::ViewArgs),
+    /// List the built-in models (builtin:NAME, for --model or as MODEL) and what each is.
+    Models,
     /// List the Vulkan devices and whether gbshade can use them.
     Devices {
         /// Print them as a JSON list (name, kind, api_version, driver, unusable).
@@ -73,6 +75,12 @@ enum Command {
 const TIMED_WARMUP: u32 = 2;
 const TIMED_FRAMES: u32 = 5;
 
+/// The command line's definition, each option's help one line under `-h` and whole under
+/// `--help` (cli/help.rs).
+fn command() -> clap::Command {
+    cli::help::split(Cli::command())
+}
+
 /// Whether `id` was given on the command line (not just its default).
 fn given(matches: &ArgMatches, id: &str) -> bool {
     matches.value_source(id) == Some(ValueSource::CommandLine)
@@ -91,13 +99,14 @@ fn timed_defaults(scene: &mut SceneArgs, matches: &ArgMatches) {
 fn main() -> ExitCode {
     // Parsed in two steps to see which flags were given: the timed defaults apply only
     // where --frames and --warmup were not.
-    let parsed = Cli::command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let parsed = command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
     let (cli, matches) = match parsed {
         Ok(parsed) => parsed,
         Err(e) => {
-            // --help and --version go to stdout, through the one place that prints there.
+            // --help and --version go to stdout, through the one place that prints there;
+            // a usage error to stderr in the voice of every other error.
             if e.use_stderr() {
-                let _ = e.print();
+                eprint!("{}", usage_error(&e));
             } else {
                 stdout::print(&e.render().to_string());
                 if let Err(e) = stdout::finish() {
@@ -123,10 +132,14 @@ fn main() -> ExitCode {
         Command::Bench(args) => cli::bench::run(args),
         Command::Batch(args) => cli::batch::command(args, cli.quiet),
         Command::Accuracy(args) => cli::accuracy::run(args, cli.quiet),
+        Command::Models => {
+            stdout::print(&cli::args::builtin_list());
+            Ok(())
+        }
         Command::Devices { json } => devices(json),
         Command::Completions { shell } => {
             let mut script = Vec::new();
-            clap_complete::generate(shell, &mut Cli::command(), "gbshade", &mut script);
+            clap_complete::generate(shell, &mut command(), "gbshade", &mut script);
             stdout::print(&String::from_utf8_lossy(&script));
             Ok(())
         }
@@ -137,6 +150,17 @@ fn main() -> ExitCode {
     match result.and_then(|()| stdout::finish()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => failure(&e),
+    }
+}
+
+/// clap's message for a usage error, beginning `gbshade: error:` as every other error does
+/// (clap's own begins `error:`).
+fn usage_error(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    match text.strip_prefix("error: ") {
+        Some(rest) => format!("gbshade: error: {rest}"),
+        // Not an error: the help clap shows for a command given without its subcommand.
+        None => text,
     }
 }
 
@@ -204,6 +228,7 @@ const EXAMPLES: &[(&str, &str, &str)] = &[
         "The jobs of a file, split over two machines (this is the first):",
         "gbshade batch jobs.toml --shard 0/2",
     ),
+    ("models", "The built-in models, to render without a file:", "gbshade models"),
     ("devices", "The Vulkan devices as JSON:", "gbshade devices --json"),
     (
         "completions",
@@ -221,7 +246,7 @@ const EXIT_STATUS: &str = "0: success (also when standard output's reader closed
 /// The man page of gbshade, or of one subcommand, generated from the clap definitions,
 /// with EXAMPLES and EXIT STATUS after them.
 fn man(command: Option<&str>) -> Result<(), Error> {
-    let cli = Cli::command();
+    let cli = self::command();
     let page = match command {
         None => cli,
         Some(name) => {
@@ -290,11 +315,11 @@ mod tests {
                 open ^= raw.matches('\'').count() % 2 == 1;
             }
             assert_eq!(args.get(1).map(String::as_str), Some(*command), "{line}");
-            if let Err(e) = Cli::command().try_get_matches_from(&args) {
+            if let Err(e) = super::command().try_get_matches_from(&args) {
                 panic!("{line}: {e}");
             }
         }
-        for sub in Cli::command().get_subcommands() {
+        for sub in command().get_subcommands() {
             assert!(EXAMPLES.iter().any(|(c, _, _)| *c == sub.get_name()), "no example of {}", sub.get_name());
         }
     }

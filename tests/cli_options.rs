@@ -286,3 +286,136 @@ fn supersampled_renders_keep_their_size_and_dump_the_passes_buffers() {
     assert_exit(&gbshade(&["render", "--supersample", "4", "--sigma", "5"]), 2, "blurs with sigma 20 pixels");
     assert_exit(&gbshade(&["render", "--supersample", "5"]), 2, "--supersample is 5; allowed: 1 to 4");
 }
+
+/// Fails if a flag outside the parameter table goes unwarned where it does nothing:
+/// --light under a buffer view, --frame-ms without an animation (as --fov under ortho,
+/// a table row, always warned).
+#[test]
+fn hand_written_flags_without_effect_warn_as_the_tables_do() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["--camera", "ortho", "--fov", "30"], "--fov"),
+        (&["--style", "curvature", "--light", "0,0,1"], "--light"),
+        (&["--frame-ms", "50"], "--frame-ms"),
+        (&["--turntable", "2", "--frame-ms", "50"], "--frame-ms"),
+    ];
+    for (flags, flag) in cases {
+        assert_eq!(warned(&render_tiny("hand_written", flags)), set(&[flag]), "{flags:?}");
+    }
+    let out = render_tiny("light_view", &["--style", "curvature", "--light", "0,0,1"]);
+    assert!(
+        stderr(&out).contains("--light has no effect: --style curvature is a view of a buffer"),
+        "{}",
+        stderr(&out)
+    );
+    // Where they are read, nothing is said.
+    assert_eq!(warned(&render_tiny("lit", &["--style", "toon", "--light", "0,0,1"])), set(&[]));
+    let gif = common::output_dir("cli_options").join("spin.gif");
+    let out =
+        gbshade(&["render", "--size", "8x8", "--turntable", "2", "--frame-ms", "50", "--out", gif.to_str().unwrap()]);
+    assert_eq!(warned(&out), set(&[]));
+}
+
+/// Fails if a usage error from the argument parser keeps clap's bare "error:" (README says
+/// every error starts "gbshade: error:"), or if its exit code changes from 2.
+#[test]
+fn every_usage_error_speaks_in_one_voice() {
+    let cases: &[&[&str]] = &[
+        &["render", "--kernal", "3"],
+        &["render", "--kernel", "4"],
+        &["render", "--style", "cartoon"],
+        &["render", "--size", "0x600"],
+        &["render", "--size", "-800x600"],
+        &["renderr"],
+        &["compare", "--columns", "0"],
+        &["batch"],
+    ];
+    for args in cases {
+        let out = gbshade(args);
+        assert_exit(&out, 2, "gbshade: error: ");
+        assert!(stderr(&out).starts_with("gbshade: error: "), "{args:?}: {}", stderr(&out));
+    }
+}
+
+/// Fails if `--size -800x600` is read as an unknown flag "-8" (clap's "unexpected
+/// argument '-8'", whose tip would make -8 a model) instead of --size's value.
+#[test]
+fn a_negative_size_names_the_flag_and_the_value() {
+    for args in [["render", "--size", "-800x600"], ["render", "--size", "800x-600"]] {
+        let out = gbshade(&args);
+        assert_exit(&out, 2, "for '--size <WxH>'");
+        assert!(stderr(&out).contains(args[2]) && stderr(&out).contains("allowed: 1 to 16384"), "{}", stderr(&out));
+        assert!(!stderr(&out).contains("unexpected argument"), "{}", stderr(&out));
+    }
+}
+
+/// Fails if `-h` goes back to paragraphs (135 lines, 27 over 160 characters) or loses the
+/// short flags -o, -s, -m; fails if `--help` loses the paragraphs `-h` leaves out; fails if
+/// --size leaves the camera's heading or --tile the output's.
+#[test]
+fn short_help_fits_a_screen_and_long_help_keeps_the_paragraphs() {
+    let short = String::from_utf8(gbshade(&["render", "-h"]).stdout).unwrap();
+    let long = String::from_utf8(gbshade(&["render", "--help"]).stdout).unwrap();
+    let widest = short.lines().map(|l| l.chars().count()).max().unwrap();
+    assert!(widest <= 160, "a -h line of {widest} characters:\n{short}");
+    assert!(short.lines().count() * 2 < long.lines().count(), "-h is not shorter than --help");
+    for flag in ["-o, --out", "-s, --size", "-m, --model", "-q, --quiet"] {
+        assert!(short.contains(flag), "no {flag} in -h:\n{short}");
+    }
+    // The paragraph of --dump, cut from -h, in --help.
+    assert!(long.contains("sharpen_difference.exr") && !short.contains("sharpen_difference.exr"));
+    let heading_of = |flag: &str| {
+        let at = long.find(flag).unwrap_or_else(|| panic!("no {flag}"));
+        long[..at].lines().filter(|l| l.ends_with(':') && !l.starts_with(' ')).last().unwrap().to_string()
+    };
+    assert_eq!(heading_of("--size <WxH>"), "Camera:");
+    assert_eq!(heading_of("--tile <WxH>"), "Output:");
+    // -s, -o and -m work.
+    let png = common::output_dir("cli_options").join("short.png");
+    let out = gbshade(&["render", "-s", "8x6", "-m", "builtin:torus", "-o", png.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(image::open(&png).unwrap().width(), 8);
+}
+
+/// Fails if the help and the program disagree: a built-in missing from --model's list
+/// (golf-ball was), --dump naming three EXRs where five are written, --max-gpu-memory
+/// saying it refuses where render tiles, --technique's summary leaving out a technique.
+#[test]
+fn help_says_what_runs() {
+    let long = String::from_utf8(gbshade(&["render", "--help"]).stdout).unwrap();
+    let models = String::from_utf8(gbshade(&["models"]).stdout).unwrap();
+    for name in ["relief", "sphere", "torus", "cylinder", "plane", "golf-ball"] {
+        assert!(long.contains(&format!("{name}")), "--help does not name builtin {name}");
+        assert!(models.lines().any(|l| l.starts_with(&format!("builtin:{name} "))), "gbshade models: {models}");
+    }
+    for exr in ["normal.exr", "enhanced_normal.exr", "blurred_normal.exr", "sharpen_difference.exr", "curvature.exr"] {
+        assert!(long.contains(exr), "--dump does not name {exr}");
+    }
+    assert!(long.contains("renders in tiles that fit"), "--max-gpu-memory");
+    for technique in ["gbs", "none", "normal", "rs", "light-warping", "exaggerated", "unsharp-radiance", "gradient"] {
+        assert!(long.contains(&format!("- {technique}:")), "--technique's values lack {technique}");
+    }
+}
+
+/// Fails if compare refuses the positional model that render and view take.
+#[test]
+fn compare_takes_the_model_as_render_does() {
+    let png = common::output_dir("cli_options").join("compare-positional.png");
+    let out = gbshade(&[
+        "compare",
+        "builtin:torus",
+        "--size",
+        "16x12",
+        "--frames",
+        "1",
+        "--warmup",
+        "0",
+        "--variant",
+        "a: --technique none",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("builtin:torus on "), "the tile shows the model given");
+    let out = gbshade(&["compare", "builtin:torus", "--model", "builtin:sphere"]);
+    assert_exit(&out, 2, "2 models given; compare renders one");
+}

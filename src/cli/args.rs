@@ -6,19 +6,19 @@
 use clap::{ArgMatches, Args, Command, FromArgMatches};
 use gbshade::checks::check_whole;
 use gbshade::params::table::{self, heading};
-use gbshade::params::{self, Limits, RenderParams};
+use gbshade::params::{self, Limits, Reads, RenderParams};
 use gbshade::scene::{builtin, DirectionalLight};
 
 /// What is rendered and from where: the model, image, camera, lights, frames, device.
 #[derive(Args)]
 pub struct SceneArgs {
-    /// A .gltf, .glb, .obj, .ply or .stl file, or builtin:NAME (relief, sphere, torus,
-    /// cylinder, plane); `render` takes several (repeat it, or list them after the options).
-    /// [default: builtin:relief]
-    #[arg(help_heading = heading::INPUT, long, value_name = "PATH|builtin:NAME")]
+    // The help names the built-ins from their list (scene::builtin::NAMES).
+    #[arg(help_heading = heading::INPUT, long, short = 'm', value_name = "PATH|builtin:NAME", help = model_help())]
     pub model: Vec<String>,
     /// Image size in pixels. [default: 800x600; for `compare`, 400x300 per tile]
-    #[arg(help_heading = heading::OUTPUT, long, value_name = "WxH", value_parser = params::parse_size)]
+    // A value that starts with a dash (-800x600) is --size's, refused by parse_size with the
+    // flag named, not an unknown flag "-8".
+    #[arg(help_heading = heading::CAMERA, long, short = 's', value_name = "WxH", value_parser = params::parse_size, allow_hyphen_values = true)]
     pub size: Option<(u32, u32)>,
     /// A directional light toward X,Y,Z in view space (x right, y up, z toward the eye),
     /// with its linear RGB colour R,G,B, each 0 to 100 (default 1,1,1, white); repeat for
@@ -70,7 +70,9 @@ pub struct SceneArgs {
         allow_negative_numbers = true
     )]
     pub max_model_size: u64,
-    /// Refuse runs whose mesh and targets would take more GPU memory than this, MiB.
+    /// GPU memory a run may take, MiB (and never more than the device's largest heap): a
+    /// frame whose targets exceed it renders in tiles that fit (`render`; `compare` refuses
+    /// it), and a mesh that leaves no room for a 64x64 tile is refused.
     #[arg(
         help_heading = heading::LIMITS,
         long,
@@ -82,7 +84,46 @@ pub struct SceneArgs {
     pub max_gpu_memory: u64,
 }
 
+/// The options declared here that a run may not read, with what must hold for it to read
+/// them (the table's rows say theirs in params/table.rs): `SceneArgs::ignored` warns of them
+/// as the table's flags are warned of.
+const SCENE_READS: &[(&str, Reads)] = &[("--light", Reads::Lit)];
+
+/// --model's help: the formats, and the built-ins by name from their list.
+fn model_help() -> String {
+    let names: Vec<&str> = builtin::NAMES.iter().map(|(n, _)| *n).collect();
+    format!(
+        "A .gltf, .glb, .obj, .ply or .stl file, or builtin:NAME ({}; `gbshade models` says what each is); \
+         `render` takes several (repeat it, or list them after the options). [default: builtin:{}]",
+        names.join(", "),
+        builtin::DEFAULT
+    )
+}
+
+/// `gbshade models`: each built-in model, what it is, and which is the default.
+pub fn builtin_list() -> String {
+    let width = builtin::NAMES.iter().map(|(n, _)| n.len()).max().unwrap_or(0) + gbshade::scene::BUILTIN_PREFIX.len();
+    let mut text = String::new();
+    for (name, what) in builtin::NAMES {
+        let full = format!("{}{name}", gbshade::scene::BUILTIN_PREFIX);
+        text += &format!("{full:<width$}  {what}\n");
+    }
+    text
+}
+
 impl SceneArgs {
+    /// The options given here that a run with `params` does not read, each with the reason.
+    pub fn ignored(&self, params: &RenderParams) -> Vec<(&'static str, String)> {
+        SCENE_READS
+            .iter()
+            .filter(|(flag, _)| match *flag {
+                "--light" => !self.light.is_empty(),
+                _ => false,
+            })
+            .filter_map(|(flag, reads)| reads.unread_because(params).map(|why| (*flag, why)))
+            .collect()
+    }
+
     /// The one model of a command that renders one (`compare`): the default when none is given.
     pub fn single_model(&self) -> Result<String, gbshade::Error> {
         match self.model.as_slice() {

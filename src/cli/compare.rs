@@ -13,6 +13,9 @@ use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct CompareArgs {
+    /// The model, as --model (one: every tile shows it).
+    #[arg(value_name = "MODEL")]
+    pub model_arg: Option<String>,
     /// Technique and style flags here are the base every variant starts from.
     #[command(flatten)]
     pub technique: ParamArgs,
@@ -30,7 +33,7 @@ pub struct CompareArgs {
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=64))]
     pub columns: Option<u32>,
     /// Output PNG; the variants' parameters and timings go to the same name with .json.
-    #[arg(long, value_name = "FILE.png", default_value = "compare.png")]
+    #[arg(long, short = 'o', value_name = "FILE.png", default_value = "compare.png")]
     pub out: PathBuf,
     /// Write a timeline of every variant's frames here (Chrome trace-event format, as
     /// `render --trace`).
@@ -120,7 +123,13 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     output::prepare_png(&args.out)?;
     super::args::start_trace(args.trace.as_deref(), "gbshade compare")?;
 
-    let model = args.scene.single_model()?;
+    let mut scene_models = args.scene.model.clone();
+    scene_models.extend(args.model_arg.clone());
+    let model = match scene_models.as_slice() {
+        [_, _, ..] => return Err(Error::usage(format!("{} models given; compare renders one", scene_models.len()))),
+        [one] => one.clone(),
+        [] => args.scene.single_model()?,
+    };
     // One mesh for every tile: simplified for the finest pixel of them, so every variant
     // draws the same triangles.
     let lod = variants.first().map(|(_, p)| p.lod).unwrap_or(base.lod);

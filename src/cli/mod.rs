@@ -5,6 +5,7 @@ pub mod args;
 pub mod batch;
 pub mod bench;
 pub mod compare;
+pub mod help;
 pub mod progress;
 pub mod render;
 pub mod stdout;

@@ -657,11 +657,12 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let (w, h) =
         text.split_once(['x', 'X']).ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT (for example 800x600)"))?;
     let side = |s: &str| -> Result<u32, String> {
-        let v: u32 = s.trim().parse().map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
-        if v == 0 || v > MAX_IMAGE_SIDE {
+        // Parsed wide, so that a negative side (--size=-800x600) is out of range, not "not a number".
+        let v: i64 = s.trim().parse().map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
+        if v < 1 || v > MAX_IMAGE_SIDE as i64 {
             return Err(format!("{v} pixels; allowed: 1 to {MAX_IMAGE_SIDE}"));
         }
-        Ok(v)
+        Ok(v as u32)
     };
     Ok((side(w)?, side(h)?))
 }
@@ -751,6 +752,8 @@ mod tests {
         assert_eq!(parse_size("800x600"), Ok((800, 600)));
         assert!(parse_size("0x600").unwrap_err().contains("allowed"));
         assert!(parse_size("800").is_err());
+        // Fails if a negative side reads as "not a whole number" instead of out of range.
+        assert_eq!(parse_size("-800x600"), Err("-800 pixels; allowed: 1 to 16384".to_string()));
     }
 
     #[test]

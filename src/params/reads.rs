@@ -27,6 +27,8 @@ pub enum Reads {
     CurvatureOrDepthAwareBlur,
     /// The style is this one.
     Style(Style),
+    /// The style is lit (phong, toon, gooch), not a view of a buffer: the lights.
+    Lit,
 }
 
 /// A value-enum's command-line name, as the messages spell it.
@@ -77,6 +79,8 @@ impl Reads {
                 (!plan.curvature && !aware_blur && !unsharp)
                     .then(|| format!("{}, and no depth-aware blur runs", no_curvature()))
             }
+            Reads::Lit => (!p.style.style.lights())
+                .then(|| format!("--style {style} is a view of a buffer and is not lit (phong, toon and gooch are)")),
             Reads::Style(s) => {
                 (p.style.style != s).then(|| format!("only --style {} reads it, and the style is {style}", name(s)))
             }

@@ -173,10 +173,8 @@ parameters! {
     "crease-angle" <"DEG"> => crease_angle: Number(0.0, 180.0), default crate::scene::normals::DEFAULT_CREASE_ANGLE,
         read by Reads::Always;
 
-    /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
-    /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance
-    /// Scaling (Vergne et al.); light-warping: light warping (Vergne et al. 2009);
-    /// exaggerated: exaggerated shading (Rusinkiewicz et al.).
+    /// The enhancement: gbs, Geometry-based Shading, or one of the techniques it is compared
+    /// with (`--help` describes each value, from its definition in params/choices.rs).
     "technique" => technique: Choice::<Technique>::new(), default Technique::Gbs, read by Reads::Always;
     /// staged: one pass per step, each timed on its own; fused: the curvature's vertical
     /// half inside the shading pass (one full-image pass fewer).
@@ -345,7 +343,7 @@ parameters! {
 pub mod heading {
     /// The model and how it is loaded; the device.
     pub const INPUT: &str = "Input";
-    /// Where the camera is and how it projects.
+    /// Where the camera is, how it projects, and the image's size.
     pub const CAMERA: &str = "Camera";
     /// The enhancement technique and its passes.
     pub const TECHNIQUE: &str = "Technique";
@@ -368,6 +366,8 @@ pub mod heading {
             "technique" | "passes" | "supersample" | "enhancement" | "radiance_scaling" | "light_warping"
             | "exaggerated" | "unsharp" | "gradient" => TECHNIQUE,
             "style" | "material" => STYLE,
+            // How the frame is cut for memory: where its pieces go, not what they show.
+            "tile" => OUTPUT,
             _ => INPUT,
         }
     }
