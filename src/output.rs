@@ -147,33 +147,57 @@ fn atomically(path: &Path, write: impl FnOnce(&mut File) -> Result<()>) -> Resul
 
 /// RGBA8 pixels, rows top to bottom.
 /// Compressed as small as the encoder makes it (best compression, adaptive filters); an
-/// image that is opaque everywhere is stored as RGB, without the alpha channel.
+/// image that is opaque everywhere is stored as RGB, without the alpha channel (as
+/// `write_png16`: see `png_bytes`).
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+    let bytes = png_bytes(width, height, rgba).map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+    atomically(path, |file| file.write_all(&bytes).map_err(|e| Error::io(path, e)))
+}
+
+/// The PNG file `write_png` writes, in memory (`render --out -` sends it to standard output).
+///
+/// Both depths store the alpha channel only when some pixel is not opaque (a `--background`
+/// with alpha below 1): an opaque image is RGB, a quarter smaller, and shows the same in
+/// every viewer; a transparent one keeps its alpha. So an 8-bit and a 16-bit PNG of one
+/// frame have the same channels.
+pub fn png_bytes(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>> {
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     let opaque = rgba.chunks_exact(4).all(|p| p[3] == 255);
     let rgb: Vec<u8>;
-    let (bytes, color) = if opaque {
+    let (pixels, color) = if opaque {
         rgb = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
         (&rgb[..], ExtendedColorType::Rgb8)
     } else {
         (rgba, ExtendedColorType::Rgba8)
     };
-    atomically(path, |file| {
-        let encoder = PngEncoder::new_with_quality(BufWriter::new(file), CompressionType::Best, FilterType::Adaptive);
-        encoder
-            .write_image(bytes, width, height, color)
-            .map_err(|e| Error::Output(format!("{}: PNG encoding failed: {e}", path.display())))
-    })
+    let mut bytes = Vec::new();
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Best, FilterType::Adaptive)
+        .write_image(pixels, width, height, color)
+        .map_err(|e| Error::Output(format!("PNG encoding failed: {e}")))?;
+    Ok(bytes)
 }
 
-/// RGBA16 pixels, rows top to bottom.
+/// RGBA16 pixels, rows top to bottom; RGB when every pixel is opaque (as `write_png`).
 pub fn write_png16(path: &Path, width: u32, height: u32, rgba: &[u16]) -> Result<()> {
-    atomically(path, |file| {
-        let encoder = image::codecs::png::PngEncoder::new(BufWriter::new(file));
-        encoder
-            .write_image(bytemuck::cast_slice(rgba), width, height, ExtendedColorType::Rgba16)
-            .map_err(|e| Error::Output(format!("{}: PNG encoding failed: {e}", path.display())))
-    })
+    let bytes = png16_bytes(width, height, rgba).map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+    atomically(path, |file| file.write_all(&bytes).map_err(|e| Error::io(path, e)))
+}
+
+/// The PNG file `write_png16` writes, in memory.
+pub fn png16_bytes(width: u32, height: u32, rgba: &[u16]) -> Result<Vec<u8>> {
+    let opaque = rgba.chunks_exact(4).all(|p| p[3] == u16::MAX);
+    let rgb: Vec<u16>;
+    let (pixels, color) = if opaque {
+        rgb = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+        (&rgb[..], ExtendedColorType::Rgb16)
+    } else {
+        (rgba, ExtendedColorType::Rgba16)
+    };
+    let mut bytes = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut bytes)
+        .write_image(bytemuck::cast_slice(pixels), width, height, color)
+        .map_err(|e| Error::Output(format!("PNG encoding failed: {e}")))?;
+    Ok(bytes)
 }
 
 /// RGBA8 frames (each rows top to bottom, all `width` x `height`) as an animated PNG that

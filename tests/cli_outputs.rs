@@ -450,3 +450,42 @@ fn csv_fields(line: &str) -> Vec<String> {
     fields.push(field);
     fields
 }
+
+/// Fails if the two PNG depths differ in channels (8-bit was RGB, 16-bit always RGBA):
+/// both are RGB when opaque and RGBA when the background leaves pixels transparent.
+#[test]
+fn both_png_depths_have_the_same_channels() {
+    let dir = common::output_dir("cli_outputs/channels");
+    for (background, channels) in [("0.2,0.3,0.4,1", 3), ("0.2,0.3,0.4,0", 4)] {
+        for depth in ["8", "16"] {
+            let png = dir.join(format!("c{depth}-{channels}.png"));
+            let out = gbshade(&[
+                "render",
+                "--size",
+                "16x12",
+                "--background",
+                background,
+                "--png-depth",
+                depth,
+                "--out",
+                s(&png),
+            ]);
+            assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+            let color = image::open(&png).unwrap().color();
+            assert_eq!(color.channel_count(), channels, "--png-depth {depth}, --background {background}: {color:?}");
+        }
+    }
+}
+
+/// Fails if `--out -` is refused, writes anything but the PNG to standard output (the
+/// --timings table there would corrupt it), or is taken for several images.
+#[test]
+fn out_dash_writes_the_png_to_standard_output() {
+    let out = gbshade(&["render", "--size", "16x12", "--timings", "--out", "-"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let image = image::load_from_memory_with_format(&out.stdout, image::ImageFormat::Png).expect("a PNG on stdout");
+    assert_eq!((image.width(), image.height()), (16, 12));
+    assert!(stderr(&out).contains("frame"), "the timings go to stderr: {}", stderr(&out));
+    let out = gbshade(&["render", "--size", "16x12", "--turntable", "2", "--out", "-"]);
+    assert_exit(&out, 2, "--out - writes one PNG to standard output; this run renders 2 images");
+}

@@ -77,9 +77,8 @@ out = "b.png"
 turntable = 2
 
 [[job]]
-model = "builtin:plane"
+model = "models/missing.ply"
 out = "c.png"
-kernel = 4
 
 [[job]]
 model = "builtin:torus"
@@ -88,14 +87,9 @@ style = "curvature"
 "#,
     );
     let out = gbshade(&["batch", &jobs]);
-    // Job 2's kernel is refused with the command line's message; the others still render.
+    // Job 2's model is missing: that job fails as it runs, the others still render.
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert!(
-        stderr(&out)
-            .contains("job 2: invalid value '4' for '--kernel <R>': --kernel is 4; allowed: an odd size from 3 to 15"),
-        "{}",
-        stderr(&out)
-    );
+    assert!(stderr(&out).contains("job 2: "), "{}", stderr(&out));
     assert!(stderr(&out).contains("1 of 4 jobs failed"), "{}", stderr(&out));
     for f in ["a.png", "b-000.png", "b-001.png", "d.exr"] {
         assert!(dir.join(f).exists(), "{f}: paths are taken from the job file's folder");
@@ -105,7 +99,7 @@ style = "curvature"
     let line = |job: &str| summary.lines().find(|l| l.trim_start().starts_with(job)).unwrap_or_default().to_string();
     assert!(line("0 ").contains("ok") && line("0 ").contains("a.png"), "{summary}");
     assert!(line("1 ").contains("ok") && line("1 ").contains("(+1 more)"), "{summary}");
-    assert!(line("2 ").contains("failed") && line("2 ").contains("--kernel is 4"), "{summary}");
+    assert!(line("2 ").contains("failed") && line("2 ").contains("missing.ply"), "{summary}");
     assert!(summary.contains("3 ok, 1 failed, of 4 jobs in the file"), "{summary}");
 
     // Shard 1/2: jobs 1 and 3 only.
@@ -123,7 +117,8 @@ style = "curvature"
         r#"[{"model": "builtin:sphere", "out": "j.png", "size": [16, 12], "ambient": [0.1, 0.1, 0.1]}]"#,
     );
     let out = gbshade(&["batch", &json]);
-    assert_eq!(out.status.code(), Some(1), "a size of [16, 12] joins as 16,12, not 16x12: {}", stderr(&out));
+    // Refused before rendering, as every job's values are.
+    assert_eq!(out.status.code(), Some(2), "a size of [16, 12] joins as 16,12, not 16x12: {}", stderr(&out));
     let json = write(
         &dir,
         "jobs.json",
@@ -133,6 +128,45 @@ style = "curvature"
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(dir.join("j.png").exists());
     assert_eq!(stdout(&out) + &stderr(&out), "", "--quiet prints no summary when nothing failed");
+}
+
+/// Fails if jobs without `out` share a default name (both wrote ./gbshade.png, the first
+/// render lost), if two jobs that would write one file are not refused before any render,
+/// or if a job's value (`kernel = 4`) is checked only when that job runs, after the
+/// others rendered.
+#[test]
+fn batch_jobs_get_their_own_files_and_are_all_checked_before_the_first_render() {
+    let dir = common::output_dir("cli_tools/batch_names");
+    for f in ["job0-sphere.png", "job1-torus.png", "x.png", "gbshade.png"] {
+        let _ = std::fs::remove_file(dir.join(f));
+    }
+    let two =
+        "[defaults]\nsize = \"16x12\"\n\n[[job]]\nmodel = \"builtin:sphere\"\n\n[[job]]\nmodel = \"builtin:torus\"\n";
+    let out = gbshade(&["batch", &write(&dir, "names.toml", two)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    for f in ["job0-sphere.png", "job1-torus.png"] {
+        assert!(dir.join(f).is_file(), "{f} beside the job file: {}", stdout(&out));
+    }
+    assert!(!dir.join("gbshade.png").exists());
+
+    // Two jobs into one file, and one job's value out of range: refused whole, naming each.
+    let clash = "[[job]]\nmodel = \"builtin:sphere\"\nout = \"x.png\"\nsize = \"16x12\"\n\n\
+        [[job]]\nmodel = \"builtin:torus\"\nout = \"x.png\"\n";
+    let out = gbshade(&["batch", &write(&dir, "clash.toml", clash)]);
+    assert_exit(&out, 2, "jobs 0 and 1 would both write");
+    assert!(stderr(&out).contains("nothing rendered"), "{}", stderr(&out));
+    let bad = "[[job]]\nmodel = \"builtin:sphere\"\nout = \"x.png\"\nsize = \"16x12\"\n\n\
+        [[job]]\nmodel = \"builtin:plane\"\nout = \"y.png\"\nkernel = 4\n";
+    let out = gbshade(&["batch", &write(&dir, "value.toml", bad)]);
+    assert_exit(
+        &out,
+        2,
+        "job 1: invalid value '4' for '--kernel <R>': --kernel is 4; allowed: an odd size from 3 to 15",
+    );
+    assert!(!dir.join("x.png").exists(), "job 0 rendered before job 1's value was checked");
+    // Standard output is the summary's.
+    let out = gbshade(&["batch", &write(&dir, "stdout.toml", "[[job]]\nout = \"-\"\n")]);
+    assert_exit(&out, 2, "standard output");
 }
 
 #[test]

@@ -5,8 +5,11 @@
 //! `technique`, ...), and each job is parsed by the same clap definitions as the command
 //! line, so its keys, ranges and messages are the command line's (params/table.rs).
 //! A job file that cannot be read as jobs (bad syntax, an unknown key, a value that is a
-//! table) is refused whole, before anything renders: exit code 2. A job whose values are
-//! refused, or whose render fails, is reported and the others still run: exit code 1.
+//! table), a job whose values are refused (`kernel = 4`), and two jobs that would write
+//! the same file are refused whole, before anything renders: exit code 2 (`check`). A
+//! job without `out` writes `job{N}-{name}.png` in the job file's folder (N its number in
+//! the file, {name} its model's). A job whose render fails (a missing model file, the
+//! device) is reported and the others still run: exit code 1.
 
 use super::progress::Progress;
 use super::render::{self, Device, RenderArgs};
@@ -15,6 +18,7 @@ use super::suggest;
 use clap::{ArgAction, Args, CommandFactory, Parser};
 use gbshade::Error;
 use serde_json::{Map, Value};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -119,6 +123,11 @@ pub fn read_jobs(path: &Path) -> Result<Vec<Job>, Error> {
                 }
             }
             args.extend(own);
+            // Without an out, each job its own file (the render default, gbshade.png, is
+            // one name for every job).
+            if !args.iter().any(|a| a == "--out") {
+                args.extend(["--out".to_string(), relative_to(&folder, &default_out(index))]);
+            }
             Ok(Job { index, args })
         })
         .collect()
@@ -204,9 +213,18 @@ impl Flags {
     }
 }
 
+/// The `out` of job `index` when it has none: `job{index}-{name}.png`, {name} its model's.
+pub fn default_out(index: usize) -> String {
+    format!("job{index}-{{name}}.png")
+}
+
 /// `text` taken from `folder` when it is a relative path (builtin models are not paths).
 fn relative_to(folder: &Path, text: &str) -> String {
-    if text.starts_with(gbshade::scene::BUILTIN_PREFIX) || Path::new(text).is_absolute() || folder == Path::new(".") {
+    if text.starts_with(gbshade::scene::BUILTIN_PREFIX)
+        || text == render::STDOUT
+        || Path::new(text).is_absolute()
+        || folder == Path::new(".")
+    {
         return text.to_string();
     }
     format!("{}/{text}", folder.display())
@@ -215,9 +233,65 @@ fn relative_to(folder: &Path, text: &str) -> String {
 /// One job's outcome: its number, the files it wrote or its error, its wall time.
 pub type Outcome = (usize, Result<Vec<PathBuf>, Error>, Duration);
 
+/// Every job's flags parsed and its values checked, before anything renders: a usage
+/// error naming each job refused, or two jobs that would write the same file (over every
+/// job of the file, not only a shard's: shards often share one output folder). A job
+/// whose plan fails otherwise (a model pattern matching no file here) keeps its error, to
+/// be reported as that job's failure when it would run.
+pub fn check(jobs: &[Job]) -> Result<Vec<Result<RenderArgs, Error>>, Error> {
+    let mut refused: Vec<(usize, String)> = Vec::new();
+    let mut parsed = Vec::new();
+    let mut writers: HashMap<PathBuf, usize> = HashMap::new();
+    for job in jobs {
+        let flags = match JobFlags::try_parse_from(&job.args) {
+            Ok(flags) => flags.render,
+            Err(e) => {
+                refused.push((job.index, suggest::clap_message(&e, &JobFlags::command())));
+                parsed.push(Err(Error::usage("refused")));
+                continue;
+            }
+        };
+        if flags.out.as_deref() == Some(render::STDOUT) {
+            refused.push((job.index, "out = \"-\" writes to standard output, where the batch's summary goes".into()));
+        }
+        match render::plan(&flags) {
+            Err(e) if e.is_usage() => refused.push((job.index, e.to_string())),
+            Err(e) => {
+                parsed.push(Err(e));
+                continue;
+            }
+            Ok(plan) => {
+                for path in plan.outputs(&flags) {
+                    if let Some(other) = writers.insert(path.clone(), job.index) {
+                        refused.push((
+                            job.index,
+                            format!(
+                                "jobs {other} and {} would both write {}; give each its own out",
+                                job.index,
+                                path.display()
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+        parsed.push(Ok(flags));
+    }
+    let Some(((last, message), others)) = refused.split_last() else { return Ok(parsed) };
+    for (index, message) in others {
+        eprintln!("gbshade: error: job {index}: {message}");
+    }
+    Err(Error::usage(format!(
+        "job {last}: {message} ({} of {} jobs refused; nothing rendered)",
+        refused.iter().map(|(i, _)| i).collect::<std::collections::BTreeSet<_>>().len(),
+        jobs.len()
+    )))
+}
+
 /// `gbshade batch`.
 pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
     let jobs = read_jobs(&args.file)?;
+    let mut checked = check(&jobs)?;
     let (shard, shards) = args.shard.unwrap_or((0, 1));
     let mine: Vec<&Job> = jobs.iter().filter(|j| j.index % shards == shard).collect();
     super::args::start_trace(args.trace.as_deref(), "gbshade batch")?;
@@ -228,10 +302,8 @@ pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
     for job in &mine {
         progress.doing(&format!("job {}", job.index));
         let start = Instant::now();
-        let result = match JobFlags::try_parse_from(&job.args) {
-            Ok(flags) => render::run(&flags.render, &mut device, &progress, false),
-            Err(e) => Err(Error::usage(suggest::clap_message(&e, &JobFlags::command()))),
-        };
+        let flags = std::mem::replace(&mut checked[job.index], Err(Error::usage("rendered")));
+        let result = flags.and_then(|flags| render::run(&flags, &mut device, &progress, false));
         if let Err(e) = &result {
             progress.suspend(|| eprintln!("gbshade: error: job {}: {e}", job.index));
         }
@@ -299,7 +371,7 @@ pub fn keys_help() -> String {
     let width = keys.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
     let mut text = String::from(
         "Job-file keys (render's flags without the dashes; relative model, out and dump paths are taken from the \
-         job file's folder; a list gives a repeatable key several values, or joins a single value's parts with \
+         job file's folder, and a job without out writes job{N}-{name}.png there, N its number from 0; a list gives a repeatable key several values, or joins a single value's parts with \
          commas):\n",
     );
     for (key, help) in keys {
@@ -333,7 +405,9 @@ mod tests {
         assert!(args(0).contains("--kernel 7") && args(0).contains("--technique rs"), "{}", args(0));
         assert!(args(0).contains("--timings") && args(0).contains("--ambient 0.1,0.2,0.3"), "{}", args(0));
         // The job's lights replace the defaults'; its size comes after (clap keeps the last).
-        assert!(!args(1).contains("0,0,1") && args(1).ends_with("--size 8x8"), "{}", args(1));
+        assert!(!args(1).contains("0,0,1") && args(1).contains("--size 8x8 --out"), "{}", args(1));
+        // Fails if jobs without out share a default name: each its own, by its number.
+        assert!(args(0).ends_with("/job0-{name}.png") && args(1).ends_with("/job1-{name}.png"), "{}", args(1));
         assert!(args(1).contains("gbshade-batch-") && args(1).contains("/m.obj"), "paths from the file's folder");
     }
 

@@ -28,9 +28,10 @@ pub struct RenderArgs {
     /// Output: FILE.png; FILE.exr (linear colour, or a study view's raw values); FILE.apng
     /// or FILE.gif (every --turntable view in one file); a folder ending in /, or one that
     /// exists (NAME.png per model); or a pattern with {name} (the model's file stem),
-    /// {index} (the model's position, from 0) and {frame} (the view, from 000). Missing
-    /// folders are created. [default: gbshade.png, {name}.png for several models]
-    #[arg(help_heading = heading::OUTPUT, long, value_name = "FILE|DIR/|PATTERN")]
+    /// {index} (the model's position, from 0) and {frame} (the view, from 000); or - for
+    /// one PNG on standard output (everything else printed then goes to standard error).
+    /// Missing folders are created. [default: gbshade.png, {name}.png for several models]
+    #[arg(help_heading = heading::OUTPUT, long, short = 'o', value_name = "FILE|DIR/|PATTERN")]
     pub out: Option<String>,
     /// Bits per channel of a .png: 8 (the colour target as stored) or 16 (the linear
     /// colour, sRGB-encoded to 16 bits).
@@ -40,12 +41,14 @@ pub struct RenderArgs {
     /// numbered files (NAME-000.png, ...) or one .apng or .gif.
     #[arg(help_heading = heading::OUTPUT, long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=3600))]
     pub turntable: Option<u32>,
-    /// Milliseconds each view shows in a .apng or .gif, 10 to 10000.
-    #[arg(help_heading = heading::OUTPUT, long, value_name = "MS", default_value_t = 100, value_parser = clap::value_parser!(u16).range(10..=10000))]
-    pub frame_ms: u16,
-    /// Also write normal.exr, enhanced_normal.exr, curvature.exr and frame.json in this
-    /// folder, created if missing (in a folder per image, named after it, when several
-    /// images are rendered).
+    /// Milliseconds each view shows in a .apng or .gif, 10 to 10000. [default: 100]
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "MS", value_parser = clap::value_parser!(u16).range(10..=10000))]
+    pub frame_ms: Option<u16>,
+    /// Also write the frame's float buffers and frame.json in this folder, created if
+    /// missing: normal.exr and enhanced_normal.exr always, blurred_normal.exr and
+    /// sharpen_difference.exr when the normals are blurred, curvature.exr when the
+    /// curvature pass runs (in a folder per image, named after it, when several images are
+    /// rendered).
     #[arg(help_heading = heading::OUTPUT, long, value_name = "DIR")]
     pub dump: Option<PathBuf>,
     /// Print each pass's GPU milliseconds and the frame's (over 5 frames after 2 warm-up
@@ -83,6 +86,9 @@ fn parse_png_depth(text: &str) -> Result<u8, String> {
         other => Err(format!("{other:?}; allowed: 8 or 16")),
     }
 }
+
+/// `--out -`: the PNG goes to standard output.
+pub const STDOUT: &str = "-";
 
 /// The Vulkan device, opened on first use and kept for every render after it, so that a
 /// batch or a list of models pays for start-up once.
@@ -195,6 +201,16 @@ pub fn targets(
     views: u32,
     png_depth: u8,
 ) -> Result<(ImageKind, Vec<Target>), Error> {
+    if out == Some(STDOUT) {
+        if models.len() * views as usize != 1 {
+            return Err(Error::usage(format!(
+                "--out - writes one PNG to standard output; this run renders {} images",
+                models.len() * views as usize
+            )));
+        }
+        let kind = if png_depth == 16 { ImageKind::Png16 } else { ImageKind::Png8 };
+        return Ok((kind, vec![Target::Files(vec![PathBuf::from(STDOUT)])]));
+    }
     let pattern = match out {
         None if models.len() == 1 => "gbshade.png".to_string(),
         None => "{name}.png".to_string(),
@@ -282,6 +298,69 @@ fn linear_color(out: &RenderOutput) -> Vec<f32> {
     }
 }
 
+/// How long each view of an animation shows without --frame-ms.
+pub const DEFAULT_FRAME_MS: u16 = 100;
+
+/// The flags given that a render with `params` into `kind` does not read, each with the
+/// reason: the table's (params/table.rs), the scene's (args.rs SCENE_READS) and render's own.
+pub fn ignored(args: &RenderArgs, params: &RenderParams, kind: ImageKind) -> Vec<(&'static str, String)> {
+    let mut out = args.technique.ignored(params);
+    out.extend(args.scene.ignored(params));
+    if args.frame_ms.is_some() && !kind.is_animation() {
+        out.push((
+            "--frame-ms",
+            "only an animation (--turntable with --out FILE.apng or FILE.gif) shows its views for a time".into(),
+        ));
+    }
+    out
+}
+
+/// What a render will do, decided from its arguments alone (no device, no file written):
+/// `batch` plans every job before the first renders.
+pub struct Plan {
+    /// The parameters, validated.
+    pub params: RenderParams,
+    /// The load and memory ceilings.
+    pub limits: gbshade::params::Limits,
+    /// The models, globs expanded.
+    pub models: Vec<String>,
+    /// Views of each model (--turntable).
+    pub views: u32,
+    /// What the images are written as.
+    pub kind: ImageKind,
+    /// Each model's output files.
+    pub targets: Vec<Target>,
+}
+
+impl Plan {
+    /// Every file and folder the render writes: its images, its --timings-out and --dump.
+    pub fn outputs<'a>(&'a self, args: &'a RenderArgs) -> Vec<PathBuf> {
+        let mut out: Vec<PathBuf> = self.targets.iter().flat_map(|t| t.paths()).cloned().collect();
+        out.extend(args.timings_out.iter().cloned());
+        out.extend(args.dump.iter().cloned());
+        out
+    }
+}
+
+/// Checks every value of `args` and decides its outputs; usage errors for values out of
+/// range, an error of the model when a pattern matches no file.
+pub fn plan(args: &RenderArgs) -> Result<Plan, Error> {
+    let mut params = args.scene.params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
+    args.technique.apply(&mut params);
+    params.validate()?;
+    let limits = args.scene.limits()?;
+    let models = models(args)?;
+    let views = args.turntable.unwrap_or(1);
+    let (kind, targets) = targets(args.out.as_deref(), &models, views, args.png_depth)?;
+    if let Some(path) = &args.timings_out {
+        if models.len() * views as usize > 1 {
+            return Err(Error::usage("--timings-out writes the samples of one image; this run renders several"));
+        }
+        gbshade::bench::samples::Format::of(path)?;
+    }
+    Ok(Plan { params, limits, models, views, kind, targets })
+}
+
 /// Renders everything `args` asks for on `device` and returns the files written. With
 /// `count_views`, each view is a step of `progress` (a batch counts jobs instead).
 pub fn run(
@@ -290,18 +369,22 @@ pub fn run(
     progress: &Progress,
     count_views: bool,
 ) -> Result<Vec<PathBuf>, Error> {
-    let mut params = args.scene.params((params::DEFAULT_WIDTH, params::DEFAULT_HEIGHT));
-    args.technique.apply(&mut params);
-    params.validate()?;
-    for (flag, why) in args.technique.ignored(&params) {
+    let Plan { params, limits, models, views, kind, targets } = plan(args)?;
+    for (flag, why) in ignored(args, &params, kind) {
         warn(&format!("{flag} has no effect: {why}"));
     }
-    let limits = args.scene.limits()?;
-    let models = models(args)?;
-    let views = args.turntable.unwrap_or(1);
-    let (kind, targets) = targets(args.out.as_deref(), &models, views, args.png_depth)?;
     // Output locations are checked, and missing folders made, before any GPU work.
-    let mut folders: Vec<PathBuf> = targets.iter().flat_map(|t| t.paths()).map(|p| output::parent_dir(p)).collect();
+    let to_stdout = args.out.as_deref() == Some(STDOUT);
+    // With the image on standard output, what would be printed there goes to standard error.
+    let say = |text: &str| {
+        if to_stdout {
+            eprint!("{text}");
+        } else {
+            stdout::print(text);
+        }
+    };
+    let mut folders: Vec<PathBuf> =
+        targets.iter().flat_map(|t| t.paths()).filter(|_| !to_stdout).map(|p| output::parent_dir(p)).collect();
     folders.sort();
     folders.dedup();
     for folder in &folders {
@@ -312,10 +395,6 @@ pub fn run(
     }
     let images = models.len() * views as usize;
     if let Some(path) = &args.timings_out {
-        if images > 1 {
-            return Err(Error::usage("--timings-out writes the samples of one image; this run renders several"));
-        }
-        gbshade::bench::samples::Format::of(path)?;
         output::prepare_file(path)?;
     }
     if count_views {
@@ -367,8 +446,12 @@ pub fn run(
             let label = match target {
                 Target::Files(files) => {
                     let path = &files[k as usize];
-                    write_image(path, kind, &view, &out)?;
-                    progress.note(&format!("wrote {}", path.display()));
+                    if to_stdout {
+                        write_stdout(kind, &out)?;
+                    } else {
+                        write_image(path, kind, &view, &out)?;
+                        progress.note(&format!("wrote {}", path.display()));
+                    }
                     written.push(path.clone());
                     path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
                 }
@@ -385,7 +468,7 @@ pub fn run(
                 progress.note(&format!("wrote {} in {}", written.join(", "), dir.display()));
             }
             if args.print_frame {
-                progress.suspend(|| stdout::print(&out.listing.to_string()));
+                progress.suspend(|| say(&out.listing.to_string()));
             }
             let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
             let header = format!(
@@ -397,17 +480,17 @@ pub fn run(
             );
             if args.timings {
                 let summary = conditions.as_ref().map(|c| c.summary()).unwrap_or_default();
-                progress.suspend(|| stdout::print(&format!("{header}\n{}{summary}", out.timings.table())));
+                progress.suspend(|| say(&format!("{header}\n{}{summary}", out.timings.table())));
                 if let Some(residuals) = &out.poisson_residuals {
                     let cycles: Vec<String> = residuals.iter().map(|r| format!("{r:.3e}")).collect();
                     let line = format!("poisson residual (RMS, before cycle 1 then after each): {}", cycles.join(" "));
-                    progress.suspend(|| stdout::print(&line));
+                    progress.suspend(|| say(&format!("{line}\n")));
                 }
             }
             if let Some(table) = out.timings.counters_table() {
                 // Under --timings it follows the times, under their header.
                 let text = if args.timings { table } else { format!("{header}\n{table}") };
-                progress.suspend(|| stdout::print(&text));
+                progress.suspend(|| say(&text));
             }
             if let Some(path) = &args.timings_out {
                 let driver = renderer.gpu().properties.driver.clone();
@@ -430,8 +513,8 @@ pub fn run(
         if let Target::Animation(path) = target {
             let (w, h) = (params.width, params.height);
             match kind {
-                ImageKind::Apng => output::write_apng(path, w, h, &frames, args.frame_ms)?,
-                _ => output::write_gif(path, w, h, &frames, args.frame_ms)?,
+                ImageKind::Apng => output::write_apng(path, w, h, &frames, args.frame_ms.unwrap_or(DEFAULT_FRAME_MS))?,
+                _ => output::write_gif(path, w, h, &frames, args.frame_ms.unwrap_or(DEFAULT_FRAME_MS))?,
             }
             progress.note(&format!("wrote {} ({} views)", path.display(), frames.len()));
             written.push(path.clone());
@@ -453,6 +536,17 @@ fn write_image(path: &Path, kind: ImageKind, params: &RenderParams, out: &Render
         },
         ImageKind::Apng | ImageKind::Gif => unreachable!("animations are written once all views are rendered"),
     }
+}
+
+/// Writes one view to standard output as a PNG of `kind`'s depth (`--out -`).
+fn write_stdout(kind: ImageKind, out: &RenderOutput) -> Result<(), Error> {
+    let (w, h) = (out.width, out.height);
+    let bytes = match kind {
+        ImageKind::Png16 => output::png16_bytes(w, h, &srgb::srgb16_from_linear(&linear_color(out)))?,
+        _ => output::png_bytes(w, h, &out.color)?,
+    };
+    stdout::write(&bytes);
+    Ok(())
 }
 
 /// Writes the buffers of `--dump` into `dir`; returns the names written.

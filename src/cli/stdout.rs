@@ -25,12 +25,17 @@ static STATE: Mutex<State> = Mutex::new(State::Open);
 
 /// Writes `text` to standard output and flushes it (so a failure is seen here, not at exit).
 pub fn print(text: &str) {
+    write(text.as_bytes());
+}
+
+/// Writes `bytes` to standard output and flushes them (an image: `render --out -`).
+pub fn write(bytes: &[u8]) {
     let mut state = STATE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     if !matches!(*state, State::Open) {
         return;
     }
     let mut out = std::io::stdout().lock();
-    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+    if let Err(e) = out.write_all(bytes).and_then(|()| out.flush()) {
         *state = if e.kind() == ErrorKind::BrokenPipe { State::Closed } else { State::Failed(e) };
     }
 }
