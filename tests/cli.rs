@@ -378,6 +378,8 @@ fn the_documented_frame_listing_is_what_print_frame_prints() {
     let listed: Vec<&str> = block.lines().filter(|l| !l.trim().is_empty()).collect();
     let printed: Vec<&str> = printed.lines().filter(|l| !l.trim().is_empty() && !l.starts_with("wrote ")).collect();
     assert_eq!(listed, printed, "docs/frame.md's frame listing differs from --print-frame's");
+    // Fails if the barriers before pass 1 lose their label (13 bare barrier lines opened the listing).
+    assert!(printed[0].contains("before pass 1") && printed[1].trim_start().starts_with("barrier"), "{printed:#?}");
 }
 
 /// compare measures its variants in interleaved rounds: compare.json gives every median a

@@ -120,8 +120,17 @@ fn every_command_in_readme_runs() {
     let dir = common::output_dir("readme");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
+    // Fails if a README recipe silently replaces a file an earlier one wrote (the timing
+    // recipe wrote gbshade.png over the set-up's): each render and compare writes its own.
+    let mut written: Vec<String> = Vec::new();
     for mut args in commands {
         let size = shrink(&mut args);
+        if matches!(args[0].as_str(), "render" | "compare") {
+            let default = if args[0] == "render" { "gbshade.png" } else { "compare.png" };
+            let file = value_of(&args, "--out").unwrap_or(default).to_string();
+            assert!(!written.contains(&file), "gbshade {} writes {file} over an earlier recipe's", args.join(" "));
+            written.push(file);
+        }
         if args[0] == "batch" {
             // README shows the job file above the command; it is written as README names it.
             assert_eq!(tomls.len(), 1, "one job file in README");

@@ -95,7 +95,13 @@ pub struct FrameListing {
 impl fmt::Display for FrameListing {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         let mut number = 0;
+        let mut opened = false;
         for step in &self.steps {
+            // The barriers before the first pass make each target ready for its first use.
+            if number == 0 && !opened && !step.barriers.is_empty() {
+                writeln!(f, "   -- before pass 1: each target from its undefined contents to its first use")?;
+                opened = true;
+            }
             for b in &step.barriers {
                 writeln!(
                     f,
