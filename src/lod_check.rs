@@ -253,6 +253,8 @@ pub fn load_for_views(
 ) -> Result<(Mesh, LoadReport)> {
     let _span = crate::gpu::trace::span(crate::gpu::trace::Track::Load, spec.to_string());
     let (mesh, dropped) = scene::load_model_with_crease(spec, limits, crease_degrees)?;
+    // Upright before anything looks at it (every view of one load shares its --up).
+    let mesh = views.first().map_or(crate::params::Up::Y, |v| v.up).orient(mesh);
     let (mesh, lod) = apply(renderer, &mesh, lod, views, limits).map_err(|e| match e {
         Error::Model { message, .. } => Error::model(spec, message),
         other => other,

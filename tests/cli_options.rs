@@ -419,3 +419,73 @@ fn compare_takes_the_model_as_render_does() {
     let out = gbshade(&["compare", "builtin:torus", "--model", "builtin:sphere"]);
     assert_exit(&out, 2, "2 models given; compare renders one");
 }
+
+/// An ASCII STL of a box `w` x `d` x `h` (x, y, z), centred: a Z-up file's tall block.
+fn box_stl(w: f32, d: f32, h: f32) -> String {
+    let c = |i: u32| {
+        [
+            if i & 1 == 0 { -w / 2.0 } else { w / 2.0 },
+            if i & 2 == 0 { -d / 2.0 } else { d / 2.0 },
+            if i & 4 == 0 { -h / 2.0 } else { h / 2.0 },
+        ]
+    };
+    // Each face's corners counter-clockwise from outside, as two triangles.
+    let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let mut text = String::from("solid box\n");
+    for f in faces {
+        for t in [[f[0], f[1], f[2]], [f[0], f[2], f[3]]] {
+            text += "facet normal 0 0 0\nouter loop\n";
+            for v in t {
+                let [x, y, z] = c(v);
+                text += &format!("vertex {x} {y} {z}\n");
+            }
+            text += "endloop\nendfacet\n";
+        }
+    }
+    text + "endsolid box\n"
+}
+
+/// The covered pixels' bounding box (width, height) of a transparent-background PNG.
+fn covered_extent(png: &std::path::Path) -> (u32, u32) {
+    let image = image::open(png).unwrap().to_rgba8();
+    let covered: Vec<(u32, u32)> =
+        image.enumerate_pixels().filter(|(_, _, p)| p.0[3] > 0).map(|(x, y, _)| (x, y)).collect();
+    let (xs, ys): (Vec<u32>, Vec<u32>) = covered.into_iter().unzip();
+    (xs.iter().max().unwrap() - xs.iter().min().unwrap() + 1, ys.iter().max().unwrap() - ys.iter().min().unwrap() + 1)
+}
+
+/// Fails if --up does not stand a Z-up file upright (a 1 x 1 x 3 block along z is seen end
+/// on without it), or if -z, a value starting with a dash, is taken for a flag.
+#[test]
+fn up_z_stands_a_z_up_stl_upright() {
+    let dir = common::output_dir("cli_options/up");
+    let stl = dir.join("tower.stl");
+    std::fs::write(&stl, box_stl(1.0, 1.0, 3.0)).unwrap();
+    let extent = |up: &str| {
+        let png = dir.join(format!("tower{up}.png"));
+        let out = gbshade(&[
+            "render",
+            stl.to_str().unwrap(),
+            "--camera",
+            "ortho",
+            "--size",
+            "96x96",
+            "--background",
+            "0,0,0,0",
+            "--up",
+            up,
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "--up {up}: {}", stderr(&out));
+        covered_extent(&png)
+    };
+    let (w, h) = extent("y");
+    assert!((w as f32 / h as f32 - 1.0).abs() < 0.1, "as the file is, the block is seen end on: {w}x{h}");
+    for up in ["z", "-z"] {
+        let (w, h) = extent(up);
+        assert!(h as f32 > 2.5 * w as f32, "--up {up}: the block stands {w}x{h}");
+    }
+    let (w, h) = extent("x");
+    assert!((w as f32 / h as f32 - 1.0).abs() < 0.1, "--up x: x up, the block still end on: {w}x{h}");
+}

@@ -262,3 +262,66 @@ pub enum PassLayout {
     /// fewer.
     Fused,
 }
+
+/// Which of a model file's axes points up (`--up`): glTF's is +y, and so is gbshade's view;
+/// CAD STL files and many OBJ and PLY scans have +z. The model is turned so that this axis
+/// is +y, by a proper rotation (no mirror, so the triangles' winding is kept); for +z and
+/// -z the file's -y or +y, Z-up tools' front, then faces the camera (+z).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+pub enum Up {
+    /// +x is up.
+    #[value(name = "x")]
+    #[serde(rename = "x")]
+    X,
+    /// +y is up (glTF's convention; the file as it is).
+    #[value(name = "y")]
+    #[serde(rename = "y")]
+    Y,
+    /// +z is up (CAD, many scans): turned -90 degrees about x.
+    #[value(name = "z")]
+    #[serde(rename = "z")]
+    Z,
+    /// -x is up.
+    #[value(name = "-x")]
+    #[serde(rename = "-x")]
+    NegX,
+    /// -y is up (turned 180 degrees about z).
+    #[value(name = "-y")]
+    #[serde(rename = "-y")]
+    NegY,
+    /// -z is up: turned 90 degrees about x.
+    #[value(name = "-z")]
+    #[serde(rename = "-z")]
+    NegZ,
+}
+
+impl Up {
+    /// `v` in the model's own axes turned so that this axis is +y.
+    pub fn turn(self, v: glam::Vec3) -> glam::Vec3 {
+        let glam::Vec3 { x, y, z } = v;
+        match self {
+            Up::Y => v,
+            Up::Z => glam::Vec3::new(x, z, -y),
+            Up::NegZ => glam::Vec3::new(x, -z, y),
+            Up::X => glam::Vec3::new(-y, x, z),
+            Up::NegX => glam::Vec3::new(y, -x, z),
+            Up::NegY => glam::Vec3::new(-x, -y, z),
+        }
+    }
+
+    /// `mesh` turned so that this axis is up (positions, normals and the origin).
+    pub fn orient(self, mut mesh: crate::scene::Mesh) -> crate::scene::Mesh {
+        if self == Up::Y {
+            return mesh;
+        }
+        for p in mesh.positions.iter_mut() {
+            *p = self.turn(*p);
+        }
+        for n in mesh.normals.iter_mut() {
+            *n = self.turn(*n);
+        }
+        let o = self.turn(mesh.origin.as_vec3());
+        mesh.origin = o.as_dvec3();
+        mesh
+    }
+}

@@ -292,3 +292,23 @@ impl Kind for Pair {
         value.map(|c| c.to_string()).join(",")
     }
 }
+
+/// `--up`: a choice whose values start with a dash (-x, -y, -z), so it takes them as its
+/// value rather than as flags.
+pub struct Axis;
+
+impl Kind for Axis {
+    type Value = super::Up;
+    fn check(&self, name: &str, value: &super::Up) -> Result<()> {
+        Choice::<super::Up>::new().check(name, value)
+    }
+    fn arg(&self, flag: &'static str, value_name: Option<&'static str>, help: &str, default: &super::Up) -> clap::Arg {
+        Choice::<super::Up>::new().arg(flag, value_name, help, default).allow_hyphen_values(true)
+    }
+    fn control(&self) -> Control {
+        Choice::<super::Up>::new().control()
+    }
+    fn text(&self, value: &super::Up) -> String {
+        Choice::<super::Up>::new().text(value)
+    }
+}

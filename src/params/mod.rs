@@ -8,7 +8,7 @@ mod kind;
 mod reads;
 pub mod table;
 
-pub use choices::{Estimator, GoochOrder, NormalMode, PassLayout, Style, Technique, ToonOrder};
+pub use choices::{Estimator, GoochOrder, NormalMode, PassLayout, Style, Technique, ToonOrder, Up};
 pub use exaggerated::Exaggerated;
 
 use crate::checks::check_range;
@@ -397,6 +397,8 @@ pub struct RenderParams {
     pub lod: crate::scene::lod::Lod,
     /// Where normals a model file lacks are split, degrees (scene::normals; at load).
     pub crease_angle: f32,
+    /// Which of the model file's axes is up (at load: lod_check::load_for_views).
+    pub up: Up,
     /// Render in tiles of this many pixels (of the output image) each way, each with a halo
     /// (frame.rs `tile_halo`); 0x0: in one piece unless the frame does not fit the GPU's
     /// memory, then in tiles that do (renderer.rs).
@@ -456,6 +458,7 @@ impl Default for RenderParams {
             },
             lod: crate::scene::lod::Lod::Off,
             crease_angle: 0.0,
+            up: Up::Y,
             tile: [0, 0],
         };
         table::set_defaults(&mut p);

@@ -9,9 +9,9 @@
 //! are the scene's own (scene::CameraParams::default), named here rather than repeated.
 
 pub use super::kind::Control;
-use super::kind::{Choice, Color, Kind, LodKind, Number, Odd, Pair, Size, Switch, Whole};
+use super::kind::{Axis, Choice, Color, Kind, LodKind, Number, Odd, Pair, Size, Switch, Whole};
 use super::{
-    exaggerated, Estimator, GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder,
+    exaggerated, Estimator, GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, Up,
     MAX_KERNEL, MAX_SIGMA, MAX_SUPERSAMPLE, MAX_TOON_LEVELS,
 };
 use crate::error::Result;
@@ -172,6 +172,10 @@ parameters! {
     /// vertex smooth), 0 splits every edge (faceted). A file's own normals are kept.
     "crease-angle" <"DEG"> => crease_angle: Number(0.0, 180.0), default crate::scene::normals::DEFAULT_CREASE_ANGLE,
         read by Reads::Always;
+    /// Which of the model file's axes points up: y for glTF (its convention), z for files
+    /// from Z-up tools (CAD STL, many OBJ and PLY scans); the model is turned so that it
+    /// stands upright, its Z-up front toward the camera.
+    "up" <"AXIS"> => up: Axis, default Up::Y, read by Reads::Always;
 
     /// The enhancement: gbs, Geometry-based Shading, or one of the techniques it is compared
     /// with (`--help` describes each value, from its definition in params/choices.rs).
