@@ -84,7 +84,7 @@ pub fn one_line_within(help: &str, budget: usize) -> String {
     }
     let mut first = text[..end].trim_end_matches('.').trim().to_string();
     if first.chars().count() > width {
-        let cut: String = first.chars().take(width).collect();
+        let cut: String = first.chars().take(width - " ...".len()).collect();
         let head = cut.rsplit_once(' ').map(|(h, _)| h).unwrap_or(&cut);
         first = format!("{} ...", head.trim_end_matches([',', ';', ':']));
     }
