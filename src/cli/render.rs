@@ -375,6 +375,11 @@ pub fn run(
     }
     // Output locations are checked, and missing folders made, before any GPU work.
     let to_stdout = args.out.as_deref() == Some(STDOUT);
+    if to_stdout && std::io::IsTerminal::is_terminal(&std::io::stdout()) {
+        return Err(Error::usage(
+            "--out - writes a PNG to standard output, which is a terminal here: pipe or redirect it (| display, > a.png)",
+        ));
+    }
     // With the image on standard output, what would be printed there goes to standard error.
     let say = |text: &str| {
         if to_stdout {
