@@ -8,7 +8,7 @@ mod kind;
 mod reads;
 pub mod table;
 
-pub use choices::{Estimator, GoochOrder, NormalMode, PassLayout, Style, Technique, ToonOrder};
+pub use choices::{Estimator, GoochOrder, NormalMode, PassLayout, Style, Technique, ToonOrder, Up};
 pub use exaggerated::Exaggerated;
 
 use crate::checks::check_range;
@@ -397,6 +397,8 @@ pub struct RenderParams {
     pub lod: crate::scene::lod::Lod,
     /// Where normals a model file lacks are split, degrees (scene::normals; at load).
     pub crease_angle: f32,
+    /// Which of the model file's axes is up (at load: lod_check::load_for_views).
+    pub up: Up,
     /// Render in tiles of this many pixels (of the output image) each way, each with a halo
     /// (frame.rs `tile_halo`); 0x0: in one piece unless the frame does not fit the GPU's
     /// memory, then in tiles that do (renderer.rs).
@@ -456,6 +458,7 @@ impl Default for RenderParams {
             },
             lod: crate::scene::lod::Lod::Off,
             crease_angle: 0.0,
+            up: Up::Y,
             tile: [0, 0],
         };
         table::set_defaults(&mut p);
@@ -657,11 +660,12 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let (w, h) =
         text.split_once(['x', 'X']).ok_or_else(|| format!("{text:?} is not WIDTHxHEIGHT (for example 800x600)"))?;
     let side = |s: &str| -> Result<u32, String> {
-        let v: u32 = s.trim().parse().map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
-        if v == 0 || v > MAX_IMAGE_SIDE {
+        // Parsed wide, so that a negative side (--size=-800x600) is out of range, not "not a number".
+        let v: i64 = s.trim().parse().map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
+        if v < 1 || v > MAX_IMAGE_SIDE as i64 {
             return Err(format!("{v} pixels; allowed: 1 to {MAX_IMAGE_SIDE}"));
         }
-        Ok(v)
+        Ok(v as u32)
     };
     Ok((side(w)?, side(h)?))
 }
@@ -751,6 +755,8 @@ mod tests {
         assert_eq!(parse_size("800x600"), Ok((800, 600)));
         assert!(parse_size("0x600").unwrap_err().contains("allowed"));
         assert!(parse_size("800").is_err());
+        // Fails if a negative side reads as "not a whole number" instead of out of range.
+        assert_eq!(parse_size("-800x600"), Err("-800 pixels; allowed: 1 to 16384".to_string()));
     }
 
     #[test]

@@ -9,9 +9,9 @@
 //! are the scene's own (scene::CameraParams::default), named here rather than repeated.
 
 pub use super::kind::Control;
-use super::kind::{Choice, Color, Kind, LodKind, Number, Odd, Pair, Size, Switch, Whole};
+use super::kind::{Axis, Choice, Color, Kind, LodKind, Number, Odd, Pair, Size, Switch, Whole};
 use super::{
-    exaggerated, Estimator, GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder,
+    exaggerated, Estimator, GoochOrder, NormalMode, PassLayout, Reads, RenderParams, Style, Technique, ToonOrder, Up,
     MAX_KERNEL, MAX_SIGMA, MAX_SUPERSAMPLE, MAX_TOON_LEVELS,
 };
 use crate::error::Result;
@@ -171,11 +171,13 @@ parameters! {
     /// vertex smooth), 0 splits every edge (faceted). A file's own normals are kept.
     "crease-angle" <"DEG"> => crease_angle: Number(0.0, 180.0), default crate::scene::normals::DEFAULT_CREASE_ANGLE,
         read by Reads::Always;
+    /// Which of the model file's axes points up: y for glTF (its convention), z for files
+    /// from Z-up tools (CAD STL, many OBJ and PLY scans); the model is turned so that it
+    /// stands upright, its Z-up front toward the camera.
+    "up" <"AXIS"> => up: Axis, default Up::Y, read by Reads::Always;
 
-    /// gbs: Geometry-based Shading; none: the original shading (enhancement passes
-    /// skipped); normal: normal enhancement only (eq. 6, no scaling); rs: Radiance
-    /// Scaling (Vergne et al.); light-warping: light warping (Vergne et al. 2009);
-    /// exaggerated: exaggerated shading (Rusinkiewicz et al.).
+    /// The enhancement: gbs, Geometry-based Shading, or one of the techniques it is compared
+    /// with (`--help` describes each value, from its definition in params/choices.rs).
     "technique" => technique: Choice::<Technique>::new(), default Technique::Gbs, read by Reads::Always;
     /// staged: one pass per step, each timed on its own; fused: the curvature's vertical
     /// half inside the shading pass (one full-image pass fewer).
@@ -344,7 +346,7 @@ parameters! {
 pub mod heading {
     /// The model and how it is loaded; the device.
     pub const INPUT: &str = "Input";
-    /// Where the camera is and how it projects.
+    /// Where the camera is, how it projects, and the image's size.
     pub const CAMERA: &str = "Camera";
     /// The enhancement technique and its passes.
     pub const TECHNIQUE: &str = "Technique";
@@ -367,6 +369,8 @@ pub mod heading {
             "technique" | "passes" | "supersample" | "enhancement" | "radiance_scaling" | "light_warping"
             | "exaggerated" | "unsharp" | "gradient" => TECHNIQUE,
             "style" | "material" => STYLE,
+            // How the frame is cut for memory: where its pieces go, not what they show.
+            "tile" => OUTPUT,
             _ => INPUT,
         }
     }

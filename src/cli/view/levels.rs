@@ -48,6 +48,8 @@ impl Levels {
         check: impl Fn(&Renderer, &Mesh) -> Result<(), Error>,
     ) -> Result<(Levels, LoadReport), Error> {
         let (mesh, dropped) = scene::load_model_with_crease(spec, limits, params.crease_angle)?;
+        // Upright before anything looks at it, as lod_check::load_for_views does.
+        let mesh = params.up.orient(mesh);
         let key = format!("{spec}|crease {}", params.crease_angle);
         let (kept, lod) =
             lod_check::apply_cached(renderer, Some(&key), &mesh, params.lod, std::slice::from_ref(params), limits)
