@@ -20,10 +20,12 @@ use crate::scene::Mesh;
 use crate::stats::Ratio;
 use std::path::{Path, PathBuf};
 
-/// The real scans of the sweep: label and path (the three scans, then the Table 1
-/// stand-ins tools/fetch-models writes).
-pub const MODELS: [(&str, &str); 6] = [
+/// The models of the sweep: label and path (the built-in relief, the scans, then the
+/// Table 1 stand-ins tools/fetch-models writes).
+pub const MODELS: [(&str, &str); 8] = [
+    ("Relief", "builtin:relief"),
     ("Dragon", "models/dragon.glb"),
+    ("Bunny", "models/bunny.glb"),
     ("Armadillo", "models/armadillo.glb"),
     ("Elephant", "models/elephant.glb"),
     ("Armadillo-T1", "models/table1-armadillo.glb"),

@@ -21,11 +21,13 @@ pub struct BenchArgs {
     /// CSV, PNG and SVG.
     #[arg(long)]
     pub growth: bool,
-    /// Level of detail: dragon, armadillo, elephant and the Table 1 stand-ins (or --model)
-    /// at 800x600 and 1024x768, each as loaded, under --lod auto (checked), auto's
-    /// unchecked candidate and a 50 000-triangle budget: triangles kept, G-buffer and frame
-    /// GPU ms, k's sign flips and the colour within 2/255 against the full mesh; writes
-    /// lod.csv, lod.json, lod.md, lod.png and lod.svg.
+    /// Level of detail: the relief, dragon, bunny, armadillo, elephant and the Table 1
+    /// stand-ins (or --model) at 800x600 and 1024x768, each as loaded, under --lod auto and
+    /// at 75, 50 and 25 % of the triangles, the cells of a model and size timed in one
+    /// interleaved run: triangles kept, G-buffer and frame GPU ms with the G-buffer's
+    /// speed-up over off, FLIP and k's sign flips against the full mesh beside what a
+    /// quarter-pixel camera move changes (the bound); writes lod.csv, lod.json, lod.md,
+    /// lod.png and lod.svg.
     #[arg(long)]
     pub lod: bool,
     /// The viewer's frame rate against render's, in one run at 800x600 (needs a display;

@@ -566,7 +566,8 @@ impl App {
         output::prepare_dir(&output::parent_dir(path))?;
         output::write_png(path, out.width, out.height, &out.color)?;
         let json = path.with_extension("frame.json");
-        let report = output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name(), None);
+        let lod = self.levels.report();
+        let report = output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name(), Some(&lod));
         output::write_json(&json, &report)?;
         if !self.options.quiet {
             eprintln!("gbshade: view: wrote {} and {}", path.display(), json.display());

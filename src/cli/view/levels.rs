@@ -34,6 +34,8 @@ pub struct Levels {
     bounds: BoundingSphere,
     loaded: usize,
     current: usize,
+    /// What the load's level of detail did (auto's check at the starting view).
+    report: scene::lod::LodReport,
 }
 
 impl Levels {
@@ -85,7 +87,7 @@ impl Levels {
             .into_iter()
             .map(|(share, lod, m)| Ok(Level { share, triangles: m.triangle_count(), lod, mesh: renderer.upload(&m)? }))
             .collect::<Result<Vec<_>, Error>>()?;
-        let mut out = Levels { levels, chosen, bounds, loaded, current: 0 };
+        let mut out = Levels { levels, chosen, bounds, loaded, current: 0, report: lod.clone() };
         out.current = out.pick(params);
         Ok((out, LoadReport { dropped, lod }))
     }
@@ -112,6 +114,17 @@ impl Levels {
     /// "copy as command" and the thumbnails' commands print it.
     pub fn lod(&self) -> Lod {
         self.levels[self.current].lod
+    }
+
+    /// The load's report with the level drawn now (its triangles and budget): what a
+    /// screenshot's frame.json records.
+    pub fn report(&self) -> scene::lod::LodReport {
+        let level = &self.levels[self.current];
+        let budget = match level.lod {
+            Lod::Triangles(n) => Some(n),
+            _ => None,
+        };
+        scene::lod::LodReport { triangles_after: level.triangles, budget, ..self.report.clone() }
     }
 
     /// The mesh drawn.
