@@ -40,7 +40,8 @@
 //! `--normal-mode none` the enhancement passes are skipped, not run as no-ops, so the
 //! baselines are timed without them. Every image remembers its last use (gpu/sync.rs), so
 //! the barriers here name only where an image goes next, and one that needs no barrier
-//! (a skipped pass's output, a read after a read) records nothing.
+//! (a skipped pass's output, a read after a read the last write was made visible to)
+//! records nothing.
 //! `gbshade render --print-frame` prints what this function recorded.
 
 use crate::error::Result;
@@ -850,7 +851,7 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     rec.discard(&storage.iter().map(|&image| (image, STORAGE)).collect::<Vec<_>>());
     // Where a recording of one pass alone must leave every target (Recorder::isolating).
     let starts: Vec<_> =
-        [nd, depth, mesh_k, color].iter().chain(&storage).map(|&i| (i, i.state.get().layout)).collect();
+        [nd, depth, mesh_k, color].iter().chain(&storage).map(|&i| (i, i.state.get().last.layout)).collect();
 
     // Pass 1: G-buffer (with the mesh's curvature as a second attachment for the mesh and
     // blend estimators only: the others do not pay for its bandwidth).
@@ -865,11 +866,6 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
         passes.gbuffer.record(rec, &t.gbuffer_framebuffer, globals, inputs.mesh, (nd, depth, None))?;
     }
     rec.to(&[(nd, SHADER_READ)]);
-    if plan.mesh_curvature_view {
-        // Read by the shading as well as any curvature pass: visible to both stages now (a
-        // later read in another stage alone would need no barrier, and get none).
-        rec.to(&[(mesh_k, SHADER_READ)]);
-    }
 
     // Exaggerated shading (instead of passes 2 to 4): its scales and its light.
     let exaggerated = plan.exaggerated_scales > 0;

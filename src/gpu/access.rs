@@ -19,6 +19,40 @@ pub struct Use {
     pub layout: Layout,
 }
 
+/// What a resource's tracker holds (`Image::state`, `Buffer::state`): its last use, and
+/// the stages its last write (or layout transition) has been made visible to. A barrier
+/// makes a write visible to its destination stages only: a read in another stage needs a
+/// barrier of its own even after a read that needed none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Tracked {
+    /// The last use (reads since the last barrier merged into one).
+    pub last: Use,
+    /// The stages the last write has been made visible to, accumulated over the barriers
+    /// since (ALL_COMMANDS: every stage, or no write to see).
+    pub visible: Stage,
+}
+
+impl Tracked {
+    /// Never used since creation: nothing written, so nothing to make visible.
+    pub const NOTHING: Tracked = Tracked { last: Use::NOTHING, visible: Stage::ALL_COMMANDS };
+
+    /// Right after a barrier to `to`: what came before is visible to its stages only.
+    pub fn used(to: Use) -> Tracked {
+        Tracked { last: to, visible: to.stage }
+    }
+
+    /// Whether the last write has been made visible to every one of `stages`.
+    pub fn visible_to(&self, stages: Stage) -> bool {
+        self.visible.contains(Stage::ALL_COMMANDS) || self.visible.contains(stages)
+    }
+
+    /// Whether `next` can follow without another barrier: `covers` of the last use, and
+    /// for a read, the last write visible to its stages.
+    pub fn covers(&self, next: &Use) -> bool {
+        covers(&self.last, next) && (next.writes() || self.visible_to(next.stage))
+    }
+}
+
 const WRITES: Access = Access::from_raw(
     Access::SHADER_STORAGE_WRITE.as_raw()
         | Access::SHADER_WRITE.as_raw()

@@ -1,6 +1,6 @@
 //! Buffers and images with their memory from gpu-allocator, freed on drop.
 
-use super::access::Use;
+use super::access::Tracked;
 use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;
@@ -47,7 +47,7 @@ pub struct Buffer {
     /// Its debug name.
     pub name: String,
     /// How the buffer was last used in recorded commands (gpu/sync.rs).
-    pub state: Cell<Use>,
+    pub state: Cell<Tracked>,
     allocation: Option<Allocation>,
 }
 
@@ -64,8 +64,14 @@ impl Buffer {
             vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer").map_err(|e| named(e, name))?;
         // Owned by `buffer` from here, so an allocation failure still destroys it.
-        let mut buffer =
-            Buffer { gpu: gpu.clone(), raw, size, name: name.into(), state: Cell::new(Use::NOTHING), allocation: None };
+        let mut buffer = Buffer {
+            gpu: gpu.clone(),
+            raw,
+            size,
+            name: name.into(),
+            state: Cell::new(Tracked::NOTHING),
+            allocation: None,
+        };
         gpu.set_name(raw, name);
         let requirements = unsafe { gpu.device.get_buffer_memory_requirements(raw) };
         let allocation = allocate(gpu, name, requirements, location, true)?;
@@ -145,7 +151,7 @@ pub struct Image {
     /// Its debug name.
     pub name: String,
     /// How the image was last used in recorded commands, layout included (gpu/sync.rs).
-    pub state: Cell<Use>,
+    pub state: Cell<Tracked>,
     allocation: Option<Allocation>,
     /// Created here (destroyed on drop), not borrowed.
     owned: bool,
@@ -182,7 +188,7 @@ impl Image {
             extent,
             aspect,
             name: name.into(),
-            state: Cell::new(Use::NOTHING),
+            state: Cell::new(Tracked::NOTHING),
             allocation: None,
             owned: true,
         };
@@ -216,7 +222,7 @@ impl Image {
             extent,
             aspect: vk::ImageAspectFlags::COLOR,
             name: name.into(),
-            state: Cell::new(Use::NOTHING),
+            state: Cell::new(Tracked::NOTHING),
             allocation: None,
             owned: false,
         }

@@ -258,13 +258,13 @@ impl<'a> Recorder<'a> {
         record: impl FnOnce(vk::CommandBuffer) -> R,
     ) -> Result<Option<R>> {
         for (slot, image, expected) in bound {
-            if !sync::covers(&image.state.get(), expected) {
+            if !image.state.get().covers(expected) {
                 return Err(Error::Device(format!(
                     "frame.rs: {name} {} slot {} but image {} was last moved to {} (a barrier is missing)",
                     if slot.access == Access::Read { "reads" } else { "writes" },
                     slot.name,
                     image.name,
-                    sync::describe(&image.state.get())
+                    sync::describe(&image.state.get().last)
                 )));
             }
         }

@@ -5,8 +5,9 @@
 //! use after a discard) emits nothing, so a skipped pass costs nothing either.
 
 pub use super::access::{
-    covers, Use, BLIT_READ, BLIT_WRITE, COLOR_ATTACHMENT, COMPUTE_READ, COMPUTE_WRITE, DEPTH_ATTACHMENT, FRAGMENT_READ,
-    FRAGMENT_WRITE, HOST_READ, INDEX_READ, PRESENT, SHADER_READ, STORAGE, TRANSFER_READ, TRANSFER_WRITE, VERTEX_READ,
+    covers, Tracked, Use, BLIT_READ, BLIT_WRITE, COLOR_ATTACHMENT, COMPUTE_READ, COMPUTE_WRITE, DEPTH_ATTACHMENT,
+    FRAGMENT_READ, FRAGMENT_WRITE, HOST_READ, INDEX_READ, PRESENT, SHADER_READ, STORAGE, TRANSFER_READ, TRANSFER_WRITE,
+    VERTEX_READ,
 };
 use super::access::{Access, Layout, Stage};
 use super::context::Gpu;
@@ -22,6 +23,23 @@ pub struct Transition {
     pub from: Use,
     /// Its use after.
     pub to: Use,
+}
+
+/// One step of the tracker: a resource in `state` moves to `next`. The barrier's source
+/// use when it needs one, and the state after. A read in the same layout after reads
+/// needs one only where the last write was not made visible to its stages yet: from the
+/// stages it was made visible to (the barrier chains after the one that made it
+/// available), and from then on visible to `next`'s stages as well.
+fn step(state: Tracked, next: Use) -> (Option<Use>, Tracked) {
+    if let Some(from) = needs(state.last, next) {
+        return (Some(from), Tracked::used(next));
+    }
+    let last = merged(state.last, next);
+    if next.writes() || state.visible_to(next.stage) {
+        return (None, Tracked { last, ..state });
+    }
+    let from = Use { stage: state.last.stage | state.visible, access: Access::NONE, layout: state.last.layout };
+    (Some(from), Tracked { last, visible: state.visible | next.stage })
 }
 
 /// What the next use of a resource currently in `current` needs: None when nothing, or the
@@ -49,26 +67,22 @@ pub fn to(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[(&Image, Use)], buffers: 
     let mut buffer_barriers = Vec::new();
     let mut log = Vec::new();
     for &(image, next) in images {
-        let current = image.state.get();
-        match needs(current, next) {
-            Some(from) => {
-                image_barriers.push(image_barrier(image, from, next));
-                log.push(Transition { resource: image.name.clone(), from, to: next });
-                image.state.set(next);
-            }
-            None => image.state.set(merged(current, next)),
+        let (barrier, after) = step(image.state.get(), next);
+        if let Some(from) = barrier {
+            image_barriers.push(image_barrier(image, from, next));
+            log.push(Transition { resource: image.name.clone(), from, to: next });
         }
+        image.state.set(after);
     }
     for &(buffer, next) in buffers {
+        // Buffers have no layout.
         let current = buffer.state.get();
-        match needs(Use { layout: next.layout, ..current }, next) {
-            Some(from) => {
-                buffer_barriers.push(buffer_barrier(buffer, from, next));
-                log.push(Transition { resource: buffer.name.clone(), from, to: next });
-                buffer.state.set(next);
-            }
-            None => buffer.state.set(merged(current, next)),
+        let (barrier, after) = step(Tracked { last: Use { layout: next.layout, ..current.last }, ..current }, next);
+        if let Some(from) = barrier {
+            buffer_barriers.push(buffer_barrier(buffer, from, next));
+            log.push(Transition { resource: buffer.name.clone(), from, to: next });
         }
+        buffer.state.set(after);
     }
     record(gpu, cmd, &image_barriers, &buffer_barriers);
     log
@@ -86,7 +100,7 @@ pub fn discard(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[(&Image, Use)]) -> V
     images
         .iter()
         .map(|&(image, first)| {
-            image.state.set(Use { layout: first.layout, ..Use::NOTHING });
+            image.state.set(Tracked { last: Use { layout: first.layout, ..Use::NOTHING }, ..Tracked::used(first) });
             Transition { resource: image.name.clone(), from: before, to: first }
         })
         .collect()
@@ -99,12 +113,12 @@ pub fn keep(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[(&Image, Use)]) -> Vec<
     let mut barriers = Vec::new();
     let mut log = Vec::new();
     for &(image, first) in images {
-        let layout = image.state.get().layout;
+        let layout = image.state.get().last.layout;
         let before = Use { stage: Stage::ALL_COMMANDS, access: Access::MEMORY_WRITE, layout };
         let after = if layout == Layout::UNDEFINED { first } else { anything(layout) };
         barriers.push(image_barrier(image, before, after));
         log.push(Transition { resource: image.name.clone(), from: before, to: after });
-        image.state.set(Use { layout: after.layout, ..Use::NOTHING });
+        image.state.set(Tracked { last: Use { layout: after.layout, ..Use::NOTHING }, ..Tracked::used(after) });
     }
     record(gpu, cmd, &barriers, &[]);
     log
@@ -122,7 +136,7 @@ pub fn anything(layout: Layout) -> Use {
 /// Forgets a buffer's last use: the host finished with it (after the fence of the
 /// submission that used it) before the next submission, which orders everything after it.
 pub fn forget(buffer: &Buffer) {
-    buffer.state.set(Use::NOTHING);
+    buffer.state.set(Tracked::NOTHING);
 }
 
 fn image_barrier(image: &Image, from: Use, to: Use) -> vk::ImageMemoryBarrier2<'static> {
@@ -188,5 +202,32 @@ mod tests {
         let fresh = Use { layout: Layout::GENERAL, ..Use::NOTHING };
         assert_eq!(needs(fresh, COMPUTE_WRITE), None, "first use after a discard");
         assert_eq!(needs(fresh, FRAGMENT_READ), None);
+    }
+
+    /// The uses in order, each with whether the tracker records a barrier before it.
+    fn barriers(start: Tracked, uses: &[Use]) -> Vec<bool> {
+        let mut state = start;
+        uses.iter()
+            .map(|&next| {
+                let (barrier, after) = step(state, next);
+                state = after;
+                barrier.is_some()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_write_made_visible_to_one_stage_gets_a_barrier_for_a_read_in_another() {
+        // Written by a compute shader, read by the next one (the barrier makes the write
+        // visible to compute shaders only), then by a fragment shader: that read needs a
+        // barrier of its own (synchronization validation: READ_AFTER_WRITE), and once it
+        // has had one, reads in either stage need none.
+        let written = Tracked::used(COMPUTE_WRITE);
+        let uses = [COMPUTE_READ, FRAGMENT_READ, COMPUTE_READ, FRAGMENT_READ];
+        assert_eq!(barriers(written, &uses), [true, true, false, false]);
+        // Made visible to both stages at once: neither read needs another.
+        assert_eq!(barriers(written, &[SHADER_READ, FRAGMENT_READ, COMPUTE_READ]), [true, false, false]);
+        // A write after the reads still waits for all of them.
+        assert_eq!(barriers(written, &[COMPUTE_READ, FRAGMENT_READ, COMPUTE_WRITE]), [true, true, true]);
     }
 }

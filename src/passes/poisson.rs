@@ -205,11 +205,6 @@ impl Solver {
             rec.pass(CYCLE_SCOPES[cycle as usize], "compute", &bound, |cmd| {
                 self.v_cycle(gpu, cmd, ls, &mut current, 0, last);
                 self.residual_norm(gpu, cmd, levels, &current, cycle + 1);
-                // The solution was last read by the residual norm, after a barrier that made
-                // its writes visible to compute shaders only; marked as written again (the
-                // use the scope declares), so whatever reads it next (the composite's
-                // fragment shader) gets a barrier from the solver's writes.
-                sync::to(gpu, cmd, &[(&ls[0].solution[current[0]], sync::COMPUTE_WRITE)], &[]);
             })?;
         }
         Ok(&ls[0].solution[current[0]])
