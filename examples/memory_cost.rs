@@ -1,6 +1,6 @@
 //! Time and peak memory of a GBS frame against its pixel count, from 1 to 67 megapixels
 //! (square frames 1024^2 to 8192^2), the frame rendered in tiles once its targets no longer
-//! fit (Renderer::check_frame_memory, as `gbshade render` does). Per size: the GPU frame
+//! fit (Renderer::check_memory, as `gbshade render` does). Per size: the GPU frame
 //! time of the measured frame (summed over the tiles), the wall time of the render call (one
 //! warm-up and one measured frame, read-back and assembly
 //! included), the tiles, the device memory the frame holds at most (the mesh and the
@@ -70,7 +70,7 @@ fn main() {
             break;
         }
         let mut params = RenderParams { width: side, height: side, ..Default::default() };
-        let tile = renderer.check_frame_memory(&mesh, &params, false, &limits).expect("fits, in tiles if need be");
+        let tile = renderer.check_memory(&mesh, &params, false, &limits).expect("fits, in tiles if need be");
         if let Some(tile) = tile {
             params.tile = tile;
         }

@@ -1,7 +1,8 @@
 //! gbshade: Geometry-based Shading (Al-Rousan, Sunar, Kolivand 2017) on Vulkan.
 //!
 //! Load a scene (`scene::load_model`), open a `Renderer`, `upload` the mesh and `render`
-//! it with `RenderParams`. The frame itself, pass by pass, is in `frame.rs`.
+//! it with `RenderParams`. The frame itself, pass by pass, is in `frame.rs`, and each
+//! technique's passes in `techniques/`.
 //! `examples/embed.rs` does all of it, and reads back the float buffers and timings.
 #![warn(missing_docs)]
 
@@ -24,10 +25,13 @@ pub mod shader_constants;
 pub mod srgb;
 pub mod stats;
 pub mod supersample;
+pub mod targets;
+pub mod techniques;
 pub mod tiles;
 pub use gpu::trace;
 
 pub use error::{Error, Result};
 pub use gpu::{GpuOptions, TimingReport};
 pub use params::RenderParams;
-pub use renderer::{RenderOutput, Renderer, RunOptions, TileTimes, Variants};
+pub use renderer::{RenderOutput, Renderer, RunOptions, Variants};
+pub use tiles::TileTimes;

@@ -158,7 +158,7 @@ pub fn auto(
     }
     let checks: Vec<RenderParams> = views.iter().map(check_params).collect();
     for p in &checks {
-        renderer.check_memory(mesh, p.width, p.height, limits)?;
+        renderer.check_memory(mesh, p, CHECK_RUN.read_buffers, limits)?;
     }
     let full_gpu = renderer.upload(mesh)?;
     let mut references = Vec::with_capacity(checks.len());

@@ -1,9 +1,16 @@
-//! Tiled rendering's geometry, in plain values: where each tile of a frame lies (its core,
-//! the pixels it contributes, and its rectangle, the core grown by the halo the
-//! post-process reads and clipped to the frame), the tile size that fits a memory budget,
-//! and the copy of a tile's core into the whole image on the host. The renderer
-//! (renderer.rs) draws each rectangle with the sub-frustum of the whole camera
-//! (scene::camera::sub_frustum) and keeps each core.
+//! Tiled rendering: where each tile of a frame lies (its core, the pixels it contributes,
+//! and its rectangle, the core grown by the halo the techniques read, techniques::tile_halo,
+//! and clipped to the frame), whether a planned frame needs tiles and how large they can be
+//! in a memory budget (`tile_for`), and the whole frame assembled on the host from the
+//! tiles' cores and times (`Whole`). The renderer (renderer.rs) draws each rectangle with
+//! the sub-frustum of the whole camera (scene::camera::sub_frustum).
+
+use crate::error::{Error, Result};
+use crate::gpu::timing::FrameTimes;
+use crate::gpu::TimingReport;
+use crate::params::{FrameNeeds, Planned, PostShading};
+use crate::targets::Targets;
+use crate::techniques;
 
 /// A rectangle of pixels, rows downward.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -82,6 +89,141 @@ pub fn place<T: Copy>(image: &mut [T], image_width: u32, piece: &[T], tile: &Til
         let src = ((dy + row) * piece_width + dx) * channels;
         let dst = (((core.y / n) as usize + row) * image_width as usize + (core.x / n) as usize) * channels;
         image[dst..dst + cw * channels].copy_from_slice(&piece[src..src + cw * channels]);
+    }
+}
+
+/// The tile size (output pixels) the frame `planned` renders with: `--tile` when given;
+/// else none when the whole frame's targets and `other` bytes fit `budget`, else the
+/// largest core whose tiles fit (an error when not even 64 x 64 does).
+pub fn tile_for(planned: &Planned, other: u64, budget: u64) -> Result<Option<[u32; 2]>> {
+    let (tile, needs) = (planned.outer.tile, &planned.needs);
+    if tile != [0, 0] {
+        return Ok(Some(tile));
+    }
+    if Targets::bytes(planned.inner.width, planned.inner.height, needs) + other <= budget {
+        return Ok(None);
+    }
+    if matches!(needs.plan.post_shading, Some(PostShading::Gradient { .. })) {
+        return Err(Error::Memory(format!(
+            "the frame does not fit in {:.0} MiB of GPU memory, and {}",
+            budget as f64 / (1u64 << 20) as f64,
+            crate::params::GRADIENT_UNTILED
+        )));
+    }
+    let room = budget.saturating_sub(other + Targets::bytes(0, 0, needs));
+    let halo = techniques::tile_halo(&needs.plan);
+    match core_that_fits(Targets::bytes_per_pixel(needs), planned.n, halo, room) {
+        Some(core) => Ok(Some(core)),
+        None => Err(Error::Memory(format!(
+            "not even 64x64 tiles of this frame fit in {:.0} MiB of GPU memory",
+            budget as f64 / (1u64 << 20) as f64
+        ))),
+    }
+}
+
+/// The bytes the targets of a `width` x `height` frame (the passes' pixels) with `needs`
+/// take, or those of its largest tile when it renders in tiles of `tile` output pixels.
+pub fn largest_bytes(width: u32, height: u32, n: u32, needs: &FrameNeeds, tile: Option<[u32; 2]>) -> u64 {
+    match tile {
+        None => Targets::bytes(width, height, needs),
+        Some(core) => layout(width, height, [core[0] * n, core[1] * n], techniques::tile_halo(&needs.plan), n)
+            .iter()
+            .map(|t| Targets::bytes(t.rect.width, t.rect.height, needs))
+            .max()
+            .unwrap_or(0),
+    }
+}
+
+/// One tile of a tiled frame and its GPU times.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct TileTimes {
+    /// Where it lies, in the passes' pixels.
+    pub tile: Tile,
+    /// Its passes' and its frame's GPU milliseconds over the measured frames.
+    pub timings: TimingReport,
+}
+
+/// Channels of each float buffer a tiled frame assembles (`Whole::floats`), and whether it
+/// is at the output's size (filtered down by N) rather than the passes': the linear
+/// colour, the G-buffer, n', n_s, the curvature, its direction, the mesh's curvature and
+/// the post-shading stage's radiance.
+const FLOATS: [(usize, bool); 8] =
+    [(4, true), (4, false), (4, false), (4, false), (4, false), (4, false), (1, false), (4, false)];
+
+/// A tiled frame being assembled on the host: each tile's core copied into images of the
+/// whole frame (the colour, 4 bytes an output pixel; the float buffers the tiles read
+/// back, each made on the first tile that has it), the tiles' times summed.
+pub struct Whole {
+    /// RGBA8 of the whole output image.
+    pub color: Vec<u8>,
+    /// The float buffers, in `FLOATS`' order.
+    pub floats: [Option<Vec<f32>>; 8],
+    /// Each measured frame's times summed over the tiles (no one frame's timestamps: each
+    /// tile's are in the trace).
+    pub summed: Vec<FrameTimes>,
+    /// Each measured frame's wall milliseconds summed over the tiles.
+    pub wall_ms: Vec<f64>,
+    /// Each tile's own times.
+    pub tiles: Vec<TileTimes>,
+    outer: [u32; 2],
+    inner: [u32; 2],
+    n: u32,
+}
+
+impl Whole {
+    /// An empty frame of `outer` output pixels, rendered at `inner` (N = `n` times as many
+    /// each way), `frames` measured frames a tile.
+    pub fn new(outer: [u32; 2], inner: [u32; 2], n: u32, frames: u32) -> Whole {
+        Whole {
+            color: vec![0u8; outer[0] as usize * outer[1] as usize * 4],
+            floats: Default::default(),
+            summed: Vec::new(),
+            wall_ms: vec![0.0; frames as usize],
+            tiles: Vec::new(),
+            outer,
+            inner,
+            n,
+        }
+    }
+
+    /// Adds one rendered tile: its colour, its float buffers (in `FLOATS`' order), its
+    /// measured frames' times and wall milliseconds, and its report.
+    pub fn add(
+        &mut self,
+        tile: &Tile,
+        color: &[u8],
+        floats: [&Option<Vec<f32>>; 8],
+        frame_times: &[FrameTimes],
+        wall_ms: &[f64],
+        timings: &TimingReport,
+    ) {
+        let n = self.n;
+        place(&mut self.color, self.outer[0], color, tile, 4, n);
+        for ((whole, part), (channels, output)) in self.floats.iter_mut().zip(floats).zip(FLOATS) {
+            if let Some(part) = part {
+                let ([width, height], scale) = if output { (self.outer, n) } else { (self.inner, 1) };
+                let whole = whole.get_or_insert_with(|| vec![0.0; width as usize * height as usize * channels]);
+                place(whole, width, part, tile, channels, scale);
+            }
+        }
+        if self.summed.is_empty() {
+            self.summed = frame_times.iter().map(|f| FrameTimes { ticks: None, ..f.clone() }).collect();
+        } else {
+            for (sum, frame) in self.summed.iter_mut().zip(frame_times) {
+                sum.frame_ms += frame.frame_ms;
+                for (s, p) in sum.passes.iter_mut().zip(&frame.passes) {
+                    s.ms += p.ms;
+                    // --stats: the tiles' work, halos included.
+                    if let (Some(total), Some(tile)) = (s.counters.as_mut(), p.counters) {
+                        *total += tile;
+                    }
+                }
+            }
+        }
+        for (sum, ms) in self.wall_ms.iter_mut().zip(wall_ms) {
+            *sum += ms;
+        }
+        self.tiles.push(TileTimes { tile: *tile, timings: timings.clone() });
     }
 }
 

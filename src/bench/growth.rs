@@ -137,7 +137,7 @@ pub fn run(renderer: &mut Renderer, sweep: &GrowthSweep) -> Result<GrowthResults
         }
         let label = format!("{} LOD {}", sweep.lod_model.label, mesh.triangle_count());
         bar.set_message(format!("{label}: {} triangles", mesh.triangle_count()));
-        renderer.check_memory(&mesh, sweep.size.0, sweep.size.1, &limits)?;
+        renderer.check_memory(&mesh, &sweep.params(sweep.size, None), false, &limits)?;
         levels.push(LoadedModel::upload(renderer, &sweep.lod_model.label, &sweep.lod_model.path, &mesh)?);
     }
     drop(full);
@@ -152,7 +152,7 @@ pub fn run(renderer: &mut Renderer, sweep: &GrowthSweep) -> Result<GrowthResults
     bar.set_message(format!("loading {}", sweep.model.path));
     let mesh = scene::load_model_with_limits(&sweep.model.path, &limits)?;
     let largest = sweep.sizes.iter().fold(sweep.size, |(w, h), &(sw, sh)| (w.max(sw), h.max(sh)));
-    renderer.check_memory(&mesh, largest.0, largest.1, &limits)?;
+    renderer.check_memory(&mesh, &sweep.params(largest, None), false, &limits)?;
     let model = LoadedModel::upload(renderer, &sweep.model.label, &sweep.model.path, &mesh)?;
     let cells: Vec<_> = sweep.sizes.iter().map(|&size| (&model, sweep.params(size, None))).collect();
     bar.set_message(format!("{}: {} sizes interleaved", sweep.model.label, cells.len()));

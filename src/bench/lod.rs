@@ -117,7 +117,7 @@ pub fn run(renderer: &mut Renderer, sweep: &LodSweep) -> Result<Vec<LodRecord>> 
         }
         for &(width, height) in &sweep.sizes {
             let params = super::paper_estimator(RenderParams { width, height, lod: Lod::Off, ..Default::default() });
-            renderer.check_memory(&full, width, height, &limits)?;
+            renderer.check_memory(&full, &params, false, &limits)?;
             let full_gpu = renderer.upload(&full)?;
             bar.set_message(format!("{} {width}x{height} off", spec.label));
             let reference = renderer.render(&full_gpu, &params, &sweep.run)?;

@@ -110,8 +110,9 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<(Vec<Record>, Vec<C
     for spec in &sweep.models {
         bar.set_message(format!("loading {}", spec.path));
         let mesh = scene::load_model_with_limits(&spec.path, &Limits::default())?;
-        let (w, h) = sweep.sizes.iter().fold((1, 1), |(w, h), &(sw, sh)| (w.max(sw), h.max(sh)));
-        renderer.check_memory(&mesh, w, h, &Limits::default())?;
+        for params in &cells {
+            renderer.check_memory(&mesh, params, false, &Limits::default())?;
+        }
         let model = LoadedModel::upload(renderer, &spec.label, &spec.path, &mesh)?;
         drop(mesh);
         for &(width, height) in &sweep.sizes {

@@ -142,11 +142,9 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     for note in load.notes().iter().filter(|_| !quiet) {
         eprintln!("{model}: {note}");
     }
-    let (tile_w, tile_h) = variants.iter().fold((1, 1), |(w, h), (_, p)| {
-        let n = p.supersample.max(1);
-        ((p.width * n).max(w), (p.height * n).max(h))
-    });
-    renderer.check_memory(&mesh, tile_w, tile_h, &limits)?;
+    for (_, p) in &variants {
+        renderer.check_memory(&mesh, p, false, &limits)?;
+    }
     let gpu_mesh = renderer.upload(&mesh)?;
     // Every variant recorded into its own targets, then measured in interleaved rounds
     // (bench::interleave): each round renders every variant once, in an order drawn

@@ -341,7 +341,7 @@ pub fn run(
             progress.note(&format!("{model}: {note}"));
         }
         // A frame too large for the GPU's memory renders in tiles that fit.
-        let tile = renderer.check_frame_memory(&mesh, &params, run.read_buffers, &limits)?;
+        let tile = renderer.check_memory(&mesh, &params, run.read_buffers, &limits)?;
         if let Some([w, h]) = tile.filter(|_| params.tile == [0, 0]) {
             progress.note(&format!(
                 "{model}: the {}x{} frame does not fit the GPU's memory in one piece: rendering it in tiles of {w}x{h}",

@@ -5,11 +5,13 @@
 mod choices;
 pub mod exaggerated;
 mod kind;
+mod plan;
 mod reads;
 pub mod table;
 
 pub use choices::{Estimator, GoochOrder, NormalMode, PassLayout, Style, Technique, ToonOrder};
 pub use exaggerated::Exaggerated;
+pub use plan::{FrameNeeds, FramePlan, Planned, PostShading};
 
 use crate::checks::check_range;
 use crate::error::{Error, Result};
@@ -237,124 +239,6 @@ pub const MAX_SUPERSAMPLE: u32 = 4;
 /// The most cartoon bands --toon-levels allows.
 pub const MAX_TOON_LEVELS: u32 = 64;
 
-/// Which optional passes a frame runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub struct FramePlan {
-    /// blur_h and blur_v+enhance: n' differs from n.
-    pub enhance: bool,
-    /// curvature: k is used by the shading or shown.
-    pub curvature: bool,
-    /// The fused layout with curvature to compute by a separable estimator: curvature_v
-    /// runs inside the shading pass.
-    pub fused: bool,
-    /// Which curvature estimator's passes run (when `curvature`).
-    pub estimator: Estimator,
-    /// The normal blur's radius (Enhancement::blur_radius): the blur passes are compiled
-    /// for it (a specialization constant), so their loops unroll over a register window.
-    pub blur_radius: u32,
-    /// The derivative filter's half size (Enhancement::half_size), likewise for the
-    /// separable curvature passes.
-    pub half_size: u32,
-    /// The number of lights, likewise for the shading passes.
-    pub lights: u32,
-    /// Exaggerated shading's normal scales N (`--technique exaggerated`; 0 otherwise): the
-    /// blurred scales n_1 .. n_{N-1} and the exaggerated pass run.
-    pub exaggerated_scales: u32,
-    /// The blur radius of each blurred scale n_1 .. n_{N-1} (0 past the last): each scale's
-    /// blur passes are compiled for theirs.
-    pub exaggerated_radii: [u32; exaggerated::MAX_BLURRED],
-    /// The style is a view of k's terms (Style::views_curvature_terms): the curvature
-    /// passes store the whole (k, k_u, k_v, w), as for the read-back, and the staged
-    /// shading reads it.
-    pub curvature_terms: bool,
-    /// Light warping shades: the curvature passes store the whole (k, k_u, k_v, w) and
-    /// k_u's direction, as for the read-back, and the staged shading reads both.
-    pub light_warping: bool,
-    /// The style is the view of n_s (Style::views_blurred_normals): the blur runs, and
-    /// blur_v+enhance stores the blurred normals, as for the read-back, and the staged
-    /// shading reads them in n''s slot (the fused layout's slot of n' also feeds its
-    /// curvature, so this view shades in the staged layout).
-    pub blurred_normals: bool,
-    /// The style is the view of the mesh's own curvature (Style::views_mesh_curvature):
-    /// the G-buffer draws it whatever the estimator, and the staged shading reads it in
-    /// k's slot (the fused layout binds it already).
-    pub mesh_curvature_view: bool,
-    /// The post-shading stage (frame.rs): the shading writes its linear radiance into a
-    /// float target, compute passes work on it, a composite pass writes the colour. None:
-    /// the shading writes the colour itself.
-    pub post_shading: Option<PostShading>,
-}
-
-/// Which technique's passes the post-shading stage runs between the shading and the
-/// composite (frame.rs), with what their shaders are compiled for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PostShading {
-    /// 3D unsharp masking: the depth-aware Gaussian of the radiance, separable
-    /// (unsharp_h, unsharp_v), of this radius in pixels (a specialization constant).
-    Unsharp {
-        /// ceil(3 sigma).
-        radius: u32,
-    },
-    /// 3D gradient enhancement: the amplified gradient field's divergence
-    /// (gradient_field), then the Poisson solver's set-up and V-cycles (passes/poisson.rs).
-    Gradient {
-        /// The solver's V-cycles (its timing scopes and residual bands).
-        cycles: u32,
-    },
-}
-
-impl PostShading {
-    /// How far a pixel's output reads from around it, each way (frame.rs tile_halo).
-    pub fn halo(self) -> u32 {
-        match self {
-            PostShading::Unsharp { radius } => radius,
-            // The Poisson solve is global: the frame is never tiled (RenderParams::validate).
-            PostShading::Gradient { .. } => 0,
-        }
-    }
-}
-
-impl FramePlan {
-    /// The G-buffer also draws the mesh's own curvature (the mesh and blend estimators, and
-    /// its view).
-    pub fn draws_mesh_curvature(&self) -> bool {
-        (self.curvature && self.estimator.uses_mesh_curvature()) || self.mesh_curvature_view
-    }
-}
-
-impl FramePlan {
-    /// The passes a frame with `params` runs.
-    pub fn for_params(params: &RenderParams) -> FramePlan {
-        let scales = matches!(params.technique, Technique::Gbs | Technique::Rs | Technique::LightWarping);
-        let exaggerated = params.technique == Technique::Exaggerated;
-        FramePlan {
-            // The view of n_s blurs whatever the technique (n' is then what it makes of it).
-            enhance: params.effective_normal_mode() != NormalMode::None || params.style.style.views_blurred_normals(),
-            curvature: scales || params.style.style.views_curvature(),
-            fused: params.passes == PassLayout::Fused
-                && (scales || params.style.style.views_curvature())
-                && params.enhancement.estimator.separable()
-                && !params.style.style.views_blurred_normals(),
-            estimator: params.enhancement.estimator,
-            blur_radius: params.enhancement.blur_radius(),
-            half_size: params.enhancement.half_size(),
-            lights: params.lights_in_use().len().min(MAX_LIGHTS) as u32,
-            exaggerated_scales: if exaggerated { params.exaggerated.scales } else { 0 },
-            exaggerated_radii: if exaggerated { params.exaggerated.radii() } else { [0; exaggerated::MAX_BLURRED] },
-            curvature_terms: params.style.style.views_curvature_terms(),
-            light_warping: params.technique == Technique::LightWarping,
-            blurred_normals: params.style.style.views_blurred_normals(),
-            mesh_curvature_view: params.style.style.views_mesh_curvature(),
-            post_shading: match params.technique {
-                Technique::UnsharpRadiance => Some(PostShading::Unsharp { radius: params.unsharp.radius() }),
-                Technique::Gradient => Some(PostShading::Gradient { cycles: params.gradient.cycles }),
-                _ => None,
-            },
-        }
-    }
-}
-
 pub use reads::{name as value_name, Reads};
 
 /// Everything one frame is rendered with.
@@ -529,6 +413,12 @@ impl RenderParams {
 
     /// Checks every value against its range (usage errors).
     pub fn validate(&self) -> Result<()> {
+        self.validated().map(drop)
+    }
+
+    /// Checks every value against its range (usage errors), and returns the parameters the
+    /// passes run with (`supersampled`): what `Planned::new` derives a frame from.
+    pub fn validated(&self) -> Result<RenderParams> {
         for (name, side) in [("image width", self.width), ("image height", self.height)] {
             if side == 0 || side > MAX_IMAGE_SIDE {
                 return Err(Error::usage(format!("{name} is {side}; allowed: 1 to {MAX_IMAGE_SIDE} pixels")));
@@ -572,8 +462,8 @@ impl RenderParams {
         if self.technique == Technique::Gradient && self.tile != [0, 0] {
             return Err(Error::usage(GRADIENT_UNTILED.to_string()));
         }
-        // The values the passes would run with under --supersample.
-        self.supersampled().map(|_| ())
+        // The values the passes run with under --supersample (checked as they are made).
+        self.supersampled()
     }
 
     /// The parameters the passes run with under `--supersample N` (these, when N is 1):

@@ -250,7 +250,7 @@ pub fn run_on(event_loop: EventLoop<()>, renderer: Renderer, options: Options) -
 /// the window does not.
 fn check_window_memory(renderer: &Renderer, mesh: &Mesh, params: &RenderParams, limits: &Limits) -> Result<(), Error> {
     let whole = RenderParams { tile: [0, 0], ..params.clone() };
-    match renderer.check_frame_memory(mesh, &whole, false, limits)? {
+    match renderer.check_memory(mesh, &whole, false, limits)? {
         None => Ok(()),
         Some(_) => Err(Error::Memory(format!(
             "a {}x{} frame does not fit the GPU's memory in one piece, and the window does not render in tiles: \
