@@ -3,18 +3,19 @@
 //! step); a minimized or zero-sized window draws nothing and the loop sleeps in the event
 //! wait.
 
+mod input;
+mod steps;
+
 use super::super::stdout;
 use super::command_line;
-use super::controls;
 use super::inspector::{self, Inspector};
 use super::panel::{self, Panel};
-use super::script::{Line, Step};
+use super::script::Line;
 use super::thumbnails::Thumbnails;
 use super::timing::History;
-use super::widgets::Change;
 use gbshade::gpu::swapchain::{Acquired, PresentMode, Swapchain};
 use gbshade::gpu::{GpuOptions, Stats};
-use gbshade::params::{table, Limits, RenderParams, Style};
+use gbshade::params::{Limits, RenderParams};
 use gbshade::passes::GpuMesh;
 use gbshade::pixel_probe::PixelValues;
 use gbshade::scene::{CameraParams, Mesh};
@@ -24,12 +25,12 @@ use std::collections::VecDeque;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-use winit::application::ApplicationHandler;
+use steps::apply;
 use winit::dpi::{PhysicalPosition, PhysicalSize};
-use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event::MouseButton;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
-use winit::keyboard::{Key, ModifiersState, NamedKey};
-use winit::window::{Window, WindowId};
+use winit::keyboard::ModifiersState;
+use winit::window::Window;
 
 /// What `gbshade view` was started with.
 pub struct Options {
@@ -447,116 +448,6 @@ impl App {
         self.advance(event_loop)
     }
 
-    /// Runs the script's next steps until one waits (frames or a resize) or it ends.
-    fn advance(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
-        let mut changed = false;
-        while self.waiting_frames == 0 && self.waiting_size.is_none() && !self.waiting_input {
-            let Some((line, step)) = self.script.pop_front() else { break };
-            let at = |e: Error| Error::usage(format!("script line {line}: {e}"));
-            match step {
-                Step::Set(flag, value) => {
-                    set(&mut self.params, &flag, &value).map_err(at)?;
-                    self.inspector.follow(&self.params);
-                    changed = true;
-                }
-                Step::Orbit(dx, dy) => {
-                    controls::orbit(&mut self.params.camera, dx, dy);
-                    changed = true;
-                }
-                Step::Pan(dx, dy) => {
-                    controls::pan(&mut self.params.camera, dx, dy);
-                    changed = true;
-                }
-                Step::Zoom(f) => {
-                    controls::zoom(&mut self.params.camera, f);
-                    changed = true;
-                }
-                Step::Resize(w, h) => {
-                    let Some(live) = &self.live else { continue };
-                    if live.window.inner_size() != PhysicalSize::new(w, h) {
-                        let _ = live.window.request_inner_size(PhysicalSize::new(w, h));
-                        self.waiting_size = Some((w, h));
-                    }
-                }
-                Step::Screenshot(path) => self.screenshot(Path::new(&path)).map_err(at)?,
-                Step::Wait(n) => {
-                    self.waiting_frames = n;
-                    changed |= n > 0;
-                }
-                Step::PrintCommand => self.print_command(),
-                Step::WaitInput => self.waiting_input = true,
-                Step::Thumbnails(on) => {
-                    changed |= self.thumbnails.is_some() != on;
-                    self.set_thumbnails(on);
-                }
-                Step::PrintThumbnails => self.print_thumbnails(),
-                Step::Panel(on) => {
-                    changed |= self.show_panel != on;
-                    self.show_panel = on;
-                }
-                Step::PrintPanel => self.print_panel(),
-                Step::PrintTimings => {
-                    let json = self.history.summary().map(|s| s.json()).unwrap_or_default();
-                    stdout::println(&json.to_string());
-                }
-                Step::Show(view) => {
-                    self.inspector.show(&mut self.params, view).map_err(at)?;
-                    self.thumbnails = None;
-                    changed = true;
-                }
-                Step::Probe(x, y) => {
-                    let probe = self.probe_at(x, y).map_err(at)?;
-                    stdout::println(&probe.to_string());
-                }
-                Step::Load(path) => changed |= self.load(&path),
-                Step::Quit => {
-                    event_loop.exit();
-                    return Ok(());
-                }
-            }
-        }
-        if changed {
-            self.redraw();
-        }
-        Ok(())
-    }
-
-    /// The panel's rect and its widgets' (pixels) from the last frame that showed it.
-    fn print_panel(&self) {
-        let panel = self.live.as_ref().and_then(|l| l.panel.as_ref()).filter(|_| self.show_panel);
-        let text = |r: egui::Rect| format!("{} {} {} {}", r.min.x, r.min.y, r.width(), r.height());
-        let mut out = match panel.and_then(|p| p.rect) {
-            Some(rect) => format!("panel {}", text(rect)),
-            None => "panel none".to_string(),
-        };
-        for (name, rect) in panel.map(|p| p.placed.as_slice()).unwrap_or_default() {
-            out.push_str(&format!("\nwidget {} {}", name.replace(' ', "-"), text(*rect)));
-        }
-        out.push_str("\npanel end");
-        stdout::println(&out);
-    }
-
-    /// Shows or hides the thumbnails.
-    fn set_thumbnails(&mut self, on: bool) {
-        if on != self.thumbnails.is_some() {
-            self.thumbnails = on.then(Thumbnails::default);
-        }
-    }
-
-    /// Each thumbnail's image rect, from the last frame that showed them.
-    fn print_thumbnails(&self) {
-        let mut out = String::new();
-        for (c, _) in self.thumbnails.as_ref().map(|t| t.cells.as_slice()).unwrap_or_default() {
-            out.push_str(&format!("thumbnail {} {} {} {} {}\n", c.name, c.x, c.y, c.width, c.height));
-        }
-        out.push_str("thumbnails end");
-        stdout::println(&out);
-    }
-
-    fn print_command(&self) {
-        stdout::println(&command_line::render_command(&self.options.model, &self.params));
-    }
-
     /// Renders the current view as `gbshade render` would (no float buffers read back:
     /// neither file needs them) and writes its PNG and, beside it, its frame.json (PATH
     /// with the extension .frame.json).
@@ -655,242 +546,11 @@ impl App {
         check_window_memory(&self.renderer, &mesh, p, &self.options.limits)?;
         self.renderer.upload(&mesh)
     }
-
-    fn key(&mut self, event_loop: &ActiveEventLoop, key: &Key) -> Result<(), Error> {
-        let camera = &mut self.params.camera;
-        match key.as_ref() {
-            Key::Named(NamedKey::Escape) => event_loop.exit(),
-            Key::Named(NamedKey::F1) => self.show_panel = !self.show_panel,
-            Key::Character(c) => match c.to_lowercase().as_str() {
-                "q" => event_loop.exit(),
-                "r" => *camera = self.start_camera,
-                "o" => controls::toggle_projection(camera),
-                "b" => {
-                    self.inspector.next(&mut self.params);
-                    self.thumbnails = None;
-                }
-                "t" => {
-                    let on = self.thumbnails.is_none();
-                    self.set_thumbnails(on);
-                }
-                "p" => {
-                    self.probe_follows_cursor = !self.probe_follows_cursor;
-                    self.probe_due = self.probe_follows_cursor;
-                    self.probe = None;
-                    self.update_title();
-                    return Ok(());
-                }
-                "c" => {
-                    self.print_command();
-                    return Ok(());
-                }
-                "s" => {
-                    let path = loop {
-                        let candidate = format!("gbshade-view-{:03}.png", self.screenshots);
-                        self.screenshots += 1;
-                        if !Path::new(&candidate).exists() {
-                            break candidate;
-                        }
-                    };
-                    return self.screenshot(Path::new(&path));
-                }
-                digit => {
-                    // 1 to 9: the styles in the order --style lists them.
-                    let styles = <Style as clap::ValueEnum>::value_variants();
-                    match digit.parse::<usize>().ok().and_then(|d| d.checked_sub(1)).and_then(|i| styles.get(i)) {
-                        Some(style) => {
-                            // As a panel change: a style the technique refuses (a buffer view
-                            // under --technique unsharp-radiance) leaves the view as it was.
-                            let mut next = self.params.clone();
-                            next.style.style = *style;
-                            if let Err(e) = next.validate() {
-                                eprintln!("gbshade: error: {e}; still showing the last style");
-                                return Ok(());
-                            }
-                            self.params = next;
-                            self.inspector.follow(&self.params);
-                        }
-                        None => return Ok(()),
-                    }
-                }
-            },
-            _ => return Ok(()),
-        }
-        self.redraw();
-        Ok(())
-    }
-
-    /// Real input arrived: a script waiting for it goes on after the next frame.
-    fn input_seen(&mut self) {
-        if self.waiting_input {
-            self.waiting_input = false;
-            self.redraw();
-        }
-    }
-
-    fn moved(&mut self, position: PhysicalPosition<f64>) {
-        let (dx, dy) = ((position.x - self.cursor.x) as f32, (position.y - self.cursor.y) as f32);
-        self.cursor = position;
-        let Some((button, _)) = self.drag else {
-            self.probe_due |= self.probe_follows_cursor;
-            return;
-        };
-        let camera = &mut self.params.camera;
-        match button {
-            MouseButton::Left if !self.modifiers.shift_key() => {
-                controls::orbit(camera, dx * controls::ORBIT_DEGREES_PER_PIXEL, dy * controls::ORBIT_DEGREES_PER_PIXEL)
-            }
-            _ => controls::pan_pixels(camera, dx, dy, self.params.height),
-        }
-        self.redraw();
-    }
-}
-
-/// A change the panel asked for, applied as `--script set` applies one (the table's parser
-/// and validation): a value that fails leaves `params` as they were.
-fn apply(params: &mut RenderParams, change: &Change) -> Result<(), Error> {
-    match change {
-        Change::Set(flag, value) => set(params, flag, value),
-        Change::Lights(lights) => {
-            let mut next = params.clone();
-            next.lights = lights.clone();
-            next.validate()?;
-            *params = next;
-            Ok(())
-        }
-    }
-}
-
-/// `set FLAG VALUE`: one parameter of the table, parsed and checked as on the command line.
-fn set(params: &mut RenderParams, flag: &str, value: &str) -> Result<(), Error> {
-    let command = clap::Command::new("set").no_binary_name(true).args(table::args());
-    let matches = command.try_get_matches_from([format!("--{flag}"), value.to_string()]).map_err(|e| {
-        Error::usage(e.render().to_string().lines().next().unwrap_or("").trim_start_matches("error: ").to_string())
-    })?;
-    let mut next = params.clone();
-    table::apply(&mut next, &matches);
-    next.validate()?;
-    *params = next;
-    Ok(())
-}
-
-impl ApplicationHandler for App {
-    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.live.is_none() {
-            if let Err(e) = self.open(event_loop) {
-                self.fail(event_loop, e);
-            }
-        }
-    }
-
-    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        if INTERRUPTED.load(Ordering::SeqCst) {
-            event_loop.exit();
-        }
-        if self.probe_due && self.drag.is_none() {
-            self.probe_due = false;
-            let size = self.live.as_ref().map(|l| l.window.inner_size()).unwrap_or_default();
-            let (x, y) = (self.cursor.x.floor(), self.cursor.y.floor());
-            if x >= 0.0
-                && y >= 0.0
-                && (x as u32) < size.width.min(self.params.width)
-                && (y as u32) < size.height.min(self.params.height)
-            {
-                if let Err(e) = self.probe_at(x as u32, y as u32) {
-                    self.fail(event_loop, e);
-                }
-            }
-        }
-        let now = Instant::now();
-        if self.redraw_at.is_some_and(|at| at <= now) {
-            self.redraw_at = None;
-            self.redraw();
-        }
-        let wake = self.redraw_at.map_or(now + INTERRUPT_POLL, |at| at.min(now + INTERRUPT_POLL));
-        event_loop.set_control_flow(ControlFlow::WaitUntil(wake));
-    }
-
-    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
-        // The panel sees the input first; what it uses (a click on a widget, typing into a
-        // field) does not also turn the camera.
-        let mut used = false;
-        let overlay = self.show_panel || self.thumbnails.is_some();
-        if let Some(live) = self.live.as_mut().filter(|_| overlay) {
-            if let Some(panel) = &mut live.panel {
-                let (consumed, repaint) = panel.on_event(&live.window, &event);
-                used = consumed;
-                if repaint {
-                    live.window.request_redraw();
-                }
-            }
-        }
-        let result = match event {
-            WindowEvent::CloseRequested => {
-                event_loop.exit();
-                Ok(())
-            }
-            WindowEvent::Resized(size) => {
-                if size.width > 0 && size.height > 0 {
-                    if self.waiting_size == Some((size.width, size.height)) {
-                        self.waiting_size = None;
-                    }
-                    self.redraw();
-                }
-                Ok(())
-            }
-            WindowEvent::RedrawRequested => self.draw(event_loop),
-            WindowEvent::DroppedFile(path) => {
-                if self.load(&path.to_string_lossy()) {
-                    self.redraw();
-                }
-                Ok(())
-            }
-            WindowEvent::ModifiersChanged(m) => {
-                self.modifiers = m.state();
-                Ok(())
-            }
-            WindowEvent::MouseInput { state, button, .. } => {
-                if state == ElementState::Released {
-                    self.input_seen();
-                }
-                self.drag = match state {
-                    ElementState::Pressed if !used => Some((button, self.cursor)),
-                    _ => None,
-                };
-                Ok(())
-            }
-            WindowEvent::CursorMoved { position, .. } => {
-                self.moved(position);
-                Ok(())
-            }
-            WindowEvent::MouseWheel { .. } if used => Ok(()),
-            WindowEvent::MouseWheel { delta, .. } => {
-                let lines = match delta {
-                    MouseScrollDelta::LineDelta(_, y) => y,
-                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 50.0,
-                };
-                controls::zoom(&mut self.params.camera, controls::ZOOM_PER_LINE.powf(lines));
-                self.redraw();
-                Ok(())
-            }
-            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
-                self.input_seen();
-                let typing = self.live.as_ref().and_then(|l| l.panel.as_ref()).is_some_and(|p| p.wants_keyboard());
-                match typing && self.show_panel {
-                    true => Ok(()),
-                    false => self.key(event_loop, &event.logical_key),
-                }
-            }
-            _ => Ok(()),
-        };
-        if let Err(e) = result {
-            self.fail(event_loop, e);
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::widgets::Change;
     use super::*;
 
     #[test]
