@@ -4,7 +4,7 @@
 //! time of the measured frame (summed over the tiles), the wall time of the render call (one
 //! warm-up and one measured frame, read-back and assembly
 //! included), the tiles, the device memory the frame holds at most (the mesh and the
-//! largest tile's targets, frame.rs Targets::sizes) and the process's peak resident memory
+//! largest tile's targets, targets.rs Targets::sizes) and the process's peak resident memory
 //! (VmHWM, reset before each size; on lavapipe the "device" memory is host memory too, so
 //! it includes it). Prints a table and writes docs/bench/memory/memory.csv, memory.png
 //! (MiB against megapixels) and time.png (seconds against megapixels).

@@ -16,7 +16,7 @@ pub const MAX_SLOTS: u64 = 12;
 /// One target's value at the probed pixel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TargetValue {
-    /// The target's name (frame.rs's TARGETS): normal_depth, enhanced, blurred, curvature,
+    /// The target's name (targets.rs's TARGETS): normal_depth, enhanced, blurred, curvature,
     /// direction, mesh_curvature, color_linear, color.
     pub target: &'static str,
     /// Its channels as stored: 4 floats for RGBA32F, 1 for R32F, and for the RGBA8 sRGB

@@ -282,7 +282,7 @@ pub struct RenderParams {
     /// Where normals a model file lacks are split, degrees (scene::normals; at load).
     pub crease_angle: f32,
     /// Render in tiles of this many pixels (of the output image) each way, each with a halo
-    /// (frame.rs `tile_halo`); 0x0: in one piece unless the frame does not fit the GPU's
+    /// (techniques::tile_halo); 0x0: in one piece unless the frame does not fit the GPU's
     /// memory, then in tiles that do (renderer.rs).
     pub tile: [u32; 2],
 }
