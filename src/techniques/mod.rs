@@ -184,4 +184,17 @@ mod tests {
             assert_eq!(warping, plan.light_warping, "{technique:?}");
         }
     }
+
+    #[test]
+    fn the_styles_a_technique_serves_are_those_its_parameters_accept() {
+        for &technique in <T as clap::ValueEnum>::value_variants() {
+            for &style in <Style as clap::ValueEnum>::value_variants() {
+                let mut p = RenderParams { technique, ..RenderParams::default() };
+                p.style.style = style;
+                let rows: Vec<_> = of(&FramePlan::for_params(&p)).collect();
+                let served = rows.iter().all(|t| (t.serves)(style));
+                assert_eq!(served, p.validate().is_ok(), "{technique:?} {style:?}: {:?}", p.validate().err());
+            }
+        }
+    }
 }
