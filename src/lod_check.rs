@@ -239,7 +239,7 @@ pub fn auto(renderer: &mut Renderer, mesh: &Mesh, views: &[RenderParams], limits
         return Ok((mesh.clone(), report));
     }
     for p in views {
-        if let Some([w, h]) = renderer.check_frame_memory(mesh, p, true, limits)? {
+        if let Some([w, h]) = renderer.check_memory(mesh, p, true, limits)? {
             let reason = format!(
                 "the {}x{} frame fits the GPU's memory only in {w}x{h} tiles, and the check renders it whole",
                 p.width, p.height

@@ -106,7 +106,7 @@ pub fn run(renderer: &mut Renderer, sweep: &LodSweep) -> Result<Vec<LodRecord>> 
         let bounds = full.bounds();
         for &(width, height) in &sweep.sizes {
             let params = super::paper_estimator(RenderParams { width, height, lod: Lod::Off, ..Default::default() });
-            renderer.check_frame_memory(&full, &params, true, &limits)?;
+            renderer.check_memory(&full, &params, true, &limits)?;
             bar.set_message(format!("{} {width}x{height}: the full mesh and its quarter-pixel move", spec.label));
             let full_gpu = renderer.upload(&full)?;
             let reference = lod_check::reference(renderer, &full_gpu, &bounds, &params)?;
