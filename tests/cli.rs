@@ -100,10 +100,16 @@ fn every_style_and_technique_renders_under_validation() {
     for style in ["phong", "toon", "gooch", "normals", "enhanced-normals", "curvature", "depth"] {
         for technique in ["none", "normal", "rs", "gbs"] {
             let png = dir.join(format!("{style}-{technique}.png"));
+            // The first style at the default --lod auto, so that its check renders every
+            // technique under validation too (technique none has no curvature to compare);
+            // the others draw the mesh as loaded, which is all this loop tests.
+            let lod = if style == "phong" { "auto" } else { "off" };
             let out = gbshade(&[
                 "render",
                 "--size",
                 "48x36",
+                "--lod",
+                lod,
                 "--style",
                 style,
                 "--technique",

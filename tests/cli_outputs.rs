@@ -307,8 +307,12 @@ fn compare_and_batch_traces_hold_every_variants_and_jobs_frames() {
     let device = common::test_device();
     let (montage, trace) = (dir.join("c.png"), dir.join("c-trace.json"));
     let _ = std::fs::remove_file(&trace);
+    // --lod off here and in the batch's defaults: auto's check frames are traced too, and
+    // this test counts the frames the commands time.
     let args = [
         "compare",
+        "--lod",
+        "off",
         "--size",
         "32x24",
         "--frames",
@@ -345,7 +349,7 @@ fn compare_and_batch_traces_hold_every_variants_and_jobs_frames() {
     let jobs = dir.join("jobs.toml");
     std::fs::write(
         &jobs,
-        "[defaults]\nsize = \"32x24\"\n\n[[job]]\nmodel = \"builtin:sphere\"\nout = \"j0.png\"\n\n\
+        "[defaults]\nsize = \"32x24\"\nlod = \"off\"\n\n[[job]]\nmodel = \"builtin:sphere\"\nout = \"j0.png\"\n\n\
          [[job]]\nmodel = \"builtin:torus\"\nout = \"j1.png\"\nframes = 2\n",
     )
     .unwrap();
