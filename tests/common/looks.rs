@@ -1,4 +1,4 @@
-//! How much of a style's range a render uses (tests/default_looks.rs asserts it on a
+//! How much of a style's range a render uses (tests/techniques/default_looks.rs asserts it on a
 //! builtin model; examples/default_looks.rs measures it on the scans): Gooch's tone on
 //! each side of the mid tone, and the share of the cartoon's bands.
 

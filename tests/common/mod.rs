@@ -163,7 +163,7 @@ pub fn direction_at(out: &RenderOutput, i: u32, j: u32) -> Vec2 {
 
 /// Orthographic, Geometry-based Shading on the unenhanced normals (n' = n) with the
 /// paper's estimator (hessian): the estimator alone, as the curvature tests want it
-/// (tests/estimators.rs sets the others).
+/// (tests/techniques/estimators.rs sets the others).
 pub fn estimator_params(width: u32, height: u32, kernel: u32) -> RenderParams {
     let mut params = ortho_params(width, height);
     params.technique = gbshade::params::Technique::Gbs;

@@ -1,5 +1,5 @@
 //! Reads a `--trace` file (the Chrome trace-event format src/gpu/trace.rs writes) and checks
-//! what every trace of gbshade holds, for tests/timing.rs and tests/cli_outputs.rs.
+//! what every trace of gbshade holds, for tests/timing.rs and tests/cli/cli_outputs.rs.
 
 use serde_json::Value;
 use std::collections::HashMap;

@@ -1,5 +1,5 @@
 //! An X server of the test's own (Xvfb on a free display), for the tests that open a
-//! window: tests/view.rs and README's `gbshade view` recipe (tests/readme.rs).
+//! window: tests/window.rs and README's `gbshade view` recipe (tests/cli/readme.rs).
 
 use std::path::Path;
 use std::process::{Child, Command, Stdio};

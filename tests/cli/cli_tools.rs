@@ -1,0 +1,281 @@
+//! The command line as scripts and shells use it: many models in one process, job files
+//! (`batch`, with shards), --quiet, `devices --json`, shell completions and the man page.
+
+use crate::common;
+
+use common::{assert_exit, stderr};
+
+use common::gbshade;
+use std::path::Path;
+use std::process::Output;
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn several_models_render_in_one_run_one_image_each() {
+    let dir = common::output_dir("cli_tools/many");
+    let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+    std::fs::write(dir.join("p.obj"), obj).unwrap();
+    std::fs::write(dir.join("q.obj"), obj.replace("v 1 1 0", "v 1 1 1")).unwrap();
+    let images = dir.join("images");
+    let _ = std::fs::remove_dir_all(&images);
+    // A quoted glob is expanded by gbshade; the folder named DIR/ is made.
+    let pattern = format!("{}/*.obj", dir.display());
+    let out_dir = format!("{}/", images.display());
+    let out = gbshade(&["render", "--size", "32x24", "--model", "builtin:torus", &pattern, "--out", &out_dir]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    for name in ["torus.png", "p.png", "q.png"] {
+        assert!(images.join(name).exists(), "{name}");
+    }
+    // Not a terminal: no progress bar, one "wrote" line per image.
+    assert_eq!(stderr(&out).lines().filter(|l| l.starts_with("wrote ")).count(), 3, "{}", stderr(&out));
+    // --quiet: nothing on stderr at all.
+    let pattern_out = format!("{}/{{index}}-{{name}}.png", images.display());
+    let out = gbshade(&["--quiet", "render", "--size", "32x24", &pattern, "--out", &pattern_out]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(stderr(&out), "");
+    assert!(images.join("0-p.png").exists() && images.join("1-q.png").exists());
+    // Errors still print under --quiet.
+    let out = gbshade(&["render", "-q", "--size", "32x24", &format!("{}/none-*.obj", dir.display())]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("no file matches this pattern"), "{}", stderr(&out));
+    let out = gbshade(&["render", "builtin:torus", "builtin:sphere", "--out", &format!("{}/one.png", dir.display())]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("names one file for 2 models"), "{}", stderr(&out));
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn a_batch_renders_every_job_and_reports_each() {
+    let dir = common::output_dir("cli_tools/batch");
+    for f in ["a.png", "b-000.png", "b-001.png", "c.png", "d.exr"] {
+        let _ = std::fs::remove_file(dir.join(f));
+    }
+    let jobs = write(
+        &dir,
+        "jobs.toml",
+        r#"
+[defaults]
+size = "32x24"
+
+[[job]]
+model = "builtin:sphere"
+out = "a.png"
+kernel = 7
+technique = "rs"
+
+[[job]]
+model = "builtin:torus"
+out = "b.png"
+turntable = 2
+
+[[job]]
+model = "builtin:plane"
+out = "c.png"
+kernel = 4
+
+[[job]]
+model = "builtin:torus"
+out = "d.exr"
+style = "curvature"
+"#,
+    );
+    let out = gbshade(&["batch", &jobs]);
+    // Job 2's kernel is refused with the command line's message; the others still render.
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(
+        stderr(&out)
+            .contains("job 2: invalid value '4' for '--kernel <R>': --kernel is 4; allowed: an odd size from 3 to 15"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(stderr(&out).contains("1 of 4 jobs failed"), "{}", stderr(&out));
+    for f in ["a.png", "b-000.png", "b-001.png", "d.exr"] {
+        assert!(dir.join(f).exists(), "{f}: paths are taken from the job file's folder");
+    }
+    assert!(!dir.join("c.png").exists());
+    let summary = stdout(&out);
+    let line = |job: &str| summary.lines().find(|l| l.trim_start().starts_with(job)).unwrap_or_default().to_string();
+    assert!(line("0 ").contains("ok") && line("0 ").contains("a.png"), "{summary}");
+    assert!(line("1 ").contains("ok") && line("1 ").contains("(+1 more)"), "{summary}");
+    assert!(line("2 ").contains("failed") && line("2 ").contains("--kernel is 4"), "{summary}");
+    assert!(summary.contains("3 ok, 1 failed, of 4 jobs in the file"), "{summary}");
+
+    // Shard 1/2: jobs 1 and 3 only.
+    let out = gbshade(&["batch", "--shard", "1/2", &jobs]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let summary = stdout(&out);
+    let jobs_run: Vec<&str> = summary.lines().skip(1).filter_map(|l| l.split_whitespace().next()).collect();
+    assert_eq!(&jobs_run[..2], ["1", "3"], "{summary}");
+    assert!(summary.contains("2 ok, 0 failed, of 4 jobs in the file (shard 1/2"), "{summary}");
+
+    // The same jobs as JSON.
+    let json = write(
+        &dir,
+        "jobs.json",
+        r#"[{"model": "builtin:sphere", "out": "j.png", "size": [16, 12], "ambient": [0.1, 0.1, 0.1]}]"#,
+    );
+    let out = gbshade(&["batch", &json]);
+    assert_eq!(out.status.code(), Some(1), "a size of [16, 12] joins as 16,12, not 16x12: {}", stderr(&out));
+    let json = write(
+        &dir,
+        "jobs.json",
+        r#"{"job": [{"model": "builtin:sphere", "out": "j.png", "size": "16x12", "ambient": [0.1, 0.1, 0.1]}]}"#,
+    );
+    let out = gbshade(&["batch", "-q", &json]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(dir.join("j.png").exists());
+    assert_eq!(stdout(&out) + &stderr(&out), "", "--quiet prints no summary when nothing failed");
+}
+
+#[test]
+fn a_malformed_job_file_renders_nothing_and_exits_2() {
+    let dir = common::output_dir("cli_tools/malformed");
+    let _ = std::fs::remove_file(dir.join("x.png"));
+    for (name, text, message) in [
+        ("syntax.toml", "[[job]\nmodel = 1", "job file"),
+        (
+            "key.toml",
+            "[[job]]\nout = \"x.png\"\n\n[[job]]\nkernal = 5\n",
+            "job 1: unknown key \"kernal\"; did you mean \"kernel\"?",
+        ),
+        ("far.toml", "[[job]]\nzzzz = 5\n", "unknown key \"zzzz\"; the keys are render's flags"),
+        ("shape.json", "{\"jobs\": []}", "unknown top-level key \"jobs\""),
+    ] {
+        let out = gbshade(&["batch", &write(&dir, name, text)]);
+        assert_eq!(out.status.code(), Some(2), "{name}: {}", stderr(&out));
+        assert!(stderr(&out).contains(message), "{name}: {}", stderr(&out));
+    }
+    assert!(!dir.join("x.png").exists(), "job 0 of key.toml did not render");
+    // A misspelled flag inside a compare variant gets the same suggestion as on the command
+    // line, and a job's misspelled flag value (clap's own error) too.
+    let out = gbshade(&["compare", "--variant", "a: --curvature-sacle 3"]);
+    assert_exit(
+        &out,
+        2,
+        "--variant \"a\": unexpected argument '--curvature-sacle' found; did you mean '--curvature-scale'?",
+    );
+    let out = gbshade(&["render", "--curvature-sacle", "3"]);
+    assert_exit(&out, 2, "'--curvature-scale'");
+    let out = gbshade(&["batch", "--shard", "2/2", "x.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("I from 0 to N-1"), "{}", stderr(&out));
+    let out = gbshade(&["batch", &dir.join("missing.toml").to_string_lossy()]);
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn devices_list_as_json() {
+    let out = gbshade(&["devices", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let devices: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let list = devices.as_array().unwrap();
+    let device = common::test_device().to_lowercase();
+    let lavapipe = list.iter().find(|d| d["name"].as_str().unwrap().to_lowercase().contains(&device)).unwrap();
+    assert!(lavapipe["unusable"].is_null(), "{lavapipe}");
+    for key in ["kind", "api_version", "driver"] {
+        assert!(lavapipe[key].is_string(), "{key} in {lavapipe}");
+    }
+}
+
+#[test]
+fn completions_and_man_pages_come_from_the_clap_definitions() {
+    for (shell, marker) in [("bash", "_gbshade()"), ("zsh", "#compdef gbshade"), ("fish", "complete -c gbshade")] {
+        let out = gbshade(&["completions", shell]);
+        assert_eq!(out.status.code(), Some(0), "{shell}: {}", stderr(&out));
+        let script = stdout(&out);
+        // The table's flags and the subcommands are in it, so it is generated, not written.
+        for word in [marker, "kernel", "turntable", "batch"] {
+            assert!(script.contains(word), "{shell}: no {word:?}");
+        }
+    }
+    let out = gbshade(&["man"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let page = stdout(&out);
+    assert!(page.starts_with(".ie") || page.contains(".TH gbshade"), "{}", &page[..200.min(page.len())]);
+    assert!(page.contains("batch") && page.contains("completions"));
+    let out = gbshade(&["man", "render"]);
+    let page = stdout(&out);
+    assert!(
+        page.contains(".TH gbshade-render") && page.contains("turntable") && page.contains("curvature\\-scale"),
+        "{page}"
+    );
+    // Every page ends with examples of its own command and the exit codes.
+    for page in [vec!["man"], vec!["man", "render"], vec!["man", "batch"]] {
+        let text = stdout(&gbshade(&page));
+        let (examples, status) = (text.find(".SH EXAMPLES"), text.find(".SH \"EXIT STATUS\""));
+        assert!(examples.is_some() && status > examples, "{page:?}: no EXAMPLES then EXIT STATUS");
+        let examples = &text[examples.unwrap()..status.unwrap()];
+        let command = page.get(1).copied().unwrap_or("");
+        assert!(examples.contains(&format!("gbshade {command}")), "{page:?}: {examples}");
+        assert!(text.contains(".TP\n2\na usage error"), "{page:?}");
+    }
+    // batch's page and help list the job-file keys: the table's and render's own.
+    let batch = stdout(&gbshade(&["batch", "--help"]));
+    let keys = &batch[batch.find("Job-file keys").expect("a key list")..];
+    for key in ["  gooch-beta ", "  kernel ", "  turntable ", "  timings-out ", "  model "] {
+        assert!(keys.contains(key), "no {key:?} in:\n{keys}");
+    }
+    assert!(stdout(&gbshade(&["man", "batch"])).contains("gooch\\-beta"));
+    // render --help: the options grouped under headings, in this order.
+    let help = stdout(&gbshade(&["render", "--help"]));
+    let headings: Vec<&str> = help.lines().filter(|l| l.ends_with(':') && !l.starts_with(' ')).collect();
+    assert_eq!(
+        headings,
+        ["Arguments:", "Options:", "Input:", "Camera:", "Technique:", "Style:", "Output:", "Timing:", "Limits:"],
+        "{help}"
+    );
+    let out = gbshade(&["man", "rendr"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("the commands are render, compare, bench, accuracy, batch"));
+}
+
+#[test]
+fn the_embedding_example_renders_and_reports() {
+    // cargo test builds the examples; this runs the one docs/usage.md shows.
+    let exe = std::env::current_exe().unwrap();
+    let example = exe.parent().unwrap().parent().unwrap().join("examples").join("embed");
+    let dir = common::output_dir("cli_tools/example");
+    let png = dir.join("embed.png");
+    let out = std::process::Command::new(&example)
+        .args(["builtin:sphere", png.to_str().unwrap()])
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", example.display()));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("320x240") && text.contains("curvature") && text.contains("frame"), "{text}");
+    assert_eq!(image::open(&png).unwrap().to_rgba8().dimensions(), (320, 240));
+}
+
+#[test]
+fn the_paper_figures_example_plots_the_shaders_curves() {
+    // tools/figures' Fig. 6: two plotters charts of values the probe pass computed.
+    let exe = std::env::current_exe().unwrap();
+    let example = exe.parent().unwrap().parent().unwrap().join("examples").join("paper_figures");
+    let dir = common::output_dir("cli_tools/paper_figures");
+    let png = dir.join("fig6.png");
+    let out = std::process::Command::new(&example)
+        .args(["fig6", png.to_str().unwrap()])
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", example.display()));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let image = image::open(&png).unwrap().to_rgb8();
+    assert!(image.width() > 2 * 560 && image.height() > 420, "{:?}", image.dimensions());
+    // Curves are drawn in colour on the white charts.
+    assert!(image.pixels().any(|p| p.0[0] > 150 && p.0[1] < 100 && p.0[2] < 100), "no red curve");
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(png.with_extension("json")).unwrap()).unwrap();
+    assert_eq!(json["alphas"].as_array().unwrap().len(), 7);
+    let out = std::process::Command::new(&example).arg("fig7").output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "an unknown figure is a usage error");
+}
