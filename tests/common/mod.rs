@@ -23,52 +23,136 @@ pub fn test_device() -> String {
 /// A validated renderer and its turn: one at a time per test process (GpuOptions::validation
 /// says why: the validation layer races when one thread creates or destroys a device while
 /// another calls into Vulkan). It is used as a Renderer; `finish` ends it.
+///
+/// The tests of one binary share one renderer (`renderer`), made by the first and lent to
+/// each in turn, so a binary pays for one device and its pipelines instead of one a test;
+/// `fresh_renderer` makes one of the test's own (for what a renderer holds from earlier
+/// frames: its pipelines, its targets) and validates its teardown.
 pub struct TestRenderer {
-    renderer: Renderer,
-    // Dropped after the renderer: the next test's device is made once this one is gone.
-    _turn: MutexGuard<'static, ()>,
+    renderer: Option<Renderer>,
+    /// Lent from the shared slot (and returned to it), or the test's own.
+    shared: bool,
+    /// How many validation messages the log held when this test's turn began.
+    seen: usize,
+    // Dropped after the renderer is returned or destroyed: the next test's turn begins once
+    // this one's device is idle or gone.
+    turn: MutexGuard<'static, Option<Renderer>>,
 }
 
 impl std::ops::Deref for TestRenderer {
     type Target = Renderer;
     fn deref(&self) -> &Renderer {
-        &self.renderer
+        self.renderer.as_ref().expect("held until finish")
     }
 }
 
 impl std::ops::DerefMut for TestRenderer {
     fn deref_mut(&mut self) -> &mut Renderer {
-        &mut self.renderer
+        self.renderer.as_mut().expect("held until finish")
     }
 }
 
-/// Whose turn it is to hold a validated renderer in this process.
-static VALIDATED_RENDERER: Mutex<()> = Mutex::new(());
+impl Drop for TestRenderer {
+    /// A shared renderer goes back to the slot for the next test, unless this test panicked
+    /// while holding it (it may have stopped mid-frame): then it is destroyed, and the next
+    /// test makes a new one.
+    fn drop(&mut self) {
+        if let Some(renderer) = self.renderer.take() {
+            if self.shared && !std::thread::panicking() {
+                *self.turn = Some(renderer);
+            }
+        }
+    }
+}
 
-/// A renderer on the test device with validation (and synchronization validation) on,
-/// once no other test of this process holds one. Its messages are collected for `finish`,
-/// not printed.
-pub fn renderer() -> TestRenderer {
-    // A test that panicked while holding its turn poisons the lock; the turn is still free.
-    let turn = VALIDATED_RENDERER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+/// The renderer the tests of this process share, in the slot while no test holds it, and
+/// whose turn it is to hold a validated renderer.
+static TURN: Mutex<Option<Renderer>> = Mutex::new(None);
+
+fn take_turn() -> MutexGuard<'static, Option<Renderer>> {
+    // A test that panicked while holding its turn poisons the lock; the turn is still free
+    // (and the slot empty: the panicking test's renderer was destroyed, not returned).
+    TURN.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+fn new_renderer() -> Renderer {
     let options =
         GpuOptions { device: Some(test_device()), validation: true, print_validation: false, ..GpuOptions::default() };
-    let renderer = Renderer::new(&options).unwrap_or_else(|e| {
+    Renderer::new(&options).unwrap_or_else(|e| {
         panic!(
             "the tests need a Vulkan device named {:?} with validation layers: {e}\n\
              install them with: apt-get install mesa-vulkan-drivers vulkan-validationlayers libvulkan1",
             test_device()
         )
-    });
-    TestRenderer { renderer, _turn: turn }
+    })
 }
 
-/// Drops the renderer (so teardown is validated too) and fails on any validation message.
-pub fn finish(renderer: TestRenderer) {
-    let TestRenderer { renderer, _turn } = renderer;
+/// The shared renderer's teardown, validated when the test process exits (after the last
+/// test): a message there (an object left undestroyed, say) fails the binary, with exit
+/// code 101 as a failed test.
+extern "C" fn destroy_shared_at_exit() {
+    // try_lock: a test still holding its turn at exit (it cannot, libtest has joined every
+    // test) must not hang the process.
+    let shared = match TURN.try_lock() {
+        Ok(mut slot) => slot.take(),
+        Err(std::sync::TryLockError::Poisoned(poisoned)) => poisoned.into_inner().take(),
+        Err(std::sync::TryLockError::WouldBlock) => None,
+    };
+    let Some(renderer) = shared else { return };
     let log = renderer.gpu().validation_log().expect("tests run with validation");
+    let seen = log.messages().len();
     drop(renderer);
-    let messages = log.messages();
+    let messages = log.messages().split_off(seen);
+    if !messages.is_empty() {
+        eprintln!("the shared renderer's teardown: {} validation message(s):\n{}", messages.len(), messages.join("\n"));
+        // SAFETY: ends the process without running the remaining exit handlers.
+        unsafe { libc::_exit(101) };
+    }
+}
+
+fn message_count(renderer: &Renderer) -> usize {
+    renderer.gpu().validation_log().expect("tests run with validation").messages().len()
+}
+
+/// The shared renderer on the test device with validation (and synchronization validation)
+/// on, once no other test of this process holds it; made by the first test that asks. Its
+/// messages are collected for `finish`, not printed.
+pub fn renderer() -> TestRenderer {
+    let mut turn = take_turn();
+    let renderer = turn.take().unwrap_or_else(|| {
+        let renderer = new_renderer();
+        // After the device is made, so that it runs before the layers' own exit handlers.
+        static AT_EXIT: std::sync::Once = std::sync::Once::new();
+        // SAFETY: atexit with a function that takes nothing and does not unwind out (it
+        // ends the process with _exit instead of panicking).
+        AT_EXIT.call_once(|| assert_eq!(unsafe { libc::atexit(destroy_shared_at_exit) }, 0, "atexit"));
+        renderer
+    });
+    let seen = message_count(&renderer);
+    TestRenderer { renderer: Some(renderer), shared: true, seen, turn }
+}
+
+/// A renderer of the test's own, made now (not shared), for a test that needs one with
+/// nothing of earlier tests in it; `finish` destroys it and validates the teardown too.
+pub fn fresh_renderer() -> TestRenderer {
+    let turn = take_turn();
+    TestRenderer { renderer: Some(new_renderer()), shared: false, seen: 0, turn }
+}
+
+/// Fails on any validation message since the test's turn began. A renderer of the test's
+/// own is destroyed first (so teardown is validated too); the shared one goes back to the
+/// slot, unless it had messages (then it is destroyed, and the next test makes a new one).
+pub fn finish(mut renderer: TestRenderer) {
+    let held = renderer.renderer.take().expect("held until finish");
+    let log = held.gpu().validation_log().expect("tests run with validation");
+    let clean = log.messages().len() == renderer.seen;
+    if renderer.shared && clean {
+        renderer.renderer = Some(held);
+    } else {
+        drop(held);
+    }
+    let messages = log.messages().split_off(renderer.seen);
+    drop(renderer);
     assert!(messages.is_empty(), "{} validation message(s):\n{}", messages.len(), messages.join("\n"));
 }
 

@@ -13,7 +13,7 @@ fn same_render_gives_identical_bytes() {
     let a = common::render(&mut first, &mesh, &params);
     let b = common::render(&mut first, &mesh, &params);
     common::finish(first);
-    let mut second = common::renderer();
+    let mut second = common::fresh_renderer();
     let c = common::render(&mut second, &mesh, &params);
     common::finish(second);
     assert!(a.color == b.color && a.color == c.color, "colour differs between identical renders");

@@ -159,7 +159,7 @@ fn target_allocations(renderer: &gbshade::Renderer) -> (u64, usize) {
 /// alignment: at most 64 KiB an allocation), not the large one's.
 #[test]
 fn a_batch_of_mixed_sizes_holds_only_the_current_frames_targets() {
-    let mut renderer = common::renderer();
+    let mut renderer = common::fresh_renderer();
     let mesh = builtin::by_name("torus").unwrap();
     let gpu_mesh = renderer.upload(&mesh).unwrap();
     let frames = [

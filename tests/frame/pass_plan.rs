@@ -110,7 +110,7 @@ fn each_estimator_times_exactly_its_passes() {
 #[test]
 fn frames_share_the_pipelines_of_constants_a_pass_ignores() {
     use gbshade::params::Estimator;
-    let mut renderer = common::renderer();
+    let mut renderer = common::fresh_renderer();
     let mesh = builtin::by_name("sphere").unwrap();
     let base = RenderParams { width: 48, height: 40, passes: PassLayout::Staged, ..Default::default() };
     for kernel in [3, 5, 7] {
