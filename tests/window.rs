@@ -669,6 +669,37 @@ fn a_good_load_replaces_the_model_and_a_bad_one_does_not_end_the_script() {
     assert!(finished.1.contains("gbshade: view: shows builtin:sphere"), "{}", finished.1);
 }
 
+/// The viewer's level of detail follows the zoom: auto chooses at the starting view (the
+/// relief at 160x120: a quarter of its triangles), the model zoomed to a twentieth of its
+/// size draws a coarser level (an eighth) and zoomed to four times its size the mesh as
+/// loaded, each announced on stderr and each carried by the printed command as
+/// the `--lod` that draws it (a budget, then off). Catches a level never switched (no line),
+/// the size rule applied the wrong way round (the zoomed-out level finer than the zoomed-in
+/// one), and a printed command that leaves the level out (render's own auto would choose
+/// again).
+#[test]
+fn the_viewers_level_of_detail_follows_the_zoom() {
+    let x = Xvfb::start();
+    let out = dir("view-lod");
+    let script = out.join("lod.txt");
+    std::fs::write(&script, "wait 2\nzoom 0.05\nwait 2\nprint-command\nzoom 80\nwait 2\nprint-command\nquit\n").unwrap();
+    let viewer = Viewer::start(&x, &["builtin:relief", "--size", "160x120", "--script", script.to_str().unwrap()]);
+    let (smaller, larger) = (viewer.next_stdout(), viewer.next_stdout());
+    let finished = viewer.finish();
+    assert_clean(&finished);
+    let drawn: Vec<u64> = finished
+        .1
+        .lines()
+        .filter_map(|l| l.strip_prefix("gbshade: view: level of detail "))
+        .map(|l| l.split(": ").nth(1).and_then(|t| t.split(' ').next()).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(drawn.len(), 2, "a level line at each zoom:\n{}", finished.1);
+    assert!(drawn[0] < drawn[1] && drawn[1] == 307_200, "{drawn:?}:\n{}", finished.1);
+    let budget: u64 = smaller.split("--lod ").nth(1).and_then(|t| t.split(' ').next()).unwrap().parse().unwrap();
+    assert!(budget >= drawn[0] && budget < 307_200, "{smaller}");
+    assert!(larger.contains("--lod off"), "{larger}");
+}
+
 /// CPU seconds (user + system) the process has used, from /proc/PID/stat.
 fn cpu_seconds(pid: u32) -> f64 {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
