@@ -170,7 +170,12 @@ pub struct Reference {
 
 /// The full mesh's `view` and its quarter-pixel move (two renders), the move along the
 /// image's x axis.
-pub fn reference(renderer: &mut Renderer, full: &crate::passes::GpuMesh, bounds: &scene::BoundingSphere, view: &RenderParams) -> Result<Reference> {
+pub fn reference(
+    renderer: &mut Renderer,
+    full: &crate::passes::GpuMesh,
+    bounds: &scene::BoundingSphere,
+    view: &RenderParams,
+) -> Result<Reference> {
     let image = renderer.render(full, view, &CHECK_RUN)?;
     let moved_camera = view.camera.moved_by_pixels(bounds, view.width, view.height, REFERENCE_MOVE_PIXELS, 0.0);
     let moved = renderer.render(full, &RenderParams { camera: moved_camera, ..view.clone() }, &CHECK_RUN)?;
@@ -214,7 +219,12 @@ pub fn level_budget(mesh: &Mesh, share: f64) -> u32 {
 /// none does, and what was done. A frame that only fits the GPU's memory in tiles is not
 /// checked (the check reads every buffer back untiled): the mesh is drawn as loaded, and the
 /// report says why.
-pub fn auto(renderer: &mut Renderer, mesh: &Mesh, views: &[RenderParams], limits: &Limits) -> Result<(Mesh, LodReport)> {
+pub fn auto(
+    renderer: &mut Renderer,
+    mesh: &Mesh,
+    views: &[RenderParams],
+    limits: &Limits,
+) -> Result<(Mesh, LodReport)> {
     let started = std::time::Instant::now();
     let lod_views: Vec<lod::View> = views.iter().map(RenderParams::lod_view).collect();
     // The report of the mesh as loaded (its pixel size) as scene::lod gives it.
@@ -371,7 +381,13 @@ pub fn apply_cached(
 }
 
 /// `apply_cached` with no cache.
-pub fn apply(renderer: &mut Renderer, mesh: &Mesh, lod: Lod, views: &[RenderParams], limits: &Limits) -> Result<(Mesh, LodReport)> {
+pub fn apply(
+    renderer: &mut Renderer,
+    mesh: &Mesh,
+    lod: Lod,
+    views: &[RenderParams],
+    limits: &Limits,
+) -> Result<(Mesh, LodReport)> {
     apply_cached(renderer, None, mesh, lod, views, limits)
 }
 

@@ -682,7 +682,8 @@ fn the_viewers_level_of_detail_follows_the_zoom() {
     let x = Xvfb::start();
     let out = dir("view-lod");
     let script = out.join("lod.txt");
-    std::fs::write(&script, "wait 2\nzoom 0.05\nwait 2\nprint-command\nzoom 80\nwait 2\nprint-command\nquit\n").unwrap();
+    std::fs::write(&script, "wait 2\nzoom 0.05\nwait 2\nprint-command\nzoom 80\nwait 2\nprint-command\nquit\n")
+        .unwrap();
     let viewer = Viewer::start(&x, &["builtin:relief", "--size", "160x120", "--script", script.to_str().unwrap()]);
     let (smaller, larger) = (viewer.next_stdout(), viewer.next_stdout());
     let finished = viewer.finish();

@@ -200,7 +200,11 @@ pub fn csv(records: &[LodRecord]) -> String {
     );
     for r in records {
         let (s, lo, hi) = match &r.gbuffer_speedup {
-            Some(x) => (format!("{:.4}", x.ratio.estimate), format!("{:.4}", x.ratio.ci95[0]), format!("{:.4}", x.ratio.ci95[1])),
+            Some(x) => (
+                format!("{:.4}", x.ratio.estimate),
+                format!("{:.4}", x.ratio.ci95[0]),
+                format!("{:.4}", x.ratio.ci95[1]),
+            ),
             None => ("1".into(), "1".into(), "1".into()),
         };
         out += &format!(

@@ -188,10 +188,7 @@ impl ImageCheck {
                 self.candidates,
                 self.seconds
             ),
-            None => format!(
-                "none of {} levels stayed within {bound}; {:.1} s",
-                self.candidates, self.seconds
-            ),
+            None => format!("none of {} levels stayed within {bound}; {:.1} s", self.candidates, self.seconds),
         }
     }
 }
@@ -222,7 +219,9 @@ impl LodReport {
             let share = 100.0 * self.triangles_after as f64 / self.triangles_before.max(1) as f64;
             let detail = match &self.check {
                 Some(c) => c.text(),
-                None => format!("{bound}, reached {:.3} px; 1 px = {:.3e} view units", self.error_pixels, self.pixel_size),
+                None => {
+                    format!("{bound}, reached {:.3} px; 1 px = {:.3e} view units", self.error_pixels, self.pixel_size)
+                }
             };
             format!(
                 "lod {}: {} -> {} triangles ({share:.1} %; {detail}){cached}",

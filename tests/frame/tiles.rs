@@ -258,7 +258,10 @@ fn a_frame_over_the_memory_budget_renders_in_tiles_and_says_so() {
     let stderr = common::stderr(&result);
     assert_eq!(result.status.code(), Some(0), "{stderr}");
     assert!(stderr.contains("does not fit the GPU's memory in one piece: rendering it in tiles of"), "{stderr}");
-    assert!(stderr.contains("307200 triangles kept as loaded (the 640x480 frame fits the GPU's memory only in"), "{stderr}");
+    assert!(
+        stderr.contains("307200 triangles kept as loaded (the 640x480 frame fits the GPU's memory only in"),
+        "{stderr}"
+    );
     let image = image::open(&out).unwrap();
     assert_eq!((image.width(), image.height()), (640, 480));
     // The same frame in one piece (the default budget) is the same picture.

@@ -74,7 +74,12 @@ fn dense_relief() -> Mesh {
 
 /// Whether `kept`'s image of `params` stays within the quarter-pixel move's change of the
 /// full mesh's, measured again here.
-fn within_quarter_pixel(renderer: &mut gbshade::Renderer, full: &Mesh, kept: &Mesh, params: &RenderParams) -> (bool, lod_check::ImageDiff, lod_check::ImageDiff) {
+fn within_quarter_pixel(
+    renderer: &mut gbshade::Renderer,
+    full: &Mesh,
+    kept: &Mesh,
+    params: &RenderParams,
+) -> (bool, lod_check::ImageDiff, lod_check::ImageDiff) {
     let gpu = renderer.upload(full).unwrap();
     let reference = lod_check::reference(renderer, &gpu, &full.bounds(), params).unwrap();
     let out = common::render(renderer, kept, params);
@@ -136,8 +141,14 @@ fn a_mesh_no_level_can_simplify_within_the_bound_is_drawn_as_loaded() {
     }
     let params = RenderParams { width: 400, height: 300, ..Default::default() };
     let mut renderer = common::renderer();
-    let (mesh, report) = lod_check::auto(&mut renderer, &full, std::slice::from_ref(&params), &Limits::default()).unwrap();
-    assert!(mesh.indices == full.indices, "{} triangles drawn, not the {} loaded", mesh.triangle_count(), full.triangle_count());
+    let (mesh, report) =
+        lod_check::auto(&mut renderer, &full, std::slice::from_ref(&params), &Limits::default()).unwrap();
+    assert!(
+        mesh.indices == full.indices,
+        "{} triangles drawn, not the {} loaded",
+        mesh.triangle_count(),
+        full.triangle_count()
+    );
     let check = report.check.expect("checked");
     assert_eq!(check.kept, None);
     assert!(check.candidates >= 2 && check.candidates == check.rejected, "{check:?}");
@@ -194,8 +205,20 @@ fn the_quarter_pixel_move_shifts_the_image_by_a_quarter_pixel() {
         let camera = params.camera.moved_by_pixels(&bounds, w, h, lod_check::REFERENCE_MOVE_PIXELS, 0.0);
         let moved = renderer.render(&gpu, &RenderParams { camera, ..params.clone() }, &run).unwrap();
         let (a, b) = (centroid(&still), centroid(&moved));
-        let cpu_a = ray_cast_centroid(&gbshade::scene::Camera::framing(&bounds, &params.camera, w, h), centre, bounds.radius as f64, w, h);
-        let cpu_b = ray_cast_centroid(&gbshade::scene::Camera::framing(&bounds, &camera, w, h), centre, bounds.radius as f64, w, h);
+        let cpu_a = ray_cast_centroid(
+            &gbshade::scene::Camera::framing(&bounds, &params.camera, w, h),
+            centre,
+            bounds.radius as f64,
+            w,
+            h,
+        );
+        let cpu_b = ray_cast_centroid(
+            &gbshade::scene::Camera::framing(&bounds, &camera, w, h),
+            centre,
+            bounds.radius as f64,
+            w,
+            h,
+        );
         let projection = params.camera.projection;
         println!("{projection:?}: centroid {a:?} -> {b:?}; ray cast {cpu_a:?} -> {cpu_b:?}");
         let (dx, cpu_dx) = (b.0 - a.0, cpu_b.0 - cpu_a.0);
@@ -399,7 +422,9 @@ fn the_lod_bench_writes_its_tables_and_chart() {
     let num = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap();
     let off: Vec<_> = rows.iter().filter(|r| r[col("lod")] == "off").collect();
     assert_eq!(off.len(), 2);
-    assert!(off.iter().all(|r| num(r, "flip_mean") == 0.0 && num(r, "k_sign_flips") == 0.0 && r[col("within_bound")] == "true"));
+    assert!(off
+        .iter()
+        .all(|r| num(r, "flip_mean") == 0.0 && num(r, "k_sign_flips") == 0.0 && r[col("within_bound")] == "true"));
     for r in rows.iter().filter(|r| r[col("lod")] == "25%") {
         assert!(num(r, "triangles") < num(r, "triangles_full"), "{r:?}");
         assert!(num(r, "gbuffer_ms_median") > 0.0 && num(r, "gbuffer_speedup") > 0.0);

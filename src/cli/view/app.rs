@@ -9,6 +9,7 @@ mod steps;
 use super::super::stdout;
 use super::command_line;
 use super::inspector::{self, Inspector};
+use super::levels::Levels;
 use super::panel::{self, Panel};
 use super::script::Line;
 use super::thumbnails::Thumbnails;
@@ -17,7 +18,6 @@ use gbshade::gpu::swapchain::{Acquired, PresentMode, Swapchain};
 use gbshade::gpu::{GpuOptions, Stats};
 use gbshade::params::{Limits, RenderParams};
 use gbshade::passes::GpuMesh;
-use super::levels::Levels;
 use gbshade::pixel_probe::PixelValues;
 use gbshade::scene::{CameraParams, Mesh};
 use gbshade::{output, Error, Renderer, RunOptions};
@@ -457,7 +457,8 @@ impl App {
         output::write_png(path, out.width, out.height, &out.color)?;
         let json = path.with_extension("frame.json");
         let lod = self.levels.report();
-        let report = output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name(), Some(&lod));
+        let report =
+            output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name(), Some(&lod));
         output::write_json(&json, &report)?;
         if !self.options.quiet {
             eprintln!("gbshade: view: wrote {} and {}", path.display(), json.display());
