@@ -227,11 +227,19 @@ pub fn auto(
 ) -> Result<(Mesh, LodReport)> {
     let started = std::time::Instant::now();
     let lod_views: Vec<lod::View> = views.iter().map(RenderParams::lod_view).collect();
-    // The report of the mesh as loaded (its pixel size) as scene::lod gives it.
-    let (_, mut report) = lod::apply(mesh, Lod::Off, &lod_views)?;
-    report.lod = Lod::Auto.to_string();
-    report.triangles_before = mesh.triangle_count();
-    report.bound_pixels = None;
+    let mut report = LodReport {
+        lod: Lod::Auto.to_string(),
+        triangles_before: mesh.triangle_count(),
+        triangles_after: mesh.triangle_count(),
+        pixel_size: lod::smallest_pixel(&mesh.bounds(), &lod_views),
+        bound_pixels: None,
+        error_pixels: 0.0,
+        kept_for_valence: None,
+        kept_reason: None,
+        check: None,
+        budget: None,
+        cached: false,
+    };
     let keep = |report: &mut LodReport, reason: Option<String>, check: Option<ImageCheck>| {
         report.triangles_after = mesh.triangle_count();
         report.error_pixels = 0.0;
@@ -346,9 +354,11 @@ pub fn pick_level(shares: &[f64], share: f64) -> usize {
 pub const VIEWER_LEVELS: [f64; 5] = [1.0 / 8.0, 1.0 / 4.0, 3.0 / 8.0, 1.0 / 2.0, 3.0 / 4.0];
 
 /// The choices `auto` made in this process, by what decides them: the model, its triangle
-/// count, and every view's parameters (camera, size, technique, style ...).
-fn cache() -> &'static Mutex<HashMap<String, (Mesh, LodReport)>> {
-    static CACHE: OnceLock<Mutex<HashMap<String, (Mesh, LodReport)>>> = OnceLock::new();
+/// count, and every view's parameters (camera, size, technique, style ...). Only the
+/// report is kept (its `budget` draws the same level again, one simplification), not the
+/// mesh: a long batch of large models keeps no copies.
+fn cache() -> &'static Mutex<HashMap<String, LodReport>> {
+    static CACHE: OnceLock<Mutex<HashMap<String, LodReport>>> = OnceLock::new();
     CACHE.get_or_init(Default::default)
 }
 
@@ -368,16 +378,20 @@ pub fn apply_cached(
     }
     let key = key.map(|k| format!("{k}|{}|{views:?}", mesh.triangle_count()));
     if let Some(k) = &key {
-        if let Some((m, mut report)) = cache().lock().ok().and_then(|c| c.get(k).cloned()) {
+        if let Some(mut report) = cache().lock().ok().and_then(|c| c.get(k).cloned()) {
             report.cached = true;
-            return Ok((m, report));
+            let kept = match report.budget {
+                Some(n) => lod::simplify(mesh, Some(n as usize), None).mesh,
+                None => mesh.clone(),
+            };
+            return Ok((kept, report));
         }
     }
-    let chosen = auto(renderer, mesh, views, limits)?;
+    let (kept, report) = auto(renderer, mesh, views, limits)?;
     if let (Some(k), Ok(mut c)) = (key, cache().lock()) {
-        c.insert(k, chosen.clone());
+        c.insert(k, report.clone());
     }
-    Ok(chosen)
+    Ok((kept, report))
 }
 
 /// `apply_cached` with no cache.

@@ -353,9 +353,7 @@ pub fn apply(mesh: &Mesh, lod: Lod, views: &[View]) -> Result<(Mesh, LodReport)>
 /// `apply` with `auto`'s bound at `auto_pixels` pixels instead of `AUTO_PIXELS` (the LOD
 /// bench measures several).
 pub fn apply_with_pixels(mesh: &Mesh, lod: Lod, views: &[View], auto_pixels: f32) -> Result<(Mesh, LodReport)> {
-    let bounds = mesh.bounds();
-    let pixel = views.iter().map(|v| v.pixel_size(&bounds)).fold(f32::INFINITY, f32::min);
-    let pixel = if pixel.is_finite() && pixel > 0.0 { pixel } else { bounds.radius };
+    let pixel = smallest_pixel(&mesh.bounds(), views);
     let before = mesh.triangle_count();
     // meshoptimizer's simplifier looks edges up by a scan of their vertex's neighbours, so
     // its cost grows with the square of the valence (a fan of 160 000 triangles around one
@@ -400,6 +398,17 @@ pub fn apply_with_pixels(mesh: &Mesh, lod: Lod, views: &[View], auto_pixels: f32
         cached: false,
     };
     Ok((simplified.mesh, report))
+}
+
+/// One pixel in view units at the nearest point of `bounds`, the smallest over `views`
+/// (the radius when there is none): what the reports measure errors in.
+pub fn smallest_pixel(bounds: &BoundingSphere, views: &[View]) -> f32 {
+    let pixel = views.iter().map(|v| v.pixel_size(bounds)).fold(f32::INFINITY, f32::min);
+    if pixel.is_finite() && pixel > 0.0 {
+        pixel
+    } else {
+        bounds.radius
+    }
 }
 
 /// `--lod`'s value from text: auto, off, or a whole number of triangles, 1 or more.

@@ -519,3 +519,31 @@ fn the_locked_vertices_keep_the_framing_exactly() {
     }
     common::finish(renderer);
 }
+
+#[test]
+fn a_cached_choice_draws_the_same_level_without_checking_again() {
+    // The second ask for the same model and views reuses the first's choice: the report
+    // says so, no check runs (no time recorded anew), and the mesh is the same level,
+    // triangle for triangle. Catches a cache that returns the mesh as loaded (its budget
+    // ignored), one keyed without the views (a second size would reuse the first's), and
+    // a check run again.
+    let full = dense_relief();
+    let params = small_view();
+    let mut renderer = common::renderer();
+    let limits = Limits::default();
+    let key = "tests/lod: cached relief";
+    let views = std::slice::from_ref(&params);
+    let (first, a) = lod_check::apply_cached(&mut renderer, Some(key), &full, Lod::Auto, views, &limits).unwrap();
+    let (second, b) = lod_check::apply_cached(&mut renderer, Some(key), &full, Lod::Auto, views, &limits).unwrap();
+    assert!(!a.cached && b.cached, "{a:?} / {b:?}");
+    assert!(first.triangle_count() < full.triangle_count(), "{}", a.line());
+    assert_eq!(second.indices, first.indices);
+    assert_eq!(b.check.map(|c| c.seconds), a.check.map(|c| c.seconds), "the check ran again");
+    assert!(b.line().contains("chosen earlier in this run"), "{}", b.line());
+    let other = RenderParams { width: 80, height: 60, ..small_view() };
+    let (_, c) =
+        lod_check::apply_cached(&mut renderer, Some(key), &full, Lod::Auto, std::slice::from_ref(&other), &limits)
+            .unwrap();
+    assert!(!c.cached, "another size is another choice");
+    common::finish(renderer);
+}
