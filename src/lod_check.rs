@@ -204,8 +204,15 @@ fn loosest_common(references: &[Reference]) -> ImageDiff {
 
 /// The simplified mesh at share `share` of `mesh`'s triangles.
 pub fn level(mesh: &Mesh, share: f64) -> lod::Simplified {
-    let _span = trace::span(Track::Load, format!("lod: simplify to {:.1} %", share * 100.0));
-    lod::simplify(mesh, Some(level_budget(mesh, share) as usize), None)
+    at_budget(mesh, level_budget(mesh, share))
+}
+
+/// `mesh` simplified to `budget` triangles as `level` and `--lod N` do it: the one path by
+/// which a budget becomes a mesh, so a cached choice or a printed `--lod N` draws the level
+/// that was checked.
+fn at_budget(mesh: &Mesh, budget: u32) -> lod::Simplified {
+    let _span = trace::span(Track::Load, format!("lod: simplify to {budget} triangles"));
+    lod::simplify(mesh, Some(budget as usize), None)
 }
 
 /// The triangle budget `level` gives the simplifier for `share` of `mesh`: `--lod` with it
@@ -306,7 +313,8 @@ pub fn auto(
         rejected,
         seconds: started.elapsed().as_secs_f64(),
     };
-    match kept.filter(|_| passed < LEVELS.len() as i64) {
+    // `kept` is the level at `passed`, when one passed.
+    match kept {
         Some((m, diff, error, budget)) => {
             report.triangles_after = m.triangle_count();
             report.budget = Some(budget);
@@ -381,7 +389,7 @@ pub fn apply_cached(
         if let Some(mut report) = cache().lock().ok().and_then(|c| c.get(k).cloned()) {
             report.cached = true;
             let kept = match report.budget {
-                Some(n) => lod::simplify(mesh, Some(n as usize), None).mesh,
+                Some(n) => at_budget(mesh, n).mesh,
                 None => mesh.clone(),
             };
             return Ok((kept, report));
