@@ -54,7 +54,9 @@ fn main() {
         read_files.borrow_mut().insert(path.clone());
 
         let mut options = shaderc::CompileOptions::new().unwrap();
-        options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_3 as u32);
+        // Vulkan 1.2's SPIR-V (1.5): the same modules load on a 1.3 device and on a 1.2 one
+        // with the extensions (src/gpu/api.rs); 1.3's SPIR-V 1.6 does not load on 1.2.
+        options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_2 as u32);
         options.set_source_language(shaderc::SourceLanguage::GLSL);
         options.set_warnings_as_errors();
         options.set_generate_debug_info();

@@ -355,8 +355,8 @@ fn draw_over(gpu: &Gpu, cmd: vk::CommandBuffer, window: &Image, overlay: &dyn Ov
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: window.extent })
         .layer_count(1)
         .color_attachments(&attachments);
-    unsafe { gpu.device.cmd_begin_rendering(cmd, &info) };
+    unsafe { gpu.vk13.cmd_begin_rendering(cmd, &info) };
     let drawn = overlay.record(cmd, window);
-    unsafe { gpu.device.cmd_end_rendering(cmd) };
+    unsafe { gpu.vk13.cmd_end_rendering(cmd) };
     drawn
 }

@@ -178,7 +178,10 @@ fn devices(json: bool) -> Result<(), Error> {
     }
     for d in devices {
         let status = d.unusable.map(|u| format!("unusable: {u}")).unwrap_or_else(|| "usable".into());
-        stdout::println(&format!("{}  [{}, Vulkan {}, {}]  {}", d.name, d.kind, d.api_version, d.driver, status));
+        // A 1.2 device's extensions that carry the 1.3 features (gpu/api.rs), where it takes them.
+        let with = d.vulkan.as_deref().and_then(|v| v.split_once(" with ")).map(|(_, e)| format!(" with {e}"));
+        let api = format!("Vulkan {}{}", d.api_version, with.unwrap_or_default());
+        stdout::println(&format!("{}  [{}, {api}, {}]  {}", d.name, d.kind, d.driver, status));
     }
     Ok(())
 }

@@ -325,13 +325,15 @@ pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
 pub const CAMERA_MATRICES: &str = "Column-major 4x4 matrices (four columns of four). A point p of the model, in the coordinates its file has, reaches clip space as projection_matrix * view * model * (p, 1): model (f64) translates by the offset the loader recentred the mesh by (minus its bounding box's centre, so that f32 keeps a model far from the origin precise), view (f32) maps the recentred mesh to view space (x right, y up, looking down -z; linear depth = -z), projection_matrix maps view space to Vulkan clip space (depth 0 at near, 1 at far; NDC y up, +1 the top row). Far from the origin apply model in f64 before view: composed in f32 the offset loses its precision";
 
 /// The contents of `frame.json`: everything needed to interpret the dumped buffers and
-/// to reproduce the frame, with the level of detail drawn (`lod`: what was loaded, what
+/// to reproduce the frame, the device and where its 1.3 features came from (`vulkan`:
+/// gpu::api::ApiPath::describe), with the level of detail drawn (`lod`: what was loaded, what
 /// was kept and what the check measured; null where the caller has none).
 pub fn frame_report(
     model: &str,
     params: &crate::params::RenderParams,
     output: &crate::renderer::RenderOutput,
     device: &str,
+    vulkan: &str,
     lod: Option<&crate::scene::lod::LodReport>,
 ) -> serde_json::Value {
     let mut camera = serde_json::json!(output.camera);
@@ -347,6 +349,7 @@ pub fn frame_report(
         "camera": camera,
         "params": params_json,
         "device": device,
+        "vulkan": vulkan,
         "passes_run": output.plan,
         "lod": lod,
         "timings_ms": output.timings,

@@ -154,6 +154,12 @@ impl Renderer {
         &self.gpu.properties.name
     }
 
+    /// Where the device's 1.3 features come from: "Vulkan 1.3", or "Vulkan 1.2 with" the
+    /// extensions (gpu::api).
+    pub fn vulkan(&self) -> String {
+        self.gpu.properties.api_path.describe()
+    }
+
     /// The device, for tests and tools.
     pub fn gpu(&self) -> &Arc<Gpu> {
         &self.gpu

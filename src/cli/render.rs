@@ -8,6 +8,7 @@ use super::stdout;
 use clap::Args;
 use gbshade::bench::conditions::Conditions;
 use gbshade::bench::interleave;
+use gbshade::gpu::capture::FrameCapture;
 use gbshade::output::{self, ImageKind};
 use gbshade::params::table::heading;
 use gbshade::params::{self, RenderParams};
@@ -77,6 +78,12 @@ pub struct RenderArgs {
     /// barriers before it (stage / access / layout, from -> to).
     #[arg(help_heading = heading::OUTPUT, long)]
     pub print_frame: bool,
+    /// Capture the frame in RenderDoc to FILE.rdc (one frame, one image), when gbshade runs
+    /// under RenderDoc: `renderdoccmd capture gbshade render --capture frame.rdc`. Its
+    /// passes are labelled regions named as --print-frame names them. Outside RenderDoc it
+    /// is an error.
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "FILE.rdc")]
+    pub capture: Option<PathBuf>,
 }
 
 fn parse_png_depth(text: &str) -> Result<u8, String> {
@@ -405,6 +412,10 @@ pub fn run(
     if count_views {
         progress.set_total(images as u64);
     }
+    let mut capture = match &args.capture {
+        Some(path) => Some(open_capture(path, images, args.scene.warmup, args.scene.frames)?),
+        None => None,
+    };
     let run = RunOptions {
         warmup: args.scene.warmup,
         frames: args.scene.frames,
@@ -443,7 +454,15 @@ pub fn run(
             let timed = args.timings || args.timings_out.is_some();
             let began = timed.then(|| Conditions::begin(renderer.gpu()));
             let started = std::time::Instant::now();
-            let out = renderer.render(&gpu_mesh, &view, &run)?;
+            let out = match capture.take() {
+                Some(mut capture) => {
+                    let gpu = renderer.gpu().clone();
+                    let (out, path) = capture.record(&gpu, || renderer.render(&gpu_mesh, &view, &run))?;
+                    progress.note(&format!("wrote {} (RenderDoc capture of the frame)", path.display()));
+                    out
+                }
+                None => renderer.render(&gpu_mesh, &view, &run)?,
+            };
             let conditions = began.map(|c| {
                 let frame_ms: Vec<f64> = out.frame_times.iter().map(|f| f.frame_ms).collect();
                 c.end(started.elapsed().as_secs_f64(), interleave::drift(&interleave::block_medians(&frame_ms)))
@@ -469,7 +488,8 @@ pub fn run(
             if let Some(dir) = &args.dump {
                 let dir = if images == 1 { dir.clone() } else { dir.join(&label) };
                 output::prepare_dir(&dir)?;
-                let written = write_dump(&dir, model, &view, &out, renderer.device_name(), &load.lod)?;
+                let written =
+                    write_dump(&dir, model, &view, &out, (renderer.device_name(), &renderer.vulkan()), &load.lod)?;
                 progress.note(&format!("wrote {} in {}", written.join(", "), dir.display()));
             }
             if args.print_frame {
@@ -477,8 +497,9 @@ pub fn run(
             }
             let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
             let header = format!(
-                "{model} on {}: {} triangles, {}x{}{which}",
+                "{model} on {} ({}): {} triangles, {}x{}{which}",
                 renderer.device_name(),
+                renderer.vulkan(),
                 mesh.triangle_count(),
                 out.width,
                 out.height
@@ -529,6 +550,23 @@ pub fn run(
     Ok(written)
 }
 
+/// RenderDoc's API for `--capture`, checked before any GPU work: a file named .rdc, one
+/// frame of one image, and gbshade under RenderDoc.
+fn open_capture(path: &Path, images: usize, warmup: u32, frames: u32) -> Result<FrameCapture, Error> {
+    if path.extension().and_then(|e| e.to_str()) != Some("rdc") {
+        return Err(Error::usage(format!("--capture takes a FILE.rdc (RenderDoc's capture), not {}", path.display())));
+    }
+    if images != 1 || warmup != 0 || frames != 1 {
+        return Err(Error::usage(format!(
+            "--capture records one frame, and this render draws {} image(s) of {} frame(s) each: drop --views, the extra models, --warmup, --frames and --timings",
+            images,
+            warmup + frames
+        )));
+    }
+    output::prepare_file(path)?;
+    FrameCapture::new(path)
+}
+
 /// Writes one view as `kind` asks.
 fn write_image(path: &Path, kind: ImageKind, params: &RenderParams, out: &RenderOutput) -> Result<(), Error> {
     let (w, h) = (out.width, out.height);
@@ -561,7 +599,8 @@ fn write_dump(
     model: &str,
     params: &RenderParams,
     out: &RenderOutput,
-    device: &str,
+    // The device's name and its Vulkan path (Renderer::vulkan).
+    device: (&str, &str),
     lod: &gbshade::scene::lod::LodReport,
 ) -> Result<Vec<&'static str>, Error> {
     // The float buffers are the passes' own: under --supersample N, N times the image size.
@@ -585,7 +624,10 @@ fn write_dump(
         output::write_exr(&dir.join("curvature.exr"), w, h, curvature)?;
         written.push("curvature.exr");
     }
-    output::write_json(&dir.join("frame.json"), &output::frame_report(model, params, out, device, Some(lod)))?;
+    output::write_json(
+        &dir.join("frame.json"),
+        &output::frame_report(model, params, out, device.0, device.1, Some(lod)),
+    )?;
     written.push("frame.json");
     Ok(written)
 }

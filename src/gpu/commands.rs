@@ -88,7 +88,7 @@ impl Commands {
         unsafe {
             let submitting = span(Track::Submit, what);
             self.gpu.device.reset_fences(&fences).vk("vkResetFences")?;
-            self.gpu.device.queue_submit2(self.gpu.queue, &submit, self.fence.raw()).vk("vkQueueSubmit2")?;
+            self.gpu.vk13.queue_submit2(self.gpu.queue, &submit, self.fence.raw()).vk("vkQueueSubmit2")?;
             drop(submitting);
             let _waiting = span(Track::Wait, what);
             match self.gpu.device.wait_for_fences(&fences, true, FENCE_TIMEOUT_S * 1_000_000_000) {

@@ -4,6 +4,7 @@
 //! Every other GPU object holds an `Arc<Gpu>`, so the device (and the allocator, which is
 //! dropped just before it) outlives everything created from it.
 
+use super::api::{self, ApiPath, EnabledFeatures, Vulkan13};
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
@@ -35,16 +36,26 @@ pub struct GpuOptions {
     /// ash_window::enumerate_required_extensions); empty for headless rendering, which then
     /// needs no display. When given, the device must also have VK_KHR_swapchain.
     pub window_extensions: Vec<&'static CStr>,
+    /// Open the device as Vulkan 1.2 even where it has 1.3 (`GBSHADE_VULKAN_1_2=1`): the
+    /// instance asks for 1.2, so the 1.3 features come from their extensions
+    /// (gpu/api.rs), the path RenderDoc 1.24's layer takes on lavapipe, testable without it.
+    pub vulkan_1_2: bool,
 }
 
 impl GpuOptions {
     /// Options from the environment: `GBSHADE_VALIDATION=1` turns validation on and
     /// `GBSHADE_QUIET_VALIDATION` (set to anything) stops its messages being printed as they
-    /// arrive.
+    /// arrive; `GBSHADE_VULKAN_1_2=1` opens the device as Vulkan 1.2 (`vulkan_1_2`).
     pub fn from_env(device: Option<String>) -> Self {
-        let validation = std::env::var("GBSHADE_VALIDATION").map(|v| !v.is_empty() && v != "0").unwrap_or(false);
+        let on = |name| std::env::var(name).map(|v| !v.is_empty() && v != "0").unwrap_or(false);
         let print_validation = std::env::var_os("GBSHADE_QUIET_VALIDATION").is_none();
-        GpuOptions { device, validation, print_validation, window_extensions: Vec::new() }
+        GpuOptions {
+            device,
+            validation: on("GBSHADE_VALIDATION"),
+            print_validation,
+            window_extensions: Vec::new(),
+            vulkan_1_2: on("GBSHADE_VULKAN_1_2"),
+        }
     }
 }
 
@@ -59,6 +70,9 @@ pub struct DeviceInfo {
     pub api_version: String,
     /// The driver's name and version.
     pub driver: String,
+    /// Where its 1.3 features come from, when it is usable (gpu/api.rs: "Vulkan 1.3", or
+    /// "Vulkan 1.2 with" the extensions).
+    pub vulkan: Option<String>,
     /// Why gbshade cannot use it, if it cannot.
     pub unusable: Option<String>,
 }
@@ -85,6 +99,8 @@ pub struct DeviceProperties {
     pub name: String,
     /// The driver's name and version.
     pub driver: String,
+    /// Where the 1.3 features come from: the core or the extensions (gpu/api.rs).
+    pub api_path: ApiPath,
     /// Nanoseconds per timestamp tick.
     pub timestamp_period: f32,
     /// Bits of a timestamp that are valid.
@@ -108,6 +124,9 @@ pub struct Gpu {
     pub debug: Option<ash::ext::debug_utils::Device>,
     /// VK_KHR_push_descriptor: images bound per dispatch.
     pub push_descriptor: ash::khr::push_descriptor::Device,
+    /// The 1.3 entry points the frame calls (barriers, timestamps, submit, dynamic
+    /// rendering), from the core or the extensions (gpu/api.rs): never `device`'s own.
+    pub vk13: Vulkan13,
     /// The physical device chosen.
     pub physical_device: vk::PhysicalDevice,
     /// The logical device.
@@ -170,12 +189,13 @@ fn create_instance(
     validation: bool,
     debug_utils: bool,
     window: &[&'static CStr],
+    api_version: u32,
 ) -> Result<ash::Instance> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"gbshade")
         .application_version(1)
         .engine_name(c"gbshade")
-        .api_version(vk::API_VERSION_1_3);
+        .api_version(api_version);
     let layers = if validation { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
     let mut extensions = if debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
     extensions.extend(window.iter().map(|e| e.as_ptr()));
@@ -239,13 +259,23 @@ struct Candidate {
     info: DeviceInfo,
     kind: vk::PhysicalDeviceType,
     queue_family: Option<u32>,
+    path: Option<ApiPath>,
 }
 
 fn version_string(v: u32) -> String {
     format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
 }
 
-fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
+/// The instance's Vulkan version: 1.3, or 1.2 when GpuOptions::vulkan_1_2 asks.
+fn instance_version(vulkan_1_2: bool) -> u32 {
+    if vulkan_1_2 {
+        vk::API_VERSION_1_2
+    } else {
+        vk::API_VERSION_1_3
+    }
+}
+
+fn candidates(instance: &ash::Instance, ceiling: u32) -> Result<Vec<Candidate>> {
     let physicals = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
     let mut out = Vec::new();
     for physical in physicals {
@@ -262,21 +292,18 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
                 f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE) && f.timestamp_valid_bits > 0
             })
             .map(|i| i as u32);
-        let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
-        let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
-        unsafe { instance.get_physical_device_features2(physical, &mut features2) };
-        let fragment_stores = features2.features.fragment_stores_and_atomics == vk::TRUE;
-        let push_descriptors = unsafe { instance.enumerate_device_extension_properties(physical) }
-            .map(|exts| exts.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::push_descriptor::NAME)))
-            .unwrap_or(false);
-        let unusable = if props.api_version < vk::API_VERSION_1_3 {
-            Some(format!("supports Vulkan {} but gbshade needs 1.3", version_string(props.api_version)))
+        let fragment_stores =
+            unsafe { instance.get_physical_device_features(physical) }.fragment_stores_and_atomics == vk::TRUE;
+        let extension_list = unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
+        let extensions: Vec<&CStr> = extension_list.iter().filter_map(|e| e.extension_name_as_c_str().ok()).collect();
+        let push_descriptors = extensions.contains(&ash::khr::push_descriptor::NAME);
+        let path = api::choose_path(instance, physical, props.api_version, ceiling, &extensions);
+        let unusable = if let Err(lacking) = &path {
+            Some(lacking.clone())
         } else if queue_family.is_none() {
             Some("no queue family with graphics, compute and timestamps".into())
         } else if props.limits.timestamp_compute_and_graphics == vk::FALSE {
             Some("no timestamp queries on graphics and compute queues".into())
-        } else if v13.synchronization2 == vk::FALSE || v13.maintenance4 == vk::FALSE {
-            Some("lacks the synchronization2 or maintenance4 feature".into())
         } else if !fragment_stores {
             Some("lacks the fragmentStoresAndAtomics feature".into())
         } else if !push_descriptors {
@@ -288,11 +315,13 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
             physical,
             kind: props.device_type,
             queue_family,
+            path: path.as_ref().ok().copied().filter(|_| unusable.is_none()),
             info: DeviceInfo {
                 name,
                 kind: kind_name(props.device_type).into(),
                 api_version: version_string(props.api_version),
                 driver: driver_name,
+                vulkan: path.ok().filter(|_| unusable.is_none()).map(|p| p.describe()),
                 unusable,
             },
         });
@@ -303,8 +332,9 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
 /// Lists the Vulkan devices this machine has, usable or not.
 pub fn list_devices() -> Result<Vec<DeviceInfo>> {
     let entry = load_entry()?;
-    let instance = create_instance(&entry, false, false, &[])?;
-    let result = candidates(&instance).map(|c| c.into_iter().map(|c| c.info).collect());
+    let ceiling = instance_version(GpuOptions::from_env(None).vulkan_1_2);
+    let instance = create_instance(&entry, false, false, &[], ceiling)?;
+    let result = candidates(&instance, ceiling).map(|c| c.into_iter().map(|c| c.info).collect());
     unsafe { instance.destroy_instance(None) };
     result
 }
@@ -351,8 +381,9 @@ fn choose(candidates: Vec<Candidate>, wanted: Option<&str>) -> Result<Candidate>
     match best {
         Some(i) => Ok(candidates.into_iter().nth(i).unwrap()),
         None => Err(Error::Device(format!(
-            "no usable Vulkan device; the devices are:\n{}\n  (gbshade needs Vulkan 1.3 with synchronization2, maintenance4 and VK_KHR_push_descriptor; Mesa's lavapipe has them: apt-get install mesa-vulkan-drivers)",
-            listing()
+            "no usable Vulkan device; the devices are:\n{}\n  (gbshade needs Vulkan 1.3, or 1.2 with {}, and VK_KHR_push_descriptor; Mesa's lavapipe has them: apt-get install mesa-vulkan-drivers)",
+            listing(),
+            api::EXTENSIONS_1_2.iter().map(|e| e.to_string_lossy()).collect::<Vec<_>>().join(", ")
         ))),
     }
 }
@@ -368,7 +399,8 @@ impl Gpu {
         }
         let debug_utils = has_instance_extension(&entry, ash::ext::debug_utils::NAME);
         let window = &options.window_extensions;
-        let instance = create_instance(&entry, options.validation, debug_utils, window)?;
+        let ceiling = instance_version(options.vulkan_1_2);
+        let instance = create_instance(&entry, options.validation, debug_utils, window, ceiling)?;
         // From here on, `partial` destroys what exists if a later step fails.
         let mut partial = PartialGpu { _log: None, instance: Some(instance.clone()), messenger: None, device: None };
 
@@ -397,7 +429,8 @@ impl Gpu {
             (None, None)
         };
 
-        let chosen = choose(candidates(&instance)?, options.device.as_deref())?;
+        let chosen = choose(candidates(&instance, ceiling)?, options.device.as_deref())?;
+        let api_path = chosen.path.expect("usable devices have a path");
         let physical_device = chosen.physical;
         let queue_family = chosen.queue_family.expect("usable devices have a queue family");
         let props = unsafe { instance.get_physical_device_properties(physical_device) };
@@ -406,13 +439,11 @@ impl Gpu {
         let priorities = [1.0];
         let queue_info =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
-        // glslang's Vulkan 1.3 target emits LocalSizeId, which needs maintenance4. Dynamic
-        // rendering (core in 1.3): the viewer's panel draws into the window's image without
-        // a render pass and framebuffers per swapchain image.
-        let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
-            .synchronization2(true)
-            .maintenance4(true)
-            .dynamic_rendering(true);
+        // Synchronization2: every barrier, timestamp and submit. Dynamic rendering: the
+        // viewer's panel draws into the window's image without a render pass and
+        // framebuffers per swapchain image. Maintenance4. From the core or their extensions
+        // (api::EnabledFeatures::chain).
+        let mut enabled = EnabledFeatures::default();
         // Push descriptors: each dispatch binds its images by slot (gpu/descriptors.rs), so no
         // descriptor set per combination of images is kept.
         let mut extensions = vec![ash::khr::push_descriptor::NAME.as_ptr()];
@@ -441,11 +472,9 @@ impl Gpu {
         let features = vk::PhysicalDeviceFeatures::default()
             .fragment_stores_and_atomics(true)
             .pipeline_statistics_query(pipeline_statistics);
-        let info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_info)
-            .enabled_extension_names(&extensions)
-            .enabled_features(&features)
-            .push_next(&mut v13);
+        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).enabled_features(&features);
+        let info = enabled.chain(api_path, info, &mut extensions);
+        let info = info.enabled_extension_names(&extensions);
         let device = unsafe { instance.create_device(physical_device, &info, None) }.vk("vkCreateDevice")?;
         partial.device = Some(device.clone());
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
@@ -462,6 +491,7 @@ impl Gpu {
 
         let debug = debug_utils.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
         let push_descriptor = ash::khr::push_descriptor::Device::new(&instance, &device);
+        let vk13 = Vulkan13::new(&instance, &device, api_path);
         let presentation = (!window.is_empty()).then(|| Presentation {
             surface: ash::khr::surface::Instance::new(&entry, &instance),
             swapchain: ash::khr::swapchain::Device::new(&instance, &device),
@@ -475,6 +505,7 @@ impl Gpu {
             messenger,
             debug,
             push_descriptor,
+            vk13,
             physical_device,
             device,
             queue,
@@ -482,6 +513,7 @@ impl Gpu {
             properties: DeviceProperties {
                 name: chosen.info.name,
                 driver: chosen.info.driver,
+                api_path,
                 timestamp_period: props.limits.timestamp_period,
                 timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
                 max_image_dimension_2d: props.limits.max_image_dimension2_d,

@@ -1,10 +1,13 @@
 //! The Vulkan backend: everything that talks to ash, in small modules with one job each.
 
 pub mod access;
+pub mod api;
 pub mod calibration;
+pub mod capture;
 pub mod commands;
 pub mod context;
 pub mod descriptors;
+pub mod labels;
 pub mod memory;
 pub mod object;
 pub mod pipeline;

@@ -287,7 +287,7 @@ impl<'a> Recorder<'a> {
         }))
     }
 
-    /// Records an untimed step (the readback copies) and lists it.
+    /// Records an untimed step (the readback copies) in a debug region of its name, and lists it.
     pub fn untimed<R>(
         &mut self,
         name: &'static str,
@@ -299,7 +299,8 @@ impl<'a> Recorder<'a> {
             return None;
         }
         self.list(name, kind, false, bound);
-        Some(record(self.cmd))
+        let cmd = self.cmd;
+        Some(super::labels::region(self.gpu, cmd, name, || record(cmd)))
     }
 
     fn list(&mut self, name: &str, kind: &'static str, timed: bool, bound: &[(Slot, &Image, Use)]) {

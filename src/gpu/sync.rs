@@ -171,7 +171,7 @@ fn record(gpu: &Gpu, cmd: vk::CommandBuffer, images: &[vk::ImageMemoryBarrier2],
         return;
     }
     let info = vk::DependencyInfo::default().image_memory_barriers(images).buffer_memory_barriers(buffers);
-    unsafe { gpu.device.cmd_pipeline_barrier2(cmd, &info) };
+    unsafe { gpu.vk13.cmd_pipeline_barrier2(cmd, &info) };
 }
 
 /// A readable name for a use, for frame listings: "COMPUTE_SHADER SHADER_STORAGE_READ GENERAL".

@@ -7,7 +7,6 @@
 use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;
-use std::ffi::CString;
 use std::sync::Arc;
 
 /// Timestamp queries around each pass.
@@ -247,27 +246,24 @@ impl GpuTimer {
         let counted = self.statistics.as_ref().filter(|_| self.frame_counts).map(|p| p.raw());
         self.counted.push(counted.is_some());
         let stage = vk::PipelineStageFlags2::ALL_COMMANDS;
-        let label = CString::new(name).unwrap_or_default();
-        unsafe {
-            if let Some(debug) = &self.gpu.debug {
-                debug.cmd_begin_debug_utils_label(cmd, &vk::DebugUtilsLabelEXT::default().label_name(&label));
+        let (gpu, pool, statistics) = (&*self.gpu, self.pool.raw(), counted);
+        // The pass's debug region holds its timestamps, so the capture shows them inside it.
+        super::labels::region(gpu, cmd, name, || {
+            unsafe {
+                gpu.vk13.cmd_write_timestamp2(cmd, stage, pool, index);
+                if let Some(statistics) = statistics {
+                    gpu.device.cmd_begin_query(cmd, statistics, scope, vk::QueryControlFlags::empty());
+                }
             }
-            self.gpu.device.cmd_write_timestamp2(cmd, stage, self.pool.raw(), index);
-            if let Some(statistics) = counted {
-                self.gpu.device.cmd_begin_query(cmd, statistics, scope, vk::QueryControlFlags::empty());
+            let result = record();
+            unsafe {
+                if let Some(statistics) = statistics {
+                    gpu.device.cmd_end_query(cmd, statistics, scope);
+                }
+                gpu.vk13.cmd_write_timestamp2(cmd, stage, pool, index + 1);
             }
-        }
-        let result = record();
-        unsafe {
-            if let Some(statistics) = counted {
-                self.gpu.device.cmd_end_query(cmd, statistics, scope);
-            }
-            self.gpu.device.cmd_write_timestamp2(cmd, stage, self.pool.raw(), index + 1);
-            if let Some(debug) = &self.gpu.debug {
-                debug.cmd_end_debug_utils_label(cmd);
-            }
-        }
-        result
+            result
+        })
     }
 
     /// The scopes' GPU times of the last submitted frame, with their pipeline statistics

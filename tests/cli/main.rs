@@ -15,4 +15,5 @@ mod dump_camera;
 mod outputs;
 mod peer_opencv;
 mod readme;
+mod renderdoc;
 mod table1_any_gpu;

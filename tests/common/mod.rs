@@ -76,8 +76,11 @@ fn take_turn() -> MutexGuard<'static, Option<Renderer>> {
 }
 
 fn new_renderer() -> Renderer {
-    let options =
-        GpuOptions { device: Some(test_device()), validation: true, print_validation: false, ..GpuOptions::default() };
+    new_renderer_with(GpuOptions::default())
+}
+
+fn new_renderer_with(base: GpuOptions) -> Renderer {
+    let options = GpuOptions { device: Some(test_device()), validation: true, print_validation: false, ..base };
     Renderer::new(&options).unwrap_or_else(|e| {
         panic!(
             "the tests need a Vulkan device named {:?} with validation layers: {e}\n\
@@ -137,6 +140,13 @@ pub fn renderer() -> TestRenderer {
 pub fn fresh_renderer() -> TestRenderer {
     let turn = take_turn();
     TestRenderer { renderer: Some(new_renderer()), shared: false, seen: 0, turn }
+}
+
+/// As `fresh_renderer`, on a device opened with `options` (the test device and validation
+/// are set over them): `GpuOptions { vulkan_1_2: true, .. }` for the Vulkan 1.2 path.
+pub fn fresh_renderer_with(options: GpuOptions) -> TestRenderer {
+    let turn = take_turn();
+    TestRenderer { renderer: Some(new_renderer_with(options)), shared: false, seen: 0, turn }
 }
 
 /// Fails on any validation message since the test's turn began. A renderer of the test's

@@ -22,3 +22,4 @@ mod supersample;
 mod tiles;
 mod tiling;
 mod validated_renderers;
+mod vulkan_1_2;

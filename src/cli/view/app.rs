@@ -457,8 +457,14 @@ impl App {
         output::write_png(path, out.width, out.height, &out.color)?;
         let json = path.with_extension("frame.json");
         let lod = self.levels.report();
-        let report =
-            output::frame_report(&self.options.model, &self.params, &out, self.renderer.device_name(), Some(&lod));
+        let report = output::frame_report(
+            &self.options.model,
+            &self.params,
+            &out,
+            self.renderer.device_name(),
+            &self.renderer.vulkan(),
+            Some(&lod),
+        );
         output::write_json(&json, &report)?;
         if !self.options.quiet {
             eprintln!("gbshade: view: wrote {} and {}", path.display(), json.display());
