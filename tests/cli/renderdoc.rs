@@ -55,7 +55,7 @@ fn listed(text: &str) -> (Vec<String>, Vec<String>) {
     (steps, targets)
 }
 
-/// Catches: a pass's debug label dropped (gpu/timing.rs's scope or the untimed steps' in
+/// Catches (the readback label dropped was run once and seen to fail): a pass's debug label dropped (gpu/timing.rs's scope or the untimed steps' in
 /// gpu/recorder.rs: the readback region is missing) or misnamed (a label built from
 /// anything but the step's name), a region that ends before its commands (the region has
 /// only its end label), a target image or buffer left unnamed (Gpu::set_name skipped in

@@ -12,11 +12,11 @@ use gbshade::params::{PassLayout, RenderParams};
 use gbshade::scene::builtin;
 use gbshade::GpuOptions;
 
-/// Catches: the 1.2 path calling a core 1.3 entry point (Vulkan13::new taking
-/// `device.fp_v1_3()`'s vkCmdPipelineBarrier2 for Extensions12: the validation layer reports
-/// it), the path choice ignoring the instance's 1.2 (`api_version.min(ceiling)` dropped in
-/// api::choose_path: the path is Core13), and the 1.2 device created without the extension
-/// features (EnabledFeatures::chain: validation reports the barriers' synchronization2 use).
+/// Catches (each run once and seen to fail): the 1.2 path calling a core 1.3 entry point
+/// (Vulkan13::new taking `device.fp_v1_3()`'s vkCmdPipelineBarrier2 for Extensions12: a
+/// 1.2 instance's loader has no such function, and ash panics "Unable to load
+/// cmd_pipeline_barrier2"), and the path choice ignoring the instance's 1.2
+/// (`api_version.min(ceiling)` dropped in api::choose_path: the path is Core13).
 #[test]
 fn the_vulkan_1_2_path_renders_the_same_bits_as_the_1_3_core() {
     let mesh = builtin::by_name("torus").unwrap();
