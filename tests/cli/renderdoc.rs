@@ -55,11 +55,12 @@ fn listed(text: &str) -> (Vec<String>, Vec<String>) {
     (steps, targets)
 }
 
-/// Catches (the readback label dropped was run once and seen to fail): a pass's debug label dropped (gpu/timing.rs's scope or the untimed steps' in
-/// gpu/recorder.rs: the readback region is missing) or misnamed (a label built from
-/// anything but the step's name), a region that ends before its commands (the region has
-/// only its end label), a target image or buffer left unnamed (Gpu::set_name skipped in
-/// gpu/memory.rs), and `--capture` writing anywhere but FILE (the capture is not there).
+/// Catches (the readback label dropped was run once and seen to fail): a step's debug
+/// label dropped (gpu/timing.rs's scope, or the untimed steps' in gpu/recorder.rs: the
+/// readback region is missing) or misnamed (a label built from anything but the step's
+/// name), a region that ends before its commands (it holds only its end label), a target's
+/// image or buffer left unnamed (Gpu::set_name skipped in gpu/memory.rs), and `--capture`
+/// writing anywhere but FILE (the capture is not there).
 #[test]
 fn a_renderdoc_capture_shows_each_step_print_frame_lists_as_a_named_region() {
     let dir = common::output_dir("renderdoc-capture");
