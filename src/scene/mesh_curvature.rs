@@ -143,20 +143,56 @@ pub fn smooth_over(mesh: &Mesh, values: &[f32], radius: f32) -> Vec<f32> {
     edges.sort_unstable();
     edges.dedup();
     let sweeps = (2.0 * (radius as f64 / mean_edge).powi(2)).ceil().clamp(0.0, MAX_SWEEPS as f64) as usize;
+    let neighbours = Neighbours::of(welded, &edges);
+    let mut next = vec![0.0f64; welded];
     for _ in 0..sweeps {
-        let mut sum = value.clone();
-        let mut n = vec![1.0f64; welded];
-        for &(a, b) in &edges {
-            sum[a] += value[b];
-            sum[b] += value[a];
-            n[a] += 1.0;
-            n[b] += 1.0;
+        for (v, out) in next.iter_mut().enumerate() {
+            let around = neighbours.of_vertex(v);
+            // The vertex itself, then its neighbours in ascending order, over 1 + degree.
+            let sum = around.iter().fold(value[v], |s, &u| s + value[u as usize]);
+            *out = sum / (1 + around.len()) as f64;
         }
-        for ((v, s), n) in value.iter_mut().zip(&sum).zip(&n) {
-            *v = s / n;
-        }
+        std::mem::swap(&mut value, &mut next);
     }
     weld.iter().map(|&w| value[w] as f32).collect()
+}
+
+/// Each welded vertex's neighbours along the mesh's edges, ascending, in one array
+/// (compressed rows): a sweep of `smooth_over` reads them in order, with no per-sweep
+/// allocation, and sums each vertex's neighbours in the order an edge list sorted by
+/// (lower, higher) index adds them, so the result is that of summing over the edges.
+struct Neighbours {
+    start: Vec<u32>,
+    list: Vec<u32>,
+}
+
+impl Neighbours {
+    /// From the mesh's distinct edges (a < b), sorted.
+    fn of(vertices: usize, edges: &[(usize, usize)]) -> Self {
+        let mut start = vec![0u32; vertices + 1];
+        for &(a, b) in edges {
+            start[a + 1] += 1;
+            start[b + 1] += 1;
+        }
+        for v in 0..vertices {
+            start[v + 1] += start[v];
+        }
+        let mut fill = start.clone();
+        let mut list = vec![0u32; edges.len() * 2];
+        // In sorted order, vertex v first meets the edges (a, v) with a < v, a ascending,
+        // then its own (v, b), b ascending: its row comes out ascending.
+        for &(a, b) in edges {
+            list[fill[a] as usize] = b as u32;
+            fill[a] += 1;
+            list[fill[b] as usize] = a as u32;
+            fill[b] += 1;
+        }
+        Neighbours { start, list }
+    }
+
+    fn of_vertex(&self, v: usize) -> &[u32] {
+        &self.list[self.start[v] as usize..self.start[v + 1] as usize]
+    }
 }
 
 /// The radius the mesh's curvature is smoothed over for a render of a mesh with `bounds`
@@ -332,6 +368,67 @@ mod tests {
         };
         assert!(within(0.15) > 0.5 * total && within(0.3) > 0.95 * total, "{} {}", within(0.15), within(0.3));
         assert!(spread[centre] < 0.2, "{}", spread[centre]);
+    }
+
+    #[test]
+    fn smoothing_over_compressed_rows_equals_summing_over_the_edge_list_bit_for_bit() {
+        // smooth_over's sweeps read each vertex's neighbours from compressed rows; before,
+        // each sweep summed over the sorted edge list (kept here as the reference). The
+        // rows must give the same sums, so the real-scan ground truth (accuracy::scans) is
+        // unchanged to the bit. Caught (each run): the vertex's own value left out of its
+        // sum, a degree off by one (every vertex differs). Not caught, and harmless: a row
+        // summed in another order (the f64 sums then differ in bits the f32 result drops).
+        fn by_edges(mesh: &Mesh, values: &[f32], radius: f32) -> Vec<f32> {
+            let (weld, welded) = weld(&mesh.positions);
+            let (mut value, mut count) = (vec![0.0f64; welded], vec![0u32; welded]);
+            for (i, &w) in weld.iter().enumerate() {
+                value[w] += values[i] as f64;
+                count[w] += 1;
+            }
+            for (v, &c) in value.iter_mut().zip(&count) {
+                *v /= c.max(1) as f64;
+            }
+            let (mut edges, mut length) = (Vec::new(), 0.0f64);
+            for tri in mesh.indices.chunks_exact(3) {
+                for (a, b) in [(tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])] {
+                    let (wa, wb) = (weld[a as usize], weld[b as usize]);
+                    if wa != wb {
+                        edges.push((wa.min(wb), wa.max(wb)));
+                        length += (mesh.positions[a as usize] - mesh.positions[b as usize]).length() as f64;
+                    }
+                }
+            }
+            let mean_edge = length / edges.len() as f64;
+            edges.sort_unstable();
+            edges.dedup();
+            let sweeps = (2.0 * (radius as f64 / mean_edge).powi(2)).ceil().clamp(0.0, MAX_SWEEPS as f64) as usize;
+            for _ in 0..sweeps {
+                let mut sum = value.clone();
+                let mut n = vec![1.0f64; welded];
+                for &(a, b) in &edges {
+                    sum[a] += value[b];
+                    sum[b] += value[a];
+                    n[a] += 1.0;
+                    n[b] += 1.0;
+                }
+                for ((v, s), n) in value.iter_mut().zip(&sum).zip(&n) {
+                    *v = s / n;
+                }
+            }
+            weld.iter().map(|&w| value[w] as f32).collect()
+        }
+        // A torus has seams to weld; the irregular one has uneven degrees.
+        for mesh in [builtin::torus(1.0, 0.4, 48, 24), irregular_torus(1.0, 0.4, 40, 20, 0.05)] {
+            // Values without the torus's symmetry, so that the order of a sum shows in its bits.
+            let values: Vec<f32> = (0..mesh.positions.len() as u32)
+                .map(|i| (i.wrapping_mul(2_654_435_761) >> 8) as f32 / 16_777_216.0)
+                .collect();
+            for radius in [0.05, 0.3] {
+                let (rows, edges) = (smooth_over(&mesh, &values, radius), by_edges(&mesh, &values, radius));
+                let differ = rows.iter().zip(&edges).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+                assert_eq!(differ, 0, "radius {radius}: {differ} of {} vertices differ", rows.len());
+            }
+        }
     }
 
     #[test]
