@@ -299,3 +299,25 @@ fn parse_seconds(text: &str) -> Result<f64, String> {
         Err(_) => Err(format!("{text:?} is not a number of seconds")),
     }
 }
+
+/// How `--print-frame` writes the recorded frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrameFormat {
+    /// The listing: each step with what it read and wrote and the barriers before it.
+    Text,
+    /// A Graphviz digraph (dot -Tsvg frame.dot > frame.svg).
+    Dot,
+    /// A Mermaid flowchart (GitHub draws it in a ```mermaid block).
+    Mermaid,
+}
+
+impl FrameFormat {
+    /// The frame written in this format.
+    pub fn write(self, listing: &gbshade::gpu::recorder::FrameListing) -> String {
+        match self {
+            FrameFormat::Text => listing.to_string(),
+            FrameFormat::Dot => gbshade::gpu::graph::dot(listing),
+            FrameFormat::Mermaid => gbshade::gpu::graph::mermaid(listing),
+        }
+    }
+}

@@ -77,6 +77,11 @@ pub struct RenderArgs {
     /// barriers before it (stage / access / layout, from -> to).
     #[arg(help_heading = heading::OUTPUT, long)]
     pub print_frame: bool,
+    /// How --print-frame writes the frame: text (the listing), dot (a Graphviz graph of
+    /// the passes, the targets each reads and writes and the barriers between them) or
+    /// mermaid (the same graph as a Mermaid flowchart).
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "FORMAT", default_value = "text", requires = "print_frame")]
+    pub format: super::args::FrameFormat,
 }
 
 fn parse_png_depth(text: &str) -> Result<u8, String> {
@@ -473,7 +478,7 @@ pub fn run(
                 progress.note(&format!("wrote {} in {}", written.join(", "), dir.display()));
             }
             if args.print_frame {
-                progress.suspend(|| say(&out.listing.to_string()));
+                progress.suspend(|| say(&args.format.write(&out.listing)));
             }
             let which = if views > 1 { format!(", view {k} (yaw {})", view.camera.yaw) } else { String::new() };
             let header = format!(

@@ -5,6 +5,7 @@ pub mod calibration;
 pub mod commands;
 pub mod context;
 pub mod descriptors;
+pub mod graph;
 pub mod memory;
 pub mod object;
 pub mod pipeline;

@@ -59,6 +59,8 @@ pub struct ListedPass {
     pub kind: &'static str,
     /// Whether the step has a timing scope of its own.
     pub timed: bool,
+    /// A step of the viewer's after the frame (the present, the panel), timed apart.
+    pub viewer: bool,
     /// (slot, image) pairs.
     pub reads: Vec<(String, String)>,
     /// (slot, image) pairs written.
@@ -280,7 +282,7 @@ impl<'a> Recorder<'a> {
             Some(_) => self.timer.scope(cmd, "start", || ()),
             None => {}
         }
-        self.list(name, kind, true, bound);
+        self.list(name, kind, true, viewer, bound);
         Ok(Some(match viewer {
             false => self.timer.scope(cmd, name, || record(cmd)),
             true => self.timer.viewer_scope(cmd, name, || record(cmd)),
@@ -298,11 +300,11 @@ impl<'a> Recorder<'a> {
         if self.only.is_some() {
             return None;
         }
-        self.list(name, kind, false, bound);
+        self.list(name, kind, false, false, bound);
         Some(record(self.cmd))
     }
 
-    fn list(&mut self, name: &str, kind: &'static str, timed: bool, bound: &[(Slot, &Image, Use)]) {
+    fn list(&mut self, name: &str, kind: &'static str, timed: bool, viewer: bool, bound: &[(Slot, &Image, Use)]) {
         let pick = |access| {
             bound
                 .iter()
@@ -314,6 +316,7 @@ impl<'a> Recorder<'a> {
             name: name.to_string(),
             kind,
             timed,
+            viewer,
             reads: pick(Access::Read),
             writes: pick(Access::Write),
             barriers: std::mem::take(&mut self.pending),
@@ -328,6 +331,7 @@ impl<'a> Recorder<'a> {
                 name: "end of frame".into(),
                 kind: "barrier",
                 timed: false,
+                viewer: false,
                 reads: vec![],
                 writes: vec![],
                 barriers,

@@ -11,6 +11,7 @@ mod background;
 mod column_strips;
 mod determinism;
 mod floor;
+mod frame_graph;
 mod frame_memory;
 mod gbuffer_orientation;
 mod gbuffer_sphere;

@@ -41,7 +41,7 @@ pub struct Options {
     pub device: Option<String>,
     pub present_mode: PresentMode,
     pub script: Vec<Line>,
-    pub print_frame: bool,
+    pub print_frame: Option<crate::cli::args::FrameFormat>,
     pub quiet: bool,
     /// The panel shown at the start.
     pub panel: bool,
@@ -422,8 +422,8 @@ impl App {
             live.window.request_redraw();
         }
         if self.frames == 1 {
-            if self.options.print_frame {
-                stdout::print(&listing.to_string());
+            if let Some(format) = self.options.print_frame {
+                stdout::print(&format.write(&listing));
             }
             if !self.options.quiet {
                 let id = match live.window.window_handle().map(|h| h.as_raw()) {

@@ -74,7 +74,7 @@ pub fn run(
         device,
         present_mode: PresentMode::Fifo,
         script: vec![(1, Step::Wait(warmup + frames)), (2, Step::Quit)],
-        print_frame: false,
+        print_frame: None,
         quiet: true,
         panel,
         timing_graph: false,

@@ -53,6 +53,9 @@ pub struct ViewArgs {
     /// Print the first shown frame as recorded, its present step included.
     #[arg(help_heading = heading::OUTPUT, long)]
     pub print_frame: bool,
+    /// How --print-frame writes the frame: text, dot or mermaid (as render's --format).
+    #[arg(help_heading = heading::OUTPUT, long, value_name = "FORMAT", default_value = "text", requires = "print_frame")]
+    pub format: crate::cli::args::FrameFormat,
     /// Show the panel (every parameter, the lights, the live timing) at the start; F1
     /// shows or hides it.
     #[arg(help_heading = heading::OUTPUT, long, value_name = "on|off", default_value = "on", value_parser = on_off,
@@ -116,7 +119,7 @@ pub fn command(args: ViewArgs, quiet: bool) -> Result<(), Error> {
         device: args.scene.device.clone(),
         present_mode: args.present_mode,
         script,
-        print_frame: args.print_frame,
+        print_frame: args.print_frame.then_some(args.format),
         quiet,
         panel: args.panel,
         timing_graph: args.timing_graph,
