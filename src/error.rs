@@ -58,6 +58,10 @@ pub enum Error {
     /// An output could not be encoded.
     #[error("{0}")]
     Output(String),
+    /// Images differ beyond their bounds (`gbshade diff --max-mean/--max-p99`), or `gbshade
+    /// check` found a regression or a missing reference: exit code 3 in the CLI.
+    #[error("{0}")]
+    Differs(String),
 }
 
 impl Error {
@@ -79,6 +83,11 @@ impl Error {
     /// True for errors the caller made (the CLI exits with 2 for these).
     pub fn is_usage(&self) -> bool {
         matches!(self, Error::Usage(_))
+    }
+
+    /// True when images differ beyond their bounds (the CLI exits with 3 for these).
+    pub fn is_difference(&self) -> bool {
+        matches!(self, Error::Differs(_))
     }
 }
 

@@ -13,6 +13,7 @@ pub mod error;
 pub mod flip;
 pub mod frame;
 pub mod gpu;
+pub mod image_diff;
 pub mod lod_check;
 pub mod montage;
 pub mod output;

@@ -45,6 +45,13 @@ enum Command {
     // The keys come from the definitions the batch parser reads.
     #[command(after_long_help = cli::batch::keys_help())]
     Batch(cli::batch::BatchArgs),
+    /// Compare two images with FLIP: mean, percentiles, share of pixels over a threshold,
+    /// largest channel difference, a heat map; exit code 3 beyond --max-mean/--max-p99.
+    Diff(cli::diff::DiffArgs),
+    /// Render a manifest's renders in one process, compare each with its reference image
+    /// by FLIP and write a report (Markdown and HTML); exit code 3 on any regression or
+    /// missing reference; --bless writes the references.
+    Check(cli::check::CheckArgs),
     /// Show a model live in a window: the same frame as render, with orbit (left drag), pan
     /// (right or middle drag, shift+left), zoom (wheel), R reset, O orthographic/perspective,
     /// 1-9 style, C print the render command, S screenshot, Q or Esc quit.
@@ -131,6 +138,8 @@ fn main() -> ExitCode {
         }
         Command::Bench(args) => cli::bench::run(args),
         Command::Batch(args) => cli::batch::command(args, cli.quiet),
+        Command::Diff(args) => cli::diff::run(args, cli.quiet),
+        Command::Check(args) => cli::check::run(args, cli.quiet),
         Command::Accuracy(args) => cli::accuracy::run(args, cli.quiet),
         Command::Models => {
             stdout::print(&cli::args::builtin_list());
@@ -164,10 +173,15 @@ fn usage_error(e: &clap::Error) -> String {
     }
 }
 
-/// Prints `e` on stderr and returns its exit code: 2 for usage errors, 1 for the others.
+/// Prints `e` on stderr and returns its exit code: 2 for usage errors, 3 for images that
+/// differ beyond their bounds (diff, check), 1 for the others.
 fn failure(e: &Error) -> ExitCode {
     eprintln!("gbshade: error: {e}");
-    ExitCode::from(if e.is_usage() { 2 } else { 1 })
+    ExitCode::from(match () {
+        _ if e.is_usage() => 2,
+        _ if e.is_difference() => 3,
+        _ => 1,
+    })
 }
 
 fn devices(json: bool) -> Result<(), Error> {
@@ -228,6 +242,16 @@ const EXAMPLES: &[(&str, &str, &str)] = &[
         "The jobs of a file, split over two machines (this is the first):",
         "gbshade batch jobs.toml --shard 0/2",
     ),
+    (
+        "diff",
+        "Two renders compared by FLIP, with a heat map, failing beyond a mean of 0.01:",
+        "gbshade diff before.png after.png --heatmap heat.png --max-mean 0.01",
+    ),
+    (
+        "check",
+        "The renders of a manifest against their references, for CI:",
+        "gbshade check renders.toml --report report/",
+    ),
     ("models", "The built-in models, to render without a file:", "gbshade models"),
     ("devices", "The Vulkan devices as JSON:", "gbshade devices --json"),
     (
@@ -241,7 +265,8 @@ const EXAMPLES: &[(&str, &str, &str)] = &[
 /// The EXIT STATUS section, the same for every command.
 const EXIT_STATUS: &str = "0: success (also when standard output's reader closed early, as with | head).\n\
     1: a failure of the model, the device, a file, or standard output (a full disk); in a batch, any job failed.\n\
-    2: a usage error: an unknown option or key, a value out of its range, a malformed job file.";
+    2: a usage error: an unknown option or key, a value out of its range, a malformed job file.\n\
+    3: diff: the images differ beyond --max-mean or --max-p99; check: a render differs from its reference beyond its tolerances, or a reference is missing.";
 
 /// The man page of gbshade, or of one subcommand, generated from the clap definitions,
 /// with EXAMPLES and EXIT STATUS after them.

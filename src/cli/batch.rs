@@ -44,9 +44,9 @@ pub struct BatchArgs {
 /// A job's flags parse with the render command's definitions.
 #[derive(Parser)]
 #[command(name = "job", no_binary_name = true)]
-struct JobFlags {
+pub(super) struct JobFlags {
     #[command(flatten)]
-    render: RenderArgs,
+    pub(super) render: RenderArgs,
 }
 
 /// Parses "I/N": shard I of N, 0 <= I < N.
@@ -219,7 +219,7 @@ pub fn default_out(index: usize) -> String {
 }
 
 /// `text` taken from `folder` when it is a relative path (builtin models are not paths).
-fn relative_to(folder: &Path, text: &str) -> String {
+pub(super) fn relative_to(folder: &Path, text: &str) -> String {
     if text.starts_with(gbshade::scene::BUILTIN_PREFIX)
         || text == render::STDOUT
         || Path::new(text).is_absolute()

@@ -12,6 +12,7 @@ mod cli_options;
 mod cli_outputs;
 mod cli_tools;
 mod dump_camera;
+mod image_checks;
 mod outputs;
 mod peer_opencv;
 mod readme;
