@@ -18,9 +18,10 @@ use gbshade::{output, Error};
 use std::path::{Path, PathBuf};
 
 /// FLIP's mean a render may differ from its reference by unless its entry says
-/// otherwise. Reruns on lavapipe give 0 (docs/ci.md, measured); this leaves room for
-/// another CPU's or Mesa's rounding while a change of a render's parameters (a kernel of
-/// 3 for 5, measured 0.03 or more) trips it.
+/// otherwise. Reruns on lavapipe give exactly 0 (docs/ci.md, measured); this leaves room
+/// for another CPU's or Mesa's rounding while a change of a render's parameters trips it
+/// (measured on the default scene at 160x120: kernel 3 for 5 gives a mean of 0.0146, 7
+/// for 5 gives 0.0103).
 pub const DEFAULT_MAX_MEAN: f64 = 0.005;
 /// FLIP's 99th percentile a render may reach unless its entry says otherwise.
 pub const DEFAULT_MAX_P99: f64 = 0.1;
