@@ -28,10 +28,10 @@ fn json(out: &std::process::Output) -> serde_json::Value {
 /// rows 20 to 40) and is the zero colour far from it; a bound it exceeds exits 3 with the
 /// bound named; images of two sizes are refused (exit 2).
 ///
-/// Mutations it is written to catch (not yet each run, see the branch report): the heat map written from the reference compared with itself
-/// (no error where the square moved), the heat map's rows and columns swapped (error in
-/// the wrong place: 120x80 transposed), `exceeded` ignoring --max-p99, and the size check
-/// removed (nv-flip then panics: exit 101, not 2).
+/// Mutation run: `exceeded` ignoring --max-p99 fails here (exit 0 where 3 is expected).
+/// Written to catch, not run: the heat map written from the reference compared with itself
+/// (no error where the square moved), its rows and columns swapped, the size check removed
+/// (nv-flip would then see mismatched buffers).
 #[test]
 fn diff_gives_zero_for_identical_images_and_a_heat_map_where_a_square_moved() {
     let dir = common::output_dir("cli_diff");

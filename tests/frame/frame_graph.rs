@@ -169,10 +169,10 @@ fn assert_names(what: &str, nodes: &[Node], text: &str) {
 /// `dot -Tsvg`, the Mermaid output keeps to its syntax, and each barrier is on the edge
 /// into the step it precedes.
 ///
-/// Mutations it is written to catch (not yet each run, see the branch report): the targets table's names left out of the graph (`graph`
-/// not adding `listing.targets`; blurred and the unused stand-ins missing), a target id
-/// made without `safe` (color.readback: dot refuses `t_color.readback`), the barrier
-/// lines dropped from the order edges, and a Mermaid label with its quotes not escaped.
+/// Mutation run: a target id made without `safe` (`t_color.readback`) fails here ("Fused
+/// dot: no node for target color.readback"). Written to catch, not run: the targets
+/// table's names left out of the graph (blurred and the unused stand-ins missing), the
+/// barrier lines dropped from the order edges, a Mermaid label's quotes not escaped.
 #[test]
 fn dot_and_mermaid_name_every_pass_and_target_and_parse() {
     for (layout, listing) in listings() {
