@@ -7,6 +7,7 @@ pub mod capture;
 pub mod commands;
 pub mod context;
 pub mod descriptors;
+pub mod graph;
 pub mod labels;
 pub mod memory;
 pub mod object;
