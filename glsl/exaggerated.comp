@@ -5,10 +5,14 @@
 // exaggerated_light (shading.glsl), summed over the lights with their colours:
 //   exaggerated = (sum_j L_j E_j, 1); background (0, 0, 0, 0).
 // The shading pass puts it in Blinn-Phong's place (shade_exaggerated). Scales past N are
-// 1 x 1 stand-ins and never read.
+// 1 x 1 stand-ins and never read. N is compiled in (EXAGGERATED_SCALES), so the loops over
+// the scales unroll to N iterations, not MAX_EXAGGERATED_SCALES with a branch on a uniform.
 #include "frame.glsl"
 #include "compute.glsl"
 #include "shading.glsl"
+
+// N, the number of scales (1 .. MAX_EXAGGERATED_SCALES; Specialization::exaggerated_scales).
+layout(constant_id = 7) const int EXAGGERATED_SCALES = 1;
 
 layout(set = 1, binding = 0, rgba32f) uniform readonly image2D normal_depth;
 layout(set = 1, binding = 1, rgba32f) uniform readonly image2D scale_1;
@@ -34,7 +38,6 @@ vec3 scale_normal(int i, ivec2 p) {
 }
 
 void main() {
-    int scales = int(frame.exaggerated.y);
     for (int k = 0; k < PIXELS_PER_INVOCATION; ++k) {
         ivec2 p = invocation_pixel(k);
         if (!inside(p)) continue;
@@ -45,16 +48,12 @@ void main() {
         }
         vec3 n[MAX_EXAGGERATED_SCALES];
         n[0] = g.xyz;
-        [[unroll]] for (int i = 1; i < MAX_EXAGGERATED_SCALES; ++i) {
-            if (i < scales) {
-                n[i] = scale_normal(i, p);
-            } else {
-                n[i] = g.xyz;
-            }
+        [[unroll]] for (int i = 1; i < EXAGGERATED_SCALES; ++i) {
+            n[i] = scale_normal(i, p);
         }
         vec3 light = vec3(0.0);
         [[unroll]] for (uint j = 0u; j < LIGHTS; ++j) {
-            light += frame.light_color[j].rgb * exaggerated_light(n, scales, frame.light_direction[j].xyz);
+            light += frame.light_color[j].rgb * exaggerated_light(n, EXAGGERATED_SCALES, frame.light_direction[j].xyz);
         }
         imageStore(exaggerated, p, vec4(light, 1.0));
     }

@@ -94,19 +94,22 @@ pub struct Specialization {
     /// POST_RADIUS (constant_id 6; glsl/include/post_shading.glsl): the radius of the
     /// post-shading stage's filter (PostShading::halo), 0 when the stage does not run.
     pub post_radius: u32,
+    /// EXAGGERATED_SCALES (constant_id 7; glsl/exaggerated.comp): exaggerated shading's
+    /// number of scales N, 0 for the other techniques.
+    pub exaggerated_scales: u32,
 }
 
 impl Specialization {
     /// The constant_ids of the fields, in field order.
-    const IDS: [u32; 5] = [2, 3, 4, 5, 6];
+    const IDS: [u32; 6] = [2, 3, 4, 5, 6, 7];
 
-    fn fields(&self) -> [u32; 5] {
-        [self.estimator, self.blur_radius, self.half_size, self.lights, self.post_radius]
+    fn fields(&self) -> [u32; 6] {
+        [self.estimator, self.blur_radius, self.half_size, self.lights, self.post_radius, self.exaggerated_scales]
     }
 
     /// The values by constant_id (ids 0 and 1 at 0: the shading pass sets them).
-    pub fn constants(&self) -> [u32; 7] {
-        let mut constants = [0; 7];
+    pub fn constants(&self) -> [u32; 8] {
+        let mut constants = [0; 8];
         for (id, value) in Self::IDS.into_iter().zip(self.fields()) {
             constants[id as usize] = value;
         }
@@ -115,9 +118,9 @@ impl Specialization {
 
     /// The constants a shader declaring the constant_ids `declared` reads; the others 0.
     pub fn only(&self, declared: &[u32]) -> Specialization {
-        let [estimator, blur_radius, half_size, lights, post_radius] =
+        let [estimator, blur_radius, half_size, lights, post_radius, exaggerated_scales] =
             std::array::from_fn(|i| if declared.contains(&Self::IDS[i]) { self.fields()[i] } else { 0 });
-        Specialization { estimator, blur_radius, half_size, lights, post_radius }
+        Specialization { estimator, blur_radius, half_size, lights, post_radius, exaggerated_scales }
     }
 }
 
@@ -205,11 +208,11 @@ mod tests {
     use crate::gpu::shaders;
 
     const SPEC: Specialization =
-        Specialization { estimator: 5, blur_radius: 3, half_size: 2, lights: 4, post_radius: 7 };
+        Specialization { estimator: 5, blur_radius: 3, half_size: 2, lights: 4, post_radius: 7, exaggerated_scales: 6 };
 
     #[test]
     fn constants_are_placed_by_constant_id() {
-        assert_eq!(SPEC.constants(), [0, 0, 5, 3, 2, 4, 7]);
+        assert_eq!(SPEC.constants(), [0, 0, 5, 3, 2, 4, 7, 6]);
     }
 
     /// Each pass keys its pipelines by the constants its shader declares (reflection), so a
@@ -227,11 +230,15 @@ mod tests {
         assert_eq!(declared("unsharp_h.comp"), [6]);
         assert_eq!(declared("unsharp_v.comp"), [6]);
         assert!(declared("composite.frag").is_empty());
+        assert_eq!(declared("exaggerated.comp"), [5, 7]);
         let none = Specialization::default();
         assert_eq!(SPEC.only(&declared("blur_h.comp")), Specialization { blur_radius: 3, ..none });
         assert_eq!(SPEC.only(&declared("curvature_v.comp")), Specialization { estimator: 5, half_size: 2, ..none });
         assert_eq!(SPEC.only(&declared("shade.frag")), Specialization { lights: 4, ..none });
-        assert_eq!(SPEC.only(&declared("shade_fused.frag")), Specialization { blur_radius: 0, post_radius: 0, ..SPEC });
+        let fused = Specialization { blur_radius: 0, post_radius: 0, exaggerated_scales: 0, ..SPEC };
+        assert_eq!(SPEC.only(&declared("shade_fused.frag")), fused);
+        let exaggerated = Specialization { lights: 4, exaggerated_scales: 6, ..none };
+        assert_eq!(SPEC.only(&declared("exaggerated.comp")), exaggerated);
         assert_eq!(SPEC.only(&declared("unsharp_v.comp")), Specialization { post_radius: 7, ..none });
         assert_eq!(SPEC.only(&[]), none);
     }

@@ -146,6 +146,7 @@ pub fn specialization(plan: &FramePlan) -> Specialization {
         half_size: plan.half_size,
         lights: plan.lights,
         post_radius: plan.post_shading.map_or(0, PostShading::halo),
+        exaggerated_scales: plan.exaggerated_scales,
     }
 }
 

@@ -137,3 +137,26 @@ fn frames_share_the_pipelines_of_constants_a_pass_ignores() {
     assert_eq!(count("curvature_v+shade"), 0, "{counts:?}");
     common::finish(renderer);
 }
+
+/// Exaggerated shading's light pass is compiled for its number of scales N
+/// (EXAGGERATED_SCALES, a specialization constant: its loops over the scales unroll to N
+/// instead of branching on a uniform), so two values of N make two pipelines and a third
+/// frame at one of them reuses its own; the blurs are keyed by their radii alone.
+/// Mutation caught: N left out of the specialization (`exaggerated_scales: 0` in
+/// techniques::specialization: one pipeline, and the pass would read one scale).
+#[test]
+fn exaggerated_shading_compiles_one_pipeline_per_number_of_scales() {
+    use gbshade::params::Technique;
+    let mut renderer = common::fresh_renderer();
+    let mesh = builtin::by_name("sphere").unwrap();
+    for scales in [2, 3, 3] {
+        let mut params =
+            RenderParams { width: 32, height: 24, technique: Technique::Exaggerated, ..Default::default() };
+        params.exaggerated.scales = scales;
+        common::render(&mut renderer, &mesh, &params);
+    }
+    let counts = renderer.pipeline_counts();
+    let count = |name: &str| counts.iter().find(|(n, _)| *n == name).map(|&(_, c)| c);
+    assert_eq!(count("exaggerated"), Some(2), "{counts:?}");
+    common::finish(renderer);
+}
