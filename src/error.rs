@@ -98,3 +98,16 @@ impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
         })
     }
 }
+
+/// Writes `text` to standard error as `eprint!` does, but a closed or broken standard error
+/// (`2>&-`, a pipe whose reader has gone) is ignored where `eprint!` would panic: progress
+/// lines, notes and warnings never end a run.
+pub fn eprint_text(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stderr().lock().write_all(text.as_bytes());
+}
+
+/// `eprint_text` of `line` and a newline (`eprintln!` that cannot panic).
+pub fn eprint_line(line: &str) {
+    eprint_text(&format!("{line}\n"));
+}

@@ -106,7 +106,7 @@ fn main() -> ExitCode {
             // --help and --version go to stdout, through the one place that prints there;
             // a usage error to stderr in the voice of every other error.
             if e.use_stderr() {
-                eprint!("{}", usage_error(&e));
+                gbshade::error::eprint_text(&format!("{}", usage_error(&e)));
             } else {
                 stdout::print(&e.render().to_string());
                 if let Err(e) = stdout::finish() {
@@ -129,7 +129,7 @@ fn main() -> ExitCode {
             timed_defaults(&mut args.scene, &sub);
             cli::compare::run(args, cli.quiet)
         }
-        Command::Bench(args) => cli::bench::run(args),
+        Command::Bench(args) => cli::bench::run(args, cli.quiet),
         Command::Batch(args) => cli::batch::command(args, cli.quiet),
         Command::Accuracy(args) => cli::accuracy::run(args, cli.quiet),
         Command::Models => {
@@ -166,7 +166,7 @@ fn usage_error(e: &clap::Error) -> String {
 
 /// Prints `e` on stderr and returns its exit code: 2 for usage errors, 1 for the others.
 fn failure(e: &Error) -> ExitCode {
-    eprintln!("gbshade: error: {e}");
+    gbshade::error::eprint_line(&format!("gbshade: error: {e}"));
     ExitCode::from(if e.is_usage() { 2 } else { 1 })
 }
 

@@ -387,7 +387,7 @@ impl Renderer {
         let mut rec = Recorder::new(&self.gpu, cmd, &mut self.slot.timer);
         frame::record(&mut rec, &self.passes, targets, &inputs)?;
         let mut listing = rec.finish();
-        listing.targets = targets.listed();
+        listing.set_targets(targets.listed());
         self.slot.commands.end()?;
         Ok(RecordedFrame { camera, plan, listing })
     }

@@ -17,6 +17,8 @@ pub const SIZES: [(u32, u32); 5] = [(320, 240), (640, 480), (800, 600), (1024, 7
 /// What a growth sweep renders.
 #[derive(Clone, Debug)]
 pub struct GrowthSweep {
+    /// No progress bar (`gbshade -q bench`).
+    pub quiet: bool,
     /// The model whose levels of detail make the triangle-count sweep.
     pub lod_model: ModelSpec,
     /// Each level's share of the model's triangles (1 = the model itself).
@@ -48,6 +50,7 @@ impl GrowthSweep {
             _ => (default[1].clone(), default[0].clone()),
         };
         GrowthSweep {
+            quiet: false,
             lod_model,
             lod_fractions: vec![1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125],
             model,
@@ -70,6 +73,7 @@ impl GrowthSweep {
             _ => (elephant.clone(), elephant),
         };
         GrowthSweep {
+            quiet: false,
             lod_model,
             model,
             lod_fractions: vec![1.0, 0.5, 0.25, 0.125, 0.0625],
@@ -120,7 +124,7 @@ pub fn simplify(mesh: &Mesh, fraction: f32) -> Mesh {
 /// Runs the three sweeps with one progress bar.
 pub fn run(renderer: &mut Renderer, sweep: &GrowthSweep) -> Result<GrowthResults> {
     super::models::check_models(&[sweep.lod_model.clone(), sweep.model.clone()])?;
-    let bar = progress(sweep.cell_count(), "growth");
+    let bar = progress(sweep.cell_count(), "growth", sweep.quiet);
     let limits = Limits::default();
     let mut results = GrowthResults::default();
 

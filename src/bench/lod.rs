@@ -58,6 +58,8 @@ impl Case {
 /// What the sweep renders.
 #[derive(Clone, Debug)]
 pub struct LodSweep {
+    /// No progress bar (`gbshade -q bench`).
+    pub quiet: bool,
     /// The models.
     pub models: Vec<ModelSpec>,
     /// Image sizes, width x height.
@@ -76,6 +78,7 @@ impl LodSweep {
             MODELS.iter().map(|(l, p)| ModelSpec { label: l.to_string(), path: p.to_string() }).collect()
         });
         LodSweep {
+            quiet: false,
             models,
             sizes: vec![(800, 600), (1024, 768)],
             cases: vec![Case::Off, Case::Auto, Case::Share(0.75), Case::Share(0.5), Case::Share(0.25)],
@@ -97,7 +100,7 @@ fn gbuffer_of(frames: &[crate::gpu::timing::FrameTimes]) -> Vec<f64> {
 /// Runs the sweep with one progress bar.
 pub fn run(renderer: &mut Renderer, sweep: &LodSweep) -> Result<Vec<LodRecord>> {
     super::models::check_models(&sweep.models)?;
-    let bar = progress(sweep.cell_count(), "lod");
+    let bar = progress(sweep.cell_count(), "lod", sweep.quiet);
     let limits = crate::params::Limits::default();
     let mut records = Vec::new();
     for spec in &sweep.models {

@@ -375,9 +375,11 @@ pub fn record_of(
     })
 }
 
-/// A progress bar on stderr; indicatif draws nothing when stderr is not a terminal.
-pub fn progress(total: usize, what: &str) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+/// A progress bar on stderr, hidden when `quiet`; indicatif draws nothing when stderr is
+/// not a terminal.
+pub fn progress(total: usize, what: &str, quiet: bool) -> ProgressBar {
+    let target = if quiet { ProgressDrawTarget::hidden() } else { ProgressDrawTarget::stderr() };
+    let bar = ProgressBar::with_draw_target(Some(total as u64), target);
     let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {elapsed_precise} (eta {eta}) {msg}")
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> ");

@@ -172,7 +172,7 @@ pub fn run(renderer: &mut Renderer, cells: &PeerCells, command: &Path, dir: &Pat
             output::write_exr(&gbuffer, width, height, normal_depth)?;
             output::write_png(&cell_dir.join("gbshade.png"), width, height, &out.color)?;
             let image = cell_dir.join("peer.png");
-            eprintln!("peer: {} {width}x{height}", spec.label);
+            crate::error::eprint_line(&format!("peer: {} {width}x{height}", spec.label));
             match run_peer(command, &gbuffer, &image, cells.run.frames, cells.run.warmup) {
                 Ok(report) => records.push(PeerRecord {
                     model: spec.label.clone(),

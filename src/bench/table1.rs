@@ -21,6 +21,8 @@ const PAPER_CSV: &str = include_str!("../../docs/paper-table1.csv");
 /// What a Table 1 sweep renders.
 #[derive(Clone, Debug)]
 pub struct Sweep {
+    /// No progress bar (`gbshade -q bench`).
+    pub quiet: bool,
     /// The models, each rendered at every cell.
     pub models: Vec<ModelSpec>,
     /// The image sizes, width x height in pixels.
@@ -49,6 +51,7 @@ impl Sweep {
     /// The paper's sweep.
     pub fn full(models: Vec<ModelSpec>, frames: u32, warmup: u32) -> Sweep {
         Sweep {
+            quiet: false,
             models,
             sizes: vec![(800, 600), (1024, 768)],
             kernels: vec![3, 5, 7],
@@ -104,7 +107,7 @@ pub fn run(renderer: &mut Renderer, sweep: &Sweep) -> Result<(Vec<Record>, Vec<C
     for params in &cells {
         params.validate()?;
     }
-    let bar = progress(sweep.cell_count(), "table1");
+    let bar = progress(sweep.cell_count(), "table1", sweep.quiet);
     let mut records = Vec::new();
     let mut conditions = Vec::new();
     for spec in &sweep.models {

@@ -214,14 +214,14 @@ pub fn finish_trace(path: Option<&std::path::Path>, quiet: bool) -> Result<(), g
         warn(&warning);
     }
     if !quiet {
-        eprintln!("wrote {} (a trace: open it in https://ui.perfetto.dev)", path.display());
+        gbshade::error::eprint_line(&format!("wrote {} (a trace: open it in https://ui.perfetto.dev)", path.display()));
     }
     Ok(())
 }
 
 /// Prints one warning line on stderr.
 pub fn warn(message: &str) {
-    eprintln!("gbshade: warning: {message}");
+    gbshade::error::eprint_line(&format!("gbshade: warning: {message}"));
 }
 
 /// Whether `--stats` (when `asked`) counts on `renderer`'s device: one warning naming the

@@ -279,7 +279,7 @@ pub fn check(jobs: &[Job]) -> Result<Vec<Result<RenderArgs, Error>>, Error> {
     }
     let Some(((last, message), others)) = refused.split_last() else { return Ok(parsed) };
     for (index, message) in others {
-        eprintln!("gbshade: error: job {index}: {message}");
+        gbshade::error::eprint_line(&format!("gbshade: error: job {index}: {message}"));
     }
     Err(Error::usage(format!(
         "job {last}: {message} ({} of {} jobs refused; nothing rendered)",
@@ -305,7 +305,7 @@ pub fn command(args: BatchArgs, quiet: bool) -> Result<(), Error> {
         let flags = std::mem::replace(&mut checked[job.index], Err(Error::usage("rendered")));
         let result = flags.and_then(|flags| render::run(&flags, &mut device, &progress, false));
         if let Err(e) = &result {
-            progress.suspend(|| eprintln!("gbshade: error: job {}: {e}", job.index));
+            progress.suspend(|| gbshade::error::eprint_line(&format!("gbshade: error: job {}: {e}", job.index)));
         }
         progress.step();
         results.push((job.index, result, start.elapsed()));

@@ -91,7 +91,14 @@ pub struct BenchArgs {
     pub stats: bool,
 }
 
-pub fn run(args: BenchArgs) -> Result<(), Error> {
+/// Runs the sweeps asked for; with `quiet` (`gbshade -q bench`), no progress bar and no
+/// line of what is being done or was written (warnings and errors still print).
+pub fn run(args: BenchArgs, quiet: bool) -> Result<(), Error> {
+    let say = |line: &str| {
+        if !quiet {
+            gbshade::error::eprint_line(line);
+        }
+    };
     if !args.table1 && !args.growth && !args.lod && !args.viewer {
         return Err(Error::usage("bench: choose --table1, --growth, --lod, --viewer, or several"));
     }
@@ -126,12 +133,13 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         if let Some(passes) = args.passes {
             sweep.passes = passes;
         }
+        sweep.quiet = quiet;
         sweep.settings = args.measure.settings(warmup, frames);
         if !args.techniques.is_empty() {
             sweep.techniques = args.techniques.clone();
         }
         if args.peer && !sweep.kernels.contains(&peer::PEER_KERNEL) {
-            eprintln!("--peer: adding k={} (the peer's kernel) to the sweep", peer::PEER_KERNEL);
+            say(&format!("--peer: adding k={} (the peer's kernel) to the sweep", peer::PEER_KERNEL));
             sweep.kernels.push(peer::PEER_KERNEL);
             sweep.kernels.sort();
         }
@@ -144,9 +152,10 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             growth::GrowthSweep::full(overrides.as_deref(), frames, warmup)
         };
         sweep.settings = args.measure.settings(warmup, frames);
+        sweep.quiet = quiet;
         sweep
     });
-    let lod_sweep = args.lod.then(|| lod::LodSweep::new(overrides.clone(), frames, warmup));
+    let lod_sweep = args.lod.then(|| lod::LodSweep { quiet, ..lod::LodSweep::new(overrides.clone(), frames, warmup) });
     // Everything that can fail without the GPU fails first.
     if let Some(s) = &lod_sweep {
         models::check_models(&s.models)?;
@@ -160,11 +169,11 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
     output::prepare_dir(&args.out)?;
 
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.device.clone()))?;
-    eprintln!(
+    say(&format!(
         "gbshade bench on {} ({}): {frames} frames after {warmup} warm-up frames per cell",
         renderer.device_name(),
         renderer.gpu().properties.driver
-    );
+    ));
     let started = Instant::now();
     let mut table1_records = None;
     let mut table1_sweep = table1_sweep;
@@ -172,7 +181,7 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
         sweep.run.stats = super::args::stats_on(&renderer, args.stats);
     }
     if let Some(sweep) = &table1_sweep {
-        eprintln!("table1: {} cells ({} model(s))", sweep.cell_count(), sweep.models.len());
+        say(&format!("table1: {} cells ({} model(s))", sweep.cell_count(), sweep.models.len()));
         let t = Instant::now();
         let (records, conditions) = table1::run(&mut renderer, sweep)?;
         for c in &conditions {
@@ -196,13 +205,13 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             note += " --peer was given but the peer could not run (see the bench's stderr).";
         }
         for path in table1::write(&args.out, &records, &conditions, note.trim(), &peers)? {
-            eprintln!("wrote {}", path.display());
+            say(&format!("wrote {}", path.display()));
         }
-        eprintln!("table1: {:.1} s", t.elapsed().as_secs_f64());
+        say(&format!("table1: {:.1} s", t.elapsed().as_secs_f64()));
         table1_records = Some(records);
     }
     if let Some(sweep) = &growth_sweep {
-        eprintln!("growth: {} cells", sweep.cell_count());
+        say(&format!("growth: {} cells", sweep.cell_count()));
         let t = Instant::now();
         let results = growth::run(&mut renderer, sweep)?;
         let saved = args.out.join("table1.json");
@@ -218,21 +227,21 @@ pub fn run(args: BenchArgs) -> Result<(), Error> {
             }
         };
         for path in growth::write(&args.out, &results, table1_records.as_deref().or(earlier.as_deref()))? {
-            eprintln!("wrote {}", path.display());
+            say(&format!("wrote {}", path.display()));
         }
-        eprintln!("growth: {:.1} s", t.elapsed().as_secs_f64());
+        say(&format!("growth: {:.1} s", t.elapsed().as_secs_f64()));
     }
     if let Some(sweep) = &lod_sweep {
-        eprintln!("lod: up to {} cells", sweep.cell_count());
+        say(&format!("lod: up to {} cells", sweep.cell_count()));
         let t = Instant::now();
         let began = Conditions::begin(renderer.gpu());
         let records = lod::run(&mut renderer, sweep)?;
         let conditions = began.end(t.elapsed().as_secs_f64(), None);
         for path in lod::write(&args.out, &records, &conditions, &sweep.run)? {
-            eprintln!("wrote {}", path.display());
+            say(&format!("wrote {}", path.display()));
         }
-        eprintln!("lod: {:.1} s", t.elapsed().as_secs_f64());
+        say(&format!("lod: {:.1} s", t.elapsed().as_secs_f64()));
     }
-    eprintln!("bench: {:.1} s in all", started.elapsed().as_secs_f64());
+    say(&format!("bench: {:.1} s in all", started.elapsed().as_secs_f64()));
     renderer.check_validation()
 }

@@ -149,7 +149,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     let mut renderer = Renderer::new(&GpuOptions::from_env(args.scene.device.clone()))?;
     let (mesh, load) = lod_check::load_for_views(&mut renderer, &model, &limits, crease, lod, &views)?;
     for note in load.notes().iter().filter(|_| !quiet) {
-        eprintln!("{model}: {note}");
+        gbshade::error::eprint_line(&format!("{model}: {note}"));
     }
     for (_, p) in &variants {
         renderer.check_memory(&mesh, p, false, &limits)?;
@@ -176,11 +176,11 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
             ),
             None => settings.frames.to_string(),
         };
-        eprintln!(
+        gbshade::error::eprint_line(&format!(
             "measuring {} variants in interleaved rounds: 1 untimed and {} warm-up round(s), then {until} measured",
             variants.len(),
             settings.warmup
-        );
+        ));
     }
     let conditions = Conditions::begin(renderer.gpu());
     let cells: Vec<_> = views.iter().map(|p| (&gpu_mesh, p)).collect();
@@ -264,7 +264,7 @@ pub fn run(args: CompareArgs, quiet: bool) -> Result<(), Error> {
     output::write_json(&json_path, &json)?;
     if !quiet {
         stdout::print(&text);
-        eprintln!("wrote {} and {}", args.out.display(), json_path.display());
+        gbshade::error::eprint_line(&format!("wrote {} and {}", args.out.display(), json_path.display()));
     }
     super::args::finish_trace(args.trace.as_deref(), quiet)?;
     renderer.check_validation()

@@ -43,7 +43,7 @@ impl Progress {
             return;
         }
         if self.bar.is_hidden() {
-            eprintln!("{line}");
+            gbshade::error::eprint_line(&format!("{line}"));
         } else {
             self.bar.println(line);
         }

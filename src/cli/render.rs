@@ -383,7 +383,7 @@ pub fn run(
     // With the image on standard output, what would be printed there goes to standard error.
     let say = |text: &str| {
         if to_stdout {
-            eprint!("{text}");
+            gbshade::error::eprint_text(text);
         } else {
             stdout::print(text);
         }

@@ -92,6 +92,20 @@ pub struct FrameListing {
     pub targets: Vec<ListedTarget>,
 }
 
+impl FrameListing {
+    /// Sets the targets the frame rendered into, and drops from each step's writes the
+    /// targets the frame does not use (their 1 x 1 stand-ins, bound to a slot the pass
+    /// writes only for the read-back or a view this frame does not have): a step lists
+    /// what it really writes.
+    pub fn set_targets(&mut self, targets: Vec<ListedTarget>) {
+        let unused: Vec<&str> = targets.iter().filter(|t| t.bytes_per_pixel == 0).map(|t| t.name.as_str()).collect();
+        for step in &mut self.steps {
+            step.writes.retain(|(_, image)| !unused.contains(&image.as_str()));
+        }
+        self.targets = targets;
+    }
+}
+
 impl fmt::Display for FrameListing {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         let mut number = 0;

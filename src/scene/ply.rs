@@ -340,8 +340,8 @@ impl<'a, T: Iterator<Item = &'a [u8]>> Body<'a, T> {
 }
 
 /// Writes `mesh` as binary little-endian PLY with each vertex's `quality` (MeshLab's name
-/// for a per-vertex scalar, which it can colour by): positions, normals, quality, faces.
-/// The real-scan comparison writes the mesh's own curvature this way for other tools
+/// for a per-vertex scalar, which it can colour by): positions (the model's own, its
+/// `origin` added back), normals, quality, faces. The real-scan comparison writes the mesh's own curvature this way for other tools
 /// (tools/check-mesh-curvature compares it with libigl's).
 pub fn write_with_quality(path: &Path, mesh: &Mesh, quality: &[f32]) -> crate::error::Result<()> {
     assert_eq!(quality.len(), mesh.positions.len(), "one quality per vertex");
@@ -354,6 +354,8 @@ pub fn write_with_quality(path: &Path, mesh: &Mesh, quality: &[f32]) -> crate::e
     );
     let mut bytes = header.into_bytes();
     for ((p, n), q) in mesh.positions.iter().zip(&mesh.normals).zip(quality) {
+        // The model's own coordinates (as frame.json's matrices map them), not the recentred.
+        let p = (p.as_dvec3() + mesh.origin).as_vec3();
         for v in [p.x, p.y, p.z, n.x, n.y, n.z, *q] {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
@@ -371,15 +373,22 @@ pub fn write_with_quality(path: &Path, mesh: &Mesh, quality: &[f32]) -> crate::e
 mod tests {
     use super::*;
 
+    /// The positions written are the model's own: a mesh recentred on load (as the glTF
+    /// loader does, `Mesh::origin`) is written where its file had it. Mutation caught: the
+    /// origin not added back (`accuracy --scans --ply` wrote the recentred positions).
     #[test]
     fn a_written_mesh_reads_back_with_its_quality_skipped() {
-        let mesh = from_bytes(QUAD.as_bytes(), &Limits::default()).unwrap();
+        let mut mesh = from_bytes(QUAD.as_bytes(), &Limits::default()).unwrap();
+        mesh.origin = glam::DVec3::new(1000.0, -5.0, 2.5);
         let path = std::env::temp_dir().join(format!("gbshade-ply-{}.ply", std::process::id()));
         write_with_quality(&path, &mesh, &vec![-2.0; mesh.positions.len()]).unwrap();
         let back = load(&path, &Limits::default()).unwrap();
         std::fs::remove_file(&path).ok();
         assert_eq!(back.indices, mesh.indices);
-        assert_eq!(back.positions, mesh.positions);
+        let own = |m: &crate::scene::Mesh| -> Vec<glam::DVec3> {
+            m.positions.iter().map(|p| p.as_dvec3() + m.origin).collect()
+        };
+        assert_eq!(own(&back), own(&mesh));
     }
 
     const QUAD: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\

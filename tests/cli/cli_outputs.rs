@@ -497,3 +497,70 @@ fn out_dash_writes_the_png_to_standard_output() {
     let out = gbshade(&["render", "--size", "16x12", "--turntable", "2", "--out", "-"]);
     assert_exit(&out, 2, "--out - writes one PNG to standard output; this run renders 2 images");
 }
+
+/// Runs gbshade with validation on and its stderr a pipe closed before it writes (every
+/// write to stderr: EPIPE, where `eprintln!` panics).
+fn with_closed_stderr(args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(args)
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run gbshade");
+    drop(child.stderr.take());
+    child.wait_with_output().unwrap()
+}
+
+/// Progress lines, notes and warnings on a broken standard error end nothing: render (its
+/// "wrote" line and a warning) and a batch (its lines and the progress bar) exit 0 with
+/// their images whole; and `-q bench` prints nothing on stderr but warnings. Mutations caught:
+/// a note written with `eprintln!` (exit 101, a panic), bench's lines or its progress bar
+/// not honouring -q (stderr not empty).
+#[test]
+fn a_broken_stderr_ends_nothing_and_quiet_bench_says_nothing() {
+    let dir = common::output_dir("cli_outputs/stderr");
+    let device = common::test_device();
+    let png = dir.join("r.png");
+    let _ = std::fs::remove_file(&png);
+    // --sigma with --technique none: a warning that it has no effect, then "wrote".
+    let render =
+        ["render", "--size", "16x12", "--technique", "none", "--sigma", "2", "--device", &device, "--out", s(&png)];
+    let out = with_closed_stderr(&render);
+    assert_eq!(out.status.code(), Some(0), "render with a broken stderr");
+    assert_png(&png, Some((16, 12)));
+    let a = dir.join("batch-a.png");
+    let _ = std::fs::remove_file(&a);
+    let jobs = dir.join("jobs.toml");
+    std::fs::write(&jobs, "[[job]]\nmodel = \"builtin:sphere\"\nout = \"batch-a.png\"\nsize = \"16x12\"\n").unwrap();
+    let out = with_closed_stderr(&["batch", "--device", &device, s(&jobs)]);
+    assert_eq!(out.status.code(), Some(0), "batch with a broken stderr");
+    assert_png(&a, Some((16, 12)));
+
+    let bench = dir.join("bench");
+    let out = gbshade(&[
+        "-q",
+        "bench",
+        "--table1",
+        "--quick",
+        "--techniques",
+        "gbs",
+        "--model",
+        "builtin:sphere",
+        "--frames",
+        "1",
+        "--warmup",
+        "0",
+        "--device",
+        &device,
+        "--out",
+        s(&bench),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    // Warnings still print (a loaded machine's), nothing else.
+    let text = stderr(&out);
+    let said: Vec<&str> = text.lines().filter(|l| !l.starts_with("gbshade: warning:")).collect();
+    assert!(said.is_empty(), "-q bench prints only warnings: {said:?}");
+    assert!(bench.join("table1.json").is_file());
+}

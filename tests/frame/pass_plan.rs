@@ -160,3 +160,30 @@ fn exaggerated_shading_compiles_one_pipeline_per_number_of_scales() {
     assert_eq!(count("exaggerated"), Some(2), "{counts:?}");
     common::finish(renderer);
 }
+
+/// `--print-frame` lists what each step really writes: the fused shading pass binds k and
+/// its direction to slots it stores only for the read-back, so a frame that reads nothing
+/// back (their targets 1 x 1 stand-ins) lists neither among its writes, and one that reads
+/// the buffers back lists both. Mutation caught: the stand-ins kept in the listing
+/// (FrameListing::set_targets without its `retain`).
+#[test]
+fn the_listing_names_only_the_targets_a_pass_really_writes() {
+    use gbshade::RunOptions;
+    let mut renderer = common::renderer();
+    let gpu_mesh = renderer.upload(&builtin::by_name("sphere").unwrap()).unwrap();
+    let params = RenderParams { width: 32, height: 24, passes: PassLayout::Fused, ..Default::default() };
+    for read_buffers in [false, true] {
+        let run = RunOptions { read_buffers, ..Default::default() };
+        let out = renderer.render(&gpu_mesh, &params, &run).unwrap();
+        let fused = out.listing.steps.iter().find(|s| s.name == "curvature_v+shade").expect("fused");
+        let writes: Vec<&str> = fused.writes.iter().map(|(_, image)| image.as_str()).collect();
+        for stored in ["curvature", "direction"] {
+            assert_eq!(writes.contains(&stored), read_buffers, "read back {read_buffers}: writes {writes:?}");
+        }
+        assert!(writes.contains(&"color"), "{writes:?}");
+        let text = out.listing.to_string();
+        let line = text.lines().find(|l| l.contains("curvature_v+shade")).unwrap();
+        assert_eq!(line.contains("direction"), read_buffers, "{line}");
+    }
+    common::finish(renderer);
+}
