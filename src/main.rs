@@ -113,7 +113,7 @@ fn main() -> ExitCode {
             // --help and --version go to stdout, through the one place that prints there;
             // a usage error to stderr in the voice of every other error.
             if e.use_stderr() {
-                eprint!("{}", usage_error(&e));
+                gbshade::error::eprint_text(&format!("{}", usage_error(&e)));
             } else {
                 stdout::print(&e.render().to_string());
                 if let Err(e) = stdout::finish() {
@@ -136,7 +136,7 @@ fn main() -> ExitCode {
             timed_defaults(&mut args.scene, &sub);
             cli::compare::run(args, cli.quiet)
         }
-        Command::Bench(args) => cli::bench::run(args),
+        Command::Bench(args) => cli::bench::run(args, cli.quiet),
         Command::Batch(args) => cli::batch::command(args, cli.quiet),
         Command::Diff(args) => cli::diff::run(args, cli.quiet),
         Command::Check(args) => cli::check::run(args, cli.quiet),
@@ -176,7 +176,7 @@ fn usage_error(e: &clap::Error) -> String {
 /// Prints `e` on stderr and returns its exit code: 2 for usage errors, 3 for images that
 /// differ beyond their bounds (diff, check), 1 for the others.
 fn failure(e: &Error) -> ExitCode {
-    eprintln!("gbshade: error: {e}");
+    gbshade::error::eprint_line(&format!("gbshade: error: {e}"));
     ExitCode::from(match () {
         _ if e.is_usage() => 2,
         _ if e.is_difference() => 3,
