@@ -8,12 +8,17 @@ lines anywhere, polygons fan-triangulated, per-face colours ignored); and the Ja
 modules of the npm mesh packages (`exports.positions = [...]; exports.cells = [...]`, e.g.
 the package `bunny`).
 
+--front AXIS (x, -x, z or -z) names the input's front, the side a viewer should see first:
+the mesh is turned about its vertical (+Y) axis, a proper rotation that keeps the winding,
+so that this side faces +Z, glTF's front (gbshade's default camera looks at it). Without
+it the mesh keeps its own axes (its front already +Z).
+
 --triangles N refines the mesh to exactly N triangles without changing its shape (for the
 stand-ins of the paper's Table 1 models, whose meshes are not public): midpoint 1->4
 subdivision of every triangle while 4x the count still fits, then longest-edge bisection
 (see `refine_to`) for the rest.
 
-Usage: tools/mesh2glb.py [--triangles N] INPUT OUTPUT.glb
+Usage: tools/mesh2glb.py [--front AXIS] [--triangles N] INPUT OUTPUT.glb
 """
 import gzip
 import json
@@ -255,6 +260,17 @@ def write_glb(path, positions, triangles):
     print("%s: %d vertices, %d triangles" % (path, count, len(triangles)))
 
 
+# The turn about +Y that takes each front onto +Z: (x, y, z) -> the new (x, y, z). Each
+# is a rotation (determinant +1): x -> +Z is a quarter turn, (x, z) -> (-z, x); -z -> +Z a
+# half turn, (x, z) -> (-x, -z).
+FRONTS = {
+    "z": lambda p: (p[0], p[1], p[2]),
+    "-z": lambda p: (-p[0], p[1], -p[2]),
+    "x": lambda p: (-p[2], p[1], p[0]),
+    "-x": lambda p: (p[2], p[1], -p[0]),
+}
+
+
 def first_token(raw):
     """The first word outside `#` comments (an OFF file may open with comments)."""
     for line in raw[:4096].splitlines():
@@ -266,12 +282,17 @@ def first_token(raw):
 
 def main():
     args = sys.argv[1:]
-    wanted = None
-    if args[:1] == ["--triangles"] and len(args) >= 2:
-        try:
-            wanted = int(args[1])
-        except ValueError:
-            sys.exit("--triangles: %r is not a whole number" % args[1])
+    wanted, front = None, "z"
+    while args[:1] in (["--triangles"], ["--front"]) and len(args) >= 2:
+        if args[0] == "--front":
+            if args[1] not in FRONTS:
+                sys.exit("--front: %r is not one of %s" % (args[1], ", ".join(FRONTS)))
+            front = args[1]
+        else:
+            try:
+                wanted = int(args[1])
+            except ValueError:
+                sys.exit("--triangles: %r is not a whole number" % args[1])
         args = args[2:]
     if len(args) != 2:
         sys.exit(__doc__)
@@ -288,6 +309,8 @@ def main():
         positions, triangles = read_off(raw.decode("utf-8", errors="replace"))
     else:
         positions, triangles = read_js(raw.decode("utf-8"))
+    turn = FRONTS[front]
+    positions = [turn(p) for p in positions]
     if wanted is not None:
         positions, triangles = refine_to(positions, triangles, wanted)
     write_glb(target, positions, triangles)
