@@ -74,7 +74,7 @@ fn perspective(fov_y: f32) -> View {
             pitch: 0.0,
             zoom: 1.0,
             fov_y,
-            pan: [0.0; 2],
+            ..Default::default()
         },
     }
 }

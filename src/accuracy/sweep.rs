@@ -130,7 +130,15 @@ pub struct View {
 const fn ortho(name: &'static str, yaw: f32, pitch: f32) -> View {
     View {
         name,
-        camera: CameraParams { projection: Projection::Ortho, yaw, pitch, zoom: 1.0, fov_y: 35.0, pan: [0.0; 2] },
+        camera: CameraParams {
+            projection: Projection::Ortho,
+            yaw,
+            pitch,
+            zoom: 1.0,
+            framing: crate::scene::Framing::Sphere,
+            fov_y: 35.0,
+            pan: [0.0; 2],
+        },
     }
 }
 
@@ -301,7 +309,7 @@ impl Plan {
                         pitch: 0.0,
                         zoom,
                         fov_y,
-                        pan: [0.0; 2],
+                        ..Default::default()
                     };
                     let view = View { name: "front-perspective", camera };
                     for e in estimators.clone() {

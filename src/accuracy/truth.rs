@@ -332,7 +332,7 @@ mod tests {
         for scene in scenes::all() {
             let s = scene.surface;
             let (_, r) = s.bound();
-            let bounds = BoundingSphere { center: [0.0; 3], radius: r as f32 };
+            let bounds = BoundingSphere::new([0.0; 3], r as f32);
             let params = CameraParams { projection: Projection::Ortho, yaw: 20.0, pitch: 15.0, ..Default::default() };
             let (w, h) = (200, 200);
             let camera = Camera::framing(&bounds, &params, w, h);
@@ -405,7 +405,7 @@ mod tests {
     #[test]
     fn orthographic_sphere_image_covers_the_disc_with_radial_normals() {
         let s = Surface::Sphere { r: 1.0 };
-        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let bounds = BoundingSphere::new([0.0; 3], 1.0);
         let params = CameraParams { projection: Projection::Ortho, ..Default::default() };
         let camera = Camera::framing(&bounds, &params, 64, 48);
         let t = image(&s, &camera, 64, 48);

@@ -16,7 +16,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::scene::lod::Lod;
-use crate::scene::{CameraParams, Projection};
+use crate::scene::{CameraParams, Framing, Projection};
 
 /// One parameter's row, type-erased, for listings and the warnings.
 pub struct Row {
@@ -144,15 +144,21 @@ macro_rules! parameters {
 }
 
 parameters! {
-    /// Camera projection; both frame the model's bounding sphere.
+    /// Camera projection; both frame the model as --framing says.
     "camera" => camera.projection: Choice::<Projection>::new(), default CameraParams::default().projection,
         read by Reads::Always;
     /// Orbit around the model's vertical axis, degrees.
     "yaw" <"DEG"> => camera.yaw: Number(-3600.0, 3600.0), default CameraParams::default().yaw, read by Reads::Always;
     /// Orbit above (+) or below (-) the model, degrees.
     "pitch" <"DEG"> => camera.pitch: Number(-89.0, 89.0), default CameraParams::default().pitch, read by Reads::Always;
-    /// Magnification; 1 fits the model with a margin.
+    /// Magnification; 1 fits the model as --framing says.
     "zoom" => camera.zoom: Number(0.01, 100.0), default CameraParams::default().zoom, read by Reads::Always;
+    /// What zoom 1 fits: sphere (the default), the bounding sphere with a margin, the same
+    /// size from every side (an orbit, a turntable or views at several yaws keep the
+    /// model's scale); tight, the model's own outline from this side, touching the image's
+    /// edges along its limiting axis (a still of an elongated model fills the frame).
+    "framing" => camera.framing: Choice::<Framing>::new(), default CameraParams::default().framing,
+        read by Reads::Always;
     /// Moves the point the camera looks at and orbits around: X along the view's right
     /// and Y along its up, in bounding-sphere radii (0,0 is the model's centre; the
     /// viewer's right or middle drag sets it).

@@ -1,8 +1,11 @@
-//! The camera: perspective or orthographic, framing the mesh's bounding sphere and
-//! orbiting it by yaw and pitch. View space is right-handed, x right, y up, looking
-//! down -z; depth is mapped to [0, 1] as Vulkan wants, and the viewport's negative height
-//! (frame.rs) puts +y up on screen.
+//! The camera: perspective or orthographic, framing the mesh's bounding sphere (or, with
+//! `Framing::Tight`, its vertices' projection: framing.rs) and orbiting it by yaw and
+//! pitch. View space is right-handed, x right, y up, looking down -z; depth is mapped to
+//! [0, 1] as Vulkan wants, and the viewport's negative height (frame.rs) puts +y up on
+//! screen.
 
+use super::framing::tight_fit;
+pub use super::framing::Framing;
 use super::mesh::BoundingSphere;
 use glam::{DMat4, DVec3, Mat4, Vec3};
 
@@ -26,8 +29,10 @@ pub struct CameraParams {
     pub yaw: f32,
     /// Degrees above the horizon, in (-90, 90).
     pub pitch: f32,
-    /// Magnification; 1 fits the bounding sphere in view with a margin.
+    /// Magnification; 1 fits what `framing` says.
     pub zoom: f32,
+    /// What zoom 1 fits: the bounding sphere with a margin, or the model's projection.
+    pub framing: Framing,
     /// Vertical field of view of the perspective camera, degrees.
     pub fov_y: f32,
     /// The target the camera looks at and orbits, moved from the bounding sphere's centre
@@ -42,6 +47,7 @@ impl Default for CameraParams {
             yaw: 0.0,
             pitch: 0.0,
             zoom: 1.0,
+            framing: Framing::Sphere,
             fov_y: 35.0,
             pan: [0.0; 2],
         }
@@ -147,19 +153,40 @@ pub const ORTHO_DISTANCE: f32 = 4.0;
 impl Camera {
     /// A camera framing `bounds` as `params` say.
     pub fn framing(bounds: &BoundingSphere, params: &CameraParams, width: u32, height: u32) -> Camera {
-        let center = Vec3::from(bounds.center);
         let r = bounds.radius;
         let aspect = width as f32 / height as f32;
-        let (yaw, pitch) = (params.yaw.to_radians(), params.pitch.to_radians());
-        let direction = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+        let direction = params.direction();
+        let half_y = (params.fov_y * 0.5).to_radians();
+        // Where zoom 1 puts the target (a point at the bounding sphere centre's depth) and
+        // how far the eye stands from it: perspective along `direction`, orthographic the
+        // view's half height.
+        let (target, reach) = match (params.framing, bounds.points.as_deref()) {
+            (Framing::Tight, Some(points)) if !points.is_empty() => tight_fit(
+                points,
+                Vec3::from(bounds.center),
+                direction,
+                params.projection == Projection::Perspective,
+                half_y,
+                aspect,
+            ),
+            _ => {
+                let reach = match params.projection {
+                    Projection::Perspective => {
+                        let half_x = (half_y.tan() * aspect).atan();
+                        r * MARGIN / half_y.min(half_x).sin()
+                    }
+                    // The sphere fits the smaller image dimension.
+                    Projection::Ortho => r * MARGIN * if aspect >= 1.0 { 1.0 } else { 1.0 / aspect },
+                };
+                (Vec3::from(bounds.center), reach)
+            }
+        };
         // The pan moves the target across the view (perpendicular to `direction`), so the
         // sphere's depth range, and with it near and far, stays the same.
-        let center = center + panned(direction, params.pan) * r;
+        let center = target + panned(direction, params.pan) * r;
         match params.projection {
             Projection::Perspective => {
-                let half_y = (params.fov_y * 0.5).to_radians();
-                let half_x = (half_y.tan() * aspect).atan();
-                let distance = r * MARGIN / half_y.min(half_x).sin() / params.zoom;
+                let distance = reach / params.zoom;
                 let near = (distance - r).max(distance * 1e-3);
                 let far = distance + r;
                 let eye = center + direction * distance;
@@ -174,9 +201,8 @@ impl Camera {
                 }
             }
             Projection::Ortho => {
-                // Fit the sphere in the smaller image dimension.
-                let half = r * MARGIN / params.zoom;
-                let (half_w, half_h) = if aspect >= 1.0 { (half * aspect, half) } else { (half, half / aspect) };
+                let half_h = reach / params.zoom;
+                let half_w = half_h * aspect;
                 // Relative depth tests (|z_tap - z| / z, SPEC section 4) depend on where the
                 // camera stands even for an orthographic view: stand about where the
                 // perspective camera would (3.7 r at zoom 1), not just outside the model.
@@ -234,11 +260,16 @@ impl CameraParams {
         }
     }
 
-    /// The point the camera looks at: the bounding sphere's centre moved by `pan`.
+    /// A point at the depth of the target: the bounding sphere's centre moved by `pan` (the
+    /// tight framing's target lies at the same depth, elsewhere across the view).
     fn target(&self, bounds: &BoundingSphere) -> Vec3 {
+        Vec3::from(bounds.center) + panned(self.direction(), self.pan) * bounds.radius
+    }
+
+    /// The unit vector from the target toward the eye, by yaw and pitch.
+    pub fn direction(&self) -> Vec3 {
         let (yaw, pitch) = (self.yaw.to_radians(), self.pitch.to_radians());
-        let direction = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
-        Vec3::from(bounds.center) + panned(direction, self.pan) * bounds.radius
+        Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos())
     }
 }
 
@@ -328,9 +359,100 @@ mod tests {
         }
     }
 
+    /// The points of a long box, turned and off-centre, with a sphere around them.
+    fn long_box() -> BoundingSphere {
+        let turn = glam::Quat::from_euler(glam::EulerRot::YXZ, 0.4, 0.3, 0.2);
+        let points: Vec<Vec3> = (0..8u32)
+            .map(|i| {
+                let corner = Vec3::new(
+                    if i & 1 == 0 { -3.0 } else { 3.0 },
+                    if i & 2 == 0 { -0.5 } else { 0.5 },
+                    if i & 4 == 0 { -1.0 } else { 1.0 },
+                );
+                turn * corner + Vec3::new(0.7, -0.3, 0.2)
+            })
+            .chain([Vec3::new(0.5, 0.0, 0.1)])
+            .collect();
+        let center = Vec3::new(0.7, -0.3, 0.2);
+        let radius = points.iter().map(|p| p.distance(center)).fold(0.0, f32::max);
+        BoundingSphere { center: center.to_array(), radius, points: Some(points.into()) }
+    }
+
+    /// Tight framing puts every point inside the image and, along the limiting axis, the
+    /// outermost points on both edges (NDC -1 and +1), for both projections, wide and tall
+    /// images and several sides; the sphere's framing leaves a margin. Catches the
+    /// perspective fit without the depth term (a box's near corners overflow the edges),
+    /// a sign flipped in it, and the aspect applied to the wrong axis (both seen failing).
+    #[test]
+    fn tight_framing_touches_the_edges_along_the_limiting_axis() {
+        let bounds = long_box();
+        let points = bounds.points.clone().unwrap();
+        for projection in [Projection::Perspective, Projection::Ortho] {
+            for (w, h) in [(400u32, 200u32), (200, 400), (300, 300)] {
+                for (yaw, pitch) in [(0.0, 0.0), (35.0, 20.0), (-120.0, -50.0), (90.0, 70.0)] {
+                    let tight = CameraParams { projection, yaw, pitch, framing: Framing::Tight, ..Default::default() };
+                    let what = format!("{projection:?} {w}x{h} yaw {yaw} pitch {pitch}");
+                    let extent = |params: &CameraParams| {
+                        let cam = Camera::framing(&bounds, params, w, h);
+                        let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
+                        for p in points.iter() {
+                            let clip = cam.proj * cam.view.transform_point3(*p).extend(1.0);
+                            let ndc = [clip.x / clip.w, clip.y / clip.w];
+                            let depth = clip.z / clip.w;
+                            assert!((0.0..=1.0).contains(&depth), "{what}: depth {depth}");
+                            for k in 0..2 {
+                                lo[k] = lo[k].min(ndc[k]);
+                                hi[k] = hi[k].max(ndc[k]);
+                            }
+                        }
+                        (lo, hi)
+                    };
+                    let (lo, hi) = extent(&tight);
+                    for k in 0..2 {
+                        assert!(
+                            lo[k] >= -1.0 - 1e-4 && hi[k] <= 1.0 + 1e-4,
+                            "{what}: axis {k} spans {} to {}",
+                            lo[k],
+                            hi[k]
+                        );
+                    }
+                    let limiting = if hi[0] - lo[0] > hi[1] - lo[1] { 0 } else { 1 };
+                    assert!(
+                        (lo[limiting] + 1.0).abs() < 1e-4 && (hi[limiting] - 1.0).abs() < 1e-4,
+                        "{what}: the limiting axis {limiting} spans {} to {}",
+                        lo[limiting],
+                        hi[limiting]
+                    );
+                    let (lo, hi) = extent(&CameraParams { framing: Framing::Sphere, ..tight });
+                    assert!(hi[limiting] - lo[limiting] < 1.9, "{what}: the sphere's framing has a margin");
+                }
+            }
+        }
+    }
+
+    /// A sphere without points (a caller with no mesh) is framed as a sphere under either
+    /// framing, and the tight target lies at the sphere centre's depth, which the pan and
+    /// pixel-size helpers measure at.
+    #[test]
+    fn tight_framing_keeps_the_target_depth_and_falls_back_to_the_sphere() {
+        let alone = BoundingSphere::new([1.0, 2.0, 3.0], 2.0);
+        let tight = CameraParams { framing: Framing::Tight, yaw: 20.0, ..Default::default() };
+        let a = Camera::framing(&alone, &tight, 64, 48);
+        let b = Camera::framing(&alone, &CameraParams { framing: Framing::Sphere, ..tight }, 64, 48);
+        assert_eq!(a.view, b.view);
+        let bounds = long_box();
+        for projection in [Projection::Perspective, Projection::Ortho] {
+            let params = CameraParams { projection, ..tight };
+            let cam = Camera::framing(&bounds, &params, 64, 48);
+            let centre = cam.view.transform_point3(Vec3::from(bounds.center));
+            let target = cam.view.transform_point3(params.target(&bounds));
+            assert!((centre.z - target.z).abs() < 1e-4, "{projection:?}: {centre} {target}");
+        }
+    }
+
     #[test]
     fn default_view_looks_down_minus_z_at_the_centre() {
-        let bounds = BoundingSphere { center: [1.0, 2.0, 3.0], radius: 2.0 };
+        let bounds = BoundingSphere::new([1.0, 2.0, 3.0], 2.0);
         let cam = Camera::framing(&bounds, &CameraParams::default(), 800, 600);
         let c = cam.view.transform_point3(Vec3::new(1.0, 2.0, 3.0));
         assert!(c.x.abs() < 1e-5 && c.y.abs() < 1e-5 && c.z < 0.0);
@@ -341,7 +463,7 @@ mod tests {
 
     #[test]
     fn pan_moves_the_target_across_the_view_and_keeps_the_depth_range() {
-        let bounds = BoundingSphere { center: [1.0, 2.0, 3.0], radius: 2.0 };
+        let bounds = BoundingSphere::new([1.0, 2.0, 3.0], 2.0);
         for projection in [Projection::Ortho, Projection::Perspective] {
             let base = CameraParams { projection, yaw: 30.0, pitch: 20.0, ..Default::default() };
             let still = Camera::framing(&bounds, &base, 400, 300);
@@ -359,7 +481,7 @@ mod tests {
     /// pixels, or a flipped sign), for both projections.
     #[test]
     fn a_move_by_pixels_moves_the_target_plane_by_that_many_pixels() {
-        let bounds = BoundingSphere { center: [1.0, 2.0, 3.0], radius: 2.0 };
+        let bounds = BoundingSphere::new([1.0, 2.0, 3.0], 2.0);
         let (w, h) = (400u32, 300u32);
         for projection in [Projection::Ortho, Projection::Perspective] {
             let base = CameraParams { projection, yaw: 30.0, pitch: 20.0, zoom: 1.7, ..Default::default() };
@@ -379,7 +501,7 @@ mod tests {
     #[test]
     fn the_model_matrix_takes_the_files_coordinates_to_the_recentred_world_in_f64() {
         let origin = DVec3::new(1.0e6 + 0.123456789, -2.5e6, 3.0e-3);
-        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let bounds = BoundingSphere::new([0.0; 3], 1.0);
         let cam = Camera::framing(&bounds, &CameraParams::default(), 64, 48).for_model_at(origin);
         // The file's point origin + p lands where the recentred mesh's p does.
         let p = DVec3::new(0.25, -0.5, 0.75);
@@ -395,7 +517,7 @@ mod tests {
 
     #[test]
     fn pixel_size_and_view_position_invert_the_projection() {
-        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let bounds = BoundingSphere::new([0.0; 3], 1.0);
         for projection in [Projection::Ortho, Projection::Perspective] {
             let params = CameraParams { projection, ..Default::default() };
             let cam = Camera::framing(&bounds, &params, 400, 300);
@@ -413,7 +535,7 @@ mod tests {
 
     #[test]
     fn ortho_pixel_size_matches_the_projection() {
-        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let bounds = BoundingSphere::new([0.0; 3], 1.0);
         let params = CameraParams { projection: Projection::Ortho, ..Default::default() };
         let cam = Camera::framing(&bounds, &params, 400, 200);
         let s = cam.view_units_per_pixel.unwrap();
@@ -424,7 +546,7 @@ mod tests {
 
     #[test]
     fn pixel_rays_land_on_their_pixels_and_pixel_size_matches_the_rays_spacing() {
-        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let bounds = BoundingSphere::new([0.0; 3], 1.0);
         for projection in [Projection::Ortho, Projection::Perspective] {
             let params = CameraParams { projection, ..Default::default() };
             let (w, h) = (320, 240);

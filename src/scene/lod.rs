@@ -440,7 +440,7 @@ mod tests {
 
     #[test]
     fn perspective_pixels_grow_with_the_near_distance() {
-        let bounds = BoundingSphere { center: [0.0; 3], radius: 1.0 };
+        let bounds = BoundingSphere::new([0.0; 3], 1.0);
         let view = |zoom: f32| View { camera: CameraParams { zoom, ..Default::default() }, width: 800, height: 600 };
         let camera = Camera::framing(&bounds, &view(1.0).camera, 800, 600);
         // A point on the near plane one pixel up from the centre projects one pixel up.

@@ -23,13 +23,25 @@ pub struct Mesh {
 /// sphere, lengths in the shaders) must stay finite in f32, whose largest value is 3.4e38.
 pub const MAX_COORDINATE: f32 = 1e18;
 
-/// The smallest-effort bounding sphere: the box centre and the farthest vertex from it.
-#[derive(Clone, Copy, Debug, serde::Serialize)]
+/// The smallest-effort bounding sphere: the box centre and the farthest vertex from it;
+/// and the vertices themselves, which tight framing fits (camera.rs).
+#[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct BoundingSphere {
     /// The centre.
     pub center: [f32; 3],
     /// The radius.
     pub radius: f32,
+    /// The mesh's positions (shared, not copied, by every clone), for `Framing::Tight`;
+    /// None for a sphere given alone, which tight framing then frames as a sphere.
+    #[serde(skip)]
+    pub points: Option<std::sync::Arc<[Vec3]>>,
+}
+
+impl BoundingSphere {
+    /// A sphere alone, without the points of a mesh.
+    pub fn new(center: [f32; 3], radius: f32) -> BoundingSphere {
+        BoundingSphere { center, radius, points: None }
+    }
 }
 
 impl Mesh {
@@ -80,7 +92,11 @@ impl Mesh {
             .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)));
         let center = if self.positions.is_empty() { Vec3::ZERO } else { (lo + hi) * 0.5 };
         let radius = self.positions.iter().map(|p| p.distance(center)).fold(0.0f32, f32::max);
-        BoundingSphere { center: center.to_array(), radius: if radius > 0.0 { radius } else { 1.0 } }
+        BoundingSphere {
+            center: center.to_array(),
+            radius: if radius > 0.0 { radius } else { 1.0 },
+            points: Some(self.positions.as_slice().into()),
+        }
     }
 
     /// Appends `other` transformed by `transform` (normals by its inverse transpose).

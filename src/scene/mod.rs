@@ -4,6 +4,7 @@ mod accessor;
 pub mod builtin;
 pub mod camera;
 pub mod clean;
+pub mod framing;
 pub mod gather;
 pub mod gltf_loader;
 pub mod light;
@@ -16,7 +17,7 @@ pub mod obj;
 pub mod ply;
 pub mod stl;
 
-pub use camera::{Camera, CameraParams, Projection};
+pub use camera::{Camera, CameraParams, Framing, Projection};
 pub use light::{DirectionalLight, MAX_LIGHTS};
 pub use limits::Limits;
 pub use mesh::{BoundingSphere, Mesh};

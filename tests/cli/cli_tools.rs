@@ -7,7 +7,7 @@ use common::{assert_exit, stderr};
 
 use common::gbshade;
 use std::path::Path;
-use std::process::Output;
+use std::process::{Command, Output};
 
 fn stdout(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
@@ -278,7 +278,7 @@ fn the_embedding_example_renders_and_reports() {
     let example = exe.parent().unwrap().parent().unwrap().join("examples").join("embed");
     let dir = common::output_dir("cli_tools/example");
     let png = dir.join("embed.png");
-    let out = std::process::Command::new(&example)
+    let out = Command::new(&example)
         .args(["builtin:sphere", png.to_str().unwrap()])
         .env("GBSHADE_VALIDATION", "1")
         .env("GBSHADE_QUIET_VALIDATION", "1")
@@ -297,7 +297,7 @@ fn the_paper_figures_example_plots_the_shaders_curves() {
     let example = exe.parent().unwrap().parent().unwrap().join("examples").join("paper_figures");
     let dir = common::output_dir("cli_tools/paper_figures");
     let png = dir.join("fig6.png");
-    let out = std::process::Command::new(&example)
+    let out = Command::new(&example)
         .args(["fig6", png.to_str().unwrap()])
         .env("GBSHADE_VALIDATION", "1")
         .env("GBSHADE_QUIET_VALIDATION", "1")
@@ -310,6 +310,118 @@ fn the_paper_figures_example_plots_the_shaders_curves() {
     assert!(image.pixels().any(|p| p.0[0] > 150 && p.0[1] < 100 && p.0[2] < 100), "no red curve");
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(png.with_extension("json")).unwrap()).unwrap();
     assert_eq!(json["alphas"].as_array().unwrap().len(), 7);
-    let out = std::process::Command::new(&example).arg("fig7").output().unwrap();
+    let out = Command::new(&example).arg("fig7").output().unwrap();
     assert_eq!(out.status.code(), Some(2), "an unknown figure is a usage error");
+}
+
+/// The arguments tools/fetch-models passes tools/mesh2glb.py for CGAL's `file` (the flags
+/// before the input), from the script itself.
+fn fetch_models_flags(file: &str) -> Vec<String> {
+    let script = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tools/fetch-models")).unwrap();
+    let line = script
+        .lines()
+        .find(|l| l.starts_with("convert ") && l.contains(&format!("/{file}\"")) && !l.contains("--triangles"))
+        .unwrap_or_else(|| panic!("tools/fetch-models converts no {file}"));
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let input = words.iter().position(|w| w.contains(file)).unwrap();
+    words[1..input].iter().map(|w| w.to_string()).collect()
+}
+
+/// An OFF file of an L, two boxes, built in a frame whose front (the side it reads from)
+/// is `front` and whose up is +Y: the bar on the reader's left, the foot along the bottom
+/// toward the reader's right.
+fn l_shape_off(front: glam::Vec3) -> String {
+    // Seen from `front` with +Y up, the reader's right is Y x front.
+    let right = glam::Vec3::Y.cross(front);
+    let place = |u: f32, v: f32, w: f32| right * u + glam::Vec3::Y * v + front * w;
+    let (mut vertices, mut faces) = (Vec::new(), Vec::new());
+    for (u0, u1, v0, v1) in [(-1.0f32, -0.5, 0.0, 3.0), (-1.0, 1.0, 0.0, 0.5)] {
+        let base = vertices.len();
+        for i in 0..8 {
+            let u = if i & 1 == 0 { u0 } else { u1 };
+            let v = if i & 2 == 0 { v0 } else { v1 };
+            let w = if i & 4 == 0 { -0.25 } else { 0.25 };
+            vertices.push(place(u, v, w));
+        }
+        // Each side's corners counter-clockwise from outside, in the (u, v, w) frame
+        // (right-handed: u x v = w); the turn to the file's frame is a rotation.
+        for f in [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]] {
+            faces.push(format!("4 {} {} {} {}", base + f[0], base + f[1], base + f[2], base + f[3]));
+        }
+    }
+    let mut text = format!("OFF\n{} {} 0\n", vertices.len(), faces.len());
+    for p in vertices {
+        text += &format!("{} {} {}\n", p.x, p.y, p.z);
+    }
+    text + &faces.join("\n") + "\n"
+}
+
+/// The mean column of the covered pixels in the top and in the bottom quarter of rows of a
+/// transparent-background PNG.
+fn top_and_bottom_columns(png: &Path) -> (f32, f32) {
+    let image = image::open(png).unwrap().to_rgba8();
+    let (w, h) = image.dimensions();
+    let (mut ys, mut covered) = (Vec::new(), Vec::new());
+    for (x, y, p) in image.enumerate_pixels() {
+        if p.0[3] > 0 {
+            ys.push(y);
+            covered.push((x, y));
+        }
+    }
+    assert!(!covered.is_empty(), "{}: nothing covered ({w}x{h})", png.display());
+    let (top, bottom) = (*ys.iter().min().unwrap(), *ys.iter().max().unwrap());
+    let quarter = (bottom - top) / 4;
+    let mean = |keep: &dyn Fn(u32) -> bool| {
+        let xs: Vec<f32> = covered.iter().filter(|(_, y)| keep(*y)).map(|(x, _)| *x as f32).collect();
+        xs.iter().sum::<f32>() / xs.len() as f32
+    };
+    (mean(&|y| y <= top + quarter), mean(&|y| y >= bottom - quarter))
+}
+
+/// The armadillo is seen from the front at the defaults: tools/mesh2glb.py, with the flags
+/// tools/fetch-models gives CGAL's armadillo.off (whose front faces -Z), turns an L built
+/// facing -Z so that it reads at gbshade's default camera (the foot to the right of the
+/// bar); and --front turns each of its four fronts onto +Z. Catches fetch-models without
+/// --front -z for the armadillo (the L is seen from behind, mirrored), a mirror instead of
+/// a turn in mesh2glb.py (z -> -z keeps x: mirrored too; and its winding would face the
+/// L inside out), and a quarter turn the wrong way (the L seen edge on) (each seen failing).
+/// Needs python3 (tools/setup-debian).
+#[test]
+fn converted_models_face_the_default_camera() {
+    let dir = common::output_dir("cli_tools/front");
+    let convert = |front: glam::Vec3, flags: &[String], name: &str| {
+        let off = dir.join(format!("{name}.off"));
+        let glb = dir.join(format!("{name}.glb"));
+        std::fs::write(&off, l_shape_off(front)).unwrap();
+        let out = Command::new("python3")
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tools/mesh2glb.py"))
+            .args(flags)
+            .args([off.to_str().unwrap(), glb.to_str().unwrap()])
+            .output()
+            .expect("run tools/mesh2glb.py (python3)");
+        assert!(out.status.success(), "mesh2glb.py {flags:?}: {}", stderr(&out));
+        let png = dir.join(format!("{name}.png"));
+        let out = gbshade(&[
+            "render",
+            glb.to_str().unwrap(),
+            "--size",
+            "64x64",
+            "--background",
+            "0,0,0,0",
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{name}: {}", stderr(&out));
+        let (top, bottom) = top_and_bottom_columns(&png);
+        assert!(
+            bottom > top + 3.0,
+            "{name}: the L does not read from the front (bar at column {top}, foot at {bottom})"
+        );
+    };
+    convert(glam::Vec3::NEG_Z, &fetch_models_flags("armadillo.off"), "armadillo-frame");
+    for (axis, front) in
+        [("z", glam::Vec3::Z), ("-z", glam::Vec3::NEG_Z), ("x", glam::Vec3::X), ("-x", glam::Vec3::NEG_X)]
+    {
+        convert(front, &["--front".to_string(), axis.to_string()], &format!("front{axis}"));
+    }
 }

@@ -12,6 +12,7 @@ mod column_strips;
 mod determinism;
 mod floor;
 mod frame_memory;
+mod framing;
 mod gbuffer_orientation;
 mod gbuffer_sphere;
 mod hostile_params;
