@@ -384,7 +384,8 @@ fn top_and_bottom_columns(png: &Path) -> (f32, f32) {
 /// bar); and --front turns each of its four fronts onto +Z. Catches fetch-models without
 /// --front -z for the armadillo (the L is seen from behind, mirrored), a mirror instead of
 /// a turn in mesh2glb.py (z -> -z keeps x: mirrored too; and its winding would face the
-/// L inside out), and a quarter turn the wrong way (the L seen edge on) (each seen failing).
+/// L inside out), and a quarter turn the wrong way (the L seen from behind) (each seen
+/// failing).
 /// Needs python3 (tools/setup-debian).
 #[test]
 fn converted_models_face_the_default_camera() {

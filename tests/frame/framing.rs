@@ -24,16 +24,16 @@ fn covered_box(out: &gbshade::RenderOutput) -> ([u32; 2], [u32; 2]) {
 
 /// A standing cylinder (its height limits a square image) and a torus seen from above
 /// (its width limits a tall one), each from an oblique side, perspective and orthographic:
-/// tight framing's covered box touches both edges of the limiting axis within a pixel and
-/// stays inside the other; the sphere's leaves over two pixels each side. Catches the
-/// renderer framing the sphere under --framing tight (a mesh's bounds without its points)
-/// and a swapped aspect (seen failing); an overflow past the edges, which a covered box
-/// cannot see, is scene/camera.rs's unit test's.
+/// tight framing's covered box touches both edges of the limiting axis within a pixel; the
+/// sphere's covers at least 3 pixels less of it. Catches the renderer framing the sphere
+/// under --framing tight (a mesh's bounds without its points): those are the sphere's
+/// renders, which miss an edge (the cylinder's 5..=45 of 48 in perspective); an overflow
+/// past the edges, which a covered box cannot see, is scene/camera.rs's unit test's.
 #[test]
 fn tight_framing_reaches_the_edges_along_the_limiting_axis() {
     let mut renderer = common::renderer();
     let cases: [(&str, Mesh, (u32, u32), f32); 2] = [
-        ("cylinder", builtin::cylinder(0.3, 2.0, 24), (48, 48), 15.0),
+        ("cylinder", builtin::cylinder(0.4, 1.6, 24), (48, 48), 15.0),
         ("torus", builtin::torus(1.0, 0.3, 32, 12), (40, 56), 50.0),
     ];
     for (name, mesh, (w, h), pitch) in cases {
@@ -53,8 +53,8 @@ fn tight_framing_reaches_the_edges_along_the_limiting_axis() {
             assert!(lo[k] <= 1 && hi[k] + 2 >= size[k], "{what}: axis {k} covers {}..={} of {}", lo[k], hi[k], size[k]);
             let (slo, shi) = covered_box(&common::render(&mut renderer, &mesh, &params(Framing::Sphere)));
             assert!(
-                slo[k] > 2 && shi[k] + 3 < size[k],
-                "{what}: the sphere's framing covers {}..={} of {}",
+                shi[k] - slo[k] + 3 < hi[k] - lo[k],
+                "{what}: the sphere's framing covers {}..={} of {}, as much as tight framing",
                 slo[k],
                 shi[k],
                 size[k]
