@@ -380,9 +380,10 @@ mod tests {
 
     /// Tight framing puts every point inside the image and, along the limiting axis, the
     /// outermost points on both edges (NDC -1 and +1), for both projections, wide and tall
-    /// images and several sides; the sphere's framing leaves a margin. Catches the
-    /// perspective fit without the depth term (a box's near corners overflow the edges),
-    /// a sign flipped in it, and the aspect applied to the wrong axis (both seen failing).
+    /// images and several sides; the sphere's framing leaves a margin. Catches a sign
+    /// flipped in the perspective fit's depth term (min(a + t c): the near corners overflow,
+    /// -1.47 at 400x200) and the orthographic width divided by the aspect the wrong way
+    /// (the limiting axis spans -0.25..0.25), both seen failing.
     #[test]
     fn tight_framing_touches_the_edges_along_the_limiting_axis() {
         let bounds = long_box();
