@@ -27,7 +27,8 @@ fn covered_box(out: &gbshade::RenderOutput) -> ([u32; 2], [u32; 2]) {
 /// tight framing's covered box touches both edges of the limiting axis within a pixel; the
 /// sphere's covers at least 3 pixels less of it. Catches the renderer framing the sphere
 /// under --framing tight (a mesh's bounds without its points): those are the sphere's
-/// renders, which miss an edge (the cylinder's 5..=45 of 48 in perspective); an overflow
+/// renders, which miss an edge (the cylinder's 5..=45 of 48 in perspective; seen failing
+/// with the points left out of Mesh::bounds); an overflow
 /// past the edges, which a covered box cannot see, is scene/camera.rs's unit test's.
 #[test]
 fn tight_framing_reaches_the_edges_along_the_limiting_axis() {
