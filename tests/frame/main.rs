@@ -13,6 +13,7 @@ mod determinism;
 mod floor;
 mod frame_graph;
 mod frame_memory;
+mod framing;
 mod gbuffer_orientation;
 mod gbuffer_sphere;
 mod hostile_params;
