@@ -88,8 +88,9 @@ pub struct FrameInputs<'a> {
     pub read_linear_color: bool,
     /// The shading pipeline for this frame's style, technique and layout (ShadePass::prepare).
     pub shading: vk::Pipeline,
-    /// The window's acquired swapchain image, when the frame is shown (`gbshade view`).
-    pub present: Option<&'a Image>,
+    /// The window's acquired swapchain image and the part of it the frame fills, when
+    /// the frame is shown (`gbshade view`).
+    pub present: Option<Present<'a>>,
     /// What the viewer draws over the window's image after the present blit (its panel).
     pub panel: Option<&'a dyn Overlay>,
     /// A one-pixel readback of every target written instead of the whole-image copies
@@ -99,6 +100,17 @@ pub struct FrameInputs<'a> {
     /// nobody on the host reads (shown in the window, or timed as `render`'s frame rate
     /// by `Renderer::render_unread`).
     pub readback: bool,
+}
+
+/// Where a shown frame goes: the window's acquired image, and the rectangle of it the
+/// frame fills (`gbshade view`'s 3D view: the part of the window beside its panel, the
+/// frame rendered at that size, so the window shows `render`'s pixels there).
+#[derive(Clone, Copy)]
+pub struct Present<'a> {
+    /// The swapchain image.
+    pub image: &'a Image,
+    /// The rectangle of it the colour image is blitted to.
+    pub area: vk::Rect2D,
 }
 
 /// Draws over the window's image, inside a dynamic rendering of it (colour attachment,
@@ -237,12 +249,12 @@ pub fn record(rec: &mut Recorder, passes: &Passes, t: &Targets, inputs: &FrameIn
     // The viewer's step: the colour image to the window's image, its old contents
     // discarded (the acquire's semaphore, waited for before this, orders it after the
     // presentation engine's read), then handed to the present.
-    if let Some(window) = inputs.present {
+    if let Some(Present { image: window, area }) = inputs.present {
         rec.discard(&[(window, sync::BLIT_WRITE)]);
         rec.to(&[(color, sync::BLIT_READ), (window, sync::BLIT_WRITE)]);
         let bound = [(Slot::read("color"), color, sync::BLIT_READ), (Slot::write("window"), window, sync::BLIT_WRITE)];
         let gpu = rec.gpu;
-        rec.viewer_pass("present", "blit", &bound, |cmd| blit(gpu, cmd, color, window))?;
+        rec.viewer_pass("present", "blit", &bound, |cmd| blit(gpu, cmd, color, window, area))?;
         // The viewer's panel over the blitted image, blended onto it (where the window's
         // images can be drawn into: they have a view).
         if let Some(panel) = inputs.panel.filter(|_| window.view != vk::ImageView::null()) {
@@ -318,18 +330,20 @@ fn record_probe(rec: &mut Recorder, targets: &[&Target2d], probe: &PixelProbe) {
     rec.buffers_to(&[(probe.buffer, sync::HOST_READ)]);
 }
 
-/// Blits the whole of `from` (TRANSFER_SRC_OPTIMAL) onto the whole of `to`
+/// Blits the whole of `from` (TRANSFER_SRC_OPTIMAL) onto the rectangle `area` of `to`
 /// (TRANSFER_DST_OPTIMAL): the codes as they are where both are sRGB and the same size
 /// (nearest); filtered where the sizes differ (`--supersample`, approximated on screen).
-fn blit(gpu: &Gpu, cmd: vk::CommandBuffer, from: &Image, to: &Image) {
+fn blit(gpu: &Gpu, cmd: vk::CommandBuffer, from: &Image, to: &Image, area: vk::Rect2D) {
     let corner = |e: vk::Extent2D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: 1 };
     let layers = vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1);
+    let (x, y) = (area.offset.x, area.offset.y);
+    let (w, h) = (area.extent.width as i32, area.extent.height as i32);
     let region = vk::ImageBlit::default()
         .src_subresource(layers)
         .src_offsets([vk::Offset3D::default(), corner(from.extent)])
         .dst_subresource(layers)
-        .dst_offsets([vk::Offset3D::default(), corner(to.extent)]);
-    let filter = if from.extent == to.extent { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+        .dst_offsets([vk::Offset3D { x, y, z: 0 }, vk::Offset3D { x: x + w, y: y + h, z: 1 }]);
+    let filter = if from.extent == area.extent { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
     unsafe {
         gpu.device.cmd_blit_image(
             cmd,

@@ -106,8 +106,9 @@ impl FrameSlot {
 /// Where a recorded frame goes besides its targets, and what the host reads of it.
 #[derive(Clone, Copy, Default)]
 struct FrameUse<'a> {
-    /// The window's swapchain image the colour is blitted to (gbshade view).
-    window: Option<&'a crate::gpu::Image>,
+    /// The window's swapchain image and the rectangle of it the colour is blitted to
+    /// (gbshade view).
+    window: Option<crate::frame::Present<'a>>,
     /// The viewer's panel, drawn over the window's image after the blit.
     panel: Option<&'a dyn crate::frame::Overlay>,
     /// A one-pixel probe at this pixel (the passes' resolution) instead of the readback.
@@ -276,16 +277,20 @@ impl Renderer {
         acquired: vk::Semaphore,
         rendered: vk::Semaphore,
     ) -> Result<(FrameTimes, FrameListing)> {
+        let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent: window.extent };
+        let window = crate::frame::Present { image: window, area: whole };
         self.render_to_window_with(mesh, params, window, None, acquired, rendered)
     }
 
-    /// `render_to_window` with the viewer's `panel` drawn over the window's image after the
-    /// present blit (frame.rs), in a viewer scope of its own ("panel").
+    /// `render_to_window` into the rectangle `window.area` of the window's image (the
+    /// frame is `params`' size: the viewer's 3D view beside its panel), with the viewer's
+    /// `panel` drawn over the window's image after the present blit (frame.rs), in a
+    /// viewer scope of its own ("panel").
     pub fn render_to_window_with(
         &mut self,
         mesh: &GpuMesh,
         params: &RenderParams,
-        window: &crate::gpu::Image,
+        window: crate::frame::Present,
         panel: Option<&dyn crate::frame::Overlay>,
         acquired: vk::Semaphore,
         rendered: vk::Semaphore,

@@ -51,7 +51,8 @@ impl Xvfb {
 
     pub fn command(&self, program: &str) -> Command {
         let mut c = Command::new(program);
-        c.env("DISPLAY", &self.display);
+        // Only this X server: winit would take a Wayland compositor the test runs beside.
+        c.env("DISPLAY", &self.display).env_remove("WAYLAND_DISPLAY");
         c
     }
 }

@@ -160,7 +160,7 @@ pub fn run(options: Options) -> Result<Finished, Error> {
 /// device opened with its surface extensions.
 pub fn open(device: Option<String>) -> Result<(EventLoop<()>, Renderer), Error> {
     let event_loop = EventLoop::new().map_err(|e| {
-        Error::Device(format!("gbshade view cannot open the display: {e} (this build draws through X11)"))
+        Error::Device(format!("gbshade view cannot open the display: {e} (this build draws through X11 or Wayland)"))
     })?;
     let display = event_loop.display_handle().map_err(|e| Error::Device(format!("the display: {e}")))?.as_raw();
     let extensions = ash_window::enumerate_required_extensions(display)
@@ -241,6 +241,16 @@ pub fn run_on(event_loop: EventLoop<()>, renderer: Renderer, options: Options) -
     Ok(Finished { frame_ends, frame_ms, present_ms, panel_ms, params, mesh: levels.into_mesh(), renderer })
 }
 
+/// The 3D view's rectangle of a window of `extent` (physical pixels): the whole window,
+/// or with the panel shown the part at its left that the panel's column leaves (at least
+/// one pixel wide). The frame renders at this size, so the camera's aspect and centre are
+/// the view's, and screenshots, the probe and the inspector see the pixels shown.
+pub(super) fn view_area(extent: ash::vk::Extent2D, panel: bool, scale: f64) -> ash::vk::Rect2D {
+    let column = if panel { panel::column(scale) } else { 0 };
+    let width = extent.width.saturating_sub(column).max(1);
+    ash::vk::Rect2D { offset: ash::vk::Offset2D::default(), extent: ash::vk::Extent2D { width, height: extent.height } }
+}
+
 /// Fails unless `mesh` and a frame of `params` (its own technique, layout and
 /// supersampling) fit the GPU's memory in one piece: `render` tiles a frame that does not,
 /// the window does not.
@@ -288,9 +298,17 @@ impl App {
     }
 
     fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<(), Error> {
-        let size = PhysicalSize::new(self.params.width, self.params.height);
+        // --size is the 3D view's: the window is wider by the panel's column while it is
+        // shown (the scale factor known once the window exists: asked again if it differs).
+        let scale = event_loop.primary_monitor().map_or(1.0, |m| m.scale_factor());
+        let column = |scale: f64| if self.show_panel { panel::column(scale) } else { 0 };
+        let size = PhysicalSize::new(self.params.width + column(scale), self.params.height);
         let attributes = Window::default_attributes().with_title("gbshade view").with_inner_size(size);
         let window = event_loop.create_window(attributes).map_err(|e| Error::Device(format!("a window: {e}")))?;
+        if column(window.scale_factor()) != column(scale) {
+            let size = PhysicalSize::new(self.params.width + column(window.scale_factor()), self.params.height);
+            let _ = window.request_inner_size(size);
+        }
         let display = window.display_handle().map_err(|e| Error::Device(format!("the display: {e}")))?.as_raw();
         let handle = window.window_handle().map_err(|e| Error::Device(format!("the window: {e}")))?.as_raw();
         let surface = self.renderer.gpu().create_surface(display, handle)?;
@@ -333,8 +351,10 @@ impl App {
             }
         };
         let sc = &live.swapchain;
-        self.params.width = sc.extent.width;
-        self.params.height = sc.extent.height;
+        // The frame is the 3D view's size: the part of the window beside the panel.
+        let area = view_area(sc.extent, self.show_panel && live.panel.is_some(), live.window.scale_factor());
+        self.params.width = area.extent.width;
+        self.params.height = area.extent.height;
         if self.levels.select(&self.params) && !self.options.quiet {
             eprintln!("gbshade: view: {}", self.levels.line());
         }
@@ -345,12 +365,8 @@ impl App {
             lighting.style.style = self.inspector.lighting();
             lighting.lod = self.levels.lod();
             let command = command_line::render_command(&self.options.model, &lighting);
-            let column = match (self.show_panel, &live.panel) {
-                (true, Some(_)) => (panel::WIDTH * live.window.scale_factor() as f32).ceil() as u32,
-                _ => 0,
-            };
-            let area = (0, 0, size.width.saturating_sub(column), size.height);
-            thumbnails.update(&mut self.renderer, self.levels.mesh(), &lighting, &command, area)?;
+            let cells = (area.offset.x as u32, area.offset.y as u32, area.extent.width, area.extent.height);
+            thumbnails.update(&mut self.renderer, self.levels.mesh(), &lighting, &command, cells)?;
         }
         let overlay = self.show_panel || self.thumbnails.is_some();
         // The panel first: what it changed is this frame's state.
@@ -391,8 +407,9 @@ impl App {
         let panel = live.panel.as_ref().filter(|_| overlay).map(|p| p as &dyn gbshade::frame::Overlay);
         let (image, acquired, rendered) =
             (&sc.images[index as usize], sc.acquired_semaphore(), sc.rendered_semaphore(index));
+        let window = gbshade::frame::Present { image, area };
         let (times, listing) =
-            self.renderer.render_to_window_with(self.levels.mesh(), &self.params, image, panel, acquired, rendered)?;
+            self.renderer.render_to_window_with(self.levels.mesh(), &self.params, window, panel, acquired, rendered)?;
         if let Some(panel) = live.panel.as_mut().filter(|_| overlay) {
             panel.finish()?;
         }

@@ -22,6 +22,12 @@ use winit::window::Window;
 /// The panel's width, points.
 pub const WIDTH: f32 = 330.0;
 
+/// The panel's column in physical pixels at `scale` (pixels a point): what it takes of
+/// the window's width, the 3D view having the rest (app::view_area).
+pub fn column(scale: f64) -> u32 {
+    (WIDTH * scale as f32).ceil() as u32
+}
+
 /// What the panel asked for in one frame.
 #[derive(Default)]
 pub struct Asked {
@@ -182,11 +188,21 @@ impl Panel {
         };
         let textures = &self.thumbnail_textures;
         let picked = &mut asked.picked;
+        let (size, scale) = (window.inner_size(), window.scale_factor());
         let mut output = self.ctx.run_ui(raw, |ui| {
             if !side {
                 draw_thumbnails(ui, &cells, textures, picked);
                 return;
             }
+            // The column the 3D view leaves (app::view_area), filled behind the panel: at a
+            // fractional scale egui's panel may start a part of a pixel right of it.
+            let ppp = ui.ctx().pixels_per_point();
+            let left = size.width.saturating_sub(column(scale)).max(1) as f32 / ppp;
+            let behind = egui::Rect::from_min_max(
+                egui::pos2(left, 0.0),
+                egui::pos2(size.width as f32 / ppp, size.height as f32 / ppp),
+            );
+            ui.ctx().layer_painter(egui::LayerId::background()).rect_filled(behind, 0.0, ui.visuals().panel_fill);
             let inner = egui::Panel::right("gbshade panel").exact_size(WIDTH).resizable(false).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("gbshade view");
@@ -227,7 +243,6 @@ impl Panel {
         let clip = self.rect.unwrap_or(egui::Rect::NOTHING);
         // An open combo box's entries (`--FLAG=CHOICE`) float over the window, maybe
         // beyond the column: those in the window count.
-        let size = window.inner_size();
         let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(size.width as f32, size.height as f32));
         self.placed = placed
             .into_iter()

@@ -88,6 +88,16 @@ impl App {
         }
     }
 
+    /// Whether window pixel `at` lies in the 3D view (not on the panel's column).
+    pub(super) fn in_view(&self, at: PhysicalPosition<f64>) -> bool {
+        let Some(live) = &self.live else { return false };
+        let size = live.window.inner_size();
+        let extent = ash::vk::Extent2D { width: size.width, height: size.height };
+        let area = super::view_area(extent, self.show_panel && live.panel.is_some(), live.window.scale_factor());
+        let (x, y) = (at.x - area.offset.x as f64, at.y - area.offset.y as f64);
+        x >= 0.0 && y >= 0.0 && x < area.extent.width as f64 && y < area.extent.height as f64
+    }
+
     pub(super) fn moved(&mut self, position: PhysicalPosition<f64>) {
         let (dx, dy) = ((position.x - self.cursor.x) as f32, (position.y - self.cursor.y) as f32);
         self.cursor = position;
@@ -185,8 +195,10 @@ impl ApplicationHandler for App {
                 if state == ElementState::Released {
                     self.input_seen();
                 }
+                // A press on the panel's column is the panel's, whether or not a widget
+                // took it: only a press in the 3D view starts a drag of the camera.
                 self.drag = match state {
-                    ElementState::Pressed if !used => Some((button, self.cursor)),
+                    ElementState::Pressed if !used && self.in_view(self.cursor) => Some((button, self.cursor)),
                     _ => None,
                 };
                 Ok(())
@@ -195,7 +207,7 @@ impl ApplicationHandler for App {
                 self.moved(position);
                 Ok(())
             }
-            WindowEvent::MouseWheel { .. } if used => Ok(()),
+            WindowEvent::MouseWheel { .. } if used || !self.in_view(self.cursor) => Ok(()),
             WindowEvent::MouseWheel { delta, .. } => {
                 let lines = match delta {
                     MouseScrollDelta::LineDelta(_, y) => y,

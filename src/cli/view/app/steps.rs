@@ -40,10 +40,17 @@ impl App {
                     changed = true;
                 }
                 Step::Resize(w, h) => {
+                    // The 3D view's size, as --size: the window is wider by the panel's
+                    // column while it is shown.
                     let Some(live) = &self.live else { continue };
-                    if live.window.inner_size() != PhysicalSize::new(w, h) {
-                        let _ = live.window.request_inner_size(PhysicalSize::new(w, h));
-                        self.waiting_size = Some((w, h));
+                    let column = match self.show_panel && live.panel.is_some() {
+                        true => super::super::panel::column(live.window.scale_factor()),
+                        false => 0,
+                    };
+                    let size = PhysicalSize::new(w + column, h);
+                    if live.window.inner_size() != size {
+                        let _ = live.window.request_inner_size(size);
+                        self.waiting_size = Some((size.width, size.height));
                     }
                 }
                 Step::Screenshot(path) => self.screenshot(Path::new(&path)).map_err(at)?,
