@@ -314,21 +314,18 @@ fn read_panel(viewer: &Viewer) -> (Rect, Vec<(String, Rect)>) {
     (panel.expect("a panel line"), widgets)
 }
 
-/// The largest channel difference of two captures of one size, outside and inside `rect`.
+/// A capture `a` of the window against `b`, an image of the 3D view (a render at its
+/// size, which lies at the window's top left, beside the panel): the largest channel
+/// difference over the view, and the contrast inside the panel's `rect` of `a` (its
+/// largest channel value less its smallest: text on the panel's fill when it is drawn).
 fn difference_around(a: &(u32, u32, Vec<u8>), b: &(u32, u32, Vec<u8>), rect: Rect) -> (u8, u8) {
-    assert_eq!((a.0, a.1), (b.0, b.1), "sizes");
-    let (mut outside, mut inside) = (0u8, 0u8);
-    for (i, (x, y)) in a.2.iter().zip(&b.2).enumerate() {
-        let p = (i / 3) as u32;
-        let (px, py) = ((p % a.0) as f32 + 0.5, (p / a.0) as f32 + 0.5);
-        let within = px >= rect[0] && px < rect[0] + rect[2] && py >= rect[1] && py < rect[1] + rect[3];
-        let d = x.abs_diff(*y);
-        if within {
-            inside = inside.max(d);
-        } else {
-            outside = outside.max(d);
-        }
-    }
+    assert!(a.0 >= b.0 && a.1 == b.1, "the view {}x{} in a window {}x{}", b.0, b.1, a.0, a.1);
+    let outside = max_difference(&crop(a, (0, 0, b.0, b.1)), b).unwrap();
+    let x0 = (rect[0].max(0.0) as u32).min(a.0);
+    let w = ((rect[0] + rect[2]) as u32).min(a.0) - x0;
+    let (y0, h) = (rect[1].max(0.0) as u32, (rect[3] as u32).min(a.1));
+    let panel = crop(a, (x0, y0, w, h.min(a.1 - y0)));
+    let inside = panel.2.iter().max().unwrap_or(&0) - panel.2.iter().min().unwrap_or(&0);
     (outside, inside)
 }
 
@@ -355,9 +352,9 @@ fn the_panel_covers_its_rect_only_and_a_click_on_it_changes_the_view() {
     let viewer = Viewer::start(&x, &args);
     let window = viewer.window();
     let (rect, widgets) = read_panel(&viewer);
-    assert!(rect[2] > 100.0 && rect[0] + rect[2] <= 640.0 && rect[3] >= 719.0, "a column at the right: {rect:?}");
+    assert!(rect[2] > 100.0 && rect[0] >= 640.0 && rect[3] >= 719.0, "a column right of the view: {rect:?}");
     let render = render_printed("gbshade render builtin:relief --size 640x720", &out.join("render.png"));
-    // Outside the panel the window is the render (1/255: the tolerance of the window test);
+    // Beside the panel the window is the render (1/255: the tolerance of the window test);
     // inside it, the panel's widgets.
     let shown = capture_until(&x, &window, |c| difference_around(c, &render, rect).0 <= 1);
     let (outside, inside) = difference_around(&shown, &render, rect);
@@ -367,13 +364,15 @@ fn the_panel_covers_its_rect_only_and_a_click_on_it_changes_the_view() {
     for flag in ["--camera", "--yaw", "--zoom"] {
         assert!(widgets.iter().any(|(n, _)| n == flag), "no widget for {flag}: {widgets:?}");
     }
-    // F1 hides the panel: then the whole window is the render, so the panel changed only its rect.
+    // F1 hides the panel: then the whole window is the view, render at the window's size.
     xdotool(&x, &["windowfocus", "--sync", &window]);
     xdotool(&x, &["key", "F1"]);
-    let diff = window_matches(&x, &window, &render);
+    let width = shown.0;
+    let whole = render_printed(&format!("gbshade render builtin:relief --size {width}x720"), &out.join("whole.png"));
+    let diff = window_matches(&x, &window, &whole);
     assert!(diff.is_some_and(|d| d <= 1), "the window without the panel against render: {diff:?}");
     xdotool(&x, &["key", "F1"]);
-    capture_until(&x, &window, |c| difference_around(c, &render, rect).1 > 64);
+    capture_until(&x, &window, |c| difference_around(c, &render, rect).0 <= 1);
     // A click on the zoom slider's rail (its left part; the number box is at its right)
     // sets the zoom: the view outside the panel changes, and C prints the new --zoom.
     let zoom = widgets.iter().find(|(n, _)| n == "--zoom").unwrap().1;
@@ -1138,4 +1137,101 @@ fn a_viewer_trace_holds_every_frame_shown_with_the_viewers_steps_after_it() {
         assert!(steps[0].ts >= f.slice.end - 1.5e-3, "the present follows the frame");
         assert!(steps[1].end <= wait.end + slack, "the panel's step ends before the wait does");
     }
+}
+
+/// The centre (x, y) of the pixels of `image` inside `rect` (x, y, w, h) that differ from
+/// the background (the image's top-left pixel) by more than 8/255 on some channel.
+fn model_centre(image: &(u32, u32, Vec<u8>), (x0, y0, w, h): (u32, u32, u32, u32)) -> (f64, f64) {
+    let background = &image.2[..3];
+    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
+    for y in y0..y0 + h {
+        for x in x0..x0 + w {
+            let p = &image.2[3 * (y * image.0 + x) as usize..][..3];
+            if p.iter().zip(background).any(|(a, b)| a.abs_diff(*b) > 8) {
+                (sx, sy, n) = (sx + x as f64 + 0.5, sy + y as f64 + 0.5, n + 1.0);
+            }
+        }
+    }
+    assert!(n > 100.0, "no model in {:?}", (x0, y0, w, h));
+    (sx / n, sy / n)
+}
+
+/// The 3D view is the part of the window beside the panel: `--size` is its size (the
+/// window is wider by the panel's column), the model is framed and centred in it and it is
+/// `gbshade render` of the printed command there, pixel for pixel; a drag that starts on
+/// the panel (the pointer just moved there, no frame drawn since) leaves the camera alone
+/// while one in the view orbits; F1 gives the view the whole window and F1 again the panel
+/// its column back.
+///
+/// Mutations it is built to catch (not yet run: this session's build took 26 minutes, so
+/// no mutant was built; the lead's report says so): the blit into the whole window
+/// instead of the area (frame.rs's `blit` given `to.extent`: the model's centre at the
+/// window's centre); the frame at the window's size (view_area ignoring the panel: the
+/// model centred behind the panel); the press on the panel starting a camera drag
+/// (input.rs's `in_view` check dropped: the drag printed a --yaw); F1 not giving the view
+/// the whole window (view_area's `panel` true regardless: --size stays 200x150).
+#[test]
+fn the_model_is_framed_beside_the_panel_a_drag_on_the_panel_moves_nothing_and_f1_toggles() {
+    let x = Xvfb::start();
+    let out = dir("view-area");
+    let script = out.join("area.txt");
+    std::fs::write(&script, "wait 2\nprint-panel\nprint-command\n").unwrap();
+    let viewer = Viewer::start(&x, &["builtin:sphere", "--size", "200x150", "--script", script.to_str().unwrap()]);
+    let window = viewer.window();
+    let (rect, _) = read_panel(&viewer);
+    let command = viewer.next_stdout();
+    assert!(command.contains("--size 200x150"), "--size is the view's: {command}");
+    let whole = capture(&x, &window);
+    assert!(whole.0 >= 200 + 300 && whole.1 == 150, "the window is wider by the panel: {}x{}", whole.0, whole.1);
+    assert!(rect[0] >= 200.0 && rect[0] + rect[2] <= whole.0 as f32, "the panel beside the view: {rect:?}");
+    let view = (0, 0, 200, 150);
+    let render = render_printed(&command, &out.join("start.png"));
+    let shown = capture_until(&x, &window, |c| max_difference(&crop(c, view), &render).is_some_and(|d| d <= 1));
+    let diff = max_difference(&crop(&shown, view), &render);
+    assert!(diff.is_some_and(|d| d <= 1), "the view against render of {command}: {diff:?}");
+    let (cx, cy) = model_centre(&shown, view);
+    assert!((cx - 100.0).abs() < 1.0 && (cy - 75.0).abs() < 1.0, "the model's centre at ({cx}, {cy})");
+
+    // A drag that starts on the panel (its lower left, the pointer arriving from the view
+    // just before the press) and ends in the view: the panel's, not the camera's.
+    xdotool(&x, &["windowfocus", "--sync", &window]);
+    let on_panel = ((rect[0] + 20.0) as i32).to_string();
+    xdotool(&x, &["mousemove", "--window", &window, "150", "140"]);
+    xdotool(&x, &["mousemove", "--window", &window, &on_panel, "140"]);
+    xdotool(&x, &["mousedown", "1"]);
+    xdotool(&x, &["mousemove", "--window", &window, "120", "120"]);
+    xdotool(&x, &["mousemove", "--window", &window, "60", "100"]);
+    xdotool(&x, &["mouseup", "1"]);
+    xdotool(&x, &["mousemove", "--window", &window, "100", "75"]);
+    xdotool(&x, &["key", "c"]);
+    let after = viewer.next_stdout();
+    assert!(!after.contains("--yaw") && !after.contains("--pitch"), "a drag on the panel turned the camera: {after}");
+    // The same drag in the view orbits.
+    xdotool(&x, &["mousemove", "--window", &window, "60", "75"]);
+    xdotool(&x, &["mousedown", "1"]);
+    xdotool(&x, &["mousemove", "--window", &window, "100", "75"]);
+    xdotool(&x, &["mouseup", "1"]);
+    xdotool(&x, &["key", "c"]);
+    let orbited = viewer.next_stdout();
+    assert!(orbited.contains("--yaw -20"), "a drag in the view orbits: {orbited}");
+
+    // F1: the whole window is the view, framed and centred there; F1 again: the column.
+    xdotool(&x, &["key", "F1"]);
+    xdotool(&x, &["key", "c"]);
+    let full = viewer.next_stdout();
+    let size = format!("--size {}x150", whole.0);
+    assert!(full.contains(&size), "without the panel the view is the window: {full}");
+    let expected = render_printed(&full, &out.join("full.png"));
+    let diff = window_matches(&x, &window, &expected);
+    assert!(diff.is_some_and(|d| d <= 1), "the whole window against render of {full}: {diff:?}");
+    xdotool(&x, &["key", "F1"]);
+    xdotool(&x, &["key", "c"]);
+    let back = viewer.next_stdout();
+    assert!(back.contains("--size 200x150"), "F1 again gives the panel its column: {back}");
+    let expected = render_printed(&back, &out.join("back.png"));
+    let shown = capture_until(&x, &window, |c| max_difference(&crop(c, view), &expected).is_some_and(|d| d <= 1));
+    let diff = max_difference(&crop(&shown, view), &expected);
+    assert!(diff.is_some_and(|d| d <= 1), "the view after F1 twice against render of {back}: {diff:?}");
+    xdotool(&x, &["key", "q"]);
+    assert_clean(&viewer.finish());
 }

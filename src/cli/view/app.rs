@@ -160,7 +160,7 @@ pub fn run(options: Options) -> Result<Finished, Error> {
 /// device opened with its surface extensions.
 pub fn open(device: Option<String>) -> Result<(EventLoop<()>, Renderer), Error> {
     let event_loop = EventLoop::new().map_err(|e| {
-        Error::Device(format!("gbshade view cannot open the display: {e} (this build draws through X11 or Wayland)"))
+        Error::Device(format!("gbshade view cannot open the display: {e} (this build draws through X11)"))
     })?;
     let display = event_loop.display_handle().map_err(|e| Error::Device(format!("the display: {e}")))?.as_raw();
     let extensions = ash_window::enumerate_required_extensions(display)
