@@ -59,7 +59,7 @@ pub fn run(args: DiffArgs, quiet: bool) -> Result<(), Error> {
     if let Some(path) = &args.heatmap {
         output::write_png(path, c.width, c.height, &c.heat_map_rgba())?;
         if !quiet {
-            eprintln!("wrote {}", path.display());
+            gbshade::error::eprint_line(&format!("wrote {}", path.display()));
         }
     }
     let exceeded = c.exceeded(args.max_mean, args.max_p99);

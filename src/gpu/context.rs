@@ -173,7 +173,7 @@ unsafe extern "system" fn validation_callback(
     };
     let line = format!("[{severity:?}] {message}");
     if log.print {
-        eprintln!("gbshade: warning: validation: {line}");
+        crate::error::eprint_line(&format!("gbshade: warning: validation: {line}"));
     }
     log.messages.lock().unwrap().push(line);
     vk::FALSE
@@ -593,7 +593,7 @@ impl Drop for Gpu {
                     true => "the GPU allocator is still shared at teardown (leaked)".to_string(),
                     false => format!("{} GPU allocation(s) leaked at teardown", report.allocations.len()),
                 };
-                eprintln!("gbshade: warning: {message}");
+                crate::error::eprint_line(&format!("gbshade: warning: {message}"));
                 if let Some(log) = &self.validation {
                     log.messages.lock().unwrap().push(message);
                 }
