@@ -487,27 +487,33 @@ fn view_stats_prints_the_counters_render_stats_gives() {
 
 #[test]
 fn with_the_panel_shown_an_idle_window_draws_nothing() {
+    // The frames a window shows when it is left alone for `idle` after its script, then
+    // focused and quit: the start-up and the focus and key events draw a few (7 to 11
+    // measured with the panel beside the view, varying with the server's events), an idle
+    // loop draws none. So the count must not grow with the idle time: a loop that redraws
+    // anyway would show a frame every few hundred milliseconds, 20 or more in 6 s.
+    // Caught: a request_redraw at the end of every frame.
     let x = Xvfb::start();
     let out = dir("view-idle");
     let script = out.join("idle.txt");
     std::fs::write(&script, "wait 3\nprint-command\n").unwrap();
-    let viewer = Viewer::start(&x, &["builtin:sphere", "--size", "320x240", "--script", script.to_str().unwrap()]);
-    let window = viewer.window();
-    viewer.next_stdout();
-    // Nothing changes for a while (no input, no script step, the graph not running): a
-    // loop that redraws anyway would show a frame every few hundred milliseconds here.
-    std::thread::sleep(Duration::from_secs(6));
-    xdotool(&x, &["windowfocus", "--sync", &window]);
-    xdotool(&x, &["key", "q"]);
-    let finished = viewer.finish();
-    assert_clean(&finished);
-    let frames: u32 = finished
-        .1
-        .lines()
-        .find_map(|l| l.strip_prefix("gbshade: view: ")?.split(" frame(s)").next()?.parse().ok())
-        .unwrap_or_else(|| panic!("no summary: {}", finished.1));
-    // The script's frames, and a few for the window's first events (map, focus, the key).
-    assert!(frames <= 8, "an idle window drew {frames} frames");
+    let frames_after = |idle: Duration| -> u32 {
+        let viewer = Viewer::start(&x, &["builtin:sphere", "--size", "320x240", "--script", script.to_str().unwrap()]);
+        let window = viewer.window();
+        viewer.next_stdout();
+        std::thread::sleep(idle);
+        xdotool(&x, &["windowfocus", "--sync", &window]);
+        xdotool(&x, &["key", "q"]);
+        let finished = viewer.finish();
+        assert_clean(&finished);
+        finished
+            .1
+            .lines()
+            .find_map(|l| l.strip_prefix("gbshade: view: ")?.split(" frame(s)").next()?.parse().ok())
+            .unwrap_or_else(|| panic!("no summary: {}", finished.1))
+    };
+    let (brief, long) = (frames_after(Duration::from_millis(300)), frames_after(Duration::from_secs(6)));
+    assert!(long <= brief + 4, "idle for 6 s the window drew {long} frames, for 0.3 s {brief}");
 }
 
 #[test]

@@ -242,7 +242,10 @@ pub fn run(args: CheckArgs, quiet: bool) -> Result<(), Error> {
     let written = check_report::write(&args.report, &args.manifest, &mut rows)?;
     if !quiet {
         stdout::print(&check_report::summary(&rows));
-        gbshade::error::eprint_line(&format!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" and ")));
+        gbshade::error::eprint_line(&format!(
+            "wrote {}",
+            written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" and ")
+        ));
     }
     validation?;
     let failed = rows.iter().filter(|r| matches!(r.verdict, Verdict::Failed(_))).count();
