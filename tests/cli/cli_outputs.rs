@@ -11,14 +11,7 @@ use std::process::{Command, Output, Stdio};
 /// Runs gbshade with validation on, its stdout a pipe whose reader reads `lines` lines
 /// (0: none) and then closes it, as `| head -1` does.
 fn with_closed_stdout(args: &[&str], lines: usize) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gbshade"))
-        .args(args)
-        .env("GBSHADE_VALIDATION", "1")
-        .env("GBSHADE_QUIET_VALIDATION", "1")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run gbshade");
+    let mut child = spawn_piped(args);
     let mut reader = BufReader::new(child.stdout.take().unwrap());
     for _ in 0..lines {
         let mut line = String::new();
@@ -26,6 +19,18 @@ fn with_closed_stdout(args: &[&str], lines: usize) -> Output {
     }
     drop(reader);
     child.wait_with_output().unwrap()
+}
+
+/// Starts gbshade with validation on, its stdout and stderr pipes.
+fn spawn_piped(args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_gbshade"))
+        .args(args)
+        .env("GBSHADE_VALIDATION", "1")
+        .env("GBSHADE_QUIET_VALIDATION", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run gbshade")
 }
 
 /// Runs gbshade with validation on and its stdout /dev/full (every write: ENOSPC).
@@ -501,14 +506,7 @@ fn out_dash_writes_the_png_to_standard_output() {
 /// Runs gbshade with validation on and its stderr a pipe closed before it writes (every
 /// write to stderr: EPIPE, where `eprintln!` panics).
 fn with_closed_stderr(args: &[&str]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gbshade"))
-        .args(args)
-        .env("GBSHADE_VALIDATION", "1")
-        .env("GBSHADE_QUIET_VALIDATION", "1")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run gbshade");
+    let mut child = spawn_piped(args);
     drop(child.stderr.take());
     child.wait_with_output().unwrap()
 }

@@ -99,10 +99,11 @@ fn diff_gives_zero_for_identical_images_and_a_heat_map_where_a_square_moved() {
 /// the printed summary, report.md and index.html name that render as regressed and the
 /// other as passing.
 ///
-/// Mutations it is written to catch (not yet each run, see the branch report): --bless not writing the references (the second check says
-/// "no reference"), the tolerance compared with `<` instead of `>` (every render
-/// regressed), the regression not failing the exit status, and the report marking every
-/// row regressed (the unchanged render's row must pass).
+/// Mutation run: check's verdict ignoring both tolerances (`exceeded(None, None)`) fails
+/// here (the changed kernel exits 0). Written to catch, not run: --bless not writing the
+/// references (the second check says "no reference"), the tolerance compared with `<`
+/// instead of `>` (every render regressed), the report marking every row regressed (the
+/// unchanged render's row must pass).
 #[test]
 fn check_blesses_passes_on_a_rerun_and_fails_when_a_kernel_changes() {
     let dir = common::output_dir("cli_check_bless");

@@ -218,8 +218,9 @@ fn dot_and_mermaid_name_every_pass_and_target_and_parse() {
 /// The read-back copy is drawn apart from the frame's passes (in its own group), and the
 /// passes are chained in the order they were recorded.
 ///
-/// Mutations it is written to catch (not yet run): `Group::of` putting untimed steps with the frame's passes, and the order edges
-/// drawn from the start node to every step instead of from step to step (not yet run).
+/// Mutation run: `Group::of` putting the untimed steps with the frame's passes fails here
+/// (and the documented graphs' test). Written to catch, not run: the order edges drawn
+/// from the start node to every step instead of from step to step.
 #[test]
 fn the_readback_is_a_group_of_its_own_and_the_passes_a_chain() {
     let (_, listing) = listings().remove(0);
