@@ -84,10 +84,16 @@ impl ErrorMap {
         if n == 0 {
             return FlipSummary::ZERO;
         }
-        let mean = self.values.iter().map(|&v| v as f64).sum::<f64>() / n as f64;
+        let (mean, sorted) = self.mean_and_sorted();
+        FlipSummary { mean, p99: percentile(&sorted, 0.99), max: sorted[n - 1] as f64 }
+    }
+
+    /// The errors' mean and the errors in ascending order (for `percentile`).
+    pub fn mean_and_sorted(&self) -> (f64, Vec<f32>) {
+        let mean = self.values.iter().map(|&v| v as f64).sum::<f64>() / self.values.len().max(1) as f64;
         let mut sorted = self.values.clone();
         sorted.sort_by(f32::total_cmp);
-        FlipSummary { mean, p99: percentile(&sorted, 0.99), max: sorted[n - 1] as f64 }
+        (mean, sorted)
     }
 
     /// The share of pixels whose error is above `threshold`.

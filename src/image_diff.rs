@@ -72,9 +72,7 @@ pub fn compare(reference: &Rgba8, test: &Rgba8, threshold: f32) -> Result<Compar
     }
     let map = flip::error_map_rgba(&reference.pixels, &test.pixels, reference.width, reference.height)
         .map_err(Error::usage)?;
-    let mean = map.values.iter().map(|&v| v as f64).sum::<f64>() / map.values.len() as f64;
-    let mut sorted = map.values.clone();
-    sorted.sort_by(f32::total_cmp);
+    let (mean, sorted) = map.mean_and_sorted();
     let max_channel_difference =
         reference.pixels.iter().zip(&test.pixels).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
     Ok(Comparison {
